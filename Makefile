@@ -1,0 +1,25 @@
+# The two commands of README.md. Both bootstrap whatever is missing (venv, pinned wheels, colcon build).
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+ENV := source scripts/env.sh
+
+.PHONY: help bootstrap demo test lint typecheck pytest colcon-test clean
+
+help:
+	@echo "make demo   run the main job on the simulated default"
+	@echo "make test   run every test (ruff, mypy, pytest)"
+
+bootstrap:
+	@scripts/bootstrap.sh
+
+demo: bootstrap
+	@./multiscope demo
+
+test: bootstrap
+	@$(ENV) && scripts/test.sh
+
+colcon-test: bootstrap
+	@$(ENV) && colcon test --event-handlers console_cohesion+ && colcon test-result --verbose
+
+clean:
+	rm -rf build install log

@@ -1,0 +1,3 @@
+"""Bring-up of MultiSCOPE-ROS: parameter files and the ``multiscope`` command-line front end."""
+
+__all__: list[str] = []

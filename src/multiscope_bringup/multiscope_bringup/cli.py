@@ -1,0 +1,74 @@
+"""The ``multiscope`` command-line front end: one verb per job, dispatched to a module that owns it.
+
+Every verb module exposes ``add_arguments(parser)`` and ``run(args) -> int``. Verb modules keep their heavy imports
+(numpy, pybullet, rclpy) inside ``run`` so that building the parser, and so ``multiscope --help``, stays fast.
+Bad arguments give a one-line error on stderr and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+from typing import NoReturn
+
+# verb -> (module, one-line help). A module of None marks a verb whose issue has not landed yet.
+VERBS: dict[str, tuple[str | None, str]] = {
+    "demo": (None, "run the main job on the embedded simulated default"),
+    "sim": (None, "run the two-Panda pybullet simulator bridge"),
+    "estimate": (None, "run the live estimator node beside arm drivers"),
+    "replay": (None, "replay a recorded MCAP bag through the estimator"),
+    "calibrate": (None, "end-effector-to-end-effector ICP calibration of the second arm"),
+    "report": (None, "summarise a run directory"),
+    "benchmark": (None, "speed and accuracy benchmarks"),
+}
+
+EXIT_USAGE = 2
+EXIT_UNAVAILABLE = 3
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``<prog>: error: <message>`` and exit 2 (argparse would print the whole usage first)."""
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def build_parser() -> OneLineParser:
+    """Return the top-level parser with every verb registered."""
+    parser = OneLineParser(
+        prog="multiscope",
+        description="MultiSCOPE-ROS: in-hand pose estimation of two grasped objects from joint states and wrenches.",
+    )
+    sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=OneLineParser)
+    for verb, (module_name, help_text) in VERBS.items():
+        verb_parser = sub.add_parser(verb, help=help_text, description=help_text)
+        if module_name is not None:
+            importlib.import_module(module_name).add_arguments(verb_parser)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Parse ``argv`` and run the chosen verb; return its exit status."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    if args_list and not args_list[0].startswith("-") and args_list[0] not in VERBS:
+        # argparse would list every choice over several lines; keep it to one.
+        sys.stderr.write(f"multiscope: error: unknown verb {args_list[0]!r} (verbs: {', '.join(VERBS)})\n")
+        return EXIT_USAGE
+    parser = build_parser()
+    args = parser.parse_args(args_list)
+    if args.verb is None:
+        parser.print_help()
+        return EXIT_USAGE
+    module_name, _ = VERBS[args.verb]
+    if module_name is None:
+        sys.stderr.write(f"multiscope: error: verb {args.verb!r} is not available in this version yet\n")
+        return EXIT_UNAVAILABLE
+    result: int = importlib.import_module(module_name).run(args)
+    return result
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

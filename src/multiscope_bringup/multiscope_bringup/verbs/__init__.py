@@ -1,0 +1,1 @@
+"""Verb modules of the multiscope command line (each: add_arguments, run)."""

@@ -1,0 +1,160 @@
+"""Object models: a mesh in the object's own frame, its SDF grid, and dense surface samples with inward normals.
+
+``load_object(name_or_path)`` accepts a built-in name (see ``shapes.BUILTIN_OBJECTS``) or any STL/OBJ/PLY path.
+Derived data (the SDF grid) is cached on disk as ``.npz`` (never pickles) keyed by the SHA-256 of the mesh's
+vertices and faces and the grid settings, under ``$MULTISCOPE_CACHE`` or ``~/.cache/multiscope``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from multiscope_estimator.core.errors import ModelError
+from multiscope_estimator.core.sdf import SdfGrid, build_sdf_grid
+from multiscope_estimator.core.shapes import BUILTIN_OBJECTS
+
+Array = NDArray[np.float64]
+LOG = logging.getLogger(__name__)
+MESH_SUFFIXES = (".stl", ".obj", ".ply")
+
+
+@dataclass(frozen=True)
+class ObjectModel:
+    """A rigid object model in its own frame (m).
+
+    Attributes:
+        name: built-in name or mesh file stem.
+        mesh: the triangle mesh.
+        sdf: signed-distance grid (negative inside).
+        surface_points: (M, 3) dense even-ish surface samples, m.
+        surface_normals: (M, 3) inward unit normals at those samples.
+        watertight: whether the mesh is watertight (the SDF's sign is less certain where it is not).
+
+    """
+
+    name: str
+    mesh: trimesh.Trimesh
+    sdf: SdfGrid
+    surface_points: Array
+    surface_normals: Array
+    watertight: bool
+    _tree: cKDTree
+
+    def nearest_surface(self, points: Array) -> tuple[Array, Array]:
+        """Snap ``points`` (..., 3) to the nearest surface sample; returns (points, inward normals) of that shape."""
+        pts = np.asarray(points, dtype=np.float64)
+        _, idx = self._tree.query(pts.reshape(-1, 3))
+        return (
+            self.surface_points[idx].reshape(pts.shape),
+            self.surface_normals[idx].reshape(pts.shape),
+        )
+
+
+def _cache_dir() -> Path:
+    return Path(os.environ.get("MULTISCOPE_CACHE", Path.home() / ".cache" / "multiscope"))
+
+
+def _mesh_key(mesh: trimesh.Trimesh, resolution: float, padding: float) -> str:
+    h = hashlib.sha256()
+    h.update(np.ascontiguousarray(mesh.vertices, dtype=np.float64).tobytes())
+    h.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
+    h.update(np.array([resolution, padding, 2.0]).tobytes())  # 2.0: version of the SDF construction
+    return h.hexdigest()[:32]
+
+
+def load_mesh(name_or_path: str) -> trimesh.Trimesh:
+    """A built-in object by name or a mesh file; raises ``ModelError`` with a one-line reason."""
+    if name_or_path in BUILTIN_OBJECTS:
+        return BUILTIN_OBJECTS[name_or_path]()
+    path = Path(name_or_path)
+    if path.suffix.lower() not in MESH_SUFFIXES:
+        known = ", ".join(sorted(BUILTIN_OBJECTS))
+        msg = f"unknown object {name_or_path!r}: not a built-in ({known}) nor a .stl/.obj/.ply path"
+        raise ModelError(msg)
+    if not path.is_file():
+        raise ModelError(f"mesh file not found: {path}")
+    try:
+        loaded = trimesh.load(path, force="mesh")
+    except Exception as err:  # trimesh raises many types for bad files
+        raise ModelError(f"cannot read mesh {path}: {err}") from err
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise ModelError(f"mesh {path} has no triangles")
+    return loaded
+
+
+def build_object(
+    mesh: trimesh.Trimesh,
+    name: str,
+    resolution: float = 1e-3,
+    padding: float = 0.02,
+    surface_spacing: float = 0.5e-3,
+    seed: int = 0,
+    use_cache: bool = True,
+) -> ObjectModel:
+    """Build an ``ObjectModel`` from a mesh (object frame, m).
+
+    Args:
+        mesh: the object's triangle mesh.
+        name: a label for logs and outputs.
+        resolution: SDF voxel edge, m.
+        padding: SDF grid margin around the mesh bounds, m.
+        surface_spacing: approximate spacing of the surface samples used for CLPs and snapping, m.
+        seed: seed of the surface sampling (model construction is deterministic for a given seed).
+        use_cache: read and write the SDF grid cache.
+
+    """
+    if resolution <= 0 or padding < 0 or surface_spacing <= 0:
+        raise ModelError("resolution and surface_spacing must be > 0 and padding >= 0")
+    if mesh.area <= 0:
+        raise ModelError(f"mesh {name!r} has zero area")
+    if not mesh.is_watertight:
+        LOG.warning("mesh %r is not watertight: inside test by ray vote, SDF sign may be wrong near holes", name)
+    rng = np.random.default_rng(seed)
+    key = _mesh_key(mesh, resolution, padding)
+    cache_file = _cache_dir() / f"sdf-{key}.npz"
+    sdf: SdfGrid | None = None
+    if use_cache and cache_file.is_file():
+        try:
+            with np.load(cache_file, allow_pickle=False) as data:
+                sdf = SdfGrid(data["origin"], float(data["resolution"]), data["values"])
+        except (OSError, ValueError, KeyError):
+            LOG.warning("ignoring unreadable SDF cache %s", cache_file)
+    if sdf is None:
+        sdf = build_sdf_grid(mesh, resolution, padding, rng)
+        if use_cache:
+            try:
+                cache_file.parent.mkdir(parents=True, exist_ok=True)
+                tmp = cache_file.with_suffix(".tmp.npz")
+                np.savez(tmp, origin=sdf.origin, resolution=sdf.resolution, values=sdf.values)
+                tmp.replace(cache_file)
+            except OSError:
+                LOG.warning("cannot write SDF cache %s", cache_file)
+    n_surface = int(min(400_000, max(2_000, mesh.area / surface_spacing**2)))
+    points, face_idx = trimesh.sample.sample_surface_even(mesh, n_surface, seed=int(rng.integers(2**31)))
+    normals = -np.asarray(mesh.face_normals[face_idx], dtype=np.float64)
+    points = np.asarray(points, dtype=np.float64)
+    return ObjectModel(
+        name=name,
+        mesh=mesh,
+        sdf=sdf,
+        surface_points=points,
+        surface_normals=normals,
+        watertight=bool(mesh.is_watertight),
+        _tree=cKDTree(points),
+    )
+
+
+def load_object(name_or_path: str, resolution: float = 1e-3, use_cache: bool = True) -> ObjectModel:
+    """Load a built-in object or a mesh file and build its model (see ``build_object``)."""
+    mesh = load_mesh(name_or_path)
+    name = name_or_path if name_or_path in BUILTIN_OBJECTS else Path(name_or_path).stem
+    return build_object(mesh, name, resolution=resolution, use_cache=use_cache)

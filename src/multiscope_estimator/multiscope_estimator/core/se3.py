@@ -1,0 +1,108 @@
+"""The one place for rigid-transform maths: SE(3) homogeneous matrices and the in-hand SE(2) pose.
+
+Conventions: ``a_T_b`` is a (4, 4) float64 matrix that maps points in frame b to frame a (``p_a = a_T_b @ p_b``).
+The in-hand pose of a parallel-jaw grasp is SE(2) in the end-effector x-z plane: ``(x, z, theta)`` with theta a
+rotation about the EE y axis (the finger-closing axis), in m and rad. ``ee_T_obj = [R_y(theta), (x, 0, z)]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+
+def rot_y(theta: Array | float) -> Array:
+    """Rotation matrices about y. ``theta``: (...,) rad; returns (..., 3, 3)."""
+    th = np.asarray(theta, dtype=np.float64)
+    c, s = np.cos(th), np.sin(th)
+    out = np.zeros((*th.shape, 3, 3))
+    out[..., 0, 0] = c
+    out[..., 0, 2] = s
+    out[..., 1, 1] = 1.0
+    out[..., 2, 0] = -s
+    out[..., 2, 2] = c
+    return out
+
+
+def se2_to_matrix(pose: Array) -> Array:
+    """In-hand poses ``(..., 3)`` as ``(x, z, theta)`` to ``ee_T_obj`` matrices ``(..., 4, 4)``."""
+    pose = np.asarray(pose, dtype=np.float64)
+    out = np.zeros((*pose.shape[:-1], 4, 4))
+    out[..., :3, :3] = rot_y(pose[..., 2])
+    out[..., 0, 3] = pose[..., 0]
+    out[..., 2, 3] = pose[..., 1]
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def transform_points(a_T_b: Array, points_b: Array) -> Array:
+    """Apply transforms ``(..., 4, 4)`` to points ``(..., N, 3)``; leading dims broadcast. Returns ``(..., N, 3)``."""
+    rot = a_T_b[..., :3, :3]
+    trans = a_T_b[..., None, :3, 3]
+    return np.asarray(np.einsum("...ij,...nj->...ni", rot, points_b) + trans, dtype=np.float64)
+
+
+def rotate_vectors(a_T_b: Array, vectors_b: Array) -> Array:
+    """Rotate free vectors ``(..., N, 3)`` by the rotation part of ``a_T_b`` ``(..., 4, 4)``."""
+    return np.asarray(np.einsum("...ij,...nj->...ni", a_T_b[..., :3, :3], vectors_b), dtype=np.float64)
+
+
+def invert(a_T_b: Array) -> Array:
+    """Inverse of rigid transforms ``(..., 4, 4)``: returns ``b_T_a``."""
+    rot_t = np.swapaxes(a_T_b[..., :3, :3], -1, -2)
+    out = np.zeros_like(a_T_b)
+    out[..., :3, :3] = rot_t
+    out[..., :3, 3] = -np.einsum("...ij,...j->...i", rot_t, a_T_b[..., :3, 3])
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def from_rotation_translation(rot: Array, trans: Array) -> Array:
+    """Build ``(..., 4, 4)`` from rotations ``(..., 3, 3)`` and translations ``(..., 3)``."""
+    out = np.zeros((*rot.shape[:-2], 4, 4))
+    out[..., :3, :3] = rot
+    out[..., :3, 3] = trans
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def skew(v: Array) -> Array:
+    """Cross-product matrices ``(..., 3, 3)`` of vectors ``(..., 3)``: ``skew(a) @ b == cross(a, b)``."""
+    out = np.zeros((*v.shape[:-1], 3, 3))
+    out[..., 0, 1] = -v[..., 2]
+    out[..., 0, 2] = v[..., 1]
+    out[..., 1, 0] = v[..., 2]
+    out[..., 1, 2] = -v[..., 0]
+    out[..., 2, 0] = -v[..., 1]
+    out[..., 2, 1] = v[..., 0]
+    return out
+
+
+def wrap_angle(theta: Array | float) -> Array:
+    """Wrap angles to [-pi, pi)."""
+    return np.asarray((np.asarray(theta) + np.pi) % (2.0 * np.pi) - np.pi, dtype=np.float64)
+
+
+def weighted_se2_mean(poses: Array, weights: Array) -> tuple[Array, Array]:
+    """Weighted mean and covariance of SE(2) in-hand poses.
+
+    Args:
+        poses: (N, 3) ``(x, z, theta)``, m and rad.
+        weights: (N,) non-negative, not all zero.
+
+    Returns:
+        mean (3,) with theta the circular mean ``atan2(sum w sin, sum w cos)``, and the (3, 3) weighted covariance
+        of ``(x, z, theta)`` with angle residuals wrapped about that mean.
+
+    """
+    w = np.asarray(weights, dtype=np.float64)
+    w = w / w.sum()
+    mean = np.empty(3)
+    mean[:2] = w @ poses[:, :2]
+    mean[2] = np.arctan2(w @ np.sin(poses[:, 2]), w @ np.cos(poses[:, 2]))
+    resid = poses - mean
+    resid[:, 2] = wrap_angle(resid[:, 2])
+    cov = (resid * w[:, None]).T @ resid
+    return mean, cov

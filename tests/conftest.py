@@ -1,0 +1,28 @@
+"""Shared fixtures: an isolated ROS 2 context per test (own domain id, localhost discovery)."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+# Localhost discovery for every test process, set before any rclpy import initialises the middleware.
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ.pop("ROS_LOCALHOST_ONLY", None)
+
+
+@pytest.fixture
+def ros_context() -> Iterator[Any]:
+    """An initialised rclpy Context on a domain id reserved for this test (domain_coordinator)."""
+    rclpy = pytest.importorskip("rclpy")
+    from domain_coordinator import domain_id  # noqa: PLC0415  (only with the sourced workspace)
+
+    with domain_id() as did:
+        ctx = rclpy.context.Context()
+        rclpy.init(context=ctx, domain_id=int(did))
+        try:
+            yield ctx
+        finally:
+            ctx.try_shutdown()
