@@ -1,0 +1,100 @@
+"""Frozen, validated configuration of the MultiSCOPE filter, with documented defaults."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from multiscope_estimator.core.cpf import CpfConfig
+from multiscope_estimator.core.grasp import GripperModel, PriorRange
+from multiscope_estimator.core.segmentation import SegmentationConfig
+
+
+@dataclass(frozen=True)
+class LossWeights:
+    """Weights eta of the pair score (Eqs. 6-7) and switches for the loss ablation.
+
+    Units: ``eta_c`` and ``eta_m`` per metre (2000 = 20 per cm, the SCOPE reference's contact scaler per cm),
+    ``eta_f`` and ``eta_gamma`` per N (wrench norms mix N and N m), ``eta_p`` per penetrating point.
+    """
+
+    eta_p: float = 0.05
+    eta_c: float = 2000.0
+    eta_f: float = 1.0
+    eta_gamma: float = 2.0
+    eta_m: float = 2000.0
+    use_p: bool = True
+    use_c: bool = True
+    use_f: bool = True
+    use_gamma: bool = True
+    use_m: bool = True
+
+    def __post_init__(self) -> None:
+        if min(self.eta_p, self.eta_c, self.eta_f, self.eta_gamma, self.eta_m) < 0:
+            raise ValueError("loss weights must be non-negative")
+
+
+@dataclass(frozen=True)
+class MultiScopeConfig:
+    """Every setting of the filter. Particle counts are at least the SCOPE reference's (10 OPPs, 20 CLPs, 8 edges).
+
+    Attributes:
+        n_opp: object pose particles per object (and selected pairs per step).
+        n_scope_steps: SCOPE steps per action (N_os).
+        cpf_steps_first: CPF steps at the first SCOPE step of an action (fresh CLPs).
+        cpf_steps: CPF steps at later SCOPE steps (CLPs warm-started from the parent OPP).
+        n_clp_min: fewest CLPs per OPP; segmentation may give more (one per face and ``n_per_face``).
+        n_per_face: CLPs seeded on every segmented face (N_face).
+        clp_init: ``"faces"`` (tool segmentation) or ``"random"`` (uniform over the surface, the paper's baseline).
+        noise_trans / noise_rot: half-width of the uniform OPP noise at step 0, m and rad.
+        noise_decay / noise_min_scale: noise scale ``max(min_scale, decay**step)``.
+        dropout_noise_scale: noise factor for the rest of an action after memory dropout.
+        delta_c: memory dropout ratio Delta_C.
+        score_temperature: pair weights are ``exp(-0.5 (S - S_min) / temperature)``.
+        pen_depth_tolerance / pen_threshold: L_P depth tolerance (m) and epsilon_pp (points).
+        n_probe_points: probe surface points used for L_P.
+        wrench_sigma_floor: (sigma_F N, sigma_T N m) added in quadrature to the measured Sigma_m.
+        max_noise_tries: capped re-draws of a perturbed OPP that is not a valid grasp.
+
+    """
+
+    n_opp: int = 10
+    n_scope_steps: int = 20
+    cpf_steps_first: int = 30
+    cpf_steps: int = 10
+    n_clp_min: int = 20
+    n_per_face: int = 1
+    clp_init: str = "faces"
+    noise_trans: float = 2.5e-3
+    noise_rot: float = float(np.deg2rad(2.5))
+    noise_decay: float = 0.9
+    noise_min_scale: float = 0.2
+    dropout_noise_scale: float = 2.0
+    delta_c: float = 2.0
+    score_temperature: float = 1.0
+    pen_depth_tolerance: float = 5e-4
+    pen_threshold: float = 0.0
+    n_probe_points: int = 300
+    wrench_sigma_floor: tuple[float, float] = (0.05, 0.005)
+    max_noise_tries: int = 20
+    cpf: CpfConfig = field(default_factory=CpfConfig)
+    losses: LossWeights = field(default_factory=LossWeights)
+    gripper: GripperModel = field(default_factory=GripperModel)
+    prior_tool: PriorRange = field(default_factory=PriorRange)
+    prior_probe: PriorRange = field(default_factory=lambda: PriorRange(half_x=0.01, half_z=0.01))
+    segmentation_tool: SegmentationConfig = field(default_factory=SegmentationConfig)
+    segmentation_probe: SegmentationConfig = field(default_factory=SegmentationConfig)
+
+    def __post_init__(self) -> None:
+        counts = (self.n_opp, self.n_scope_steps, self.cpf_steps_first, self.cpf_steps, self.n_clp_min, self.n_per_face)
+        if min(counts) < 1:
+            raise ValueError("particle and step counts must be >= 1")
+        if self.clp_init not in ("faces", "random"):
+            raise ValueError(f"clp_init must be 'faces' or 'random', not {self.clp_init!r}")
+        if self.noise_trans < 0 or self.noise_rot < 0 or not 0 < self.noise_decay <= 1:
+            raise ValueError("noise half-widths must be >= 0 and noise_decay in (0, 1]")
+        if self.delta_c <= 0 or self.score_temperature <= 0 or self.max_noise_tries < 1:
+            raise ValueError("delta_c and score_temperature must be > 0, max_noise_tries >= 1")
+        if min(self.wrench_sigma_floor) <= 0 or self.n_probe_points < 1:
+            raise ValueError("wrench_sigma_floor must be > 0 and n_probe_points >= 1")

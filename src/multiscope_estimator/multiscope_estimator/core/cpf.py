@@ -1,0 +1,104 @@
+"""CPFGrasp: the contact particle filter for a grasped object, batched over OPPs x CLPs.
+
+For every object pose particle (OPP) ``ee_T_obj`` the filter keeps ``n_clp`` contact location particles (CLPs) on
+the object's surface, in the object frame (the object does not slip, so they stay valid when the OPP moves). One step:
+motion (uniform step of at most ``step`` per axis, snapped to the nearest surface sample), measurement (the exact
+friction-cone fit of ``contact.fit_contact`` at each CLP, in the EE frame), and low-variance resampling per OPP.
+CLP weights follow SCOPE: ``w ~ exp(spread * loss / qp_scaler)``, normalised in log space.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from multiscope_estimator.core.contact import contact_jacobian, fit_contact, friction_cone_edges
+from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.resample import low_variance_resample
+from multiscope_estimator.core.se3 import rotate_vectors, transform_points
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class CpfConfig:
+    """CPFGrasp settings (SCOPE reference values where it has them)."""
+
+    mu: float = 0.4
+    n_edges: int = 8
+    step: float = 5e-3
+    spread: float = -0.5
+    qp_scaler: float = 10.0
+
+    def __post_init__(self) -> None:
+        if self.mu <= 0 or self.n_edges < 3 or self.step < 0 or self.qp_scaler <= 0:
+            raise ValueError("CPF needs mu > 0, n_edges >= 3, step >= 0, qp_scaler > 0")
+
+
+@dataclass(frozen=True)
+class ClpSet:
+    """CLPs of one object for every OPP: ``points_obj``/``normals_obj`` (n_opp, n_clp, 3), object frame."""
+
+    points_obj: Array
+    normals_obj: Array
+
+    def take(self, opp_index: NDArray[np.intp]) -> ClpSet:
+        """The CLP sets of the OPPs ``opp_index`` (follow resampled OPPs)."""
+        return ClpSet(self.points_obj[opp_index], self.normals_obj[opp_index])
+
+
+@dataclass(frozen=True)
+class ClpMeasurement:
+    """Measurement of every CLP: weights (n_opp, n_clp) summing to 1 per OPP; EE-frame points, forces, wrenches."""
+
+    weights: Array
+    loss: Array
+    points_ee: Array
+    forces_ee: Array
+    wrenches_ee: Array
+
+
+def measure(clps: ClpSet, ee_T_obj: Array, wrench_ee: Array, weight: Array, config: CpfConfig) -> ClpMeasurement:
+    """Fit every CLP of every OPP (``ee_T_obj`` (n_opp, 4, 4)) to ``wrench_ee`` (6,) under ``weight`` W (6, 6)."""
+    points_ee = transform_points(ee_T_obj, clps.points_obj)
+    normals_ee = rotate_vectors(ee_T_obj, clps.normals_obj)
+    edges = friction_cone_edges(normals_ee, config.mu, config.n_edges)
+    fit = fit_contact(points_ee, edges, wrench_ee, weight)
+    log_w = config.spread * fit.loss / config.qp_scaler
+    log_w -= log_w.max(axis=-1, keepdims=True)
+    w = np.exp(log_w)
+    w /= w.sum(axis=-1, keepdims=True)
+    wrenches = np.einsum("...ij,...j->...i", contact_jacobian(points_ee), fit.force)
+    return ClpMeasurement(weights=w, loss=fit.loss, points_ee=points_ee, forces_ee=fit.force, wrenches_ee=wrenches)
+
+
+def move(clps: ClpSet, model: ObjectModel, step: float, rng: np.random.Generator) -> ClpSet:
+    """Motion model: uniform step of at most ``step`` (m) per axis, then snap to the nearest surface sample."""
+    moved = clps.points_obj + rng.uniform(-step, step, size=clps.points_obj.shape)
+    points, normals = model.nearest_surface(moved)
+    return ClpSet(points, normals)
+
+
+def run_cpf(
+    clps: ClpSet,
+    model: ObjectModel,
+    ee_T_obj: Array,
+    wrench_ee: Array,
+    weight: Array,
+    n_steps: int,
+    config: CpfConfig,
+    rng: np.random.Generator,
+) -> tuple[ClpSet, ClpMeasurement]:
+    """``n_steps`` >= 1 CPF steps (measure, resample, move ...) ending with a measurement of the final CLPs."""
+    if n_steps < 1:
+        raise ValueError("run_cpf needs n_steps >= 1")
+    meas = measure(clps, ee_T_obj, wrench_ee, weight, config)
+    for _ in range(n_steps - 1):
+        idx = low_variance_resample(meas.weights, rng)
+        rows = np.arange(idx.shape[0])[:, None]
+        clps = ClpSet(clps.points_obj[rows, idx], clps.normals_obj[rows, idx])
+        clps = move(clps, model, config.step, rng)
+        meas = measure(clps, ee_T_obj, wrench_ee, weight, config)
+    return clps, meas

@@ -1,0 +1,356 @@
+"""SCOPE (paper Algorithm 2) per action and MultiSCOPE (Algorithm 3) over a sequence of actions.
+
+Objects are indexed 0 = tool, 1 = probe. OPPs are kept as ``n_opp`` tool/probe pairs; every SCOPE step runs
+CPFGrasp for each OPP, scores all ``n_opp**2`` cross pairs, keeps the best ``n_opp`` among them and the previous
+step's selection ("preventing divergence"), importance-resamples them and applies the shrinking noise model.
+Memory: the contact clouds (one per object, in the holding arm's EE frame) get the contacts of action n at the first
+step of action n+1, weighted by the consistency score S_C of the un-noised pairs (Eq. 9); if S_C0 > Delta_C S_C-1
+the action's memory is dropped and the noise widened for the rest of the action.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from multiscope_estimator.core import losses
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
+from multiscope_estimator.core.grasp import sample_valid_grasps, valid_grasps
+from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.resample import low_variance_resample
+from multiscope_estimator.core.se3 import se2_to_matrix, weighted_se2_mean, wrap_angle
+from multiscope_estimator.core.segmentation import Segmentation, init_clps_by_face, init_clps_uniform, segment_tool
+from multiscope_estimator.core.sensor import weight_matrix
+
+Array = NDArray[np.float64]
+OBJECTS = ("tool", "probe")
+
+
+@dataclass(frozen=True)
+class Poke:
+    """One poke as the estimator sees it; index 0 is the tool arm, 1 the probe arm.
+
+    Attributes:
+        w_T_ee: (2, 4, 4) world from each arm's EE frame during contact (forward kinematics and base poses).
+        wrench_ee: (2, 6) zeroed external wrench on each held object about its EE origin, EE axes, [N; N m].
+        wrench_cov: (2, 6, 6) Sigma_m of each wrench (static pre-contact window).
+        stamp_ns: measurement time of the poke (end of contact), int ns.
+
+    """
+
+    w_T_ee: Array
+    wrench_ee: Array
+    wrench_cov: Array
+    stamp_ns: int = 0
+
+    def __post_init__(self) -> None:
+        if self.w_T_ee.shape != (2, 4, 4) or self.wrench_ee.shape != (2, 6) or self.wrench_cov.shape != (2, 6, 6):
+            raise ValueError("Poke needs w_T_ee (2, 4, 4), wrench_ee (2, 6), wrench_cov (2, 6, 6)")
+        if not (np.isfinite(self.w_T_ee).all() and np.isfinite(self.wrench_ee).all()):
+            raise ValueError("Poke contains NaN or Inf")
+
+
+@dataclass(frozen=True)
+class ContactEstimate:
+    """CLPs of one object for the best pair: EE-frame points (n, 3) m, forces (n, 3) N, weights (n,)."""
+
+    points_ee: Array
+    forces_ee: Array
+    weights: Array
+
+
+@dataclass(frozen=True)
+class ObjectEstimate:
+    """Weighted OPPs (n, 3) ``(x, z, theta)`` of one object, their point estimate (3,) and covariance (3, 3)."""
+
+    poses: Array
+    weights: Array
+    mean: Array
+    covariance: Array
+    contacts: ContactEstimate
+
+
+@dataclass(frozen=True)
+class ActionResult:
+    """Output of one MultiSCOPE update: per-object estimates, per-pair loss terms of the final selection."""
+
+    action_index: int
+    stamp_ns: int
+    tool: ObjectEstimate
+    probe: ObjectEstimate
+    pair_losses: dict[str, Array]
+    memory_dropped: bool
+    duration_s: float
+
+
+@dataclass
+class _Candidates:
+    """Scored tool/probe OPP pairs with what is needed to carry them to the next step."""
+
+    poses: list[Array]  # per object (K, 3)
+    clps: list[ClpSet]  # per object, K rows
+    meas: list[ClpMeasurement]  # per object, K rows
+    l_c: Array
+    l_f: Array
+    l_p: Array
+    eps: list[Array]  # per object (K,)
+
+    def take(self, idx: NDArray[np.intp]) -> _Candidates:
+        return _Candidates(
+            poses=[p[idx] for p in self.poses],
+            clps=[c.take(idx) for c in self.clps],
+            meas=[_take_meas(m, idx) for m in self.meas],
+            l_c=self.l_c[idx],
+            l_f=self.l_f[idx],
+            l_p=self.l_p[idx],
+            eps=[e[idx] for e in self.eps],
+        )
+
+    @staticmethod
+    def concat(a: _Candidates, b: _Candidates) -> _Candidates:
+        return _Candidates(
+            poses=[np.concatenate([x, y]) for x, y in zip(a.poses, b.poses, strict=True)],
+            clps=[
+                ClpSet(np.concatenate([x.points_obj, y.points_obj]), np.concatenate([x.normals_obj, y.normals_obj]))
+                for x, y in zip(a.clps, b.clps, strict=True)
+            ],
+            meas=[_concat_meas(x, y) for x, y in zip(a.meas, b.meas, strict=True)],
+            l_c=np.concatenate([a.l_c, b.l_c]),
+            l_f=np.concatenate([a.l_f, b.l_f]),
+            l_p=np.concatenate([a.l_p, b.l_p]),
+            eps=[np.concatenate([x, y]) for x, y in zip(a.eps, b.eps, strict=True)],
+        )
+
+
+def _take_meas(m: ClpMeasurement, idx: NDArray[np.intp]) -> ClpMeasurement:
+    return ClpMeasurement(m.weights[idx], m.loss[idx], m.points_ee[idx], m.forces_ee[idx], m.wrenches_ee[idx])
+
+
+def _concat_meas(a: ClpMeasurement, b: ClpMeasurement) -> ClpMeasurement:
+    return ClpMeasurement(
+        *(
+            np.concatenate([x, y])
+            for x, y in zip(
+                (a.weights, a.loss, a.points_ee, a.forces_ee, a.wrenches_ee),
+                (b.weights, b.loss, b.points_ee, b.forces_ee, b.wrenches_ee),
+                strict=True,
+            )
+        )
+    )
+
+
+@dataclass
+class _Memory:
+    """Contact clouds per object (EE frame) per past action, and which actions were dropped."""
+
+    clouds: list[tuple[Array, Array, Array, Array]] = field(default_factory=list)  # (tool pts, w, probe pts, w)
+    dropped: list[bool] = field(default_factory=list)
+
+    def cloud(self, obj: int) -> tuple[Array, Array]:
+        kept = [c for c, d in zip(self.clouds, self.dropped, strict=True) if not d]
+        if not kept:
+            return np.zeros((0, 3)), np.zeros(0)
+        pts = np.concatenate([c[2 * obj] for c in kept])
+        w = np.concatenate([c[2 * obj + 1] for c in kept]) / len(kept)  # each action weighs the same
+        return pts, w
+
+
+class MultiScope:
+    """The MultiSCOPE estimator over a sequence of pokes (stateful wrapper of the stateless pieces)."""
+
+    def __init__(
+        self, tool: ObjectModel, probe: ObjectModel, config: MultiScopeConfig, rng: np.random.Generator
+    ) -> None:
+        self.models = (tool, probe)
+        self.config = config
+        self.rng = rng
+        seg_cfg = (config.segmentation_tool, config.segmentation_probe)
+        self.segmentations: tuple[Segmentation, ...] = tuple(
+            segment_tool(m, c, rng) for m, c in zip(self.models, seg_cfg, strict=True)
+        )
+        take = rng.choice(len(probe.surface_points), size=min(config.n_probe_points, len(probe.surface_points)))
+        self.probe_points_obj = probe.surface_points[take]
+        priors = (config.prior_tool, config.prior_probe)
+        self.poses = [
+            sample_valid_grasps(m, config.n_opp, p, config.gripper, rng)
+            for m, p in zip(self.models, priors, strict=True)
+        ]
+        self.weights = np.full(config.n_opp, 1.0 / config.n_opp)
+        self.memory = _Memory()
+        self.n_actions = 0
+        self._last: _Candidates | None = None
+        self._last_sc: float | None = None
+
+    # ----------------------------------------------------------------------------------------------- pieces
+    def _init_clps(self, obj: int, n_opp: int) -> ClpSet:
+        cfg = self.config
+        pts, nrm = [], []
+        for _ in range(n_opp):
+            if cfg.clp_init == "faces":
+                p, n = init_clps_by_face(self.segmentations[obj], cfg.n_per_face, cfg.n_clp_min, self.rng)
+            else:
+                p, n = init_clps_uniform(self.models[obj], cfg.n_clp_min, self.rng)
+            pts.append(p)
+            nrm.append(n)
+        return ClpSet(np.stack(pts), np.stack(nrm))
+
+    def _score(self, cand: _Candidates, eps_min: list[float], with_memory: bool) -> Array:
+        lw = self.config.losses
+        s = np.zeros(len(cand.l_c))
+        if lw.use_p:
+            s += lw.eta_p * cand.l_p
+        if lw.use_c:
+            s += lw.eta_c * cand.l_c
+        if lw.use_f:
+            s += lw.eta_f * cand.l_f
+        if lw.use_gamma:
+            s += lw.eta_gamma * (cand.eps[0] - eps_min[0] + cand.eps[1] - eps_min[1])
+        if with_memory and lw.use_m:
+            for obj in range(2):
+                pts, w = self.memory.cloud(obj)
+                s += lw.eta_m * losses.memory(self.models[obj], se2_to_matrix(cand.poses[obj]), pts, w)
+        return s
+
+    def _pair_weights(self, scores: Array) -> Array:
+        w = np.exp(-0.5 * (scores - scores.min()) / self.config.score_temperature)
+        return np.asarray(w / w.sum(), dtype=np.float64)
+
+    def _perturb(self, obj: int, poses: Array, scale: float) -> Array:
+        cfg = self.config
+        half = scale * np.array([cfg.noise_trans, cfg.noise_trans, cfg.noise_rot])
+        out = poses.copy()
+        todo = np.arange(len(poses))
+        for _ in range(cfg.max_noise_tries):
+            cand = poses[todo] + self.rng.uniform(-half, half, size=(len(todo), 3))
+            cand[:, 2] = wrap_angle(cand[:, 2])
+            ok = valid_grasps(self.models[obj], cand, cfg.gripper)
+            out[todo[ok]] = cand[ok]
+            todo = todo[~ok]
+            if len(todo) == 0:
+                break
+        return out  # OPPs that found no valid perturbation within the cap stay where they were
+
+    def _step_candidates(self, clps: list[ClpSet], poke: Poke, weights_w: Array, n_cpf: int) -> _Candidates:
+        cfg = self.config
+        meas, new_clps = [], []
+        for obj in range(2):
+            c, m = run_cpf(
+                clps[obj],
+                self.models[obj],
+                se2_to_matrix(self.poses[obj]),
+                poke.wrench_ee[obj],
+                weights_w[obj],
+                n_cpf,
+                cfg.cpf,
+                self.rng,
+            )
+            new_clps.append(c)
+            meas.append(m)
+        n = cfg.n_opp
+        eps = [losses.wrench_error(meas[o].weights, meas[o].wrenches_ee, poke.wrench_ee[o]) for o in range(2)]
+        world = [losses.to_world(poke.w_T_ee[o], meas[o].points_ee, meas[o].forces_ee) for o in range(2)]
+        l_c, l_f = losses.contact_and_alignment(
+            meas[0].weights, world[0][0], world[0][1], meas[1].weights, world[1][0], world[1][1]
+        )
+        w_T_obj = [poke.w_T_ee[o] @ se2_to_matrix(self.poses[o]) for o in range(2)]
+        l_p = losses.penetration(
+            self.models[0], w_T_obj[0], self.probe_points_obj, w_T_obj[1], cfg.pen_depth_tolerance, cfg.pen_threshold
+        )
+        ti, pj = np.divmod(np.arange(n * n), n)  # pair k = (tool ti[k], probe pj[k])
+        return _Candidates(
+            poses=[self.poses[0][ti], self.poses[1][pj]],
+            clps=[new_clps[0].take(ti), new_clps[1].take(pj)],
+            meas=[_take_meas(meas[0], ti), _take_meas(meas[1], pj)],
+            l_c=l_c.reshape(-1),
+            l_f=l_f.reshape(-1),
+            l_p=l_p.reshape(-1),
+            eps=[eps[0][ti], eps[1][pj]],
+        )
+
+    def _update_memory(self, cand: _Candidates, s_c0: Array) -> bool:
+        """Add the previous action's contacts, weighted by S_C0 of the un-noised pairs; True if memory dropped."""
+        assert self._last is not None
+        n = self.config.n_opp
+        top = np.argsort(s_c0, kind="stable")[:n]
+        w = self._pair_weights(s_c0[top])
+        ti, pj = np.divmod(top, n)
+        # the un-noised pairs of the last action are this step's OPPs in order: tool i is last pair i's tool
+        means = [np.einsum("kc,kci->ki", m.weights, m.points_ee) for m in self._last.meas]
+        entry = (means[0][ti], w, means[1][pj], w)
+        dropped = bool(self._last_sc is not None and float(s_c0[top].mean()) > self.config.delta_c * self._last_sc)
+        self.memory.clouds.append(entry)
+        self.memory.dropped.append(dropped)
+        return dropped
+
+    # ----------------------------------------------------------------------------------------------- update
+    def update(self, poke: Poke) -> ActionResult:
+        """Run SCOPE for one poke with memory of the previous ones; returns the estimates after it."""
+        t0 = time.perf_counter()
+        cfg = self.config
+        n = cfg.n_opp
+        weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
+        clps = [self._init_clps(o, n) for o in range(2)]
+        eps_min = [np.inf, np.inf]
+        prev: _Candidates | None = None
+        noise_factor = 1.0
+        dropped = False
+        final: _Candidates | None = None
+        final_scores = np.zeros(n)
+        for step in range(cfg.n_scope_steps):
+            cand = self._step_candidates(clps, poke, weights_w, cfg.cpf_steps_first if step == 0 else cfg.cpf_steps)
+            eps_min = [min(eps_min[o], float(cand.eps[o].min())) for o in range(2)]
+            if step == 0:
+                s = self._score(cand, eps_min, with_memory=False)  # S_C
+                if self.n_actions > 0 and self._last is not None:
+                    dropped = self._update_memory(cand, s)
+                    if dropped:
+                        noise_factor = cfg.dropout_noise_scale
+            else:
+                if prev is not None:
+                    cand = _Candidates.concat(cand, prev)
+                s = self._score(cand, eps_min, with_memory=True)  # S_OPP
+            top = np.argsort(s, kind="stable")[:n]
+            sel, sel_s = cand.take(top), s[top]
+            if step + 1 == cfg.n_scope_steps:
+                final, final_scores = sel, sel_s
+                break
+            idx = low_variance_resample(self._pair_weights(sel_s), self.rng)
+            nxt = sel.take(idx)
+            scale = noise_factor * max(cfg.noise_min_scale, cfg.noise_decay**step)
+            self.poses = [self._perturb(o, nxt.poses[o], scale) for o in range(2)]
+            clps = nxt.clps
+            prev = sel
+        assert final is not None
+        self.poses = [final.poses[0].copy(), final.poses[1].copy()]
+        self.weights = self._pair_weights(final_scores)
+        self._last = final
+        self._last_sc = float(self._score(final, eps_min, with_memory=False).mean())
+        result = ActionResult(
+            action_index=self.n_actions,
+            stamp_ns=poke.stamp_ns,
+            tool=self._estimate(0, final),
+            probe=self._estimate(1, final),
+            pair_losses={
+                "L_P": final.l_p,
+                "L_C": final.l_c,
+                "L_F": final.l_f,
+                "eps_gamma_tool": final.eps[0],
+                "eps_gamma_probe": final.eps[1],
+                "S": final_scores,
+            },
+            memory_dropped=dropped,
+            duration_s=time.perf_counter() - t0,
+        )
+        self.n_actions += 1
+        return result
+
+    def _estimate(self, obj: int, final: _Candidates) -> ObjectEstimate:
+        mean, cov = weighted_se2_mean(final.poses[obj], self.weights)
+        best = int(np.argmax(self.weights))
+        m = final.meas[obj]
+        contacts = ContactEstimate(m.points_ee[best], m.forces_ee[best], m.weights[best])
+        return ObjectEstimate(final.poses[obj].copy(), self.weights.copy(), mean, cov, contacts)

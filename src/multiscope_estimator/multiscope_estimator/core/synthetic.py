@@ -1,0 +1,71 @@
+"""Analytic pokes for tests, demos and benchmarks without a physics engine.
+
+A poke presses the probe's tip along the tool's inward surface normal with a given force at a tool surface point.
+Statics only: the wrench of a point force ``F`` at ``r`` about the EE origin is ``[F; r x F]`` in EE axes. The
+ground-truth in-hand poses place the objects; the estimator never sees them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from multiscope_estimator.core.multiscope import Poke
+from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.se3 import from_rotation_translation, se2_to_matrix
+
+Array = NDArray[np.float64]
+
+W_T_EE_TOOL = from_rotation_translation(np.eye(3), np.array([0.45, 0.0, 0.35]))
+"""Default world pose of the tool arm's EE during pokes (m)."""
+
+
+def frame_with_z(z_axis: Array, rng: np.random.Generator) -> Array:
+    """A rotation matrix whose third column is ``z_axis`` (unit), with a random roll about it."""
+    z = z_axis / np.linalg.norm(z_axis)
+    a = rng.normal(size=3)
+    x = a - (a @ z) * z
+    x /= np.linalg.norm(x)
+    return np.stack([x, np.cross(z, x), z], axis=1)
+
+
+def poke_points(tool: ObjectModel, n: int, rng: np.random.Generator, min_z: float = 0.01) -> tuple[Array, Array]:
+    """``n`` tool surface points (object frame) on side faces clear of the gripper, and their outward normals."""
+    outward = -tool.surface_normals
+    ok = np.flatnonzero((np.abs(outward[:, 1]) < 0.3) & (tool.surface_points[:, 2] > min_z))
+    idx = rng.choice(ok, size=n, replace=False)
+    return tool.surface_points[idx], outward[idx]
+
+
+def make_poke(
+    point_obj: Array,
+    normal_out_obj: Array,
+    tool_pose: Array,
+    probe_pose: Array,
+    probe_tip_obj: Array,
+    rng: np.random.Generator,
+    force: float = 3.0,
+    w_T_ee_tool: Array = W_T_EE_TOOL,
+    sigma: tuple[float, float] = (0.01, 0.001),
+) -> Poke:
+    """The exact zeroed wrenches of both arms for the probe tip pressing ``force`` N into the tool at ``point_obj``."""
+    ee_T_tool = se2_to_matrix(tool_pose)
+    ee_T_probe = se2_to_matrix(probe_pose)
+    w_T_tool = w_T_ee_tool @ ee_T_tool
+    contact_w = w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3]
+    normal_w = w_T_tool[:3, :3] @ normal_out_obj
+    rot_probe_obj = frame_with_z(-normal_w, rng)  # probe axis pushes into the tool
+    w_T_probe = from_rotation_translation(rot_probe_obj, contact_w - rot_probe_obj @ probe_tip_obj)
+    w_T_ee_probe = w_T_probe @ np.linalg.inv(ee_T_probe)
+    f_tool_w = -force * normal_w
+    wrenches = []
+    for w_T_ee, f_w in ((w_T_ee_tool, f_tool_w), (w_T_ee_probe, -f_tool_w)):
+        r_ee = np.linalg.solve(w_T_ee, np.append(contact_w, 1.0))[:3]
+        f_ee = w_T_ee[:3, :3].T @ f_w
+        wrenches.append(np.concatenate([f_ee, np.cross(r_ee, f_ee)]))
+    cov = np.diag(np.repeat(np.square(sigma), 3))
+    return Poke(
+        w_T_ee=np.stack([w_T_ee_tool, w_T_ee_probe]),
+        wrench_ee=np.stack(wrenches),
+        wrench_cov=np.stack([cov, cov]),
+    )
