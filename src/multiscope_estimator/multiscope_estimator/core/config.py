@@ -71,7 +71,7 @@ class MultiScopeConfig:
     noise_decay: float = 0.9
     noise_min_scale: float = 0.2
     dropout_noise_scale: float = 2.0
-    delta_c: float = 2.0
+    delta_c: float = 4.0
     score_temperature: float = 1.0
     pen_depth_tolerance: float = 5e-4
     pen_threshold: float = 0.0

@@ -2,7 +2,8 @@
 
 For every object pose particle (OPP) ``ee_T_obj`` the filter keeps ``n_clp`` contact location particles (CLPs) on
 the object's surface, in the object frame (the object does not slip, so they stay valid when the OPP moves). One step:
-motion (uniform step of at most ``step`` per axis, snapped to the nearest surface sample), measurement (the exact
+motion (uniform step of at most ``step * max(step_min_scale, step_decay**k)`` per axis at
+CPF step k, snapped to the nearest surface sample), measurement (the exact
 friction-cone fit of ``contact.fit_contact`` at each CLP, in the EE frame), and low-variance resampling per OPP.
 CLP weights follow SCOPE: ``w ~ exp(spread * loss / qp_scaler)``, normalised in log space.
 """
@@ -29,12 +30,16 @@ class CpfConfig:
     mu: float = 0.4
     n_edges: int = 8
     step: float = 5e-3
+    step_decay: float = 1.0
+    step_min_scale: float = 0.2
     spread: float = -0.5
     qp_scaler: float = 10.0
 
     def __post_init__(self) -> None:
         if self.mu <= 0 or self.n_edges < 3 or self.step < 0 or self.qp_scaler <= 0:
             raise ValueError("CPF needs mu > 0, n_edges >= 3, step >= 0, qp_scaler > 0")
+        if not 0 < self.step_decay <= 1 or not 0 < self.step_min_scale <= 1:
+            raise ValueError("CPF step_decay and step_min_scale must be in (0, 1]")
 
 
 @dataclass(frozen=True)
@@ -95,10 +100,11 @@ def run_cpf(
     if n_steps < 1:
         raise ValueError("run_cpf needs n_steps >= 1")
     meas = measure(clps, ee_T_obj, wrench_ee, weight, config)
-    for _ in range(n_steps - 1):
+    for k in range(n_steps - 1):
         idx = low_variance_resample(meas.weights, rng)
         rows = np.arange(idx.shape[0])[:, None]
         clps = ClpSet(clps.points_obj[rows, idx], clps.normals_obj[rows, idx])
-        clps = move(clps, model, config.step, rng)
+        step = config.step * max(config.step_min_scale, config.step_decay**k)
+        clps = move(clps, model, step, rng)
         meas = measure(clps, ee_T_obj, wrench_ee, weight, config)
     return clps, meas

@@ -23,9 +23,12 @@ def contact_and_alignment(
     """L_C (Eq. 2, m) and L_F (Eq. 3, N) for every pair.
 
     Args:
-        w_t, w_p: (T, a) and (P, b) CLP weights.
-        r_t, r_p: (T, a, 3) and (P, b, 3) world contact points.
-        f_t, f_p: (T, a, 3) and (P, b, 3) world contact forces on each object (equal and opposite when consistent).
+        w_t: (T, a) tool CLP weights.
+        r_t: (T, a, 3) tool world contact points, m.
+        f_t: (T, a, 3) world contact forces on the tool, N.
+        w_p: (P, b) probe CLP weights.
+        r_p: (P, b, 3) probe world contact points, m.
+        f_p: (P, b, 3) world contact forces on the probe (equal and opposite to the tool's when consistent).
 
     Returns:
         (T, P) ``sum s_t s_p |r_t - r_p|`` and ``sum s_t s_p |f_t + f_p|``.

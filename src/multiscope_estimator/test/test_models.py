@@ -1,0 +1,121 @@
+"""Object models, SDF, built-in tools, grasp validity and segmentation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+from multiscope_estimator.core.errors import GraspError, ModelError
+from multiscope_estimator.core.grasp import GripperModel, PriorRange, sample_valid_grasps, valid_grasps
+from multiscope_estimator.core.objects import ObjectModel, build_object, load_mesh, load_object
+from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, weighted_se2_mean
+from multiscope_estimator.core.segmentation import SegmentationConfig, segment_tool
+from multiscope_estimator.core.shapes import BUILTIN_OBJECTS
+
+
+def box_sdf_exact(p: np.ndarray, half: np.ndarray) -> np.ndarray:
+    q = np.abs(p) - half
+    return np.linalg.norm(np.maximum(q, 0), axis=-1) + np.minimum(q.max(axis=-1), 0)
+
+
+def test_sdf_matches_exact_box(box: ObjectModel) -> None:
+    rng = np.random.default_rng(0)
+    p = rng.uniform(-0.04, 0.04, (5000, 3))
+    exact = box_sdf_exact(p, np.array([0.02, 0.01, 0.03]))
+    got = box.sdf(p)
+    near = np.abs(exact) < 0.015
+    assert np.max(np.abs(got[near] - exact[near])) < 5e-4
+    assert np.all(np.sign(got[np.abs(exact) > 2e-3]) == np.sign(exact[np.abs(exact) > 2e-3]))
+    g = box.sdf.gradient(np.array([[0.025, 0.0, 0.0]]))
+    np.testing.assert_allclose(g[0], [1, 0, 0], atol=0.05)
+
+
+def test_builtins_are_watertight_with_documented_sizes() -> None:
+    for name in BUILTIN_OBJECTS:
+        mesh = load_mesh(name)
+        assert mesh.is_watertight and mesh.is_volume, name
+    w = load_mesh("wrench")
+    assert w.extents[1] == pytest.approx(0.010)
+    assert 0.115 < w.extents[2] < 0.135
+    # jaw opening: a ray across the slot at z = 0.085 travels 12.7 mm in free space between the jaws
+    hits, _, _ = w.ray.intersects_location([[-0.02, 0.0, 0.085]], [[1.0, 0.0, 0.0]])
+    xs = np.sort(hits[:, 0])
+    gap = xs[(xs > -0.007) & (xs < 0.007)]
+    assert gap[-1] - gap[0] == pytest.approx(0.0127, abs=1e-6)
+
+
+def test_bad_meshes_give_one_line_errors(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ModelError, match="unknown object"):
+        load_mesh("spanner")
+    with pytest.raises(ModelError, match="not found"):
+        load_mesh(str(tmp_path / "missing.stl"))
+    bad = tmp_path / "bad.stl"
+    bad.write_text("not a mesh")
+    with pytest.raises(ModelError):
+        load_mesh(str(bad))
+
+
+def test_mesh_path_works_like_a_name(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "my_box.stl"
+    trimesh.creation.box(extents=[0.02, 0.01, 0.03]).export(path)
+    model = load_object(str(path))
+    assert model.name == "my_box"
+    assert model.sdf(np.zeros((1, 3)))[0] == pytest.approx(-0.005, abs=3e-4)
+
+
+def test_non_watertight_mesh_keeps_a_sound_sign() -> None:
+    mesh = trimesh.creation.box(extents=[0.04, 0.02, 0.06])
+    mesh.update_faces(np.arange(len(mesh.faces)) != 0)  # one triangle removed
+    assert not mesh.is_watertight
+    model = build_object(mesh, "holed_box", use_cache=False)
+    rng = np.random.default_rng(0)
+    p = rng.uniform(-0.035, 0.035, (3000, 3))
+    exact = box_sdf_exact(p, np.array([0.02, 0.01, 0.03]))
+    far = np.abs(exact) > 2e-3
+    agree = np.mean(np.sign(model.sdf(p)[far]) == np.sign(exact[far]))
+    plain = np.mean(mesh.contains(p[far]) == (exact[far] < 0))  # trimesh's single-direction ray parity
+    assert agree > 0.995
+    assert 1.0 - agree < 0.5 * (1.0 - plain)
+
+
+def test_grasp_validity_and_prior(wrench: ObjectModel) -> None:
+    gripper = GripperModel()
+    assert valid_grasps(wrench, np.zeros((1, 3)), gripper)[0]
+    assert not valid_grasps(wrench, np.array([[0.05, 0.0, 0.0]]), gripper)[0]  # fingers hold air
+    rng = np.random.default_rng(0)
+    poses = sample_valid_grasps(wrench, 50, PriorRange(), gripper, rng)
+    assert poses.shape == (50, 3)
+    assert valid_grasps(wrench, poses, gripper).all()
+    with pytest.raises(GraspError):
+        sample_valid_grasps(wrench, 5, PriorRange(centre=(0.5, 0.0, 0.0), half_x=0.0, half_z=0.0), gripper, rng, 3)
+
+
+def test_se3_round_trip_and_angle_mean() -> None:
+    rng = np.random.default_rng(0)
+    poses = rng.uniform(-1, 1, (20, 3))
+    T = se2_to_matrix(poses)
+    p = rng.normal(size=(20, 5, 3))
+    np.testing.assert_allclose(transform_points(invert(T), transform_points(T, p)), p, atol=1e-12)
+    mean, cov = weighted_se2_mean(np.array([[0, 0, np.pi - 0.1], [0, 0, -np.pi + 0.1]]), np.ones(2))
+    assert abs(abs(mean[2]) - np.pi) < 1e-12 and cov[2, 2] == pytest.approx(0.01)
+
+
+def test_segmentation_of_box_gives_six_faces(box: ObjectModel) -> None:
+    seg = segment_tool(box, SegmentationConfig(n_clusters=6), np.random.default_rng(0))
+    assert seg.n_faces == 6
+
+
+def test_segmentation_separates_wrench_jaw_faces(wrench: ObjectModel) -> None:
+    seg = segment_tool(wrench, SegmentationConfig(), np.random.default_rng(0))
+
+    # the two inner jaw faces share no normal: +x and -x facing, at x = -6.35 mm and +6.35 mm inside the head
+    def face_at(x: float) -> int:
+        d = np.linalg.norm(seg.points - np.array([x, 0.0, 0.085]), axis=1)
+        return int(seg.labels[np.argmin(d)])
+
+    left, right = face_at(-0.00635), face_at(0.00635)
+    assert left >= 0 and right >= 0 and left != right
+    # the two outer handle sides (+x and -x) are separate faces too, and the two flat sides (+y, -y)
+    outer = {face_at(-0.007), face_at(0.007)}
+    assert len(outer) == 2
