@@ -72,7 +72,7 @@ def test_same_seed_is_bit_identical(wrench: ObjectModel, probe: ObjectModel) -> 
 def test_poke_rejects_bad_input() -> None:
     with pytest.raises(ValueError, match="NaN"):
         Poke(np.tile(np.eye(4), (2, 1, 1)), np.full((2, 6), np.nan), np.zeros((2, 6, 6)))
-    with pytest.raises(ValueError, match="shape|needs"):
+    with pytest.raises(ValueError, match="needs"):
         Poke(np.eye(4), np.zeros(6), np.zeros((6, 6)))
 
 
