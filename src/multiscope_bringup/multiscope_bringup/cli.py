@@ -15,13 +15,13 @@ from typing import NoReturn
 
 # verb -> (module, one-line help). A module of None marks a verb whose issue has not landed yet.
 VERBS: dict[str, tuple[str | None, str]] = {
-    "demo": (None, "run the main job on the embedded simulated default"),
+    "demo": ("multiscope_bringup.verbs.demo", "run the main job on the embedded simulated default"),
     "sim": (None, "run the two-Panda pybullet simulator bridge"),
     "estimate": (None, "run the live estimator node beside arm drivers"),
     "replay": (None, "replay a recorded MCAP bag through the estimator"),
     "calibrate": (None, "end-effector-to-end-effector ICP calibration of the second arm"),
     "report": (None, "summarise a run directory"),
-    "benchmark": (None, "speed and accuracy benchmarks"),
+    "benchmark": ("multiscope_bringup.verbs.benchmark", "speed and accuracy benchmarks"),
 }
 
 EXIT_USAGE = 2

@@ -72,49 +72,51 @@ def fit_contact(points: Array, edges: Array, wrench: Array, weight: Array) -> Co
         ``ContactFit`` with objective (...,) and force (..., 3).
 
     """
-    G = contact_jacobian(points)
-    WG = np.einsum("...ij,...jk->...ik", weight, G)
-    M = np.einsum("...ji,...jk->...ik", G, WG)  # (..., 3, 3)
-    b = np.einsum("...ji,...j->...i", WG, wrench)  # G^T W Gamma, (..., 3)
-    c = np.einsum("...i,...ij,...j->...", wrench, weight, wrench)
-    c = np.broadcast_to(c, M.shape[:-2])
+    pts = np.asarray(points, dtype=np.float64)
+    batch = np.broadcast_shapes(pts.shape[:-1], np.shape(wrench)[:-1], np.shape(weight)[:-2])
+    W = np.broadcast_to(weight, (*batch, 6, 6))
+    S = skew(np.broadcast_to(pts, (*batch, 3)))
+    # M = G^T W G with G = [I; S]: expanded by blocks so that every product is a batched 3x3 matmul (fast), not einsum
+    w_ff, w_ft, w_tt = W[..., :3, :3], W[..., :3, 3:], W[..., 3:, 3:]
+    ws = w_ft @ S
+    M = w_ff + ws + np.swapaxes(ws, -1, -2) + np.swapaxes(S, -1, -2) @ w_tt @ S
+    wg = (W @ np.broadcast_to(wrench, (*batch, 6))[..., None])[..., 0]  # W Gamma = [u; v]
+    b = wg[..., :3] - (S @ wg[..., 3:, None])[..., 0]  # G^T W Gamma = u + S^T v = u - S v
+    c = np.einsum("...i,...i->...", np.broadcast_to(wrench, (*batch, 6)), wg)
 
-    # apex: f = 0
-    best_obj = c.copy()
-    best_f = np.zeros((*M.shape[:-2], 3))
-
-    def consider(obj: Array, f: Array, feasible: NDArray[np.bool_]) -> None:
-        better = feasible & (obj < best_obj)
-        best_obj[...] = np.where(better, obj, best_obj)
-        best_f[...] = np.where(better[..., None], f, best_f)
-
-    Me = np.einsum("...ij,...kj->...ki", M, edges)  # M e_k, (..., K, 3)
-    eMe = np.einsum("...ki,...ki->...k", edges, Me)
-    eb = np.einsum("...ki,...i->...k", edges, b)
-    # edge rays: t = e.b / e'Me >= 0
+    Me = edges @ M  # rows are (M e_k)^T since M is symmetric, (..., K, 3)
+    eMe = np.sum(edges * Me, axis=-1)
+    eb = (edges @ b[..., None])[..., 0]
+    cands_obj = [c[..., None]]  # apex, f = 0
+    cands_f = [np.zeros((*batch, 1, 3))]
+    # edge rays: t = e.b / e'Me, feasible when t >= 0
     t = eb / eMe
-    for k in range(edges.shape[-2]):
-        consider(c - eb[..., k] * t[..., k], t[..., k, None] * edges[..., k, :], t[..., k] >= 0)
-    # faces between adjacent edges k, k+1
+    cands_obj.append(np.where(t >= 0, c[..., None] - eb * t, np.inf))
+    cands_f.append(t[..., None] * edges)
+    # faces between adjacent edges k, k+1: 2x2 normal equations
     k_next = np.roll(np.arange(edges.shape[-2]), -1)
-    e1, e2 = edges, edges[..., k_next, :]
+    e2 = edges[..., k_next, :]
     a11, a22 = eMe, eMe[..., k_next]
-    a12 = np.einsum("...ki,...ki->...k", e1, Me[..., k_next, :])
+    a12 = np.sum(edges * Me[..., k_next, :], axis=-1)
     b1, b2 = eb, eb[..., k_next]
     det = a11 * a22 - a12 * a12
     safe = np.abs(det) > 1e-300
     det = np.where(safe, det, 1.0)
     al1 = (a22 * b1 - a12 * b2) / det
     al2 = (a11 * b2 - a12 * b1) / det
-    for k in range(edges.shape[-2]):
-        f = al1[..., k, None] * e1[..., k, :] + al2[..., k, None] * e2[..., k, :]
-        obj = c - (b1[..., k] * al1[..., k] + b2[..., k] * al2[..., k])
-        consider(obj, f, safe[..., k] & (al1[..., k] >= 0) & (al2[..., k] >= 0))
-    # interior: unconstrained f* inside every face's half-space
+    cands_obj.append(np.where(safe & (al1 >= 0) & (al2 >= 0), c[..., None] - (b1 * al1 + b2 * al2), np.inf))
+    cands_f.append(al1[..., None] * edges + al2[..., None] * e2)
+    # interior: the unconstrained f* lies inside every face's half-space
     f_star = np.linalg.solve(M, b[..., None])[..., 0]
-    face_normals = np.cross(e1, e2)  # outward-or-inward; orient towards the cone axis (mean edge)
+    face_normals = np.cross(edges, e2)
     axis = edges.mean(axis=-2)
-    sign = np.sign(np.einsum("...ki,...i->...k", face_normals, axis))
-    inside = (np.einsum("...ki,...i->...k", face_normals, f_star) * sign >= 0).all(axis=-1)
-    consider(c - np.einsum("...i,...i->...", b, f_star), f_star, inside)
+    sign = np.sign(np.sum(face_normals * axis[..., None, :], axis=-1))
+    inside = (np.sum(face_normals * f_star[..., None, :], axis=-1) * sign >= 0).all(axis=-1)
+    cands_obj.append(np.where(inside, c - np.sum(b * f_star, axis=-1), np.inf)[..., None])
+    cands_f.append(f_star[..., None, :])
+    objs = np.concatenate(cands_obj, axis=-1)
+    forces = np.concatenate(cands_f, axis=-2)
+    best = np.argmin(objs, axis=-1)
+    best_obj = np.take_along_axis(objs, best[..., None], axis=-1)[..., 0]
+    best_f = np.take_along_axis(forces, best[..., None, None], axis=-2)[..., 0, :]
     return ContactFit(objective=np.maximum(best_obj, 0.0), force=best_f)

@@ -1,0 +1,24 @@
+"""``multiscope benchmark speed [--quick] [--out DIR]``: estimator core benchmarks that print numbers."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Register the benchmark verb's arguments."""
+    parser.add_argument("which", choices=["speed"], help="which benchmark to run")
+    parser.add_argument("--out", type=Path, default=Path("benchmarks/results"), help="output directory")
+    parser.add_argument("--quick", action="store_true", help="fewer repetitions (for a smoke run)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the chosen benchmark, print its JSON and write it under ``--out``."""
+    from multiscope_estimator.bench.speed import run_speed  # noqa: PLC0415  (heavy imports only when used)
+
+    result = run_speed(args.out, quick=args.quick)
+    print(json.dumps(result, indent=2))
+    print(f"wrote {args.out / 'speed.json'}")
+    return 0

@@ -1,0 +1,1 @@
+"""Benchmarks of the estimator core (ROS-free); run through `./multiscope benchmark`."""

@@ -1,0 +1,98 @@
+"""Speed benchmark of the estimator core: one action, a 5-action run, the batched CPF step and scaling.
+
+Writes ``speed.json``. Figures are medians of repeated runs in this one process (shared machines are noisy).
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import scipy.optimize
+
+from multiscope_estimator.bench.provenance import provenance
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.contact import friction_cone_edges
+from multiscope_estimator.core.cpf import ClpSet, measure
+from multiscope_estimator.core.multiscope import MultiScope
+from multiscope_estimator.core.objects import ObjectModel, load_object
+from multiscope_estimator.core.se3 import rotate_vectors, se2_to_matrix, transform_points
+from multiscope_estimator.core.sensor import weight_matrix
+from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.synthetic import make_poke, poke_points
+
+
+def _run(tool: ObjectModel, probe: ObjectModel, cfg: MultiScopeConfig, seed: int, n_actions: int) -> list[float]:
+    rng = np.random.default_rng(seed)
+    pts, nrm = poke_points(tool, n_actions, rng)
+    est = MultiScope(tool, probe, cfg, rng)
+    pokes = [make_poke(pts[k], nrm[k], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng) for k in range(n_actions)]
+    durations = []
+    for p in pokes:
+        t0 = time.perf_counter()
+        est.update(p)
+        durations.append(time.perf_counter() - t0)
+    return durations
+
+
+def cpf_speedup(tool: ObjectModel, n_opp: int, n_clp: int, repeats: int) -> dict[str, float]:
+    """The batched CPF measurement step against a Python loop of ``scipy.optimize.nnls`` on the same inputs."""
+    rng = np.random.default_rng(0)
+    idx = rng.choice(len(tool.surface_points), (n_opp, n_clp))
+    clps = ClpSet(tool.surface_points[idx], tool.surface_normals[idx])
+    ee_T_obj = se2_to_matrix(rng.uniform([-0.03, -0.03, -0.8], [0.03, 0.03, 0.8], size=(n_opp, 3)))
+    wrench = np.array([0.5, 0.2, -2.9, 0.05, -0.1, 0.01])
+    weight = weight_matrix(np.zeros((6, 6)), (0.05, 0.005))
+    cfg = MultiScopeConfig().cpf
+    batched = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        measure(clps, ee_T_obj, wrench, weight, cfg)
+        batched.append(time.perf_counter() - t0)
+    pts = transform_points(ee_T_obj, clps.points_obj).reshape(-1, 3)
+    edges = friction_cone_edges(rotate_vectors(ee_T_obj, clps.normals_obj), cfg.mu, cfg.n_edges).reshape(
+        -1, cfg.n_edges, 3
+    )
+    chol = np.linalg.cholesky(weight).T
+    loop = []
+    for _ in range(max(1, repeats // 5)):
+        t0 = time.perf_counter()
+        for i in range(len(pts)):
+            b_mat = np.vstack([edges[i].T, np.cross(pts[i], edges[i]).T])
+            scipy.optimize.nnls(chol @ b_mat, chol @ wrench)
+        loop.append(time.perf_counter() - t0)
+    b, lp = statistics.median(batched), statistics.median(loop)
+    return {"problems": float(len(pts)), "batched_s_median": b, "loop_s_median": lp, "speedup": lp / b}
+
+
+def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
+    """Run the benchmark, write ``out_dir/speed.json`` and return its content."""
+    tool, probe = load_object("wrench"), load_object("probe")
+    cfg = MultiScopeConfig()
+    seeds = 2 if quick else 5
+    runs = [_run(tool, probe, cfg, s, 5) for s in range(seeds)]
+    per_action = [d for r in runs for d in r]
+    scaling = []
+    for n_opp in (10, 20, 50, 100):
+        for n_clp in (20, 50):
+            c = MultiScopeConfig(n_opp=n_opp, n_clp_min=n_clp)
+            d = _run(tool, probe, c, 0, 1 if (quick or n_opp >= 50) else 2)
+            scaling.append({"n_opp": n_opp, "n_clp": n_clp, "per_action_s_median": statistics.median(d)})
+    result: dict[str, Any] = {
+        **provenance(),
+        "tool": "wrench",
+        "per_action_s_median": statistics.median(per_action),
+        "full_run_s_median": statistics.median(sum(r) for r in runs),
+        "runs": seeds,
+        "cpf_step": cpf_speedup(tool, cfg.n_opp, 40, 20),
+        "scaling": scaling,
+    }
+    result["cpf_step_speedup_vs_loop"] = result["cpf_step"]["speedup"]
+    result["cpf_step_speedup_vs_loop_large_batch"] = cpf_speedup(tool, 100, 50, 5)["speedup"]
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "speed.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    return result
