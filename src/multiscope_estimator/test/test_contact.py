@@ -14,21 +14,27 @@ from multiscope_estimator.core.sensor import weight_matrix
 
 def test_batched_fit_equals_scipy_nnls_on_real_geometry(wrench: ObjectModel) -> None:
     rng = np.random.default_rng(1)
-    idx = rng.choice(len(wrench.surface_points), 1000)
-    ee_T_obj = se2_to_matrix(rng.uniform([-0.03, -0.03, -0.8], [0.03, 0.03, 0.8], size=(1000, 3)))
-    pts = np.einsum("nij,nj->ni", ee_T_obj[:, :3, :3], wrench.surface_points[idx]) + ee_T_obj[:, :3, 3]
-    nrm = np.einsum("nij,nj->ni", ee_T_obj[:, :3, :3], wrench.surface_normals[idx])
-    edges = friction_cone_edges(nrm, 0.4, 8)
-    wrenches = np.concatenate([rng.normal(0, 3, (1000, 3)), rng.normal(0, 0.1, (1000, 3))], axis=1)
-    cov = np.diag([0.02, 0.03, 0.01, 1e-4, 2e-4, 1e-4])
-    weight = weight_matrix(cov, (0.01, 0.001))
-    fit = fit_contact(pts, edges, wrenches, weight)
+    chol_cov = np.diag([0.02, 0.03, 0.01, 1e-4, 2e-4, 1e-4])
+    weight = weight_matrix(chol_cov, (0.01, 0.001))
     chol = np.linalg.cholesky(weight).T  # W = chol^T chol
-    for i in range(1000):
-        b_mat = np.vstack([edges[i].T, np.cross(pts[i], edges[i]).T])
-        _, res = scipy.optimize.nnls(chol @ b_mat, chol @ wrenches[i])
-        ref = res**2
-        assert abs(fit.objective[i] - ref) <= 1e-8 * max(ref, 1.0), i
+    checked = 0
+    for _ in range(10):  # 10 wrenches x 100 CLP problems = 1000 problems
+        idx = rng.choice(len(wrench.surface_points), 100)
+        ee_T_obj = se2_to_matrix(rng.uniform([-0.03, -0.03, -0.8], [0.03, 0.03, 0.8], size=(100, 3)))
+        pts = np.einsum("nij,nj->ni", ee_T_obj[:, :3, :3], wrench.surface_points[idx]) + ee_T_obj[:, :3, 3]
+        nrm = np.einsum("nij,nj->ni", ee_T_obj[:, :3, :3], wrench.surface_normals[idx])
+        w = np.concatenate([rng.normal(0, 3, 3), rng.normal(0, 0.1, 3)])
+        fit = fit_contact(pts, nrm, w, weight, 0.4, 8)
+        edges = friction_cone_edges(nrm, 0.4, 8)
+        for i in range(100):
+            b_mat = np.vstack([edges[i].T, np.cross(pts[i], edges[i]).T])
+            a, res = scipy.optimize.nnls(chol @ b_mat, chol @ w)
+            ref = res**2
+            assert abs(fit.objective[i] - ref) <= 1e-8 * max(ref, 1.0), i
+            # the force is unique even where the edge coefficients are not
+            np.testing.assert_allclose(fit.force[i], edges[i].T @ a, atol=1e-6 * (1 + np.linalg.norm(w)))
+            checked += 1
+    assert checked == 1000
 
 
 def test_fit_recovers_force_inside_cone() -> None:
@@ -36,7 +42,7 @@ def test_fit_recovers_force_inside_cone() -> None:
     normal = np.array([[0.0, 0.0, -1.0]])
     force = np.array([0.3, -0.2, -2.9])  # inside a mu = 0.4 cone about -z
     wrench = np.concatenate([force, np.cross(point[0], force)])
-    fit = fit_contact(point, friction_cone_edges(normal, 0.4, 8), wrench, np.eye(6))
+    fit = fit_contact(point, normal, wrench, np.eye(6), 0.4, 8)
     np.testing.assert_allclose(fit.force[0], force, atol=1e-12)
     assert fit.objective[0] < 1e-12
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.contact import contact_jacobian, fit_contact, friction_cone_edges
+from multiscope_estimator.core.contact import contact_jacobian, fit_contact
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.resample import low_variance_resample
 from multiscope_estimator.core.se3 import rotate_vectors, transform_points
@@ -69,8 +69,7 @@ def measure(clps: ClpSet, ee_T_obj: Array, wrench_ee: Array, weight: Array, conf
     """Fit every CLP of every OPP (``ee_T_obj`` (n_opp, 4, 4)) to ``wrench_ee`` (6,) under ``weight`` W (6, 6)."""
     points_ee = transform_points(ee_T_obj, clps.points_obj)
     normals_ee = rotate_vectors(ee_T_obj, clps.normals_obj)
-    edges = friction_cone_edges(normals_ee, config.mu, config.n_edges)
-    fit = fit_contact(points_ee, edges, wrench_ee, weight)
+    fit = fit_contact(points_ee, normals_ee, wrench_ee, weight, config.mu, config.n_edges)
     log_w = config.spread * fit.loss / config.qp_scaler
     log_w -= log_w.max(axis=-1, keepdims=True)
     w = np.exp(log_w)

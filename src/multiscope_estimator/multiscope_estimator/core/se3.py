@@ -80,6 +80,13 @@ def skew(v: Array) -> Array:
     return out
 
 
+def cross(a: Array, b: Array) -> Array:
+    """Cross products of (..., 3) arrays, broadcasting; component-wise (``np.cross`` costs ~50 us per call)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def wrap_angle(theta: Array | float) -> Array:
     """Wrap angles to [-pi, pi)."""
     return np.asarray((np.asarray(theta) + np.pi) % (2.0 * np.pi) - np.pi, dtype=np.float64)
