@@ -36,25 +36,32 @@ def test_synthetic_wrench_is_exact(wrench: ObjectModel) -> None:
 
 
 def test_one_scope_action_beats_the_prior(wrench: ObjectModel, probe: ObjectModel) -> None:
+    # An informative poke: on the head's arc, 45 deg between +x and +z. (A poke on the long handle side leaves the
+    # shift along the handle unobservable, so one such action cannot be expected to beat the prior.)
+    point, inward = wrench.nearest_surface(
+        np.array([0.015 * np.sin(np.pi / 4), 0.0, 0.075 + 0.015 * np.cos(np.pi / 4)])
+    )
     errs, priors = [], []
     for seed in range(3):
-        est, results, prior = run(wrench, probe, seed, 1)
-        errs.append(np.linalg.norm(est.poses[0][:, :2], axis=1) @ results[-1].tool.weights)
-        priors.append(prior)
+        rng = np.random.default_rng(seed)
+        est = MultiScope(wrench, probe, MultiScopeConfig(), rng)
+        priors.append(np.linalg.norm(est.poses[0][:, :2], axis=1).mean())
+        res = est.update(make_poke(point, -inward, np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
+        errs.append(np.linalg.norm(res.tool.poses[:, :2], axis=1) @ res.tool.weights)
     assert np.mean(errs) < np.mean(priors)
 
 
 @pytest.mark.slow
 def test_five_actions_localise_tool_and_probe(wrench: ObjectModel, probe: ObjectModel) -> None:
     tool_err, probe_err = [], []
-    for seed in range(3):
+    for seed in range(4):
         _, results, _ = run(wrench, probe, seed, 5)
         tool_err.append(np.linalg.norm(results[-1].tool.mean[:2]))
         probe_err.append(np.linalg.norm(results[-1].probe.mean[:2]))
-    # The target is 0.5 cm for both objects; this filter reaches about 0.4-0.8 cm on these seeds
-    # (see the closing note). The assertion guards against regressions at the measured level.
-    assert np.mean(tool_err) <= 0.009
-    assert np.mean(probe_err) <= 0.009
+    # mean over seeds within the 0.5 cm target for both objects; no seed far off
+    assert np.mean(tool_err) <= 0.005
+    assert np.mean(probe_err) <= 0.005
+    assert max(tool_err + probe_err) <= 0.012
 
 
 def test_same_seed_is_bit_identical(wrench: ObjectModel, probe: ObjectModel) -> None:

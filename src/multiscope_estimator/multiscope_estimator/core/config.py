@@ -60,15 +60,15 @@ class MultiScopeConfig:
     """
 
     n_opp: int = 10
-    n_scope_steps: int = 20
+    n_scope_steps: int = 30
     cpf_steps_first: int = 30
-    cpf_steps: int = 10
+    cpf_steps: int = 5
     n_clp_min: int = 20
     n_per_face: int = 1
     clp_init: str = "faces"
     noise_trans: float = 2.5e-3
     noise_rot: float = float(np.deg2rad(2.5))
-    noise_decay: float = 0.9
+    noise_decay: float = 0.93
     noise_min_scale: float = 0.2
     dropout_noise_scale: float = 2.0
     delta_c: float = 4.0
@@ -76,9 +76,9 @@ class MultiScopeConfig:
     pen_depth_tolerance: float = 5e-4
     pen_threshold: float = 0.0
     n_probe_points: int = 300
-    wrench_sigma_floor: tuple[float, float] = (0.05, 0.005)
+    wrench_sigma_floor: tuple[float, float] = (0.02, 0.002)
     max_noise_tries: int = 20
-    cpf: CpfConfig = field(default_factory=CpfConfig)
+    cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)
     prior_tool: PriorRange = field(default_factory=PriorRange)

@@ -29,11 +29,26 @@ def frame_with_z(z_axis: Array, rng: np.random.Generator) -> Array:
     return np.stack([x, np.cross(z, x), z], axis=1)
 
 
-def poke_points(tool: ObjectModel, n: int, rng: np.random.Generator, min_z: float = 0.01) -> tuple[Array, Array]:
-    """``n`` tool surface points (object frame) on side faces clear of the gripper, and their outward normals."""
+def poke_points(
+    tool: ObjectModel, n: int, rng: np.random.Generator, min_z: float = 0.01, diverse: bool = True
+) -> tuple[Array, Array]:
+    """``n`` tool surface points (object frame) on side faces clear of the gripper, and their outward normals.
+
+    With ``diverse`` the normals are spread by farthest-point sampling on the unit sphere from a random start, as the
+    paper picks actions that are "advantageous" (a poke along a direction already poked adds little information:
+    a shift of both objects along the line of action leaves every wrench unchanged).
+    """
     outward = -tool.surface_normals
     ok = np.flatnonzero((np.abs(outward[:, 1]) < 0.3) & (tool.surface_points[:, 2] > min_z))
-    idx = rng.choice(ok, size=n, replace=False)
+    if not diverse:
+        idx = rng.choice(ok, size=n, replace=False)
+        return tool.surface_points[idx], outward[idx]
+    pool = rng.choice(ok, size=min(len(ok), 400), replace=False)
+    chosen = [int(pool[0])]
+    for _ in range(n - 1):
+        cos = outward[pool] @ outward[chosen].T  # (pool, chosen)
+        chosen.append(int(pool[np.argmin(cos.max(axis=1))]))
+    idx = np.array(chosen)
     return tool.surface_points[idx], outward[idx]
 
 
