@@ -210,10 +210,16 @@ class MultiScope:
         if lw.use_gamma:
             s += lw.eta_gamma * (cand.eps[0] - eps_min[0] + cand.eps[1] - eps_min[1])
         if with_memory and lw.use_m:
-            for obj in range(2):
-                pts, w = self.memory.cloud(obj)
-                s += lw.eta_m * losses.memory(self.models[obj], se2_to_matrix(cand.poses[obj]), pts, w)
+            s += lw.eta_m * self._memory_loss(cand)
         return s
+
+    def _memory_loss(self, cand: _Candidates) -> Array:
+        """L_M (Eq. 8) per pair: both objects' weighted contact-cloud distances to their surfaces, m."""
+        total = np.zeros(len(cand.l_c))
+        for obj in range(2):
+            pts, w = self.memory.cloud(obj)
+            total += losses.memory(self.models[obj], se2_to_matrix(cand.poses[obj]), pts, w)
+        return total
 
     def _pair_weights(self, scores: Array) -> Array:
         w = np.exp(-0.5 * (scores - scores.min()) / self.config.score_temperature)
@@ -340,6 +346,7 @@ class MultiScope:
                 "L_F": final.l_f,
                 "eps_gamma_tool": final.eps[0],
                 "eps_gamma_probe": final.eps[1],
+                "L_M": self._memory_loss(final),
                 "S": final_scores,
             },
             memory_dropped=dropped,
