@@ -1,0 +1,53 @@
+"""Forward kinematics of an arm from its URDF, with Pinocchio.
+
+Pinocchio (``pin``) because it builds a model from URDF text without meshes in about a millisecond, is exact
+against pybullet (6e-8 m over random configurations, ``shared/SIM_FACTS.md``) and costs about 1.4 us per FK, so the
+estimator can run FK on every 1 kHz joint-state sample.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from multiscope_estimator.core.errors import ModelError
+
+Array = NDArray[np.float64]
+
+
+class ArmKinematics:
+    """World pose of one arm's EE frame from joint positions.
+
+    Args:
+        urdf_text: the arm's URDF.
+        ee_frame: name of the EE frame (a URDF link).
+        world_T_base: (4, 4) pose of the URDF root in the world.
+
+    """
+
+    def __init__(self, urdf_text: str, ee_frame: str, world_T_base: Array) -> None:
+        try:
+            self.model = pin.buildModelFromXML(urdf_text)
+        except (RuntimeError, ValueError) as err:
+            raise ModelError(f"cannot build kinematics from URDF: {err}") from err
+        if not self.model.existFrame(ee_frame):
+            raise ModelError(f"URDF has no frame {ee_frame!r}")
+        self.data = self.model.createData()
+        self.frame_id = self.model.getFrameId(ee_frame)
+        self.world_T_base = np.asarray(world_T_base, dtype=np.float64)
+        self.joint_names: list[str] = [str(n) for n in list(self.model.names)[1:]]
+
+    def fk(self, q: Sequence[float] | Array) -> Array:
+        """(4, 4) world pose of the EE for joint positions ``q`` in ``joint_names`` order (nq values)."""
+        qv = np.asarray(q, dtype=np.float64)
+        if qv.shape != (self.model.nq,):
+            raise ValueError(f"expected {self.model.nq} joint positions, got shape {qv.shape}")
+        pin.framesForwardKinematics(self.model, self.data, qv)
+        placement = self.data.oMf[self.frame_id]
+        base_T_ee = np.eye(4)
+        base_T_ee[:3, :3] = placement.rotation
+        base_T_ee[:3, 3] = placement.translation
+        return np.asarray(self.world_T_base @ base_T_ee, dtype=np.float64)

@@ -1,0 +1,1 @@
+"""ROS-free simulation core of panda_sim_bridge: two Pandas in pybullet, pokes, and sensor readouts."""

@@ -1,0 +1,87 @@
+"""Poking actions (paper Sec. V-A): sample a reachable tool surface point and normal, plan the probe arm by IK.
+
+A point qualifies when its outward normal faces the probe arm's base (``min_facing``), it lies clear of the gripper
+(object z above ``min_z``) and the probe arm reaches the target pose within ``max_ik_error``; every draw is capped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from panda_sim_bridge.core.sim import PandaSim
+
+Array = NDArray[np.float64]
+
+
+class ActionError(RuntimeError):
+    """No reachable poke was found within the capped number of tries."""
+
+
+@dataclass(frozen=True)
+class PokeAction:
+    """A planned poke: tool point and outward normal (tool object frame, m), probe arm joint target (7, rad)."""
+
+    point_obj: Array
+    normal_obj: Array
+    q_target: Array
+    ik_error_m: float
+
+
+def plan_action(
+    sim: PandaSim,
+    rng: np.random.Generator,
+    previous_normals: list[Array] | None = None,
+    min_facing: float = 0.0,
+    min_z: float = 0.01,
+    max_ik_error: float = 1e-3,
+    max_tries: int = 40,
+) -> PokeAction:
+    """Sample tool points until one is reachable; raises ``ActionError`` after ``max_tries`` IK attempts.
+
+    Candidates whose normals differ most from ``previous_normals`` are tried first (a poke along an already poked
+    direction adds little: shifting both objects along the line of action leaves every wrench unchanged).
+    """
+    w_T_tool = sim.object_pose(0)
+    towards_probe = np.asarray(sim.config.arms[1].base_xyz) - w_T_tool[:3, 3]
+    towards_probe[2] = 0.0
+    towards_probe /= np.linalg.norm(towards_probe)
+    pts, nrm = sim.tool_surface(2000)
+    facing = (w_T_tool[:3, :3] @ nrm.T).T @ towards_probe
+    ok = np.flatnonzero((facing > min_facing) & (pts[:, 2] > min_z))
+    if len(ok) == 0:
+        raise ActionError("no tool surface point faces the probe arm")
+    order = rng.permutation(ok)
+    if previous_normals:
+        similarity = (nrm[order] @ np.asarray(previous_normals).T).max(axis=1)
+        order = order[np.argsort(np.round(similarity, 1), kind="stable")]
+    tries = 0
+    for idx in order:
+        for roll in (0.0, np.pi / 2, -np.pi / 2, np.pi):
+            q, err = sim.solve_ik(sim.probe_target(pts[idx], nrm[idx], roll))
+            tries += 1
+            if err <= max_ik_error:
+                return PokeAction(pts[idx], nrm[idx], q, err)
+            if tries >= max_tries:
+                raise ActionError(f"no reachable poke within {max_tries} IK attempts (best residual {err:.4f} m)")
+    raise ActionError("no reachable poke among the candidate points")
+
+
+def plan_actions(sim: PandaSim, n: int, rng: np.random.Generator) -> list[PokeAction]:
+    """``n`` reachable pokes with spread normals (see ``plan_action``)."""
+    actions: list[PokeAction] = []
+    for _ in range(n):
+        actions.append(plan_action(sim, rng, [a.normal_obj for a in actions]))
+    return actions
+
+
+def run_pokes(sim: PandaSim, actions: list[PokeAction], on_sample: object = None) -> None:
+    """Execute ``actions`` one after another at the control rate (``on_sample(sim)`` after every control step)."""
+    for action in actions:
+        sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m)
+        while sim.busy:
+            sim.step_control()
+            if callable(on_sample):
+                on_sample(sim)

@@ -1,0 +1,359 @@
+"""``PandaSim``: two Pandas in pybullet (DIRECT), each holding an object rigidly at a ground-truth in-hand pose.
+
+Wrench sensing follows the measured recommendation of ``shared/SIM_FACTS.md``: the object hangs on a JOINT_FIXED
+constraint whose pivot is the EE (grasp-target) origin, and ``getConstraintState`` gives the wrench the object
+transmits to the robot (force in world axes, torque about the pivot in the EE axes). That wrench contains the
+object's weight and its real inertial load; the published value follows libfranka ("forces applied by the robot to
+the environment are positive"), i.e. it is the negative of the load on the robot, expressed in the EE frame.
+The estimator is not imported for any of this: pokes are ``applyExternalForce`` on both objects.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pybullet
+import trimesh
+from numpy.typing import NDArray
+from pybullet_utils import bullet_client
+
+from multiscope_estimator.core.se3 import se2_to_matrix
+from multiscope_estimator.core.shapes import BUILTIN_OBJECTS, PROBE_TIP_OBJ
+from panda_sim_bridge.core.config import PokeTiming, SimConfig
+from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
+from panda_sim_bridge.core.urdf import PANDA_URDF
+
+Array = NDArray[np.float64]
+EE_LINK_INDEX = 11  # panda_grasptarget
+ARM_INDICES = list(range(7))
+FINGER_INDICES = [9, 10]
+MOVABLE = ARM_INDICES + FINGER_INDICES
+MOTOR_FORCES = [87.0] * 4 + [12.0] * 3
+
+
+@dataclass(frozen=True)
+class ArmSample:
+    """One arm's readout: joint positions/velocities/efforts (9, rad, rad/s, N m), EE wrench and pose.
+
+    ``wrench_franka``: (6,) [N; N m] in the EE frame, libfranka sign (the robot on the environment is positive),
+    weight included, sensor noise added. ``w_T_ee``: (4, 4) true world pose of the EE (for tests and truth).
+    """
+
+    position: Array
+    velocity: Array
+    effort: Array
+    wrench_franka: Array
+    w_T_ee: Array
+
+
+@dataclass(frozen=True)
+class PokeRecord:
+    """One executed poke: times (ns) and the world contact point and outward tool normal."""
+
+    index: int
+    start_ns: int
+    contact_start_ns: int
+    contact_end_ns: int
+    end_ns: int
+    point_w: Array
+    normal_w: Array
+    ik_error_m: float
+
+
+class PandaSim:
+    """Two Pandas on one table holding a tool (arm 0) and a probe (arm 1); see the module docstring."""
+
+    def __init__(self, config: SimConfig, rng: np.random.Generator, gui: bool = False) -> None:
+        self.config = config
+        self.rng = rng
+        self._client: Any = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        self._shadow: Any = bullet_client.BulletClient(connection_mode=pybullet.DIRECT)  # IK without touching arms
+        c = self._client
+        c.setGravity(0, 0, -9.81)
+        c.setTimeStep(1.0 / config.physics_rate)
+        self.arms = [self._load_arm(c, a.base_xyz, a.base_yaw) for a in config.arms]
+        self._shadow_arm = self._load_arm(self._shadow, config.arms[1].base_xyz, config.arms[1].base_yaw)
+        self.meshes = [BUILTIN_OBJECTS[config.tool](), BUILTIN_OBJECTS[config.probe]()]
+        self.in_hand = [np.array(config.tool_pose, dtype=np.float64), np.array(config.probe_pose, dtype=np.float64)]
+        self._targets = [np.array(a.home, dtype=np.float64) for a in config.arms]
+        for arm, home in zip(self.arms, self._targets, strict=True):
+            for j, q in zip(ARM_INDICES, home, strict=True):
+                c.resetJointState(arm, j, q)
+        # The arms are not collision-checked against each other (pokes are planned open loop, as in the paper's
+        # simulation); a collision would shove the tool arm and corrupt the contact geometry.
+        for la in range(-1, c.getNumJoints(self.arms[0])):
+            for lb in range(-1, c.getNumJoints(self.arms[1])):
+                c.setCollisionFilterPair(self.arms[0], self.arms[1], la, lb, 0)
+        self.objects = [self._attach(i) for i in range(2)]
+        c.setCollisionFilterPair(self.objects[0], self.objects[1], -1, -1, 0)  # the probe passes into the tool
+        self._steps = 0
+        self._force: tuple[Array, Array] | None = None  # (point_w, force on tool_w) while in contact
+        self._offset = [np.zeros(6), np.zeros(6)]
+        self._plan: list[tuple[int, Array | None]] = []  # (end step, joint target or None to hold)
+        self._plan_start: tuple[int, Array] = (0, self._targets[1].copy())
+        self.pokes: list[PokeRecord] = []
+        self._pending: dict[str, Any] | None = None
+        self._apply_targets()
+
+    # ------------------------------------------------------------------------------------------- building
+    @staticmethod
+    def _load_arm(c: Any, xyz: tuple[float, float, float], yaw: float) -> int:
+        orn = c.getQuaternionFromEuler([0.0, 0.0, yaw])
+        return int(c.loadURDF(str(PANDA_URDF), list(xyz), orn, useFixedBase=True))
+
+    def _attach(self, i: int) -> int:
+        """Create object ``i`` at its in-hand pose and fix it to the EE with a constraint at the EE origin."""
+        c, arm, mesh = self._client, self.arms[i], self.meshes[i]
+        half_thickness = float(mesh.extents[1]) / 2.0
+        for j in FINGER_INDICES:
+            c.resetJointState(arm, j, half_thickness)
+        verts = mesh.vertices.tolist()
+        col = c.createCollisionShape(pybullet.GEOM_MESH, vertices=verts)  # convex hull: collisions are disabled
+        vis = c.createVisualShape(pybullet.GEOM_MESH, vertices=verts, indices=mesh.faces.reshape(-1).tolist())
+        com = np.asarray(mesh.center_mass if mesh.is_volume else mesh.centroid, dtype=np.float64)
+        ee_T_obj = se2_to_matrix(self.in_hand[i])
+        w_T_obj = self.ee_pose(i) @ ee_T_obj
+        body = int(
+            c.createMultiBody(
+                baseMass=self.config.object_mass,
+                baseCollisionShapeIndex=col,
+                baseVisualShapeIndex=vis,
+                basePosition=w_T_obj[:3, 3].tolist(),  # the link frame; its COM is at +com in it
+                baseOrientation=quat_from_matrix(np.asarray(w_T_obj[:3, :3], dtype=np.float64)),
+                baseInertialFramePosition=com.tolist(),
+            )
+        )
+        # the constraint's child frame is relative to the base's inertial (COM) frame, where the origin is at -com
+        obj_T_ee = np.linalg.inv(ee_T_obj)
+        cid = c.createConstraint(
+            arm,
+            EE_LINK_INDEX,
+            body,
+            -1,
+            pybullet.JOINT_FIXED,
+            [0, 0, 0],
+            parentFramePosition=[0, 0, 0],
+            childFramePosition=(obj_T_ee[:3, 3] - com).tolist(),
+            childFrameOrientation=quat_from_matrix(obj_T_ee[:3, :3]),
+        )
+        c.changeConstraint(cid, maxForce=1000)
+        for other in self.arms:
+            for link in range(-1, c.getNumJoints(other)):
+                c.setCollisionFilterPair(other, body, link, -1, 0)
+        self._cids = [*getattr(self, "_cids", []), cid]
+        self._coms = [*getattr(self, "_coms", []), com]
+        return body
+
+    def settle(self, seconds: float) -> None:
+        """Hold still for ``seconds`` (the arms sag into their position-control equilibrium after a reset)."""
+        for _ in range(round(seconds * self.config.control_rate)):
+            self.step_control()
+
+    def world_T_base(self, i: int) -> Array:  # noqa: N802  (frames in names: world from base)
+        """(4, 4) world pose of arm ``i``'s base (URDF root) as configured.
+
+        (Not ``getBasePositionAndOrientation``: that is the root link's centre of mass, 5 cm above the root frame.)
+        """
+        arm = self.config.arms[i]
+        return pose_matrix(arm.base_xyz, self._client.getQuaternionFromEuler([0.0, 0.0, arm.base_yaw]))
+
+    # ------------------------------------------------------------------------------------------- readouts
+    @property
+    def time_ns(self) -> int:
+        """Simulation time, int ns."""
+        return self._steps * (1_000_000_000 // self.config.physics_rate)
+
+    def ee_pose(self, i: int) -> Array:
+        """(4, 4) world pose of arm ``i``'s EE (grasp target) frame."""
+        st = self._client.getLinkState(self.arms[i], EE_LINK_INDEX, computeForwardKinematics=True)
+        return pose_matrix(st[4], st[5])
+
+    def object_pose(self, i: int) -> Array:
+        """(4, 4) world pose of object ``i``'s own (mesh) frame."""
+        pos, orn = self._client.getBasePositionAndOrientation(self.objects[i])
+        w_T_com = pose_matrix(pos, orn)
+        out = w_T_com.copy()
+        out[:3, 3] = w_T_com[:3, 3] - w_T_com[:3, :3] @ self._coms[i]
+        return out
+
+    def true_wrench_franka(self, i: int) -> Array:
+        """Arm ``i``'s exact EE wrench in libfranka sign (no noise): minus the object's load on the robot."""
+        state = self._client.getConstraintState(self._cids[i])
+        rot = self.ee_pose(i)[:3, :3]
+        force_on_robot_ee = rot.T @ np.asarray(state[:3], dtype=np.float64)
+        torque_on_robot_ee = np.asarray(state[3:6], dtype=np.float64)  # EE axes, about the EE origin (the pivot)
+        return -np.concatenate([force_on_robot_ee, torque_on_robot_ee])
+
+    def sample(self, i: int) -> ArmSample:
+        """Readout of arm ``i`` now, with the per-action offset and the sensor noise floor added."""
+        c = self._client
+        states = c.getJointStates(self.arms[i], MOVABLE)
+        sf, st = self.config.noise_floor
+        noise = np.concatenate([self.rng.normal(0, sf, 3), self.rng.normal(0, st, 3)])
+        return ArmSample(
+            position=np.array([s[0] for s in states]),
+            velocity=np.array([s[1] for s in states]),
+            effort=np.array([s[3] for s in states]),
+            wrench_franka=self.true_wrench_franka(i) + self._offset[i] + noise,
+            w_T_ee=self.ee_pose(i),
+        )
+
+    # ------------------------------------------------------------------------------------------- stepping
+    def _apply_targets(self) -> None:
+        c = self._client
+        for arm, target in zip(self.arms, self._targets, strict=True):
+            c.setJointMotorControlArray(
+                arm, ARM_INDICES, pybullet.POSITION_CONTROL, targetPositions=target.tolist(), forces=MOTOR_FORCES
+            )
+
+    def step_control(self) -> None:
+        """Advance one control period: update the probe arm's joint target, then run the physics substeps."""
+        self._update_plan()
+        self._apply_targets()
+        c = self._client
+        for _ in range(self.config.substeps):
+            if self._force is not None:
+                point, f_tool = self._force
+                c.applyExternalForce(self.objects[0], -1, f_tool.tolist(), point.tolist(), pybullet.WORLD_FRAME)
+                c.applyExternalForce(self.objects[1], -1, (-f_tool).tolist(), point.tolist(), pybullet.WORLD_FRAME)
+            c.stepSimulation()
+            self._steps += 1
+
+    def _update_plan(self) -> None:
+        if self._pending is None:
+            return
+        p = self._pending
+        s = self._steps
+        if s < p["approach_end"]:
+            a = (s - p["start"]) / max(1, p["approach_end"] - p["start"])
+            self._targets[1] = p["q_from"] + (0.5 - 0.5 * np.cos(np.pi * a)) * (p["q_to"] - p["q_from"])
+        elif s < p["contact_start"]:
+            self._targets[1] = p["q_to"]
+        elif s < p["contact_end"]:
+            if self._force is None:
+                self._start_contact(p)
+        elif s < p["end"]:
+            if self._force is not None:
+                self._force = None
+                self._offset = [np.zeros(6), np.zeros(6)]
+                p["contact_end_ns"] = self.time_ns
+            a = (s - p["contact_end"]) / max(1, p["end"] - p["contact_end"])
+            self._targets[1] = p["q_to"] + (0.5 - 0.5 * np.cos(np.pi * a)) * (p["q_home"] - p["q_to"])
+        else:
+            self._targets[1] = p["q_home"]
+            self.pokes.append(
+                PokeRecord(
+                    index=len(self.pokes),
+                    start_ns=p["start_ns"],
+                    contact_start_ns=p["contact_start_ns"],
+                    contact_end_ns=p["contact_end_ns"],
+                    end_ns=self.time_ns,
+                    point_w=p["point_w"],
+                    normal_w=p["normal_w"],
+                    ik_error_m=p["ik_error"],
+                )
+            )
+            self._pending = None
+
+    def _start_contact(self, p: dict[str, Any]) -> None:
+        f_tool = -self.config.force * p["normal_w"]  # the probe pushes into the tool
+        self._force = (p["point_w"], f_tool)
+        p["contact_start_ns"] = self.time_ns
+        n = self.config.noise_percent / 100.0
+        if n > 0:
+            for i, f_w in enumerate((f_tool, -f_tool)):  # per-action offset, paper Sec. V-C
+                w_T_ee = self.ee_pose(i)
+                r = np.linalg.solve(w_T_ee, np.append(p["point_w"], 1.0))[:3]
+                f_ee = w_T_ee[:3, :3].T @ f_w
+                t_ee = np.cross(r, f_ee)
+                self._offset[i] = np.concatenate(
+                    [self.rng.normal(0, n * np.linalg.norm(f_ee), 3), self.rng.normal(0, n * np.linalg.norm(t_ee), 3)]
+                )
+
+    # ------------------------------------------------------------------------------------------- pokes
+    @property
+    def busy(self) -> bool:
+        """True while a poke is being executed."""
+        return self._pending is not None
+
+    def start_poke(self, point_obj: Array, normal_out_obj: Array, q_target: Array, ik_error: float) -> None:
+        """Begin a poke at tool point ``point_obj`` (outward normal) with the probe arm going to ``q_target``."""
+        if self.busy:
+            raise RuntimeError("a poke is already running")
+        w_T_tool = self.object_pose(0)
+        t: PokeTiming = self.config.timing
+        rate = self.config.physics_rate
+        s0 = self._steps
+        approach_end = s0 + round(t.approach * rate)
+        contact_start = approach_end + round(t.settle * rate)
+        contact_end = contact_start + round(t.contact * rate)
+        self._pending = {
+            "start": s0,
+            "start_ns": self.time_ns,
+            "approach_end": approach_end,
+            "contact_start": contact_start,
+            "contact_end": contact_end,
+            "end": contact_end + round(t.retract * rate),
+            "q_from": self._targets[1].copy(),
+            "q_to": np.asarray(q_target, dtype=np.float64),
+            "q_home": np.array(self.config.arms[1].home, dtype=np.float64),
+            "point_w": w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3],
+            "normal_w": w_T_tool[:3, :3] @ normal_out_obj,
+            "ik_error": ik_error,
+            "contact_start_ns": 0,
+            "contact_end_ns": 0,
+        }
+
+    def probe_target(self, point_obj: Array, normal_out_obj: Array, roll: float) -> Array:
+        """World pose (4, 4) of the probe arm's EE that puts the probe tip on the tool point, axis along -normal."""
+        w_T_tool = self.object_pose(0)
+        point_w = w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3]
+        z = -(w_T_tool[:3, :3] @ normal_out_obj)
+        z /= np.linalg.norm(z)
+        ref = np.array([0.0, 0.0, -1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+        x = ref - (ref @ z) * z
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        rot = (
+            np.stack([x, y, z], axis=1)
+            @ pose_matrix([0, 0, 0], self._client.getQuaternionFromEuler([0, 0, roll]))[:3, :3]
+        )
+        w_T_probe = np.eye(4)
+        w_T_probe[:3, :3] = rot
+        w_T_probe[:3, 3] = point_w - rot @ PROBE_TIP_OBJ
+        return w_T_probe @ np.linalg.inv(se2_to_matrix(self.in_hand[1]))
+
+    def solve_ik(self, w_T_ee: Array, seeds: int = 5) -> tuple[Array, float]:
+        """IK of the probe arm for an EE pose on a shadow robot (re-seeded; never resets the live arm).
+
+        Returns the 7 joint positions and the residual EE position error, m.
+        """
+        s, arm = self._shadow, self._shadow_arm
+        home = self.config.arms[1].home
+        for j, qh in zip(ARM_INDICES, home, strict=True):
+            s.resetJointState(arm, j, qh)
+        pos, orn = w_T_ee[:3, 3].tolist(), quat_from_matrix(w_T_ee[:3, :3])
+        q = np.array(home, dtype=np.float64)
+        for _ in range(seeds):
+            sol = s.calculateInverseKinematics(
+                arm, EE_LINK_INDEX, pos, orn, maxNumIterations=200, residualThreshold=1e-7
+            )
+            q = np.array(sol[:7], dtype=np.float64)
+            for j, qj in zip(ARM_INDICES, q, strict=True):
+                s.resetJointState(arm, j, qj)
+        st = s.getLinkState(arm, EE_LINK_INDEX, computeForwardKinematics=True)
+        return q, float(np.linalg.norm(np.array(st[4]) - w_T_ee[:3, 3]))
+
+    def tool_surface(self, n: int) -> tuple[Array, Array]:
+        """``n`` random tool surface points and outward normals (object frame), sampled by the sim itself."""
+        pts, face = trimesh.sample.sample_surface(self.meshes[0], n, seed=int(self.rng.integers(2**31)))
+        return np.asarray(pts, dtype=np.float64), np.asarray(self.meshes[0].face_normals[face], dtype=np.float64)
+
+    def close(self) -> None:
+        """Disconnect both pybullet clients."""
+        for cl in (self._client, self._shadow):
+            with contextlib.suppress(pybullet.error):
+                cl.disconnect()
