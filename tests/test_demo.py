@@ -12,11 +12,12 @@ from multiscope_bringup import cli
 
 def test_demo_writes_result(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "run"
-    assert cli.main(["demo", "--actions", "1", "--out", str(out)]) == 0
+    assert cli.main(["demo", "--analytic", "--actions", "1", "--out", str(out)]) == 0
     data = json.loads((out / "result.json").read_text())
     assert len(data["actions"]) == 1
     assert data["commit"]
     assert "tool_err_cm" in capsys.readouterr().out
+    assert data["mode"] == "analytic"
     assert cli.main(["demo", "--actions", "1", "--out", str(out)]) == 2
 
 
@@ -24,4 +25,21 @@ def test_demo_unknown_tool_is_one_line(tmp_path: Path, capsys: pytest.CaptureFix
     assert cli.main(["demo", "--tool", "spanner", "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1
-    assert "unknown object" in err
+    assert "unknown tool" in err
+
+
+def test_sim_demo_records_a_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from rosbags.highlevel import AnyReader  # noqa: PLC0415
+
+    out = tmp_path / "run"
+    assert cli.main(["demo", "--actions", "2", "--out", str(out)]) == 0
+    data = json.loads((out / "result.json").read_text())
+    assert len(data["actions"]) == 2  # both pokes detected from the wrench streams
+    with AnyReader([out / "bag"]) as reader:
+        topics = {c.topic: c.msgcount for c in reader.connections}
+        assert topics["/multiscope/tool/particles"] == 2
+        assert topics["/panda_1/joint_states"] == topics["/panda_2/joint_states"] > 400
+        conn = next(c for c in reader.connections if c.topic == "/multiscope/tool/pose")
+        msgs = [reader.deserialize(raw, conn.msgtype) for _, _, raw in reader.messages(connections=[conn])]
+        assert msgs[-1].header.frame_id == "panda_1_grasptarget"
+        assert abs(msgs[-1].pose.pose.position.x - data["actions"][-1]["tool_mean"][0]) < 1e-12

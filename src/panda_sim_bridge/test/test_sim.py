@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 
 from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.se3 import se2_to_matrix
+from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from panda_sim_bridge.core.actions import plan_actions, run_pokes
 from panda_sim_bridge.core.config import SimConfig
 from panda_sim_bridge.core.sim import ArmSample, PandaSim
@@ -41,6 +43,15 @@ def test_zeroed_wrench_matches_statics(poked: tuple[PandaSim, Log]) -> None:
             expected = -np.concatenate([f_ext, np.cross(r, f_ext)])  # libfranka: robot on environment positive
             np.testing.assert_allclose(zeroed[:3], expected[:3], atol=0.02)
             np.testing.assert_allclose(zeroed[3:], expected[3:], atol=0.002)
+
+
+def test_probe_tip_reaches_the_contact_point(poked: tuple[PandaSim, Log]) -> None:
+    sim, log = poked
+    for p in sim.pokes:
+        con = [s for t, s in log if p.contact_start_ns < t < p.contact_end_ns]
+        w_T_probe = con[-1][1].w_T_ee @ se2_to_matrix(np.array(sim.config.probe_pose))
+        tip = w_T_probe[:3, :3] @ PROBE_TIP_OBJ + w_T_probe[:3, 3]
+        assert np.linalg.norm(tip - p.point_w) < 5e-4
 
 
 def test_weight_is_in_the_signal(poked: tuple[PandaSim, Log]) -> None:

@@ -1,8 +1,11 @@
-"""``multiscope demo``: MultiSCOPE on the built-in wrench and probe over seeded pokes, errors printed per action.
+"""``multiscope demo``: the simulated main job, end to end, recorded to MCAP.
 
-Until the pybullet bridge lands, the pokes come from the analytic statics model
-(``multiscope_estimator.core.synthetic``): the probe tip presses 3 N into the tool along its surface normal and both
-arms' exact zeroed wrenches are computed. The ground truth is the paper's [0, 0, 0]_EE for both objects.
+Two simulated Pandas (pybullet) hold the wrench and the probe at the paper's ground truth [0, 0, 0]_EE and poke
+them together; the estimator sees only joint states and libfranka-convention wrenches (weight, bias and noise
+included), detects each poke, zeroes it on the static window, and runs MultiSCOPE after every poke. Errors against
+the ground truth are printed per poke; every topic is written to ``<run>/bag`` (rosbag2 layout, MCAP storage) and the
+summary to ``<run>/result.json``. ``--analytic`` replaces the physics with the statics model of
+``multiscope_estimator.core.synthetic``.
 """
 
 from __future__ import annotations
@@ -12,67 +15,90 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
+
+
+def _pose(text: str) -> tuple[float, float, float]:
+    try:
+        x, z, th = (float(v) for v in text.split(","))
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(f"expected X,Z,THETA (m, m, rad), got {text!r}") from err
+    return x, z, th
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the demo verb's arguments."""
-    parser.add_argument("--tool", default="wrench", help="built-in tool name or mesh path (default: wrench)")
+    parser.add_argument("--tool", default="wrench", help="built-in tool: wrench, hex_key, pawl, gear (default wrench)")
     parser.add_argument("--actions", type=int, default=5, help="number of pokes (default: 5)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent (paper Sec. V-C)")
+    parser.add_argument("--tool-pose", type=_pose, default=(0.0, 0.0, 0.0), help="true tool in-hand X,Z,THETA")
+    parser.add_argument("--probe-pose", type=_pose, default=(0.0, 0.0, 0.0), help="true probe in-hand X,Z,THETA")
+    parser.add_argument("--analytic", action="store_true", help="analytic statics instead of the pybullet sim")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default: runs/demo-<time>)")
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run the demo and write ``result.json`` into the run directory."""
-    import numpy as np  # noqa: PLC0415
+def _fail(msg: str) -> int:
+    print(f"multiscope demo: error: {msg}", file=sys.stderr)
+    return 2
 
+
+def run(args: argparse.Namespace) -> int:
+    """Run the demo and write ``result.json`` (and the bag) into the run directory."""
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
-    from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
     from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
-    from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
-    from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
-    from multiscope_estimator.core.shapes import PROBE_TIP_OBJ  # noqa: PLC0415
-    from multiscope_estimator.core.synthetic import make_poke, poke_points  # noqa: PLC0415
+    from multiscope_estimator.core.shapes import BUILTIN_OBJECTS  # noqa: PLC0415
 
     if args.actions < 1:
-        print("multiscope demo: error: --actions must be >= 1", file=sys.stderr)
-        return 2
-    out = args.out or Path("runs") / time.strftime("demo-%Y%m%d-%H%M%S")
+        return _fail("--actions must be >= 1")
+    if args.tool not in BUILTIN_OBJECTS or args.tool == "probe":
+        return _fail(f"unknown tool {args.tool!r} (built-in tools: wrench, hex_key, pawl, gear)")
+    out: Path = args.out or Path("runs") / time.strftime("demo-%Y%m%d-%H%M%S")
     if out.exists():
-        print(f"multiscope demo: error: output directory {out} exists (refusing to overwrite)", file=sys.stderr)
-        return 2
-    try:
-        tool, probe = load_object(args.tool), load_object("probe")
-    except EstimatorError as err:
-        print(f"multiscope demo: error: {err}", file=sys.stderr)
-        return 2
-    rng = np.random.default_rng(args.seed)
-    pts, nrm = poke_points(tool, args.actions, rng)
-    est = MultiScope(tool, probe, MultiScopeConfig(), rng)
-    truth = np.zeros(3)
-    rows = []
-    print(f"MultiSCOPE demo: tool={tool.name} probe=probe, truth [0, 0, 0]_EE, {args.actions} pokes, seed {args.seed}")
-    print("action  tool_err_cm  tool_rot_deg  probe_err_cm  probe_rot_deg  update_s  memory_dropped")
-    for k in range(args.actions):
-        res = est.update(make_poke(pts[k], nrm[k], truth, truth, PROBE_TIP_OBJ, rng))
-        row = {
-            "action": k,
-            "tool_mean": res.tool.mean.tolist(),
-            "probe_mean": res.probe.mean.tolist(),
-            "tool_trans_err_cm": float(np.linalg.norm(res.tool.mean[:2] - truth[:2]) * 100),
-            "tool_rot_err_deg": float(np.rad2deg(res.tool.mean[2] - truth[2])),
-            "probe_trans_err_cm": float(np.linalg.norm(res.probe.mean[:2] - truth[:2]) * 100),
-            "probe_rot_err_deg": float(np.rad2deg(res.probe.mean[2] - truth[2])),
-            "update_s": res.duration_s,
-            "memory_dropped": res.memory_dropped,
-        }
-        rows.append(row)
+        return _fail(f"output directory {out} exists (refusing to overwrite)")
+    mode = "analytic" if args.analytic else "pybullet"
+    print(
+        f"MultiSCOPE demo ({mode}): tool={args.tool} probe=probe, truth tool {args.tool_pose} probe "
+        f"{args.probe_pose}, {args.actions} pokes, seed {args.seed}, noise {args.noise}%"
+    )
+    print("poke  tool_err_cm  tool_rot_deg  probe_err_cm  probe_rot_deg  update_s  memory_dropped")
+
+    def show(row: Any) -> None:
         print(
-            f"{k:6d}  {row['tool_trans_err_cm']:11.2f}  {row['tool_rot_err_deg']:12.1f}  "
-            f"{row['probe_trans_err_cm']:12.2f}  {row['probe_rot_err_deg']:13.1f}  {res.duration_s:8.2f}  "
-            f"{res.memory_dropped}"
+            f"{row.action:4d}  {row.tool_trans_err_cm:11.2f}  {row.tool_rot_err_deg:12.1f}  "
+            f"{row.probe_trans_err_cm:12.2f}  {row.probe_rot_err_deg:13.1f}  {row.update_s:8.2f}  "
+            f"{row.memory_dropped}",
+            flush=True,
         )
+
     out.mkdir(parents=True)
-    (out / "result.json").write_text(json.dumps({**provenance(), "actions": rows}, indent=2) + "\n", encoding="utf-8")
-    print(f"wrote {out / 'result.json'}")
+    try:
+        if args.analytic:
+            from multiscope_bringup.analytic_demo import run_analytic_demo  # noqa: PLC0415
+
+            rows = run_analytic_demo(args.tool, args.actions, args.seed, args.tool_pose, args.probe_pose, show)
+        else:
+            from multiscope_bringup.sim_pipeline import DemoSettings, run_sim_demo  # noqa: PLC0415
+
+            settings = DemoSettings(
+                tool=args.tool,
+                tool_pose=args.tool_pose,
+                probe_pose=args.probe_pose,
+                actions=args.actions,
+                noise_percent=args.noise,
+                seed=args.seed,
+            )
+            rows = run_sim_demo(settings, out / "bag", show)
+    except EstimatorError as err:
+        return _fail(str(err))
+    if len(rows) < args.actions:
+        print(f"multiscope demo: warning: {len(rows)} of {args.actions} pokes were detected", file=sys.stderr)
+    result = {
+        **provenance(),
+        "mode": mode,
+        "settings": {k: v for k, v in vars(args).items() if k != "out"},
+        "actions": [vars(r) for r in rows],
+    }
+    (out / "result.json").write_text(json.dumps(result, indent=2, default=str) + "\n", encoding="utf-8")
+    print(f"wrote {out / 'result.json'}" + ("" if args.analytic else f" and the bag {out / 'bag'}"))
     return 0

@@ -1,7 +1,9 @@
 """Poking actions (paper Sec. V-A): sample a reachable tool surface point and normal, plan the probe arm by IK.
 
-A point qualifies when its outward normal faces the probe arm's base (``min_facing``), it lies clear of the gripper
-(object z above ``min_z``) and the probe arm reaches the target pose within ``max_ik_error``; every draw is capped.
+A point qualifies when its outward normal faces the probe arm's base (``min_facing``), it lies on the object's rim
+rather than its flat sides (|normal y| at most ``max_normal_y``: a push along the finger axis can sit anywhere on a
+flat side and says little), clear of the gripper (object z above ``min_z``), and the probe arm reaches the target
+pose within ``max_ik_error``; every draw is capped.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ def plan_action(
     previous_normals: list[Array] | None = None,
     min_facing: float = 0.0,
     min_z: float = 0.01,
+    max_normal_y: float = 0.3,
     max_ik_error: float = 1e-3,
     max_tries: int = 40,
 ) -> PokeAction:
@@ -50,7 +53,7 @@ def plan_action(
     towards_probe /= np.linalg.norm(towards_probe)
     pts, nrm = sim.tool_surface(2000)
     facing = (w_T_tool[:3, :3] @ nrm.T).T @ towards_probe
-    ok = np.flatnonzero((facing > min_facing) & (pts[:, 2] > min_z))
+    ok = np.flatnonzero((facing > min_facing) & (pts[:, 2] > min_z) & (np.abs(nrm[:, 1]) <= max_normal_y))
     if len(ok) == 0:
         raise ActionError("no tool surface point faces the probe arm")
     order = rng.permutation(ok)

@@ -76,6 +76,9 @@ class PandaSim:
         c.setTimeStep(1.0 / config.physics_rate)
         self.arms = [self._load_arm(c, a.base_xyz, a.base_yaw) for a in config.arms]
         self._shadow_arm = self._load_arm(self._shadow, config.arms[1].base_xyz, config.arms[1].base_yaw)
+        limits = [c.getJointInfo(self.arms[1], j)[8:10] for j in ARM_INDICES]
+        self._lower = np.array([lo for lo, _ in limits])
+        self._upper = np.array([hi for _, hi in limits])
         self.meshes = [BUILTIN_OBJECTS[config.tool](), BUILTIN_OBJECTS[config.probe]()]
         self.in_hand = [np.array(config.tool_pose, dtype=np.float64), np.array(config.probe_pose, dtype=np.float64)]
         self._targets = [np.array(a.home, dtype=np.float64) for a in config.arms]
@@ -152,7 +155,7 @@ class PandaSim:
         for _ in range(round(seconds * self.config.control_rate)):
             self.step_control()
 
-    def world_T_base(self, i: int) -> Array:  # noqa: N802  (frames in names: world from base)
+    def world_T_base(self, i: int) -> Array:
         """(4, 4) world pose of arm ``i``'s base (URDF root) as configured.
 
         (Not ``getBasePositionAndOrientation``: that is the root link's centre of mass, 5 cm above the root frame.)
@@ -337,15 +340,37 @@ class PandaSim:
             s.resetJointState(arm, j, qh)
         pos, orn = w_T_ee[:3, 3].tolist(), quat_from_matrix(w_T_ee[:3, :3])
         q = np.array(home, dtype=np.float64)
-        for _ in range(seeds):
-            sol = s.calculateInverseKinematics(
-                arm, EE_LINK_INDEX, pos, orn, maxNumIterations=200, residualThreshold=1e-7
-            )
+        # first a null-space solve that respects the joint limits (about 1 mm residual), then re-seeded plain solves
+        # from there, which converge locally to micrometres (SIM_FACTS.md Q3)
+        lower, upper = [*self._lower.tolist(), 0.0, 0.0], [*self._upper.tolist(), 0.04, 0.04]
+        ranges = [hi - lo for lo, hi in zip(lower, upper, strict=True)]
+        rest = [*home, 0.0, 0.0]
+        for k in range(seeds):
+            if k == 0:
+                sol = s.calculateInverseKinematics(
+                    arm,
+                    EE_LINK_INDEX,
+                    pos,
+                    orn,
+                    lowerLimits=lower,
+                    upperLimits=upper,
+                    jointRanges=ranges,
+                    restPoses=rest,
+                    maxNumIterations=200,
+                )
+            else:
+                sol = s.calculateInverseKinematics(
+                    arm, EE_LINK_INDEX, pos, orn, maxNumIterations=200, residualThreshold=1e-7
+                )
             q = np.array(sol[:7], dtype=np.float64)
             for j, qj in zip(ARM_INDICES, q, strict=True):
                 s.resetJointState(arm, j, qj)
         st = s.getLinkState(arm, EE_LINK_INDEX, computeForwardKinematics=True)
-        return q, float(np.linalg.norm(np.array(st[4]) - w_T_ee[:3, 3]))
+        err = float(np.linalg.norm(np.array(st[4]) - w_T_ee[:3, 3]))
+        rot_err = float(np.linalg.norm(pose_matrix(st[4], st[5])[:3, :3] - w_T_ee[:3, :3]))
+        if np.any(q < self._lower) or np.any(q > self._upper) or rot_err > 1e-3:
+            return q, float("inf")  # pybullet's IK ignores joint limits without null-space arguments
+        return q, err
 
     def tool_surface(self, n: int) -> tuple[Array, Array]:
         """``n`` random tool surface points and outward normals (object frame), sampled by the sim itself."""

@@ -1,0 +1,191 @@
+"""The simulated main job without DDS: PandaSim -> per-arm streams -> poke detection -> MultiSCOPE, recorded to MCAP.
+
+The estimator sees only what it would see on the real cell: joint positions (EE poses by forward kinematics from
+the URDF and the nominal base poses) and libfranka-convention wrenches with weight, noise and bias. The ground
+truth is used only to report errors.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from multiscope_bringup.bag import LATCHED_QOS, RELIABLE_QOS, SENSOR_QOS, BagRecorder, Messages
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.multiscope import ActionResult, MultiScope
+from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.poke_detector import DetectorConfig, PokeDetector
+from multiscope_estimator.core.se3 import wrap_angle
+from multiscope_estimator.core.sensor import from_franka
+from panda_sim_bridge.core.actions import plan_actions
+from panda_sim_bridge.core.config import SimConfig
+from panda_sim_bridge.core.sim import PandaSim
+from panda_sim_bridge.core.urdf import ee_frame, joint_names, prefixed_urdf
+
+Array = NDArray[np.float64]
+WRENCH_TOPIC = "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
+
+
+@dataclass(frozen=True)
+class DemoSettings:
+    """What the demo runs: objects, ground truth, pokes, noise, seed."""
+
+    tool: str = "wrench"
+    probe: str = "probe"
+    tool_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    probe_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    actions: int = 5
+    noise_percent: float = 0.0
+    seed: int = 0
+    estimator: MultiScopeConfig = field(default_factory=MultiScopeConfig)
+
+
+@dataclass
+class DemoRow:
+    """Errors after one poke (cm, deg) and the update time (s)."""
+
+    action: int
+    tool_trans_err_cm: float
+    tool_rot_err_deg: float
+    probe_trans_err_cm: float
+    probe_rot_err_deg: float
+    update_s: float
+    memory_dropped: bool
+    tool_mean: list[float]
+    probe_mean: list[float]
+
+
+def errors_cm_deg(res: ActionResult, truth: list[Array]) -> tuple[float, float, float, float]:
+    """Translation (cm) and signed rotation (deg) errors of both objects' point estimates against the truth."""
+    t, p = res.tool.mean - truth[0], res.probe.mean - truth[1]
+    return (
+        float(np.linalg.norm(t[:2]) * 100),
+        float(np.rad2deg(wrap_angle(t[2]))),
+        float(np.linalg.norm(p[:2]) * 100),
+        float(np.rad2deg(wrap_angle(p[2]))),
+    )
+
+
+def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable[[DemoRow], None]) -> list[DemoRow]:
+    """Run the simulated pokes through the estimator; record every topic to ``bag_path`` (rosbag2 MCAP) if given."""
+    rng = np.random.default_rng(settings.seed)
+    sim_rng, plan_rng, est_rng = (np.random.default_rng(s) for s in rng.integers(2**31, size=3))
+    sim = PandaSim(
+        SimConfig(
+            tool=settings.tool,
+            probe=settings.probe,
+            tool_pose=settings.tool_pose,
+            probe_pose=settings.probe_pose,
+            noise_percent=settings.noise_percent,
+        ),
+        sim_rng,
+    )
+    arms = [a.name for a in sim.config.arms]
+    frames = (ee_frame(arms[0]), ee_frame(arms[1]))
+    kin = [ArmKinematics(prefixed_urdf(a), ee_frame(a), sim.world_T_base(i)) for i, a in enumerate(arms)]
+    names = [joint_names(a) for a in arms]
+    est = MultiScope(load_object(settings.tool), load_object(settings.probe), settings.estimator, est_rng)
+    detector = PokeDetector(DetectorConfig())
+    truth = [np.array(settings.tool_pose), np.array(settings.probe_pose)]
+    rows: list[DemoRow] = []
+    recorder = BagRecorder(bag_path) if bag_path is not None else None
+    msgs = Messages(recorder.store) if recorder is not None else None
+
+    def record(topic: str, msg: Any, t_ns: int, qos: Any = SENSOR_QOS) -> None:
+        if recorder is not None:
+            recorder.write(topic, msg, t_ns, qos)
+
+    def on_step(s: PandaSim) -> None:
+        t_ns = s.time_ns
+        samples = [s.sample(0), s.sample(1)]
+        if msgs is not None:
+            record("/clock", msgs.clock(t_ns), t_ns)
+            for i, a in enumerate(arms):
+                smp = samples[i]
+                record(
+                    f"/{a}/joint_states", msgs.joint_state(t_ns, names[i], smp.position, smp.velocity, smp.effort), t_ns
+                )
+                record(WRENCH_TOPIC.format(arm=a), msgs.wrench_stamped(t_ns, frames[i], smp.wrench_franka), t_ns)
+        w_T_ee = np.stack([kin[i].fk(samples[i].position) for i in range(2)])
+        wrenches = np.stack([from_franka(samples[i].wrench_franka) for i in range(2)])
+        done = detector.feed(t_ns, wrenches, w_T_ee)
+        if done is None:
+            return
+        res = est.update(done.poke)
+        te, tr, pe, pr = errors_cm_deg(res, truth)
+        row = DemoRow(
+            len(rows),
+            te,
+            tr,
+            pe,
+            pr,
+            res.duration_s,
+            res.memory_dropped,
+            res.tool.mean.tolist(),
+            res.probe.mean.tolist(),
+        )
+        rows.append(row)
+        on_row(row)
+        if msgs is not None:
+            franka = -np.asarray(done.poke.wrench_ee)
+            record(
+                "/multiscope/poke",
+                msgs.poke_event(
+                    done.end_ns, row.action, done.start_ns, done.end_ns, frames, franka, done.poke.wrench_cov
+                ),
+                done.end_ns,
+                RELIABLE_QOS,
+            )
+            for obj, est_obj, frame in (("tool", res.tool, frames[0]), ("probe", res.probe, frames[1])):
+                record(
+                    f"/multiscope/{obj}/particles",
+                    msgs.particle_cloud(done.end_ns, frame, obj, est_obj.poses, est_obj.weights),
+                    done.end_ns,
+                )
+                record(
+                    f"/multiscope/{obj}/pose",
+                    msgs.pose_with_covariance(done.end_ns, frame, est_obj.mean, est_obj.covariance),
+                    done.end_ns,
+                    LATCHED_QOS,
+                )
+
+    try:
+        if recorder is not None:
+            recorder.__enter__()
+        if msgs is not None:
+            for obj, frame, pose in (("tool", frames[0], truth[0]), ("probe", frames[1], truth[1])):
+                record(f"/sim/ground_truth/{obj}", msgs.pose_stamped_se2(0, frame, pose), 0, LATCHED_QOS)
+        sim.settle(0.5)
+        actions = plan_actions(sim, settings.actions, plan_rng)
+        for action in actions:
+            sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m)
+            while sim.busy:
+                sim.step_control()
+                on_step(sim)
+            for p in sim.pokes[-1:]:
+                if msgs is not None:
+                    record(
+                        "/sim/poke",
+                        msgs.poke_event(
+                            p.end_ns,
+                            p.index,
+                            p.contact_start_ns,
+                            p.contact_end_ns,
+                            frames,
+                            np.zeros((2, 6)),
+                            np.zeros((2, 36)),
+                        ),
+                        p.end_ns,
+                        RELIABLE_QOS,
+                    )
+    finally:
+        if recorder is not None:
+            recorder.__exit__(None, None, None)
+        sim.close()
+    return rows

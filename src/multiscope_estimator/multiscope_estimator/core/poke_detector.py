@@ -1,0 +1,148 @@
+"""Poke detection from two arms' wrench streams: onset and release with hysteresis, zeroing from the static window.
+
+Both arms' samples arrive paired (same stamp, see the node). While no contact is active, the last
+``static_window_s`` of samples (minus a short guard just before the current one) is the static window: its mean is
+the bias to subtract and its covariance is Sigma_m (paper Sec. IV-B). The detector is armed only while that window
+is static (force standard deviation below ``max_static_std`` and EE displacement below ``motion_tolerance`` on both
+arms), so inertial loads of a moving arm do not count as contact; a "contact" during which an EE moves more than
+``motion_tolerance`` is discarded (the bias of a static window holds only for that pose: the held object's weight
+turns with the EE). Contact starts when either arm's zeroed force exceeds ``onset_force`` and ends when both fall
+below ``release_force``. The reported wrench is the mean zeroed
+wrench over the contact, without its first ``transient_fraction``. Wrenches here are in the core's convention
+(environment on object); convert libfranka readings with ``sensor.from_franka`` first.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from multiscope_estimator.core.multiscope import Poke
+from multiscope_estimator.core.sensor import fit_static_window
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class DetectorConfig:
+    """Thresholds (N), windows (s) and limits of the poke detector."""
+
+    onset_force: float = 0.6
+    release_force: float = 0.3
+    static_window_s: float = 0.3
+    guard_s: float = 0.02
+    min_static_samples: int = 10
+    max_static_std: float = 0.15
+    motion_tolerance: float = 5e-4
+    min_contact_s: float = 0.05
+    max_contact_s: float = 10.0
+    transient_fraction: float = 0.2
+
+    def __post_init__(self) -> None:
+        if not 0 < self.release_force < self.onset_force:
+            raise ValueError("need 0 < release_force < onset_force")
+        if self.max_static_std <= 0 or self.motion_tolerance <= 0:
+            raise ValueError("max_static_std and motion_tolerance must be > 0")
+        if self.static_window_s <= self.guard_s or self.min_static_samples < 2 or self.min_contact_s < 0:
+            raise ValueError("static window must exceed the guard, min_static_samples >= 2, min_contact_s >= 0")
+        if self.max_contact_s <= self.min_contact_s or not 0 <= self.transient_fraction < 1:
+            raise ValueError("max_contact_s must exceed min_contact_s and transient_fraction be in [0, 1)")
+
+
+@dataclass(frozen=True)
+class DetectedPoke:
+    """A finished poke: the estimator's ``Poke`` plus the contact interval (ns) and sample counts."""
+
+    poke: Poke
+    start_ns: int
+    end_ns: int
+    contact_samples: int
+    static_samples: int
+
+
+class PokeDetector:
+    """Stateful onset/release detector over paired samples (see the module docstring)."""
+
+    def __init__(self, config: DetectorConfig) -> None:
+        self.config = config
+        self._static: deque[tuple[int, Array, Array]] = deque()  # (stamp, wrenches (12,), EE positions (6,))
+        self._contact: list[tuple[int, Array, Array]] = []
+        self._bias: Array | None = None
+        self._cov: Array | None = None
+        self._static_count = 0
+        self.rejected: dict[str, int] = {}
+
+    @property
+    def in_contact(self) -> bool:
+        """True between an onset and its release."""
+        return bool(self._contact)
+
+    def reset(self) -> None:
+        """Forget all state (a new estimation)."""
+        self._static.clear()
+        self._contact.clear()
+        self._bias = self._cov = None
+
+    def _reject(self, reason: str) -> None:
+        self.rejected[reason] = self.rejected.get(reason, 0) + 1
+
+    def feed(self, stamp_ns: int, wrenches: Array, w_T_ee: Array) -> DetectedPoke | None:
+        """Add one paired sample: ``wrenches`` (2, 6) core convention, ``w_T_ee`` (2, 4, 4); returns a finished poke."""
+        cfg = self.config
+        w = np.asarray(wrenches, dtype=np.float64).reshape(12)
+        poses = np.asarray(w_T_ee, dtype=np.float64)
+        ee_pos = poses[:, :3, 3].reshape(6)
+        if not self._contact:
+            self._static.append((stamp_ns, w, ee_pos))
+            while self._static and stamp_ns - self._static[0][0] > cfg.static_window_s * 1e9:
+                self._static.popleft()
+            window = [(x, e) for t, x, e in self._static if stamp_ns - t >= cfg.guard_s * 1e9]
+            if len(window) < cfg.min_static_samples:
+                return None
+            arr = np.array([x for x, _ in window])
+            pos = np.array([e for _, e in window] + [ee_pos]).reshape(-1, 2, 3)
+            moving = np.linalg.norm(pos - pos[0], axis=2).max() > cfg.motion_tolerance
+            if moving or max(arr[:, 0:3].std(axis=0).max(), arr[:, 6:9].std(axis=0).max()) > cfg.max_static_std:
+                return None  # an arm is moving: not armed
+            bias = arr.mean(axis=0)
+            zeroed = w - bias
+            if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) > cfg.onset_force:
+                self._bias = bias
+                self._cov = np.stack(
+                    [fit_static_window(arr[:, :6]).covariance, fit_static_window(arr[:, 6:]).covariance]
+                )
+                self._static_count = len(arr)
+                self._contact = [(stamp_ns, zeroed, poses)]
+            return None
+        assert self._bias is not None
+        assert self._cov is not None
+        zeroed = w - self._bias
+        onset_pos = self._contact[0][2][:, :3, 3]
+        if np.linalg.norm(poses[:, :3, 3] - onset_pos, axis=1).max() > cfg.motion_tolerance:
+            self._reject("moved_during_contact")
+            self._contact = []
+            self._static.clear()
+            return None
+        self._contact.append((stamp_ns, zeroed, poses))
+        duration = stamp_ns - self._contact[0][0]
+        if duration > cfg.max_contact_s * 1e9:
+            self._reject("contact_never_released")
+            self._contact = []
+            self._static.clear()
+            return None
+        if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) >= cfg.release_force:
+            return None
+        contact = self._contact[:-1]  # the release sample is already below threshold
+        self._contact = []
+        self._static.clear()
+        if duration < cfg.min_contact_s * 1e9 or len(contact) < 2:
+            self._reject("contact_too_short")
+            return None
+        steady = contact[int(len(contact) * cfg.transient_fraction) :]
+        mean = np.mean([z for _, z, _ in steady], axis=0).reshape(2, 6)
+        poses = steady[len(steady) // 2][2]
+        poke = Poke(w_T_ee=poses, wrench_ee=mean, wrench_cov=self._cov, stamp_ns=contact[-1][0])
+        return DetectedPoke(poke, contact[0][0], contact[-1][0], len(contact), self._static_count)
