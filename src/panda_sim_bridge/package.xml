@@ -11,6 +11,8 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>multiscope_estimator</exec_depend>
   <exec_depend>multiscope_msgs</exec_depend>
   <test_depend>python3-pytest</test_depend>
 

@@ -20,5 +20,5 @@ setup(
     description="Two simulated Franka Pandas in pybullet that publish joint states and external wrenches like the Franka drivers, and poke on command.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["sim_node = panda_sim_bridge.sim_node:main"]},
 )

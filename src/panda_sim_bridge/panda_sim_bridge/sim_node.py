@@ -1,0 +1,231 @@
+"""``sim_node``: PandaSim behind the topics of the Franka drivers, in sim time.
+
+Per arm ``<arm>``: ``/<arm>/joint_states`` (sensor_msgs/JointState) and
+``/<arm>/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame`` (geometry_msgs/WrenchStamped, frame
+``<arm>_grasptarget``, libfranka sign), best effort at ``publish_rate``; ``/<arm>/robot_description``
+(std_msgs/String) and ``/<arm>/base_pose`` (geometry_msgs/PoseStamped in ``world``), transient local. Also ``/clock``,
+``/sim/ground_truth/{tool,probe}`` (PoseStamped in the holding arm's EE frame, transient local) and ``/sim/poke``
+(multiscope_msgs/PokeEvent per executed poke). Service ``~/poke`` (multiscope_msgs/srv/Poke) runs pokes on request;
+``actions`` > 0 runs that many at start.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+from typing import Any
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.utilities import ok, try_shutdown
+from rosgraph_msgs.msg import Clock
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from multiscope_msgs.msg import PokeEvent
+from multiscope_msgs.srv import Poke
+from panda_sim_bridge.core.actions import ActionError, PokeAction, plan_action
+from panda_sim_bridge.core.config import ArmConfig, SimConfig
+from panda_sim_bridge.core.sim import PandaSim
+from panda_sim_bridge.core.urdf import ee_frame, joint_names, prefixed_urdf
+
+SENSOR_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+WRENCH_TOPIC = "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
+
+
+def stamp(t_ns: int) -> Time:
+    """builtin_interfaces/Time of int ns."""
+    return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
+
+
+class SimNode(Node):
+    """Thin rclpy layer: parameters -> SimConfig, a simulation thread, publishers and the poke service."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("sim_node", **kwargs)
+        p = self.declare_parameter
+        arm_names = (p("tool_arm", "panda_1").value, p("probe_arm", "panda_2").value)
+        bases = (p("tool_arm_base", [0.0, 0.0, 0.0, 0.0]).value, p("probe_arm_base", [1.0, 0.0, 0.0, np.pi]).value)
+        home = p("home", [0.0, -0.3, 0.0, -2.2, 0.0, 1.9, 0.785]).value
+        config = SimConfig(
+            arms=(self._arm(arm_names[0], bases[0], home), self._arm(arm_names[1], bases[1], home)),
+            tool=p("tool", "wrench").value,
+            probe=p("probe", "probe").value,
+            tool_pose=tuple(p("tool_pose", [0.0, 0.0, 0.0]).value),
+            probe_pose=tuple(p("probe_pose", [0.0, 0.0, 0.0]).value),
+            physics_rate=p("physics_rate", 1000).value,
+            control_rate=p("publish_rate", 100).value,
+            noise_percent=p("noise_percent", 0.0).value,
+        )
+        self.real_time_factor = float(p("real_time_factor", 1.0).value)
+        self.seed = int(p("seed", 0).value)
+        self.initial_actions = int(p("actions", 5).value)
+        self.shutdown_when_done = bool(p("shutdown_when_done", False).value)
+        rng = np.random.default_rng(self.seed)
+        self.plan_rng = np.random.default_rng(int(rng.integers(2**31)))
+        self.sim = PandaSim(config, np.random.default_rng(int(rng.integers(2**31))))
+        self.arms = list(arm_names)
+        self.frames = [ee_frame(a) for a in self.arms]
+        self.names = [joint_names(a) for a in self.arms]
+        self.pub_js = [self.create_publisher(JointState, f"/{a}/joint_states", SENSOR_QOS) for a in self.arms]
+        self.pub_w = [self.create_publisher(WrenchStamped, WRENCH_TOPIC.format(arm=a), SENSOR_QOS) for a in self.arms]
+        self.pub_clock = self.create_publisher(Clock, "/clock", SENSOR_QOS)
+        self.pub_poke = self.create_publisher(PokeEvent, "/sim/poke", EVENT_QOS)
+        self._latched = []
+        for i, a in enumerate(self.arms):
+            desc = self.create_publisher(String, f"/{a}/robot_description", LATCHED_QOS)
+            desc.publish(String(data=prefixed_urdf(a)))
+            base = self.create_publisher(PoseStamped, f"/{a}/base_pose", LATCHED_QOS)
+            base.publish(self._pose_stamped(0, "world", self.sim.world_T_base(i)))
+            gt = self.create_publisher(PoseStamped, f"/sim/ground_truth/{('tool', 'probe')[i]}", LATCHED_QOS)
+            x, z, th = self.sim.in_hand[i]
+            gt_pose = np.eye(4)
+            gt_pose[:3, :3] = Rotation.from_rotvec([0.0, th, 0.0]).as_matrix()
+            gt_pose[:3, 3] = [x, 0.0, z]
+            gt.publish(self._pose_stamped(0, self.frames[i], gt_pose))
+            self._latched += [desc, base, gt]
+        self.requests: deque[int] = deque([self.initial_actions] if self.initial_actions > 0 else [])
+        self._previous_normals: list[Any] = []
+        self.create_service(Poke, "~/poke", self._on_poke)
+        self.done = threading.Event()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._thread.start()
+
+    @staticmethod
+    def _arm(name: str, base: list[float], home: list[float]) -> ArmConfig:
+        if len(base) != 4 or len(home) != 7:
+            raise ValueError(f"arm {name}: base needs [x, y, z, yaw] and home 7 joint positions")
+        return ArmConfig(name, (float(base[0]), float(base[1]), float(base[2])), float(base[3]), tuple(home))
+
+    def _pose_stamped(self, t_ns: int, frame: str, pose: Any) -> PoseStamped:
+        msg = PoseStamped()
+        msg.header.stamp = stamp(t_ns)
+        msg.header.frame_id = frame
+        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in pose[:3, 3])
+        q = Rotation.from_matrix(pose[:3, :3]).as_quat()
+        msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z, msg.pose.orientation.w = (
+            float(v) for v in q
+        )
+        return msg
+
+    def _on_poke(self, request: Poke.Request, response: Poke.Response) -> Poke.Response:
+        if request.action_names:
+            response.success = False
+            response.message = "named actions are not supported by this simulator; give a count"
+            return response
+        if request.count < 1:
+            response.success = False
+            response.message = "count must be >= 1"
+            return response
+        self.requests.append(int(request.count))
+        response.success = True
+        response.message = f"queued {request.count} poke(s)"
+        response.actions_done = len(self.sim.pokes)
+        return response
+
+    def _publish(self) -> None:
+        t_ns = self.sim.time_ns
+        clock = Clock()
+        clock.clock = stamp(t_ns)
+        self.pub_clock.publish(clock)
+        for i in range(2):
+            s = self.sim.sample(i)
+            js = JointState()
+            js.header.stamp = stamp(t_ns)
+            js.name = self.names[i]
+            js.position, js.velocity, js.effort = s.position.tolist(), s.velocity.tolist(), s.effort.tolist()
+            self.pub_js[i].publish(js)
+            w = WrenchStamped()
+            w.header.stamp = stamp(t_ns)
+            w.header.frame_id = self.frames[i]
+            f = w.wrench.force
+            tq = w.wrench.torque
+            f.x, f.y, f.z, tq.x, tq.y, tq.z = (float(v) for v in s.wrench_franka)
+            self.pub_w[i].publish(w)
+
+    def _step(self) -> None:
+        self.sim.step_control()
+        self._publish()
+
+    def _loop(self) -> None:
+        period = 1.0 / self.sim.config.control_rate
+        next_wall = time.monotonic()
+        n_pokes = 0
+
+        def paced_step() -> None:
+            nonlocal next_wall
+            self._step()
+            if self.real_time_factor > 0:
+                next_wall += period / self.real_time_factor
+                delay = next_wall - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+                else:
+                    next_wall = time.monotonic()
+
+        for _ in range(round(0.5 * self.sim.config.control_rate)):  # settle the arms
+            if self._stop.is_set():
+                return
+            paced_step()
+        while not self._stop.is_set():
+            if self.requests:
+                count = self.requests.popleft()
+                for _ in range(count):
+                    try:
+                        action: PokeAction = plan_action(self.sim, self.plan_rng, self._previous_normals)
+                    except ActionError as err:
+                        self.get_logger().error(f"poke skipped: {err}")
+                        continue
+                    self._previous_normals.append(action.normal_obj)
+                    self.sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m)
+                    while self.sim.busy and not self._stop.is_set():
+                        paced_step()
+                    for rec in self.sim.pokes[n_pokes:]:
+                        ev = PokeEvent()
+                        ev.header.stamp = stamp(rec.end_ns)
+                        ev.index = rec.index
+                        ev.start = stamp(rec.contact_start_ns)
+                        ev.end = stamp(rec.contact_end_ns)
+                        ev.tool_frame_id, ev.probe_frame_id = self.frames
+                        self.pub_poke.publish(ev)
+                    n_pokes = len(self.sim.pokes)
+                if not self.requests:
+                    self.done.set()
+            else:
+                paced_step()  # keep time and topics flowing while idle
+
+    def destroy_node(self) -> None:
+        """Stop the simulation thread, then destroy the node."""
+        self._stop.set()
+        self._thread.join(timeout=5.0)
+        self.sim.close()
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of ``ros2 run panda_sim_bridge sim_node``."""
+    rclpy.init(args=args)
+    node = SimNode()
+    try:
+        while ok(context=node.context):
+            rclpy.spin_once(node, timeout_sec=0.1)
+            if node.shutdown_when_done and node.done.is_set():
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
