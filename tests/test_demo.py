@@ -43,3 +43,24 @@ def test_sim_demo_records_a_bag(tmp_path: Path, capsys: pytest.CaptureFixture[st
         msgs = [reader.deserialize(raw, conn.msgtype) for _, _, raw in reader.messages(connections=[conn])]
         assert msgs[-1].header.frame_id == "panda_1_grasptarget"
         assert abs(msgs[-1].pose.pose.position.x - data["actions"][-1]["tool_mean"][0]) < 1e-12
+
+
+def test_offline_estimate_of_the_demo_bag_is_bit_identical(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    assert cli.main(["demo", "--actions", "2", "--seed", "3", "--out", str(out)]) == 0
+    demo = json.loads((out / "result.json").read_text())
+    assert cli.main(["estimate", str(out / "bag"), "--seed", "3", "--out", str(tmp_path / "est")]) == 0
+    est = json.loads((tmp_path / "est" / "results.json").read_text())
+    assert [a["tool"] for a in est["actions"]] == [a["tool_mean"] for a in demo["actions"]]
+    assert [a["probe"] for a in est["actions"]] == [a["probe_mean"] for a in demo["actions"]]
+    assert est["tool"]["error"]["trans_m"] >= 0
+
+
+def test_estimate_bad_bag_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["estimate", str(tmp_path / "nope")]) == 2
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(b"not an mcap file")
+    assert cli.main(["estimate", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 2
+    assert "Traceback" not in err

@@ -150,6 +150,24 @@ class Messages:
         """geometry_msgs/Wrench of [F (N); T (N m)]."""
         return self.wrench_stamped(0, "", w).wrench
 
+    def string(self, text: str) -> Any:
+        """std_msgs/String."""
+        return self.t["std_msgs/msg/String"](data=text)
+
+    def pose_stamped(self, t_ns: int, frame_id: str, matrix: Array) -> Any:
+        """geometry_msgs/PoseStamped of a (4, 4) pose."""
+        from scipy.spatial.transform import Rotation  # noqa: PLC0415
+
+        q = Rotation.from_matrix(matrix[:3, :3]).as_quat()
+        x, y, z = (float(v) for v in matrix[:3, 3])
+        pose = self.t["geometry_msgs/msg/Pose"](
+            position=self.t["geometry_msgs/msg/Point"](x=x, y=y, z=z),
+            orientation=self.t["geometry_msgs/msg/Quaternion"](
+                x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3])
+            ),
+        )
+        return self.t["geometry_msgs/msg/PoseStamped"](header=self.header(t_ns, frame_id), pose=pose)
+
     def pose_se2(self, pose: Array) -> Any:
         """geometry_msgs/Pose of an in-hand pose (x, z, theta about y)."""
         x, z, th = (float(v) for v in pose)

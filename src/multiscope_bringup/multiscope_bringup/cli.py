@@ -17,7 +17,7 @@ from typing import NoReturn
 VERBS: dict[str, tuple[str | None, str]] = {
     "demo": ("multiscope_bringup.verbs.demo", "run the main job on the embedded simulated default"),
     "sim": (None, "run the two-Panda pybullet simulator bridge"),
-    "estimate": (None, "run the live estimator node beside arm drivers"),
+    "estimate": ("multiscope_bringup.verbs.estimate", "offline estimation from a recorded bag (no DDS)"),
     "replay": (None, "replay a recorded MCAP bag through the estimator"),
     "calibrate": (None, "end-effector-to-end-effector ICP calibration of the second arm"),
     "report": (None, "summarise a run directory"),

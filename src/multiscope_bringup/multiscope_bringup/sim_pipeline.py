@@ -18,11 +18,11 @@ from numpy.typing import NDArray
 from multiscope_bringup.bag import LATCHED_QOS, RELIABLE_QOS, SENSOR_QOS, BagRecorder, Messages
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.multiscope import ActionResult, MultiScope
+from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import load_object
-from multiscope_estimator.core.poke_detector import DetectorConfig, PokeDetector
+from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
+from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.se3 import wrap_angle
-from multiscope_estimator.core.sensor import from_franka
 from panda_sim_bridge.core.actions import plan_actions
 from panda_sim_bridge.core.config import SimConfig
 from panda_sim_bridge.core.sim import PandaSim
@@ -75,7 +75,7 @@ def errors_cm_deg(res: ActionResult, truth: list[Array]) -> tuple[float, float, 
 def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable[[DemoRow], None]) -> list[DemoRow]:
     """Run the simulated pokes through the estimator; record every topic to ``bag_path`` (rosbag2 MCAP) if given."""
     rng = np.random.default_rng(settings.seed)
-    sim_rng, plan_rng, est_rng = (np.random.default_rng(s) for s in rng.integers(2**31, size=3))
+    sim_rng, plan_rng = (np.random.default_rng(s) for s in rng.integers(2**31, size=2))
     sim = PandaSim(
         SimConfig(
             tool=settings.tool,
@@ -88,10 +88,14 @@ def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable
     )
     arms = [a.name for a in sim.config.arms]
     frames = (ee_frame(arms[0]), ee_frame(arms[1]))
-    kin = [ArmKinematics(prefixed_urdf(a), ee_frame(a), sim.world_T_base(i)) for i, a in enumerate(arms)]
+    kin = tuple(ArmKinematics(prefixed_urdf(a), ee_frame(a), sim.world_T_base(i)) for i, a in enumerate(arms))
     names = [joint_names(a) for a in arms]
-    est = MultiScope(load_object(settings.tool), load_object(settings.probe), settings.estimator, est_rng)
-    detector = PokeDetector(DetectorConfig())
+    pipeline = EstimationPipeline(
+        load_object(settings.tool),
+        load_object(settings.probe),
+        (kin[0], kin[1]),
+        PipelineConfig(filter=settings.estimator, seed=settings.seed),
+    )
     truth = [np.array(settings.tool_pose), np.array(settings.probe_pose)]
     rows: list[DemoRow] = []
     recorder = BagRecorder(bag_path) if bag_path is not None else None
@@ -112,12 +116,16 @@ def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable
                     f"/{a}/joint_states", msgs.joint_state(t_ns, names[i], smp.position, smp.velocity, smp.effort), t_ns
                 )
                 record(WRENCH_TOPIC.format(arm=a), msgs.wrench_stamped(t_ns, frames[i], smp.wrench_franka), t_ns)
-        w_T_ee = np.stack([kin[i].fk(samples[i].position) for i in range(2)])
-        wrenches = np.stack([from_franka(samples[i].wrench_franka) for i in range(2)])
-        done = detector.feed(t_ns, wrenches, w_T_ee)
-        if done is None:
-            return
-        res = est.update(done.poke)
+        detected = []
+        for i in (1, 0):  # the tool wrench last: it completes the pair (any order works, see StreamPairer)
+            detected += pipeline.feed_joint_state(i, t_ns, samples[i].position)
+        detected += pipeline.feed_wrench(1, t_ns, samples[1].wrench_franka)
+        detected += pipeline.feed_wrench(0, t_ns, samples[0].wrench_franka)
+        for done in detected:
+            handle(done)
+
+    def handle(done: DetectedPoke) -> None:
+        res = pipeline.update(done)
         te, tr, pe, pr = errors_cm_deg(res, truth)
         row = DemoRow(
             len(rows),
@@ -161,6 +169,9 @@ def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable
         if msgs is not None:
             for obj, frame, pose in (("tool", frames[0], truth[0]), ("probe", frames[1], truth[1])):
                 record(f"/sim/ground_truth/{obj}", msgs.pose_stamped_se2(0, frame, pose), 0, LATCHED_QOS)
+            for i, a in enumerate(arms):
+                record(f"/{a}/robot_description", msgs.string(prefixed_urdf(a)), 0, LATCHED_QOS)
+                record(f"/{a}/base_pose", msgs.pose_stamped(0, "world", sim.world_T_base(i)), 0, LATCHED_QOS)
         sim.settle(0.5)
         actions = plan_actions(sim, settings.actions, plan_rng)
         for action in actions:

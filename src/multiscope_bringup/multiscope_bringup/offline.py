@@ -1,0 +1,124 @@
+"""Offline estimation straight from a bag, without DDS, through the live node's ``EstimationPipeline``.
+
+Reads, per arm, ``/<arm>/joint_states``, the external-wrench topic, ``/<arm>/robot_description`` and
+``/<arm>/base_pose`` in log-time order. Every message goes to the pipeline in that order; given the same bag and
+seed the estimates are bit-identical to a live run that received every message.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from rosbags.highlevel import AnyReader
+from scipy.spatial.transform import Rotation
+
+from multiscope_bringup.bag import typestore
+from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.multiscope import ActionResult
+from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
+
+Array = NDArray[np.float64]
+WRENCH_TOPIC = "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
+
+
+class BagError(RuntimeError):
+    """A bag cannot be used: missing, unreadable, or without a required topic."""
+
+
+@dataclass(frozen=True)
+class OfflineResult:
+    """Results per detected poke, the rejections counted, and message counts per topic."""
+
+    results: list[ActionResult]
+    rejected: dict[str, int]
+    counts: dict[str, int]
+    ground_truth: dict[str, Array]
+
+
+def _stamp(msg: Any) -> int:
+    return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
+
+
+def _pose_matrix(msg: Any) -> Array:
+    p, q = msg.pose.position, msg.pose.orientation
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+    out[:3, 3] = [p.x, p.y, p.z]
+    return out
+
+
+def _first(reader: Any, conn: Any) -> Any:
+    """The first message of a connection (latched topics hold one)."""
+    for _, _, raw in reader.messages(connections=[conn]):
+        return reader.deserialize(raw, conn.msgtype)
+    raise BagError(f"topic {conn.topic} has no message")
+
+
+def estimate_bag(
+    bag: Path,
+    tool: str,
+    probe: str,
+    arms: tuple[str, str] = ("panda_1", "panda_2"),
+    config: PipelineConfig | None = None,
+    on_result: Callable[[ActionResult], None] | None = None,
+) -> OfflineResult:
+    """Run the pipeline over ``bag``; raises ``BagError`` (one line) when the bag is unusable."""
+    if not bag.exists():
+        raise BagError(f"bag not found: {bag}")
+    cfg = config or PipelineConfig()
+    try:
+        reader = AnyReader([bag], default_typestore=typestore())
+        reader.open()
+    except Exception as err:  # rosbags raises several types for corrupt input
+        raise BagError(f"cannot read bag {bag}: {err}") from err
+    try:
+        by_topic = {c.topic: c for c in reader.connections}
+        needed = [f"/{a}/{s}" for a in arms for s in ("joint_states", "robot_description", "base_pose")]
+        needed += [WRENCH_TOPIC.format(arm=a) for a in arms]
+        missing = [t for t in needed if t not in by_topic]
+        if missing:
+            raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
+        latched = {t: _first(reader, by_topic[t]) for t in needed if t.endswith(("robot_description", "base_pose"))}
+        kin = tuple(
+            ArmKinematics(
+                latched[f"/{a}/robot_description"].data, f"{a}_grasptarget", _pose_matrix(latched[f"/{a}/base_pose"])
+            )
+            for a in arms
+        )
+        pipeline = EstimationPipeline(load_object(tool), load_object(probe), (kin[0], kin[1]), cfg)
+        names = [kin[i].joint_names for i in range(2)]
+        streams = {f"/{a}/joint_states": ("js", i) for i, a in enumerate(arms)}
+        streams.update({WRENCH_TOPIC.format(arm=a): ("w", i) for i, a in enumerate(arms)})
+        counts: dict[str, int] = {}
+        conns = [by_topic[t] for t in streams]
+        for conn, _, raw in reader.messages(connections=conns):
+            kind, arm = streams[conn.topic]
+            msg: Any = reader.deserialize(raw, conn.msgtype)
+            counts[conn.topic] = counts.get(conn.topic, 0) + 1
+            if kind == "js":
+                order = [list(msg.name).index(n) for n in names[arm]]
+                done = pipeline.feed_joint_state(arm, _stamp(msg), np.asarray(msg.position)[order])
+            else:
+                f, t = msg.wrench.force, msg.wrench.torque
+                done = pipeline.feed_wrench(arm, _stamp(msg), np.array([f.x, f.y, f.z, t.x, t.y, t.z]))
+            for poke in done:
+                res = pipeline.update(poke)
+                if on_result is not None:
+                    on_result(res)
+        truth = {}
+        for obj in ("tool", "probe"):
+            gt_conn = by_topic.get(f"/sim/ground_truth/{obj}")
+            if gt_conn is not None:
+                m = _first(reader, gt_conn)
+                q = m.pose.orientation
+                theta = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_rotvec()[1]
+                truth[obj] = np.array([m.pose.position.x, m.pose.position.z, theta])
+        return OfflineResult(pipeline.results, pipeline.rejected, counts, truth)
+    finally:
+        reader.close()

@@ -1,0 +1,82 @@
+"""``multiscope estimate BAG``: offline estimation from a recorded bag (no DDS), the live node's code path."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Register the estimate verb's arguments."""
+    parser.add_argument("bag", type=Path, help="rosbag2 directory (MCAP) or a single .mcap file")
+    parser.add_argument("--tool", default="wrench", help="tool: built-in name or mesh path (default wrench)")
+    parser.add_argument("--probe", default="probe", help="probe: built-in name or mesh path (default probe)")
+    parser.add_argument("--arms", default="panda_1,panda_2", help="tool arm and probe arm names")
+    parser.add_argument("--seed", type=int, default=0, help="filter seed (default 0)")
+    parser.add_argument("--out", type=Path, default=None, help="write results.json into this new directory")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Estimate, print one line per poke, optionally write ``results.json``."""
+    from multiscope_bringup.offline import BagError, estimate_bag  # noqa: PLC0415
+    from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
+    from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
+    from multiscope_estimator.core.pipeline import PipelineConfig  # noqa: PLC0415
+    from multiscope_estimator.core.se3 import wrap_angle  # noqa: PLC0415
+
+    arms = tuple(args.arms.split(","))
+    if len(arms) != 2:
+        print("multiscope estimate: error: --arms needs TOOL_ARM,PROBE_ARM", file=sys.stderr)
+        return 2
+    if args.out is not None and args.out.exists():
+        print(f"multiscope estimate: error: output directory {args.out} exists", file=sys.stderr)
+        return 2
+    try:
+        res = estimate_bag(
+            args.bag,
+            args.tool,
+            args.probe,
+            (arms[0], arms[1]),
+            PipelineConfig(seed=args.seed),
+            lambda r: print(
+                f"poke {r.action_index}: tool {r.tool.mean.round(4).tolist()} "
+                f"probe {r.probe.mean.round(4).tolist()} ({r.duration_s:.2f} s)"
+            ),
+        )
+    except (BagError, EstimatorError, ValueError) as err:
+        print(f"multiscope estimate: error: {err}", file=sys.stderr)
+        return 2
+    if not res.results:
+        print("multiscope estimate: error: no poke detected in the bag", file=sys.stderr)
+        return 1
+    out = {**provenance(), "bag": str(args.bag), "seed": args.seed, "rejected": res.rejected, "counts": res.counts}
+    for name, est in (("tool", res.results[-1].tool), ("probe", res.results[-1].probe)):
+        entry: dict[str, object] = {
+            "name": args.tool if name == "tool" else args.probe,
+            "estimate": dict(zip(("x", "z", "theta"), est.mean.tolist(), strict=True)),
+        }
+        if name in res.ground_truth:
+            gt = res.ground_truth[name]
+            entry["ground_truth"] = dict(zip(("x", "z", "theta"), gt.tolist(), strict=True))
+            entry["error"] = {
+                "trans_m": float(((est.mean[:2] - gt[:2]) ** 2).sum() ** 0.5),
+                "rot_rad": float(wrap_angle(est.mean[2] - gt[2])),
+            }
+        out[name] = entry
+    out["actions"] = [
+        {
+            "index": r.action_index,
+            "tool": r.tool.mean.tolist(),
+            "probe": r.probe.mean.tolist(),
+            "update_s": r.duration_s,
+        }
+        for r in res.results
+    ]
+    print(json.dumps({k: out[k] for k in ("tool", "probe", "rejected")}, indent=2))
+    if args.out is not None:
+        args.out.mkdir(parents=True)
+        (args.out / "results.json").write_text(json.dumps(out, indent=2) + "\n", encoding="utf-8")
+        print(f"wrote {args.out / 'results.json'}")
+    return 0

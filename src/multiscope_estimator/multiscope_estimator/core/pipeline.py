@@ -1,0 +1,88 @@
+"""The estimation pipeline shared by the live node and offline bag estimation (one code path, bit-identical).
+
+Inputs per arm: joint positions (in the URDF's joint order) and libfranka-convention wrenches, each with its
+measurement stamp. Pairing -> forward kinematics -> zeroing and poke detection -> MultiSCOPE update. The update can be
+run inline (offline) or handed to a worker by the caller (live): ``feed_*`` returns detected pokes, ``update`` runs
+one; both orders give the same result because the filter state only changes in ``update``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.multiscope import ActionResult, MultiScope
+from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.pairing import StreamPairer
+from multiscope_estimator.core.poke_detector import DetectedPoke, DetectorConfig, PokeDetector
+from multiscope_estimator.core.sensor import from_franka
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class PipelineConfig:
+    """Pairing tolerance (ns), detector and filter settings, and the filter seed."""
+
+    pairing_tolerance_ns: int = 5_000_000
+    detector: DetectorConfig = field(default_factory=DetectorConfig)
+    filter: MultiScopeConfig = field(default_factory=MultiScopeConfig)
+    seed: int = 0
+
+
+class EstimationPipeline:
+    """Stateful pipeline: ``feed_joint_state`` / ``feed_wrench`` in, ``DetectedPoke`` and ``ActionResult`` out."""
+
+    def __init__(
+        self,
+        tool: ObjectModel,
+        probe: ObjectModel,
+        kinematics: tuple[ArmKinematics, ArmKinematics],
+        config: PipelineConfig,
+    ) -> None:
+        self.models = (tool, probe)
+        self.kinematics = kinematics
+        self.config = config
+        self.reset()
+
+    def reset(self) -> None:
+        """Start a new estimation (same seed: a restarted run reproduces the same estimates)."""
+        self.pairer = StreamPairer(self.config.pairing_tolerance_ns)
+        self.detector = PokeDetector(self.config.detector)
+        self.filter = MultiScope(*self.models, self.config.filter, np.random.default_rng(self.config.seed))
+        self.pokes: list[DetectedPoke] = []
+        self.results: list[ActionResult] = []
+
+    def feed_joint_state(self, arm: int, stamp_ns: int, q: Array) -> list[DetectedPoke]:
+        """Joint positions of ``arm`` (0 tool, 1 probe) at ``stamp_ns``."""
+        return self._feed(f"js{arm}", stamp_ns, np.asarray(q, dtype=np.float64))
+
+    def feed_wrench(self, arm: int, stamp_ns: int, wrench_franka: Array) -> list[DetectedPoke]:
+        """libfranka-convention EE wrench (6,) of ``arm`` at ``stamp_ns``."""
+        return self._feed(f"w{arm}", stamp_ns, np.asarray(wrench_franka, dtype=np.float64))
+
+    def _feed(self, stream: str, stamp_ns: int, value: Array) -> list[DetectedPoke]:
+        done = []
+        for s in self.pairer.add(stream, stamp_ns, value):
+            w_T_ee = np.stack([self.kinematics[i].fk(s.q[i]) for i in range(2)])
+            wrenches = np.stack([from_franka(s.wrench_franka[i]) for i in range(2)])
+            poke = self.detector.feed(s.stamp_ns, wrenches, w_T_ee)
+            if poke is not None:
+                self.pokes.append(poke)
+                done.append(poke)
+        return done
+
+    def update(self, poke: DetectedPoke) -> ActionResult:
+        """Run the MultiSCOPE update of one detected poke (in detection order)."""
+        result = self.filter.update(poke.poke)
+        self.results.append(result)
+        return result
+
+    @property
+    def rejected(self) -> dict[str, int]:
+        """Counted rejections of pairing and detection, by reason."""
+        return {**self.pairer.rejected, **self.detector.rejected}
