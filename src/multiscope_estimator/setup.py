@@ -20,5 +20,5 @@ setup(
     description="MultiSCOPE in-hand pose estimation of two grasped objects from joint states and wrist wrenches: a ROS-free numpy core (tool segmentation, CPFGrasp, SCOPE, MultiSCOPE) and a thin rclpy node.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["estimator_node = multiscope_estimator.node.estimator_node:main"]},
 )

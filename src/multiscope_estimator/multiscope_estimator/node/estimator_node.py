@@ -1,0 +1,371 @@
+"""``estimator_node``: the live MultiSCOPE estimator, a lifecycle node over ``core.pipeline.EstimationPipeline``.
+
+configure: parameters -> object models, kinematics, pipeline, publishers. activate: subscriptions (best effort,
+KEEP_LAST 100, for 1 kHz inputs with the EventsExecutor). Each detected poke is published as a PokeEvent at once and
+its MultiSCOPE update runs on a worker thread while the executor keeps receiving; the outputs carry the poke's
+measurement stamp. See the package README for topics, QoS and parameters.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from concurrent.futures import Future, ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Point, PoseWithCovarianceStamped, Vector3, WrenchStamped
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.utilities import try_shutdown
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import Marker, MarkerArray
+
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.errors import EstimatorError
+from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.multiscope import ActionResult
+from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
+from multiscope_estimator.core.poke_detector import DetectedPoke, DetectorConfig
+from multiscope_estimator.node.boundary import (
+    InputRejectedError,
+    joint_positions,
+    pose_covariance,
+    se2_pose,
+    stamp_ns,
+    wrench_array,
+)
+from multiscope_msgs.msg import ContactParticles, EstimatorStatus, Particle, ParticleCloud, PokeEvent
+
+INPUT_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
+CLOUD_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
+POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+OBJECTS = ("tool", "probe")
+
+
+def _time(t_ns: int) -> Any:
+    from builtin_interfaces.msg import Time  # noqa: PLC0415
+
+    return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
+
+
+def _base_matrix(xyz_yaw: list[float]) -> Any:
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_euler("z", xyz_yaw[3]).as_matrix()
+    out[:3, 3] = xyz_yaw[:3]
+    return out
+
+
+class EstimatorNode(LifecycleNode):
+    """The live estimator (see the module docstring)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("multiscope_estimator", **kwargs)
+        d = self.declare_parameter
+        d("tool_arm", "panda_1")
+        d("probe_arm", "panda_2")
+        d("joint_state_topic", "/{arm}/joint_states")
+        d("wrench_topic", "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame")
+        d("ee_frame", "{arm}_grasptarget")
+        d("tool_arm_urdf", "")  # path; empty: the pybullet Panda URDF prefixed with the arm name
+        d("probe_arm_urdf", "")
+        d("tool_arm_base", [0.0, 0.0, 0.0, 0.0])  # x, y, z (m), yaw (rad) in the world
+        d("probe_arm_base", [1.0, 0.0, 0.0, float(np.pi)])
+        d("tool", "wrench")
+        d("probe", "probe")
+        d("seed", 0)
+        d("n_opp", 10)
+        d("n_scope_steps", 30)
+        d("n_clp_min", 20)
+        d("mu", 0.4)
+        d("pairing_tolerance_s", 0.005)
+        d("onset_force", 0.6)
+        d("release_force", 0.3)
+        d("max_force", 200.0)
+        self.pipeline: EstimationPipeline | None = None
+        self._worker = ThreadPoolExecutor(max_workers=1)
+        self._pending: list[Future[None]] = []
+        self._lock = threading.Lock()
+        self.received: dict[str, int] = {}
+        self.rejected_inputs: dict[str, int] = {}
+        self.reasons: dict[str, int] = {}
+        self._warned: set[str] = set()
+        self._subs: list[Any] = []
+        self.last_duration = 0.0
+        self.state_code = EstimatorStatus.STATE_UNCONFIGURED
+
+    # ------------------------------------------------------------------------------------------ lifecycle
+    def _param(self, name: str) -> Any:
+        return self.get_parameter(name).value
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Load models and kinematics, build the pipeline, create publishers."""
+        try:
+            self.arms = (self._param("tool_arm"), self._param("probe_arm"))
+            self.frames = tuple(self._param("ee_frame").format(arm=a) for a in self.arms)
+            kin = []
+            for i, a in enumerate(self.arms):
+                path = self._param(("tool_arm_urdf", "probe_arm_urdf")[i])
+                urdf = Path(path).read_text(encoding="utf-8") if path else self._panda_urdf(a)
+                kin.append(
+                    ArmKinematics(
+                        urdf, self.frames[i], _base_matrix(self._param(("tool_arm_base", "probe_arm_base")[i]))
+                    )
+                )
+            cfg = PipelineConfig(
+                pairing_tolerance_ns=int(self._param("pairing_tolerance_s") * 1e9),
+                detector=DetectorConfig(
+                    onset_force=self._param("onset_force"), release_force=self._param("release_force")
+                ),
+                filter=MultiScopeConfig(
+                    n_opp=self._param("n_opp"),
+                    n_scope_steps=self._param("n_scope_steps"),
+                    n_clp_min=self._param("n_clp_min"),
+                ),
+                seed=self._param("seed"),
+            )
+            self.models = (load_object(self._param("tool")), load_object(self._param("probe")))
+            self.pipeline = EstimationPipeline(self.models[0], self.models[1], (kin[0], kin[1]), cfg)
+            self.joint_names = [k.joint_names for k in kin]
+        except (EstimatorError, OSError, ValueError, TypeError) as err:
+            self.get_logger().error(f"configure failed: {err}")
+            return TransitionCallbackReturn.FAILURE
+        self.pub_cloud = {
+            o: self.create_lifecycle_publisher(ParticleCloud, f"/multiscope/{o}/particles", CLOUD_QOS) for o in OBJECTS
+        }
+        self.pub_pose = {
+            o: self.create_lifecycle_publisher(PoseWithCovarianceStamped, f"/multiscope/{o}/pose", POSE_QOS)
+            for o in OBJECTS
+        }
+        self.pub_contacts = {
+            o: self.create_lifecycle_publisher(ContactParticles, f"/multiscope/{o}/contacts", CLOUD_QOS)
+            for o in OBJECTS
+        }
+        self.pub_markers = self.create_lifecycle_publisher(MarkerArray, "/multiscope/markers", EVENT_QOS)
+        self.pub_status = self.create_lifecycle_publisher(EstimatorStatus, "/multiscope/status", EVENT_QOS)
+        self.pub_poke = self.create_lifecycle_publisher(PokeEvent, "/multiscope/poke", EVENT_QOS)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self.create_timer(1.0, self._publish_status)
+        self.state_code = EstimatorStatus.STATE_WAITING
+        return super().on_configure(state)
+
+    @staticmethod
+    def _panda_urdf(arm: str) -> str:
+        from panda_sim_bridge.core.urdf import prefixed_urdf  # noqa: PLC0415  (only for the default URDF)
+
+        return prefixed_urdf(arm)
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Subscribe to both arms' joint states and wrenches."""
+        for i, a in enumerate(self.arms):
+            js_topic = self._param("joint_state_topic").format(arm=a)
+            w_topic = self._param("wrench_topic").format(arm=a)
+            self._subs.append(
+                self.create_subscription(JointState, js_topic, self._js_cb(i, f"{a}/joint_states"), INPUT_QOS)
+            )
+            self._subs.append(self.create_subscription(WrenchStamped, w_topic, self._w_cb(i, f"{a}/wrench"), INPUT_QOS))
+        return super().on_activate(state)
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Unsubscribe (outputs stop with the lifecycle publishers)."""
+        for s in self._subs:
+            self.destroy_subscription(s)
+        self._subs.clear()
+        return super().on_deactivate(state)
+
+    # ------------------------------------------------------------------------------------------ inputs
+    def _count(self, key: str, reason: str | None = None, detail: str = "") -> None:
+        if reason is None:
+            self.received[key] = self.received.get(key, 0) + 1
+            return
+        self.rejected_inputs[key] = self.rejected_inputs.get(key, 0) + 1
+        self.reasons[reason] = self.reasons.get(reason, 0) + 1
+        if reason not in self._warned:  # log once per kind; the counters carry the rest
+            self._warned.add(reason)
+            self.get_logger().warning(f"rejecting {key}: {detail} (further '{reason}' rejections only counted)")
+
+    def _js_cb(self, arm: int, key: str) -> Any:
+        def cb(msg: JointState) -> None:
+            self._count(key)
+            try:
+                q = joint_positions(msg, self.joint_names[arm])
+            except InputRejectedError as rej:
+                self._count(key, rej.reason, str(rej))
+                return
+            assert self.pipeline is not None
+            self._handle(self.pipeline.feed_joint_state(arm, stamp_ns(msg), q))
+
+        return cb
+
+    def _w_cb(self, arm: int, key: str) -> Any:
+        max_force = float(self._param("max_force"))
+
+        def cb(msg: WrenchStamped) -> None:
+            self._count(key)
+            try:
+                w = wrench_array(msg, self.frames[arm], max_force)
+            except InputRejectedError as rej:
+                self._count(key, rej.reason, str(rej))
+                return
+            assert self.pipeline is not None
+            self._handle(self.pipeline.feed_wrench(arm, stamp_ns(msg), w))
+
+        return cb
+
+    def _handle(self, pokes: list[DetectedPoke]) -> None:
+        for poke in pokes:
+            self._publish_poke(poke)
+            with self._lock:
+                self._pending.append(self._worker.submit(self._update, poke))
+
+    # ------------------------------------------------------------------------------------------ outputs
+    def _publish_poke(self, poke: DetectedPoke) -> None:
+        ev = PokeEvent()
+        ev.header.stamp = _time(poke.end_ns)
+        assert self.pipeline is not None
+        ev.index = len(self.pipeline.pokes) - 1
+        ev.start, ev.end = _time(poke.start_ns), _time(poke.end_ns)
+        ev.tool_frame_id, ev.probe_frame_id = self.frames
+        franka = -poke.poke.wrench_ee  # published in the drivers' (libfranka) sign
+        for wmsg, w in ((ev.tool_wrench, franka[0]), (ev.probe_wrench, franka[1])):
+            wmsg.force.x, wmsg.force.y, wmsg.force.z = (float(v) for v in w[:3])
+            wmsg.torque.x, wmsg.torque.y, wmsg.torque.z = (float(v) for v in w[3:])
+        ev.tool_wrench_covariance = [float(v) for v in poke.poke.wrench_cov[0].reshape(36)]
+        ev.probe_wrench_covariance = [float(v) for v in poke.poke.wrench_cov[1].reshape(36)]
+        self.pub_poke.publish(ev)
+
+    def _update(self, poke: DetectedPoke) -> None:
+        assert self.pipeline is not None
+        self.state_code = EstimatorStatus.STATE_UPDATING
+        t0 = time.perf_counter()
+        try:
+            result = self.pipeline.update(poke)
+        except Exception as err:  # a failed update must not kill the node; it is reported and counted
+            self._count("update", "update_failed", str(err))
+            self.state_code = EstimatorStatus.STATE_ERROR
+            return
+        self.last_duration = time.perf_counter() - t0
+        self._publish_result(result)
+        self.state_code = EstimatorStatus.STATE_WAITING
+        self._publish_status()
+
+    def _publish_result(self, res: ActionResult) -> None:
+        stamp = _time(res.stamp_ns)
+        markers = MarkerArray()
+        for k, (obj, est) in enumerate((("tool", res.tool), ("probe", res.probe))):
+            frame = self.frames[k]
+            cloud = ParticleCloud()
+            cloud.header.stamp, cloud.header.frame_id, cloud.object_id = stamp, frame, obj
+            for pose, w in zip(est.poses, est.weights, strict=True):
+                p = Particle()
+                se2_pose(p.pose, pose)
+                p.weight = float(w)
+                cloud.particles.append(p)
+            self.pub_cloud[obj].publish(cloud)
+            pwc = PoseWithCovarianceStamped()
+            pwc.header.stamp, pwc.header.frame_id = stamp, frame
+            se2_pose(pwc.pose.pose, est.mean)
+            pwc.pose.covariance = pose_covariance(est.covariance)
+            self.pub_pose[obj].publish(pwc)
+            contacts = ContactParticles()
+            contacts.header.stamp, contacts.header.frame_id, contacts.object_id = stamp, frame, obj
+            contacts.points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.points_ee]
+            contacts.forces = [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.forces_ee]
+            contacts.weights = [float(w) for w in est.contacts.weights]
+            self.pub_contacts[obj].publish(contacts)
+            m = Marker()
+            m.header.stamp, m.header.frame_id, m.ns, m.id = stamp, frame, obj, k
+            m.type, m.action = Marker.MESH_RESOURCE, Marker.ADD
+            m.mesh_resource = f"file://{self._mesh_file(k)}"
+            se2_pose(m.pose, est.mean)
+            m.scale.x = m.scale.y = m.scale.z = 1.0
+            m.color.r, m.color.g, m.color.b, m.color.a = (0.9, 0.5, 0.1, 0.8) if k == 0 else (0.2, 0.4, 0.9, 0.8)
+            markers.markers.append(m)
+        self.pub_markers.publish(markers)
+
+    def _mesh_file(self, k: int) -> Path:
+        path = Path.home() / ".cache" / "multiscope" / f"marker-{self.models[k].name}.stl"
+        if not path.exists():
+            path.parent.mkdir(parents=True, exist_ok=True)
+            self.models[k].mesh.export(path)
+        return path
+
+    def _publish_status(self) -> None:
+        if self.pipeline is None:
+            return
+        st = EstimatorStatus()
+        st.header.stamp = self.get_clock().now().to_msg()
+        st.state = self.state_code
+        st.pokes_processed = len(self.pipeline.results)
+        st.last_update_duration_s = float(self.last_duration)
+        st.memory_dropped = [bool(r.memory_dropped) for r in self.pipeline.results]
+        keys = sorted(set(self.received) | set(self.rejected_inputs))
+        st.input_names = keys
+        st.received = [self.received.get(k, 0) for k in keys]
+        st.rejected = [self.rejected_inputs.get(k, 0) for k in keys]
+        reasons = {**self.reasons, **self.pipeline.rejected}
+        st.rejection_reasons = sorted(reasons)
+        st.rejection_counts = [reasons[r] for r in st.rejection_reasons]
+        try:
+            self.pub_status.publish(st)
+        except Exception as err:  # publishing while inactive is refused by lifecycle publishers
+            self.get_logger().debug(f"status not published: {err}")
+
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        with self._lock:
+            pending = list(self._pending)
+            self._pending.clear()
+        for f in pending:
+            f.result()
+        assert self.pipeline is not None
+        self.pipeline.reset()
+        response.success = True
+        response.message = "estimation reset"
+        return response
+
+    def wait_idle(self, timeout: float = 60.0) -> bool:
+        """Block until every submitted update has finished (for tests and shutdown)."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self._lock:
+                if all(f.done() for f in self._pending):
+                    return True
+            time.sleep(0.05)
+        return False
+
+    def destroy_node(self) -> None:
+        """Finish the running update, then destroy."""
+        self._worker.shutdown(wait=True)
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of ``ros2 run multiscope_estimator estimator_node`` (configures and activates itself)."""
+    from rclpy.experimental.events_executor import EventsExecutor  # noqa: PLC0415
+
+    rclpy.init(args=args)
+    node = EstimatorNode()
+    if node.trigger_configure() != TransitionCallbackReturn.SUCCESS:
+        node.destroy_node()
+        try_shutdown()
+        raise SystemExit(1)
+    node.trigger_activate()
+    executor = EventsExecutor()
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
