@@ -17,9 +17,10 @@ from typing import Any
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Point, PoseWithCovarianceStamped, Vector3, WrenchStamped
+from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.utilities import try_shutdown
+from rclpy.utilities import ok, try_shutdown
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -346,7 +347,10 @@ class EstimatorNode(LifecycleNode):
 
 
 def main(args: list[str] | None = None) -> None:
-    """Entry point of ``ros2 run multiscope_estimator estimator_node`` (configures and activates itself)."""
+    """Entry point of ``ros2 run multiscope_estimator estimator_node`` (configures and activates itself).
+
+    Exits 1 with a one-line error when configuration fails; SIGINT and SIGTERM end it cleanly.
+    """
     from rclpy.experimental.events_executor import EventsExecutor  # noqa: PLC0415
 
     rclpy.init(args=args)
@@ -359,8 +363,11 @@ def main(args: list[str] | None = None) -> None:
     executor = EventsExecutor()
     executor.add_node(node)
     try:
-        executor.spin()
-    except KeyboardInterrupt:
+        # spin_once in a loop rather than spin(): spin() of the 7.1.6 EventsExecutor neither returns when the
+        # signal handler shuts the context down nor stays idle (measured: a full core)
+        while ok(context=node.context):
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         node.destroy_node()

@@ -1,0 +1,24 @@
+# Parameters of the MultiSCOPE estimator node (ROS 2 parameter file format).
+# Load with: estimator_node --ros-args --params-file src/multiscope_bringup/config/estimator.yaml
+/multiscope_estimator:
+  ros__parameters:
+    tool_arm: panda_1                      # arm holding the tool (topic and frame prefix)
+    probe_arm: panda_2                     # arm holding the probe
+    joint_state_topic: "/{arm}/joint_states"
+    wrench_topic: "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
+    ee_frame: "{arm}_grasptarget"          # EE (stiffness) frame of each arm; the wrenches must be in it
+    tool_arm_urdf: ""                      # URDF path; empty: pybullet's Panda URDF prefixed with the arm name
+    probe_arm_urdf: ""
+    tool_arm_base: [0.0, 0.0, 0.0, 0.0]    # base x, y, z (m), yaw (rad) in the world
+    probe_arm_base: [1.0, 0.0, 0.0, 3.141592653589793]
+    tool: wrench                           # built-in name (wrench, hex_key, pawl, gear) or a mesh path
+    probe: probe
+    seed: 0
+    n_opp: 10                              # object pose particles per object
+    n_scope_steps: 30                      # SCOPE steps per poke
+    n_clp_min: 20                          # contact location particles per OPP (at least)
+    mu: 0.4                                # friction coefficient of the cone
+    pairing_tolerance_s: 0.005             # joint state / wrench pairing by stamp
+    onset_force: 0.6                       # N, zeroed force that starts a poke
+    release_force: 0.3                     # N, below which it ends
+    max_force: 200.0                       # N, wrenches above are rejected as spikes
