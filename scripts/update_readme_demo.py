@@ -20,13 +20,27 @@ def main() -> int:
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
 
     with tempfile.TemporaryDirectory() as tmp:
-        proc = subprocess.run([str(ROOT / "multiscope"), "demo", "--out", f"{tmp}/run"], capture_output=True,
-                              text=True, check=True, cwd=ROOT)
+        proc = subprocess.run(
+            [str(ROOT / "multiscope"), "demo", "--out", f"{tmp}/run"],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=ROOT,
+        )
     lines = [ln.replace(tmp, "runs") for ln in proc.stdout.splitlines() if not ln.startswith("argv[0]=")]
     prov = provenance()
-    block = "\n".join([START, f"Output of `./multiscope demo` at commit {prov['commit']} on {prov['machine']}, "
-                       f"{prov['date']} (regenerate with `python3 scripts/update_readme_demo.py`):", "", "```text",
-                       *lines, "```", END])
+    block = "\n".join(
+        [
+            START,
+            f"Output of `./multiscope demo` at commit {prov['commit']} on {prov['machine']}, "
+            f"{prov['date']} (regenerate with `python3 scripts/update_readme_demo.py`):",
+            "",
+            "```text",
+            *lines,
+            "```",
+            END,
+        ]
+    )
     readme = ROOT / "README.md"
     text = readme.read_text(encoding="utf-8")
     head, rest = text.split(START, 1)

@@ -19,7 +19,10 @@ VERBS: dict[str, tuple[str | None, str]] = {
     "sim": (None, "run the two-Panda pybullet simulator bridge"),
     "estimate": ("multiscope_bringup.verbs.estimate", "offline estimation from a recorded bag (no DDS)"),
     "replay": (None, "replay a recorded MCAP bag through the estimator"),
-    "calibrate": (None, "end-effector-to-end-effector ICP calibration of the second arm"),
+    "calibrate": (
+        "multiscope_bringup.verbs.calibrate",
+        "end-effector-to-end-effector ICP calibration of the second arm",
+    ),
     "report": (None, "summarise a run directory"),
     "benchmark": ("multiscope_bringup.verbs.benchmark", "speed and accuracy benchmarks"),
 }

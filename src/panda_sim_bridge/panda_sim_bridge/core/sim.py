@@ -23,12 +23,11 @@ from pybullet_utils import bullet_client
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.shapes import BUILTIN_OBJECTS, PROBE_TIP_OBJ
 from panda_sim_bridge.core.config import PokeTiming, SimConfig
+from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, solve_ik
 from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
 from panda_sim_bridge.core.urdf import PANDA_URDF
 
 Array = NDArray[np.float64]
-EE_LINK_INDEX = 11  # panda_grasptarget
-ARM_INDICES = list(range(7))
 FINGER_INDICES = [9, 10]
 MOVABLE = ARM_INDICES + FINGER_INDICES
 MOTOR_FORCES = [87.0] * 4 + [12.0] * 3
@@ -76,9 +75,6 @@ class PandaSim:
         c.setTimeStep(1.0 / config.physics_rate)
         self.arms = [self._load_arm(c, a.base_xyz, a.base_yaw) for a in config.arms]
         self._shadow_arm = self._load_arm(self._shadow, config.arms[1].base_xyz, config.arms[1].base_yaw)
-        limits = [c.getJointInfo(self.arms[1], j)[8:10] for j in ARM_INDICES]
-        self._lower = np.array([lo for lo, _ in limits])
-        self._upper = np.array([hi for _, hi in limits])
         self.meshes = [BUILTIN_OBJECTS[config.tool](), BUILTIN_OBJECTS[config.probe]()]
         self.in_hand = [np.array(config.tool_pose, dtype=np.float64), np.array(config.probe_pose, dtype=np.float64)]
         self._targets = [np.array(a.home, dtype=np.float64) for a in config.arms]
@@ -330,47 +326,8 @@ class PandaSim:
         return w_T_probe @ np.linalg.inv(se2_to_matrix(self.in_hand[1]))
 
     def solve_ik(self, w_T_ee: Array, seeds: int = 5) -> tuple[Array, float]:
-        """IK of the probe arm for an EE pose on a shadow robot (re-seeded; never resets the live arm).
-
-        Returns the 7 joint positions and the residual EE position error, m.
-        """
-        s, arm = self._shadow, self._shadow_arm
-        home = self.config.arms[1].home
-        for j, qh in zip(ARM_INDICES, home, strict=True):
-            s.resetJointState(arm, j, qh)
-        pos, orn = w_T_ee[:3, 3].tolist(), quat_from_matrix(w_T_ee[:3, :3])
-        q = np.array(home, dtype=np.float64)
-        # first a null-space solve that respects the joint limits (about 1 mm residual), then re-seeded plain solves
-        # from there, which converge locally to micrometres (SIM_FACTS.md Q3)
-        lower, upper = [*self._lower.tolist(), 0.0, 0.0], [*self._upper.tolist(), 0.04, 0.04]
-        ranges = [hi - lo for lo, hi in zip(lower, upper, strict=True)]
-        rest = [*home, 0.0, 0.0]
-        for k in range(seeds):
-            if k == 0:
-                sol = s.calculateInverseKinematics(
-                    arm,
-                    EE_LINK_INDEX,
-                    pos,
-                    orn,
-                    lowerLimits=lower,
-                    upperLimits=upper,
-                    jointRanges=ranges,
-                    restPoses=rest,
-                    maxNumIterations=200,
-                )
-            else:
-                sol = s.calculateInverseKinematics(
-                    arm, EE_LINK_INDEX, pos, orn, maxNumIterations=200, residualThreshold=1e-7
-                )
-            q = np.array(sol[:7], dtype=np.float64)
-            for j, qj in zip(ARM_INDICES, q, strict=True):
-                s.resetJointState(arm, j, qj)
-        st = s.getLinkState(arm, EE_LINK_INDEX, computeForwardKinematics=True)
-        err = float(np.linalg.norm(np.array(st[4]) - w_T_ee[:3, 3]))
-        rot_err = float(np.linalg.norm(pose_matrix(st[4], st[5])[:3, :3] - w_T_ee[:3, :3]))
-        if np.any(q < self._lower) or np.any(q > self._upper) or rot_err > 1e-3:
-            return q, float("inf")  # pybullet's IK ignores joint limits without null-space arguments
-        return q, err
+        """IK of the probe arm for an EE pose on the shadow robot (``core.ik``); joints (7,) and residual (m)."""
+        return solve_ik(self._shadow, self._shadow_arm, w_T_ee, self.config.arms[1].home, seeds)
 
     def tool_surface(self, n: int) -> tuple[Array, Array]:
         """``n`` random tool surface points and outward normals (object frame), sampled by the sim itself."""

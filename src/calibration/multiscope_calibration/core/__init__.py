@@ -1,0 +1,1 @@
+"""ROS-free calibration maths: EE-to-EE ICP alignment of two arms' base poses."""
