@@ -1,0 +1,54 @@
+"""Calibration benchmark: recovery of a known base error, noise-free and with encoder noise and link-length errors."""
+
+from __future__ import annotations
+
+import json
+import statistics
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from multiscope_calibration.core.session import calibrate
+from multiscope_estimator.bench.provenance import provenance
+from multiscope_estimator.core.kinematics import ArmKinematics
+from panda_sim_bridge.core.coupled import perturbed_urdf, simulate_coupled_motion
+from panda_sim_bridge.core.urdf import ee_frame, prefixed_urdf
+
+BASE_ERROR = (0.008, -0.006, 0.004, float(np.deg2rad(0.5)))
+
+
+def _trial(seed: int, encoder_noise: float, link_error: float) -> dict[str, float]:
+    rng = np.random.default_rng(seed)
+    motion = simulate_coupled_motion(60, BASE_ERROR, rng, encoder_noise)
+    urdf2 = perturbed_urdf(prefixed_urdf("panda_2"), link_error, rng) if link_error > 0 else prefixed_urdf("panda_2")
+    kin1 = ArmKinematics(prefixed_urdf("panda_1"), ee_frame("panda_1"), motion.world_T_base1)
+    kin2 = ArmKinematics(urdf2, ee_frame("panda_2"), motion.world_T_base2_nominal)
+    fit = calibrate(kin1, kin2, motion.q1, motion.q2, motion.ee1_T_ee2)
+    truth = motion.world_T_base2_true @ np.linalg.inv(motion.world_T_base2_nominal)
+    rot = fit.correction[:3, :3] @ truth[:3, :3].T
+    angle = float(np.degrees(np.arccos(np.clip((np.trace(rot) - 1) / 2, -1, 1))))
+    return {
+        "rms_before_mm": fit.rms_before_m * 1e3,
+        "rms_after_mm": fit.rms_after_m * 1e3,
+        "translation_error_mm": float(np.linalg.norm(fit.translation - truth[:3, 3]) * 1e3),
+        "rotation_error_deg": angle,
+    }
+
+
+def run_calibration_benchmark(out_dir: Path, trials: int = 5) -> dict[str, Any]:
+    """Run both cases over ``trials`` seeds; write ``out_dir/calibration.json``."""
+    cases = {"noise_free": (0.0, 0.0), "encoder_1e-4rad_links_0.5mm": (1e-4, 5e-4)}
+    result: dict[str, Any] = {
+        **provenance(),
+        "base_error": {"translation_m": list(BASE_ERROR[:3]), "yaw_rad": BASE_ERROR[3]},
+        "trials": trials,
+    }
+    for name, (noise, link) in cases.items():
+        rows = [_trial(s, noise, link) for s in range(trials)]
+        result[name] = {
+            k: {"median": statistics.median(r[k] for r in rows), "max": max(r[k] for r in rows)} for k in rows[0]
+        }
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "calibration.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    return result
