@@ -11,6 +11,7 @@ Per arm ``<arm>``: ``/<arm>/joint_states`` (sensor_msgs/JointState) and
 
 from __future__ import annotations
 
+import json
 import threading
 import time
 from collections import deque
@@ -30,7 +31,7 @@ from std_msgs.msg import String
 
 from multiscope_msgs.msg import PokeEvent
 from multiscope_msgs.srv import Poke
-from panda_sim_bridge.core.actions import ActionError, PokeAction, plan_action
+from panda_sim_bridge.core.actions import ActionError, plan_action, plan_named_action
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.urdf import ee_frame, joint_names, prefixed_urdf
@@ -69,6 +70,10 @@ class SimNode(Node):
         self.seed = int(p("seed", 0).value)
         self.initial_actions = int(p("actions", 5).value)
         self.shutdown_when_done = bool(p("shutdown_when_done", False).value)
+        # named actions: JSON {"name": [x, y, z, nx, ny, nz]} of tool points and outward normals (tool frame, m);
+        # "action_sequence" runs such names at start instead of ``actions`` seeded draws
+        self.named = self._parse_named(str(p("named_actions", "{}").value))
+        sequence = [str(s) for s in p("action_sequence", [""]).value if s]
         rng = np.random.default_rng(self.seed)
         self.plan_rng = np.random.default_rng(int(rng.integers(2**31)))
         self.sim = PandaSim(config, np.random.default_rng(int(rng.integers(2**31))))
@@ -92,7 +97,14 @@ class SimNode(Node):
             gt_pose[:3, 3] = [x, 0.0, z]
             gt.publish(self._pose_stamped(0, self.frames[i], gt_pose))
             self._latched += [desc, base, gt]
-        self.requests: deque[int] = deque([self.initial_actions] if self.initial_actions > 0 else [])
+        unknown = [s for s in sequence if s not in self.named]
+        if unknown:
+            raise ValueError(f"action_sequence names unknown actions: {unknown}")
+        self.requests: deque[int | list[str]] = deque()
+        if sequence:
+            self.requests.append(sequence)
+        elif self.initial_actions > 0:
+            self.requests.append(self.initial_actions)
         self._previous_normals: list[Any] = []
         self.create_service(Poke, "~/poke", self._on_poke)
         self.done = threading.Event()
@@ -117,10 +129,26 @@ class SimNode(Node):
         )
         return msg
 
+    @staticmethod
+    def _parse_named(text: str) -> dict[str, list[float]]:
+        try:
+            named = json.loads(text)
+        except json.JSONDecodeError as err:
+            raise ValueError(f"named_actions is not JSON: {err}") from err
+        if not isinstance(named, dict) or not all(
+            isinstance(v, list) and len(v) == 6 and all(isinstance(x, int | float) for x in v) for v in named.values()
+        ):
+            raise ValueError("named_actions must map names to [x, y, z, nx, ny, nz]")
+        return {str(k): [float(x) for x in v] for k, v in named.items()}
+
     def _on_poke(self, request: Poke.Request, response: Poke.Response) -> Poke.Response:
         if request.action_names:
-            response.success = False
-            response.message = "named actions are not supported by this simulator; give a count"
+            unknown = [n for n in request.action_names if n not in self.named]
+            response.success = not unknown
+            response.message = f"unknown action(s): {unknown}" if unknown else f"queued {list(request.action_names)}"
+            if not unknown:
+                self.requests.append(list(request.action_names))
+            response.actions_done = len(self.sim.pokes)
             return response
         if request.count < 1:
             response.success = False
@@ -178,10 +206,14 @@ class SimNode(Node):
             paced_step()
         while not self._stop.is_set():
             if self.requests:
-                count = self.requests.popleft()
-                for _ in range(count):
+                request = self.requests.popleft()
+                for item in range(request) if isinstance(request, int) else request:
                     try:
-                        action: PokeAction = plan_action(self.sim, self.plan_rng, self._previous_normals)
+                        if isinstance(item, str):
+                            v = self.named[item]
+                            action = plan_named_action(self.sim, np.array(v[:3]), np.array(v[3:]))
+                        else:
+                            action = plan_action(self.sim, self.plan_rng, self._previous_normals)
                     except ActionError as err:
                         self.get_logger().error(f"poke skipped: {err}")
                         continue

@@ -96,3 +96,20 @@ def test_seeded_run_is_reproducible() -> None:
 def test_rates_are_checked() -> None:
     with pytest.raises(ValueError, match="not a divisor"):
         SimConfig(physics_rate=1000, control_rate=300)
+
+
+def test_named_action_pokes_the_given_point() -> None:
+    from panda_sim_bridge.core.actions import ActionError, plan_named_action  # noqa: PLC0415
+
+    sim = PandaSim(SimConfig(), np.random.default_rng(5))
+    sim.settle(0.3)
+    # on the head's arc, 37 deg from the tool axis towards the probe arm
+    normal = np.array([0.6, 0.0, 0.8])
+    point = np.array([0.0, 0.0, 0.075]) + 0.015 * normal
+    action = plan_named_action(sim, point, normal)
+    run_pokes(sim, [action])
+    w_T_tool = sim.object_pose(0)
+    np.testing.assert_allclose(sim.pokes[0].point_w, w_T_tool[:3, :3] @ point + w_T_tool[:3, 3], atol=1e-9)
+    with pytest.raises(ActionError, match="unreachable"):
+        plan_named_action(sim, np.array([-0.007, 0.0, 0.04]), np.array([-1.0, 0.0, 0.0]))  # faces away from the probe
+    sim.close()

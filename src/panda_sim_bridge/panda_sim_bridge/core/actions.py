@@ -40,7 +40,7 @@ def plan_action(
     min_z: float = 0.01,
     max_normal_y: float = 0.3,
     max_ik_error: float = 1e-3,
-    max_tries: int = 40,
+    max_tries: int = 200,
 ) -> PokeAction:
     """Sample tool points until one is reachable; raises ``ActionError`` after ``max_tries`` IK attempts.
 
@@ -70,6 +70,19 @@ def plan_action(
             if tries >= max_tries:
                 raise ActionError(f"no reachable poke within {max_tries} IK attempts (best residual {err:.4f} m)")
     raise ActionError("no reachable poke among the candidate points")
+
+
+def plan_named_action(sim: PandaSim, point_obj: Array, normal_out_obj: Array, max_ik_error: float = 1e-3) -> PokeAction:
+    """Plan a poke at a given tool point and outward normal (object frame); raises ``ActionError`` if unreachable."""
+    normal = np.asarray(normal_out_obj, dtype=np.float64)
+    normal = normal / np.linalg.norm(normal)
+    best = np.inf
+    for roll in (0.0, np.pi / 2, -np.pi / 2, np.pi):
+        q, err = sim.solve_ik(sim.probe_target(np.asarray(point_obj, dtype=np.float64), normal, roll))
+        if err <= max_ik_error:
+            return PokeAction(np.asarray(point_obj, dtype=np.float64), normal, q, err)
+        best = min(best, err)
+    raise ActionError(f"named poke at {np.round(point_obj, 4).tolist()} unreachable (best residual {best:.4f} m)")
 
 
 def plan_actions(sim: PandaSim, n: int, rng: np.random.Generator) -> list[PokeAction]:
