@@ -23,5 +23,10 @@ setup(
     description="Parameter files and the multiscope command-line front end of MultiSCOPE-ROS.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": ["multiscope = multiscope_bringup.cli:main"]},
+    entry_points={
+        "console_scripts": [
+            "multiscope = multiscope_bringup.cli:main",
+            "recorder_node = multiscope_bringup.ros.recorder_node:main",
+        ]
+    },
 )

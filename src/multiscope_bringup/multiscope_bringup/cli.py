@@ -24,6 +24,7 @@ VERBS: dict[str, tuple[str | None, str]] = {
         "end-effector-to-end-effector ICP calibration of the second arm",
     ),
     "report": (None, "summarise a run directory"),
+    "recover": ("multiscope_bringup.verbs.recover", "repair the bag of a killed recorder into a new bag"),
     "benchmark": ("multiscope_bringup.verbs.benchmark", "speed and accuracy benchmarks"),
 }
 

@@ -1,0 +1,1 @@
+"""rclpy nodes of the bringup package (recorder)."""

@@ -1,0 +1,149 @@
+"""``recorder_node``: record topics to a rosbag2 directory (MCAP, metadata.yaml version 9) through rosbags.
+
+Raw serialized subscriptions (no re-serialisation), one per topic, with a QoS compatible with every publisher (best
+effort if any publisher is, transient local if all are) and KEEP_LAST 100; each topic's offered QoS is recorded.
+Topics are discovered every ``discovery_period_s`` (all of them, or those in ``topics``). The pending chunk is
+closed and flushed to disk every ``flush_period_s``, so a killed recorder loses at most that much: recover such a
+bag with ``./multiscope recover BAG OUT``. SIGINT and SIGTERM finalise the bag (summary and metadata.yaml).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.utilities import ok, try_shutdown
+from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+from multiscope_bringup.bag import typestore
+
+_ZERO = QosTime(0, 0)
+
+
+def _offered(info: Any) -> Qos:
+    q = info.qos_profile
+    return Qos(
+        QosHistory.KEEP_LAST if q.history == HistoryPolicy.KEEP_LAST else QosHistory.KEEP_ALL,
+        int(q.depth),
+        QosReliability.BEST_EFFORT if q.reliability == ReliabilityPolicy.BEST_EFFORT else QosReliability.RELIABLE,
+        QosDurability.TRANSIENT_LOCAL if q.durability == DurabilityPolicy.TRANSIENT_LOCAL else QosDurability.VOLATILE,
+        _ZERO,
+        _ZERO,
+        QosLiveliness.AUTOMATIC,
+        _ZERO,
+        False,
+    )
+
+
+class RecorderNode(Node):
+    """Raw-subscription recorder (see the module docstring)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("recorder", **kwargs)
+        output = str(self.declare_parameter("output", "").value)
+        self.wanted = [t for t in self.declare_parameter("topics", [""]).value if t]
+        discovery = float(self.declare_parameter("discovery_period_s", 0.5).value)
+        self.flush_period = float(self.declare_parameter("flush_period_s", 1.0).value)
+        if not output:
+            raise ValueError("parameter 'output' (the new bag directory) is required")
+        if Path(output).exists():
+            raise ValueError(f"output {output} exists (refusing to overwrite)")
+        self.store = typestore()
+        self.writer = Writer(Path(output), version=9, storage_plugin=StoragePlugin.MCAP)
+        self.writer.open()
+        self.connections: dict[str, Any] = {}
+        self.subs: list[Any] = []
+        self.counts: dict[str, int] = {}
+        self.skipped: set[str] = set()
+        self._last_flush = time.monotonic()
+        self.create_timer(discovery, self._discover)
+        self.create_timer(min(self.flush_period, 0.5), self._maybe_flush)
+        self._discover()
+
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.connections or topic in self.skipped or (self.wanted and topic not in self.wanted):
+                continue
+            msgtype = types[0]
+            if msgtype not in self.store.types:
+                self.skipped.add(topic)
+                self.get_logger().warning(f"not recording {topic}: type {msgtype} unknown to the typestore")
+                continue
+            pubs = self.get_publishers_info_by_topic(topic)
+            if not pubs:
+                continue
+            offered = [_offered(p) for p in pubs]
+            best_effort = any(p.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for p in pubs)
+            latched = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
+            qos = QoSProfile(
+                depth=100,
+                reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
+                durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
+            )
+            self.connections[topic] = self.writer.add_connection(
+                topic, msgtype, typestore=self.store, offered_qos_profiles=offered
+            )
+            module, _, name = msgtype.rpartition("/")
+            pkg = module.split("/")[0]
+            cls = getattr(__import__(f"{pkg}.msg", fromlist=[name]), name)
+            self.subs.append(self.create_subscription(cls, topic, self._writer_cb(topic), qos, raw=True))
+            self.counts[topic] = 0
+
+    def _writer_cb(self, topic: str) -> Any:
+        conn = self.connections[topic]
+
+        def cb(data: bytes) -> None:
+            self.writer.write(conn, time.time_ns(), data)  # log time = receive time
+            self.counts[topic] += 1
+
+        return cb
+
+    def _maybe_flush(self) -> None:
+        if time.monotonic() - self._last_flush < self.flush_period:
+            return
+        storage: Any = self.writer.storage  # rosbags' McapWriter: close_chunk() is public, chunk/bio are not typed
+        if storage is not None and hasattr(storage, "close_chunk") and any(storage.chunk.msgs.values()):
+            storage.close_chunk()  # rosbags starts a new chunk itself on the next write
+            storage.bio.flush()
+        self._last_flush = time.monotonic()
+
+    def close(self) -> None:
+        """Finalise the bag (summary, metadata.yaml)."""
+        self.writer.close()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of ``ros2 run multiscope_bringup recorder_node``; exits 2 with one line on bad parameters."""
+    import sys  # noqa: PLC0415
+
+    from rclpy.experimental.events_executor import EventsExecutor  # noqa: PLC0415
+
+    rclpy.init(args=args)
+    try:
+        node = RecorderNode()
+    except ValueError as err:
+        print(f"recorder_node: error: {err}", file=sys.stderr)
+        try_shutdown()
+        raise SystemExit(2) from None
+    executor = EventsExecutor()
+    executor.add_node(node)
+    try:
+        while ok(context=node.context):
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.close()
+        node.destroy_node()
+        try_shutdown()
+        print(f"recorder_node: {sum(node.counts.values())} messages on {len(node.counts)} topics", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
