@@ -32,7 +32,7 @@ def test_sim_demo_records_a_bag(tmp_path: Path, capsys: pytest.CaptureFixture[st
     from rosbags.highlevel import AnyReader  # noqa: PLC0415
 
     out = tmp_path / "run"
-    assert cli.main(["demo", "--actions", "2", "--out", str(out)]) == 0
+    assert cli.main(["demo", "--in-process", "--actions", "2", "--out", str(out)]) == 0
     data = json.loads((out / "result.json").read_text())
     assert len(data["actions"]) == 2  # both pokes detected from the wrench streams
     with AnyReader([out / "bag"]) as reader:
@@ -47,7 +47,7 @@ def test_sim_demo_records_a_bag(tmp_path: Path, capsys: pytest.CaptureFixture[st
 
 def test_offline_estimate_of_the_demo_bag_is_bit_identical(tmp_path: Path) -> None:
     out = tmp_path / "run"
-    assert cli.main(["demo", "--actions", "2", "--seed", "3", "--out", str(out)]) == 0
+    assert cli.main(["demo", "--in-process", "--actions", "2", "--seed", "3", "--out", str(out)]) == 0
     demo = json.loads((out / "result.json").read_text())
     assert cli.main(["estimate", str(out / "bag"), "--seed", "3", "--out", str(tmp_path / "est")]) == 0
     est = json.loads((tmp_path / "est" / "results.json").read_text())
@@ -64,3 +64,13 @@ def test_estimate_bad_bag_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixt
     err = capsys.readouterr().err
     assert err.count("\n") == 2
     assert "Traceback" not in err
+
+
+@pytest.mark.ros
+def test_live_demo_over_dds_equals_offline(tmp_path: Path) -> None:
+    out = tmp_path / "live"
+    assert cli.main(["demo", "--actions", "1", "--out", str(out)]) == 0
+    results = json.loads((out / "results.json").read_text())
+    assert results["live_equals_offline"] is True
+    assert len(results["actions"]) == 1
+    assert results["tool"]["error"]["trans_m"] < 0.05

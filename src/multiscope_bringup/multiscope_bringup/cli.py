@@ -16,7 +16,7 @@ from typing import NoReturn
 # verb -> (module, one-line help). A module of None marks a verb whose issue has not landed yet.
 VERBS: dict[str, tuple[str | None, str]] = {
     "demo": ("multiscope_bringup.verbs.demo", "run the main job on the embedded simulated default"),
-    "sim": (None, "run the two-Panda pybullet simulator bridge"),
+    "sim": ("multiscope_bringup.verbs.sim", "the live system over DDS: simulator, estimator and recorder nodes"),
     "estimate": ("multiscope_bringup.verbs.estimate", "offline estimation from a recorded bag (no DDS)"),
     "replay": (None, "replay a recorded MCAP bag through the estimator"),
     "calibrate": (

@@ -7,6 +7,7 @@ seed the estimates are bit-identical to a live run that received every message.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,10 +19,9 @@ from rosbags.highlevel import AnyReader
 from scipy.spatial.transform import Rotation
 
 from multiscope_bringup.bag import typestore
-from multiscope_estimator.core.kinematics import ArmKinematics
 from multiscope_estimator.core.multiscope import ActionResult
-from multiscope_estimator.core.objects import load_object
-from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
+from multiscope_estimator.core.pipeline import PipelineConfig
+from multiscope_estimator.core.spec import EstimatorSpec
 
 Array = NDArray[np.float64]
 WRENCH_TOPIC = "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
@@ -79,19 +79,35 @@ def estimate_bag(
         raise BagError(f"cannot read bag {bag}: {err}") from err
     try:
         by_topic = {c.topic: c for c in reader.connections}
-        needed = [f"/{a}/{s}" for a in arms for s in ("joint_states", "robot_description", "base_pose")]
-        needed += [WRENCH_TOPIC.format(arm=a) for a in arms]
+        if "/multiscope/config" in by_topic:
+            # the estimator's own spec of the recorded run: the identical pipeline
+            spec = EstimatorSpec.from_json(_first(reader, by_topic["/multiscope/config"]).data)
+            if config is not None:
+                spec = dataclasses.replace(spec, seed=config.seed)
+            arms = spec.arms
+        else:
+            spec = None
+        needed = [f"/{a}/joint_states" for a in arms] + [WRENCH_TOPIC.format(arm=a) for a in arms]
+        if spec is None:
+            needed += [f"/{a}/{s}" for a in arms for s in ("robot_description", "base_pose")]
         missing = [t for t in needed if t not in by_topic]
         if missing:
             raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
-        latched = {t: _first(reader, by_topic[t]) for t in needed if t.endswith(("robot_description", "base_pose"))}
-        kin = tuple(
-            ArmKinematics(
-                latched[f"/{a}/robot_description"].data, f"{a}_grasptarget", _pose_matrix(latched[f"/{a}/base_pose"])
+        if spec is None:
+            latched = {t: _first(reader, by_topic[t]) for t in needed if t.endswith(("robot_description", "base_pose"))}
+            spec = EstimatorSpec(
+                arms=arms,
+                frames=(f"{arms[0]}_grasptarget", f"{arms[1]}_grasptarget"),
+                urdfs=(latched[f"/{arms[0]}/robot_description"].data, latched[f"/{arms[1]}/robot_description"].data),
+                bases=tuple(
+                    tuple(float(v) for v in _pose_matrix(latched[f"/{a}/base_pose"]).reshape(16)) for a in arms
+                ),  # type: ignore[arg-type]
+                tool=tool,
+                probe=probe,
+                seed=cfg.seed,
             )
-            for a in arms
-        )
-        pipeline = EstimationPipeline(load_object(tool), load_object(probe), (kin[0], kin[1]), cfg)
+        pipeline = spec.build()
+        kin = pipeline.kinematics
         names = [kin[i].joint_names for i in range(2)]
         streams = {f"/{a}/joint_states": ("js", i) for i, a in enumerate(arms)}
         streams.update({WRENCH_TOPIC.format(arm=a): ("w", i) for i, a in enumerate(arms)})

@@ -70,6 +70,7 @@ class SimNode(Node):
         self.seed = int(p("seed", 0).value)
         self.initial_actions = int(p("actions", 5).value)
         self.shutdown_when_done = bool(p("shutdown_when_done", False).value)
+        self.start_delay = float(p("start_delay_s", 0.0).value)  # let recorders discover the topics first
         # named actions: JSON {"name": [x, y, z, nx, ny, nz]} of tool points and outward normals (tool frame, m);
         # "action_sequence" runs such names at start instead of ``actions`` seeded draws
         self.named = self._parse_named(str(p("named_actions", "{}").value))
@@ -200,6 +201,9 @@ class SimNode(Node):
                 else:
                     next_wall = time.monotonic()
 
+        if self._stop.wait(self.start_delay):
+            return
+        next_wall = time.monotonic()
         for _ in range(round(0.5 * self.sim.config.control_rate)):  # settle the arms
             if self._stop.is_set():
                 return

@@ -2,10 +2,12 @@
 
 Two simulated Pandas (pybullet) hold the wrench and the probe at the paper's ground truth [0, 0, 0]_EE and poke
 them together; the estimator sees only joint states and libfranka-convention wrenches (weight, bias and noise
-included), detects each poke, zeroes it on the static window, and runs MultiSCOPE after every poke. Errors against
-the ground truth are printed per poke; every topic is written to ``<run>/bag`` (rosbag2 layout, MCAP storage) and the
-summary to ``<run>/result.json``. ``--analytic`` replaces the physics with the statics model of
-``multiscope_estimator.core.synthetic``.
+included), detects each poke, zeroes it on the static window, and runs MultiSCOPE after every poke.
+
+By default this is the live system over DDS (``multiscope sim`` with its defaults: sim_node, estimator_node and
+recorder_node as processes). ``--in-process`` runs the same pipeline in one process without DDS (deterministic,
+used by the tests and the bag fixtures; writes ``<run>/bag`` and ``<run>/result.json``); ``--analytic`` replaces
+the physics with the statics model of ``multiscope_estimator.core.synthetic``.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tool-pose", type=_pose, default=(0.0, 0.0, 0.0), help="true tool in-hand X,Z,THETA")
     parser.add_argument("--probe-pose", type=_pose, default=(0.0, 0.0, 0.0), help="true probe in-hand X,Z,THETA")
     parser.add_argument("--analytic", action="store_true", help="analytic statics instead of the pybullet sim")
+    parser.add_argument("--in-process", action="store_true", help="one process, no DDS (deterministic)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default: runs/demo-<time>)")
 
 
@@ -45,6 +48,8 @@ def _fail(msg: str) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Run the demo and write ``result.json`` (and the bag) into the run directory."""
+    import numpy as np  # noqa: PLC0415
+
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
     from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
     from multiscope_estimator.core.shapes import BUILTIN_OBJECTS  # noqa: PLC0415
@@ -53,6 +58,22 @@ def run(args: argparse.Namespace) -> int:
         return _fail("--actions must be >= 1")
     if args.tool not in BUILTIN_OBJECTS or args.tool == "probe":
         return _fail(f"unknown tool {args.tool!r} (built-in tools: wrench, hex_key, pawl, gear)")
+    if not (args.in_process or args.analytic):
+        from multiscope_bringup.verbs import sim  # noqa: PLC0415
+
+        if args.probe_pose != (0.0, 0.0, 0.0):
+            return _fail("--probe-pose needs --in-process (the live demo keeps the probe at [0, 0, 0])")
+        x, z, th = args.tool_pose
+        sim_args = argparse.Namespace(
+            tool=args.tool,
+            actions=args.actions,
+            seed=args.seed,
+            noise=args.noise,
+            gt_offset=(x, z, float(np.degrees(th))),
+            rate=2.0,
+            out=args.out,
+        )
+        return int(sim.run(sim_args))
     out: Path = args.out or Path("runs") / time.strftime("demo-%Y%m%d-%H%M%S")
     if out.exists():
         return _fail(f"output directory {out} exists (refusing to overwrite)")

@@ -23,16 +23,15 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.utilities import ok, try_shutdown
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import Marker, MarkerArray
 
-from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.errors import EstimatorError
-from multiscope_estimator.core.kinematics import ArmKinematics
 from multiscope_estimator.core.multiscope import ActionResult
-from multiscope_estimator.core.objects import load_object
-from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
-from multiscope_estimator.core.poke_detector import DetectedPoke, DetectorConfig
+from multiscope_estimator.core.pipeline import EstimationPipeline
+from multiscope_estimator.core.poke_detector import DetectedPoke
+from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
     InputRejectedError,
     joint_positions,
@@ -108,32 +107,35 @@ class EstimatorNode(LifecycleNode):
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Load models and kinematics, build the pipeline, create publishers."""
         try:
-            self.arms = (self._param("tool_arm"), self._param("probe_arm"))
-            self.frames = tuple(self._param("ee_frame").format(arm=a) for a in self.arms)
-            kin = []
-            for i, a in enumerate(self.arms):
+            arms = (str(self._param("tool_arm")), str(self._param("probe_arm")))
+            urdfs = []
+            for i, a in enumerate(arms):
                 path = self._param(("tool_arm_urdf", "probe_arm_urdf")[i])
-                urdf = Path(path).read_text(encoding="utf-8") if path else self._panda_urdf(a)
-                kin.append(
-                    ArmKinematics(
-                        urdf, self.frames[i], _base_matrix(self._param(("tool_arm_base", "probe_arm_base")[i]))
-                    )
-                )
-            cfg = PipelineConfig(
+                urdfs.append(Path(path).read_text(encoding="utf-8") if path else self._panda_urdf(a))
+            bases = [
+                tuple(float(v) for v in _base_matrix(self._param(f"{r}_arm_base")).reshape(16))
+                for r in ("tool", "probe")
+            ]
+            self.spec = EstimatorSpec(
+                arms=arms,
+                frames=(self._param("ee_frame").format(arm=arms[0]), self._param("ee_frame").format(arm=arms[1])),
+                urdfs=(urdfs[0], urdfs[1]),
+                bases=(bases[0], bases[1]),
+                tool=str(self._param("tool")),
+                probe=str(self._param("probe")),
+                seed=int(self._param("seed")),
+                n_opp=int(self._param("n_opp")),
+                n_scope_steps=int(self._param("n_scope_steps")),
+                n_clp_min=int(self._param("n_clp_min")),
+                mu=float(self._param("mu")),
                 pairing_tolerance_ns=int(self._param("pairing_tolerance_s") * 1e9),
-                detector=DetectorConfig(
-                    onset_force=self._param("onset_force"), release_force=self._param("release_force")
-                ),
-                filter=MultiScopeConfig(
-                    n_opp=self._param("n_opp"),
-                    n_scope_steps=self._param("n_scope_steps"),
-                    n_clp_min=self._param("n_clp_min"),
-                ),
-                seed=self._param("seed"),
+                onset_force=float(self._param("onset_force")),
+                release_force=float(self._param("release_force")),
             )
-            self.models = (load_object(self._param("tool")), load_object(self._param("probe")))
-            self.pipeline = EstimationPipeline(self.models[0], self.models[1], (kin[0], kin[1]), cfg)
-            self.joint_names = [k.joint_names for k in kin]
+            self.arms, self.frames = self.spec.arms, self.spec.frames
+            self.pipeline = self.spec.build()
+            self.models = self.pipeline.models
+            self.joint_names = [k.joint_names for k in self.pipeline.kinematics]
         except (EstimatorError, OSError, ValueError, TypeError) as err:
             self.get_logger().error(f"configure failed: {err}")
             return TransitionCallbackReturn.FAILURE
@@ -151,6 +153,9 @@ class EstimatorNode(LifecycleNode):
         self.pub_markers = self.create_lifecycle_publisher(MarkerArray, "/multiscope/markers", EVENT_QOS)
         self.pub_status = self.create_lifecycle_publisher(EstimatorStatus, "/multiscope/status", EVENT_QOS)
         self.pub_poke = self.create_lifecycle_publisher(PokeEvent, "/multiscope/poke", EVENT_QOS)
+        # the spec of this run, latched, so that a recording of it can be estimated offline bit for bit
+        self.pub_config = self.create_publisher(String, "/multiscope/config", POSE_QOS)
+        self.pub_config.publish(String(data=self.spec.to_json()))
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_timer(1.0, self._publish_status)
         self.state_code = EstimatorStatus.STATE_WAITING

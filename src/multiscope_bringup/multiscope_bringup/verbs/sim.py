@@ -1,0 +1,174 @@
+"""``multiscope sim``: the live system over DDS: sim_node, estimator_node and recorder_node as separate processes.
+
+Progress per poke is printed from the estimator's published poses (error against the simulator's ground truth).
+When the simulator has finished, the estimator and the recorder are stopped with SIGINT, the bag is estimated
+offline through the same pipeline, and ``results.json`` records both; the offline result equals the live one
+whenever the node received every message.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[4]
+
+
+def _triple(text: str) -> tuple[float, float, float]:
+    try:
+        x, z, th = (float(v) for v in text.split(","))
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(f"expected X,Z,THETA_DEG, got {text!r}") from err
+    return x, z, th
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Register the sim verb's arguments."""
+    parser.add_argument("--tool", default="wrench", help="built-in tool (wrench, hex_key, pawl, gear)")
+    parser.add_argument("--actions", type=int, default=5, help="pokes (default 5)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the simulator and the estimator")
+    parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent")
+    parser.add_argument(
+        "--gt-offset", type=_triple, default=(0.0, 0.0, 0.0), help="true tool in-hand pose X,Z (m), THETA (deg)"
+    )
+    parser.add_argument("--rate", type=float, default=1.0, help="simulation speed, x real time (default 1)")
+    parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/sim-<time>)")
+
+
+def _start(exe: str, params: dict[str, Any], env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
+    cmd = [str(ROOT / "install" / exe), "--ros-args"]
+    for k, v in params.items():
+        cmd += ["-p", f"{k}:={json.dumps(v) if isinstance(v, list) else v}"]
+    return subprocess.Popen(cmd, env=env, stdout=log.open("wb"), stderr=subprocess.STDOUT)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the three nodes, print progress, write the run directory."""
+    import math  # noqa: PLC0415
+
+    if args.tool not in ("wrench", "hex_key", "pawl", "gear"):
+        print(f"multiscope sim: error: unknown tool {args.tool!r} (wrench, hex_key, pawl, gear)", file=sys.stderr)
+        return 2
+    if args.actions < 1 or args.rate <= 0:
+        print("multiscope sim: error: --actions must be >= 1 and --rate > 0", file=sys.stderr)
+        return 2
+    out: Path = args.out or Path("runs") / time.strftime("sim-%Y%m%d-%H%M%S")
+    if out.exists():
+        print(f"multiscope sim: error: output directory {out} exists", file=sys.stderr)
+        return 2
+    out.mkdir(parents=True)
+    import rclpy  # noqa: PLC0415
+    from domain_coordinator import domain_id  # noqa: PLC0415
+    from geometry_msgs.msg import PoseWithCovarianceStamped  # noqa: PLC0415
+    from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
+
+    gt = (args.gt_offset[0], args.gt_offset[1], math.radians(args.gt_offset[2]))
+    with domain_id() as did:
+        env = {**os.environ, "ROS_DOMAIN_ID": str(did)}
+        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        ctx = rclpy.context.Context()
+        rclpy.init(context=ctx, domain_id=int(did))
+        node = rclpy.create_node("multiscope_cli", context=ctx)
+        poses: dict[str, list[Any]] = {"tool": [], "probe": []}
+        latched = QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+        )
+        for obj, received in poses.items():
+            node.create_subscription(PoseWithCovarianceStamped, f"/multiscope/{obj}/pose", received.append, latched)
+        executor = SingleThreadedExecutor(context=ctx)
+        executor.add_node(node)
+        spin = threading.Thread(target=executor.spin, daemon=True)
+        spin.start()
+        procs = {
+            "recorder": _start(
+                "multiscope_bringup/lib/multiscope_bringup/recorder_node",
+                {"output": str(out / "bag")},
+                env,
+                out / "recorder.log",
+            ),
+            "estimator": _start(
+                "multiscope_estimator/lib/multiscope_estimator/estimator_node",
+                {"tool": args.tool, "seed": args.seed},
+                env,
+                out / "estimator.log",
+            ),
+        }
+        time.sleep(3.0)  # configure and discovery before the first sample
+        t0 = time.monotonic()
+        procs["sim"] = _start(
+            "panda_sim_bridge/lib/panda_sim_bridge/sim_node",
+            {
+                "tool": args.tool,
+                "actions": args.actions,
+                "seed": args.seed,
+                "noise_percent": float(args.noise),
+                "tool_pose": list(gt),
+                "real_time_factor": float(args.rate),
+                "shutdown_when_done": "true",
+            },
+            env,
+            out / "sim.log",
+        )
+        print(
+            f"MultiSCOPE over DDS (domain {did}): sim_node, estimator_node, recorder_node; tool={args.tool}, "
+            f"{args.actions} pokes, seed {args.seed}; logs in {out}"
+        )
+        shown = 0
+        try:
+            while procs["sim"].poll() is None or shown < args.actions:
+                if len(poses["tool"]) > shown and len(poses["probe"]) > shown:
+                    t, p = poses["tool"][shown].pose.pose, poses["probe"][shown].pose.pose
+                    t_err = math.hypot(t.position.x - gt[0], t.position.z - gt[1]) * 100
+                    p_err = math.hypot(p.position.x, p.position.z) * 100
+                    print(
+                        f"poke {shown}: t={time.monotonic() - t0:5.1f} s  tool error {t_err:.2f} cm  "
+                        f"probe error {p_err:.2f} cm",
+                        flush=True,
+                    )
+                    shown += 1
+                if procs["sim"].poll() is not None and time.monotonic() - t0 > 60 * args.actions / args.rate + 60:
+                    break
+                time.sleep(0.1)
+        finally:
+            for name in ("estimator", "recorder", "sim"):
+                if procs[name].poll() is None:
+                    procs[name].send_signal(signal.SIGINT)
+            for proc in procs.values():
+                try:
+                    proc.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+            executor.shutdown()
+            spin.join(timeout=5)
+            node.destroy_node()
+            ctx.try_shutdown()
+    if procs["sim"].returncode != 0:
+        print(f"multiscope sim: error: sim_node failed (see {out / 'sim.log'})", file=sys.stderr)
+        return 1
+    from multiscope_bringup.verbs.estimate import run as estimate  # noqa: PLC0415
+
+    est_args = argparse.Namespace(
+        bag=out / "bag", tool=args.tool, probe="probe", arms="panda_1,panda_2", seed=args.seed, out=out / "offline"
+    )
+    rc = estimate(est_args)
+    if rc == 0:
+        offline = json.loads((out / "offline" / "results.json").read_text())
+        live = [[p.pose.pose.position.x, p.pose.pose.position.z] for p in poses["tool"]]
+        same = len(live) == len(offline["actions"]) and all(
+            abs(a[0] - b["tool"][0]) < 1e-12 and abs(a[1] - b["tool"][1]) < 1e-12
+            for a, b in zip(live, offline["actions"], strict=False)
+        )
+        offline["live_equals_offline"] = same
+        (out / "results.json").write_text(json.dumps(offline, indent=2) + "\n", encoding="utf-8")
+        print(f"live estimates equal offline estimation of the bag: {same}")
+        print(f"run directory: {out}")
+    return rc

@@ -1,0 +1,79 @@
+"""``EstimatorSpec``: everything that defines an estimation run, as JSON, so a bag can carry it.
+
+The live node builds its pipeline from a spec and publishes the spec (``/multiscope/config``, transient local);
+offline estimation of a bag rebuilds the very same pipeline from it, so the same bag and seed give bit-identical
+estimates (base poses are stored as the exact matrices the node used, URDFs as text).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass
+
+import numpy as np
+
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
+from multiscope_estimator.core.poke_detector import DetectorConfig
+
+
+@dataclass(frozen=True)
+class EstimatorSpec:
+    """Arms, frames, URDF texts, world_T_base matrices (row-major 16), objects and filter settings."""
+
+    arms: tuple[str, str]
+    frames: tuple[str, str]
+    urdfs: tuple[str, str]
+    bases: tuple[tuple[float, ...], tuple[float, ...]]
+    tool: str = "wrench"
+    probe: str = "probe"
+    seed: int = 0
+    n_opp: int = 10
+    n_scope_steps: int = 30
+    n_clp_min: int = 20
+    mu: float = 0.4
+    pairing_tolerance_ns: int = 5_000_000
+    onset_force: float = 0.6
+    release_force: float = 0.3
+
+    def to_json(self) -> str:
+        """JSON text of the spec."""
+        return json.dumps(dataclasses.asdict(self))
+
+    @staticmethod
+    def from_json(text: str) -> EstimatorSpec:
+        """Parse ``to_json`` output; raises ``ValueError`` on malformed text."""
+        data = json.loads(text)
+        for key in ("arms", "frames", "urdfs"):
+            data[key] = tuple(data[key])
+        data["bases"] = tuple(tuple(float(v) for v in b) for b in data["bases"])
+        return EstimatorSpec(**data)
+
+    def pipeline_config(self) -> PipelineConfig:
+        """The pipeline settings of this spec."""
+        base = MultiScopeConfig()
+        return PipelineConfig(
+            pairing_tolerance_ns=self.pairing_tolerance_ns,
+            detector=DetectorConfig(onset_force=self.onset_force, release_force=self.release_force),
+            filter=dataclasses.replace(
+                base,
+                n_opp=self.n_opp,
+                n_scope_steps=self.n_scope_steps,
+                n_clp_min=self.n_clp_min,
+                cpf=dataclasses.replace(base.cpf, mu=self.mu),
+            ),
+            seed=self.seed,
+        )
+
+    def build(self) -> EstimationPipeline:
+        """Load models and kinematics and build the pipeline."""
+        kin = [
+            ArmKinematics(u, f, np.array(b, dtype=np.float64).reshape(4, 4))
+            for u, f, b in zip(self.urdfs, self.frames, self.bases, strict=True)
+        ]
+        return EstimationPipeline(
+            load_object(self.tool), load_object(self.probe), (kin[0], kin[1]), self.pipeline_config()
+        )
