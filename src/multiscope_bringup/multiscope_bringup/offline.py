@@ -22,9 +22,9 @@ from multiscope_bringup.bag import typestore
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import PipelineConfig
 from multiscope_estimator.core.spec import EstimatorSpec
+from panda_sim_bridge.core.urdf import WRENCH_TOPIC
 
 Array = NDArray[np.float64]
-WRENCH_TOPIC = "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
 
 
 class BagError(RuntimeError):

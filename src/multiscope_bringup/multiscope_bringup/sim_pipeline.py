@@ -26,10 +26,9 @@ from multiscope_estimator.core.se3 import wrap_angle
 from panda_sim_bridge.core.actions import plan_actions
 from panda_sim_bridge.core.config import SimConfig
 from panda_sim_bridge.core.sim import PandaSim
-from panda_sim_bridge.core.urdf import ee_frame, joint_names, prefixed_urdf
+from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
 
 Array = NDArray[np.float64]
-WRENCH_TOPIC = "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
 
 
 @dataclass(frozen=True)

@@ -14,14 +14,14 @@ from pathlib import Path
 from typing import Any
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.utilities import ok, try_shutdown
+from rclpy.utilities import try_shutdown
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from multiscope_bringup.bag import typestore
+from multiscope_estimator.node.spin import spin_until_shutdown
 
 _ZERO = QosTime(0, 0)
 
@@ -122,8 +122,6 @@ def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run multiscope_bringup recorder_node``; exits 2 with one line on bad parameters."""
     import sys  # noqa: PLC0415
 
-    from rclpy.experimental.events_executor import EventsExecutor  # noqa: PLC0415
-
     rclpy.init(args=args)
     try:
         node = RecorderNode()
@@ -131,13 +129,8 @@ def main(args: list[str] | None = None) -> None:
         print(f"recorder_node: error: {err}", file=sys.stderr)
         try_shutdown()
         raise SystemExit(2) from None
-    executor = EventsExecutor()
-    executor.add_node(node)
     try:
-        while ok(context=node.context):
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spin_until_shutdown(node)
     finally:
         node.close()
         node.destroy_node()

@@ -17,10 +17,9 @@ from typing import Any
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Point, PoseWithCovarianceStamped, Vector3, WrenchStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.utilities import ok, try_shutdown
+from rclpy.utilities import try_shutdown
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -40,6 +39,7 @@ from multiscope_estimator.node.boundary import (
     stamp_ns,
     wrench_array,
 )
+from multiscope_estimator.node.spin import spin_until_shutdown
 from multiscope_msgs.msg import ContactParticles, EstimatorStatus, Particle, ParticleCloud, PokeEvent
 
 INPUT_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
@@ -356,8 +356,6 @@ def main(args: list[str] | None = None) -> None:
 
     Exits 1 with a one-line error when configuration fails; SIGINT and SIGTERM end it cleanly.
     """
-    from rclpy.experimental.events_executor import EventsExecutor  # noqa: PLC0415
-
     rclpy.init(args=args)
     node = EstimatorNode()
     if node.trigger_configure() != TransitionCallbackReturn.SUCCESS:
@@ -365,15 +363,8 @@ def main(args: list[str] | None = None) -> None:
         try_shutdown()
         raise SystemExit(1)
     node.trigger_activate()
-    executor = EventsExecutor()
-    executor.add_node(node)
     try:
-        # spin_once in a loop rather than spin(): spin() of the 7.1.6 EventsExecutor neither returns when the
-        # signal handler shuts the context down nor stays idle (measured: a full core)
-        while ok(context=node.context):
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spin_until_shutdown(node)
     finally:
         node.destroy_node()
         try_shutdown()

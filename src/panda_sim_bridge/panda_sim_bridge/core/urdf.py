@@ -19,6 +19,10 @@ EE_LINK = "grasptarget"
 Franka's ``hand_tcp`` is 0.1034 m along the hand's z; set the real robot's EE frame parameter accordingly."""
 
 
+WRENCH_TOPIC = "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
+"""franka_ros2's external-wrench topic of an arm (``str.format(arm=...)``)."""
+
+
 def joint_names(arm: str) -> list[str]:
     """The 9 movable joints of ``arm`` in pybullet's order: 7 arm joints, then the two fingers."""
     return [f"{arm}_joint{i}" for i in range(1, ARM_JOINTS + 1)] + [f"{arm}_finger_joint1", f"{arm}_finger_joint2"]
