@@ -70,6 +70,7 @@ class SimNode(Node):
         self.initial_actions = int(p("actions", 5).value)
         self.shutdown_when_done = bool(p("shutdown_when_done", False).value)
         self.start_delay = float(p("start_delay_s", 0.0).value)  # let recorders discover the topics first
+        self.wait_for_subscribers = int(p("wait_for_subscribers", 0).value)  # ... or wait until N subscribed
         # named actions: JSON {"name": [x, y, z, nx, ny, nz]} of tool points and outward normals (tool frame, m);
         # "action_sequence" runs such names at start instead of ``actions`` seeded draws
         self.named = self._parse_named(str(p("named_actions", "{}").value))
@@ -202,6 +203,13 @@ class SimNode(Node):
 
         if self._stop.wait(self.start_delay):
             return
+        deadline = time.monotonic() + 60.0
+        while self.wait_for_subscribers > 0 and time.monotonic() < deadline:
+            pubs = [*self.pub_js, *self.pub_w]
+            if all(pub.get_subscription_count() >= self.wait_for_subscribers for pub in pubs):
+                break
+            if self._stop.wait(0.1):
+                return
         next_wall = time.monotonic()
         for _ in range(round(0.5 * self.sim.config.control_rate)):  # settle the arms
             if self._stop.is_set():

@@ -94,6 +94,7 @@ class RecorderNode(Node):
             cls = getattr(__import__(f"{pkg}.msg", fromlist=[name]), name)
             self.subs.append(self.create_subscription(cls, topic, self._writer_cb(topic), qos, raw=True))
             self.counts[topic] = 0
+            self.get_logger().info(f"recording {topic} ({msgtype})")
 
     def _writer_cb(self, topic: str) -> Any:
         conn = self.connections[topic]

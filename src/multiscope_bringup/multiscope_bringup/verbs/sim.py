@@ -50,6 +50,22 @@ def _start(exe: str, params: dict[str, Any], env: dict[str, str], log: Path) -> 
     return subprocess.Popen(cmd, env=env, stdout=log.open("wb"), stderr=subprocess.STDOUT)
 
 
+def _estimator_received(bag: Path) -> dict[str, int]:
+    """The estimator's own per-input receive counts, from its last recorded EstimatorStatus."""
+    from rosbags.highlevel import AnyReader  # noqa: PLC0415
+
+    from multiscope_bringup.bag import typestore  # noqa: PLC0415
+
+    with AnyReader([bag], default_typestore=typestore()) as reader:
+        conns = [c for c in reader.connections if c.topic == "/multiscope/status"]
+        last: Any = None
+        for conn, _, raw in reader.messages(connections=conns):
+            last = reader.deserialize(raw, conn.msgtype)
+    if last is None:
+        return {}
+    return {str(n): int(c) for n, c in zip(last.input_names, last.received, strict=True)}
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the three nodes, print progress, write the run directory."""
     import math  # noqa: PLC0415
@@ -155,6 +171,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"multiscope sim: error: sim_node failed (see {out / 'sim.log'})", file=sys.stderr)
         return 1
     from multiscope_bringup.verbs.estimate import run as estimate  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import WRENCH_TOPIC  # noqa: PLC0415
 
     est_args = argparse.Namespace(
         bag=out / "bag", tool=args.tool, probe="probe", arms="panda_1,panda_2", seed=args.seed, out=out / "offline"
@@ -168,6 +185,13 @@ def run(args: argparse.Namespace) -> int:
             for a, b in zip(live, offline["actions"], strict=False)
         )
         offline["live_equals_offline"] = same
+        offline["estimator_received"] = _estimator_received(out / "bag")
+        # equality is expected whenever the estimator received every message the recorder did
+        offline["all_messages_received"] = all(
+            offline["estimator_received"].get(f"{a}/{k}") == offline["counts"].get(topic)
+            for a in ("panda_1", "panda_2")
+            for k, topic in (("joint_states", f"/{a}/joint_states"), ("wrench", WRENCH_TOPIC.format(arm=a)))
+        )
         (out / "results.json").write_text(json.dumps(offline, indent=2) + "\n", encoding="utf-8")
         print(f"live estimates equal offline estimation of the bag: {same}")
         print(f"run directory: {out}")
