@@ -76,3 +76,21 @@ def test_live_demo_over_dds_equals_offline(tmp_path: Path) -> None:
     assert results["live_equals_offline"] is True
     assert len(results["actions"]) == 1
     assert results["tool"]["error"]["trans_m"] < 0.05
+
+
+@pytest.mark.ros
+def test_replay_of_a_fixture_reproduces_its_estimates(tmp_path: Path) -> None:
+    bags = Path(__file__).resolve().parents[1] / "bags"
+    assert cli.main(["estimate", str(bags / "wrench_5pokes"), "--out", str(tmp_path / "offline")]) == 0
+    original = json.loads((tmp_path / "offline" / "results.json").read_text())
+    assert cli.main(["replay", str(bags / "wrench_5pokes"), "--rate", "2", "--out", str(tmp_path / "replay")]) == 0
+    replayed = json.loads((tmp_path / "replay" / "results.json").read_text())
+    if not replayed["all_messages_received"]:
+        pytest.skip("best-effort inputs: the estimator missed messages the recorder got")
+    assert replayed["live_equals_offline"] is True
+    assert [a["tool"] for a in replayed["actions"]] == [a["tool"] for a in original["actions"]]
+
+
+def test_replay_missing_bag_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["replay", str(tmp_path / "none")]) == 2
+    assert capsys.readouterr().err.count("\n") == 1

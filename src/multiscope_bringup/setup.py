@@ -27,6 +27,7 @@ setup(
         "console_scripts": [
             "multiscope = multiscope_bringup.cli:main",
             "recorder_node = multiscope_bringup.ros.recorder_node:main",
+            "replay_node = multiscope_bringup.ros.replay_node:main",
         ]
     },
 )

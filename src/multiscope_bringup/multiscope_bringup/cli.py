@@ -18,7 +18,7 @@ VERBS: dict[str, tuple[str | None, str]] = {
     "demo": ("multiscope_bringup.verbs.demo", "run the main job on the embedded simulated default"),
     "sim": ("multiscope_bringup.verbs.sim", "the live system over DDS: simulator, estimator and recorder nodes"),
     "estimate": ("multiscope_bringup.verbs.estimate", "offline estimation from a recorded bag (no DDS)"),
-    "replay": (None, "replay a recorded MCAP bag through the estimator"),
+    "replay": ("multiscope_bringup.verbs.replay", "replay a recorded bag through a live estimator over DDS"),
     "calibrate": (
         "multiscope_bringup.verbs.calibrate",
         "end-effector-to-end-effector ICP calibration of the second arm",

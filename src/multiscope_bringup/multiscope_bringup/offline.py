@@ -60,6 +60,18 @@ def _first(reader: Any, conn: Any) -> Any:
     raise BagError(f"topic {conn.topic} has no message")
 
 
+def count_pokes(bag: Path) -> int:
+    """Pokes recorded in a bag (``/sim/poke`` or else ``/multiscope/poke``); raises ``BagError`` if unreadable."""
+    if not bag.exists():
+        raise BagError(f"bag not found: {bag}")
+    try:
+        with AnyReader([bag], default_typestore=typestore()) as reader:
+            counts = {c.topic: c.msgcount for c in reader.connections}
+    except Exception as err:  # rosbags raises several types for corrupt input
+        raise BagError(f"cannot read bag {bag}: {err}") from err
+    return int(counts.get("/sim/poke", counts.get("/multiscope/poke", 0)))
+
+
 def estimate_bag(
     bag: Path,
     tool: str,

@@ -67,7 +67,7 @@ def _estimator_received(bag: Path) -> dict[str, int]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the three nodes, print progress, write the run directory."""
+    """Validate, then run sim_node with the estimator and the recorder."""
     import math  # noqa: PLC0415
 
     if args.tool not in ("wrench", "hex_key", "pawl", "gear"):
@@ -80,14 +80,53 @@ def run(args: argparse.Namespace) -> int:
     if out.exists():
         print(f"multiscope sim: error: output directory {out} exists", file=sys.stderr)
         return 2
-    out.mkdir(parents=True)
+    gt = (args.gt_offset[0], args.gt_offset[1], math.radians(args.gt_offset[2]))
+    sim_params = {
+        "tool": args.tool,
+        "actions": args.actions,
+        "seed": args.seed,
+        "noise_percent": float(args.noise),
+        "tool_pose": list(gt),
+        "real_time_factor": float(args.rate),
+        "shutdown_when_done": "true",
+        "start_delay_s": 0.5,
+        "wait_for_subscribers": 2,  # the estimator and the recorder
+    }
+    return run_system(
+        out,
+        args.tool,
+        args.seed,
+        ("panda_sim_bridge/lib/panda_sim_bridge/sim_node", sim_params),
+        args.actions,
+        gt,
+        "sim",
+    )
+
+
+def run_system(
+    out: Path,
+    tool: str,
+    seed: int,
+    source: tuple[str, dict[str, Any]],
+    expected: int,
+    gt: tuple[float, float, float] | None,
+    label: str,
+) -> int:
+    """Run estimator_node and recorder_node, then the ``source`` node (sim_node or replay_node), over DDS.
+
+    Prints each poke's estimate (and its error when ``gt`` is known), stops everything with SIGINT once the source
+    has exited and ``expected`` estimates arrived (or 30 s after it exited), estimates the recorded bag offline and
+    writes ``results.json`` with the live-versus-offline check.
+    """
+    import math  # noqa: PLC0415
+
     import rclpy  # noqa: PLC0415
     from domain_coordinator import domain_id  # noqa: PLC0415
     from geometry_msgs.msg import PoseWithCovarianceStamped  # noqa: PLC0415
     from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
 
-    gt = (args.gt_offset[0], args.gt_offset[1], math.radians(args.gt_offset[2]))
+    out.mkdir(parents=True)
     with domain_id() as did:
         env = {**os.environ, "ROS_DOMAIN_ID": str(did)}
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -113,49 +152,42 @@ def run(args: argparse.Namespace) -> int:
             ),
             "estimator": _start(
                 "multiscope_estimator/lib/multiscope_estimator/estimator_node",
-                {"tool": args.tool, "seed": args.seed},
+                {"tool": tool, "seed": seed},
                 env,
                 out / "estimator.log",
             ),
         }
         time.sleep(3.0)  # configure and discovery before the first sample
         t0 = time.monotonic()
-        procs["sim"] = _start(
-            "panda_sim_bridge/lib/panda_sim_bridge/sim_node",
-            {
-                "tool": args.tool,
-                "actions": args.actions,
-                "seed": args.seed,
-                "noise_percent": float(args.noise),
-                "tool_pose": list(gt),
-                "real_time_factor": float(args.rate),
-                "shutdown_when_done": "true",
-            },
-            env,
-            out / "sim.log",
-        )
+        procs["source"] = _start(source[0], source[1], env, out / f"{label}.log")
         print(
-            f"MultiSCOPE over DDS (domain {did}): sim_node, estimator_node, recorder_node; tool={args.tool}, "
-            f"{args.actions} pokes, seed {args.seed}; logs in {out}"
+            f"MultiSCOPE over DDS (domain {did}): {Path(source[0]).name}, estimator_node, recorder_node; "
+            f"tool={tool}, seed {seed}; logs in {out}"
         )
         shown = 0
+        exited: float | None = None
         try:
-            while procs["sim"].poll() is None or shown < args.actions:
+            while True:
                 if len(poses["tool"]) > shown and len(poses["probe"]) > shown:
                     t, p = poses["tool"][shown].pose.pose, poses["probe"][shown].pose.pose
-                    t_err = math.hypot(t.position.x - gt[0], t.position.z - gt[1]) * 100
-                    p_err = math.hypot(p.position.x, p.position.z) * 100
-                    print(
-                        f"poke {shown}: t={time.monotonic() - t0:5.1f} s  tool error {t_err:.2f} cm  "
-                        f"probe error {p_err:.2f} cm",
-                        flush=True,
+                    text = (
+                        f"poke {shown}: t={time.monotonic() - t0:5.1f} s  tool ({t.position.x:.4f}, {t.position.z:.4f})"
                     )
+                    if gt is not None:
+                        text += (
+                            f"  tool error {math.hypot(t.position.x - gt[0], t.position.z - gt[1]) * 100:.2f} cm"
+                            f"  probe error {math.hypot(p.position.x, p.position.z) * 100:.2f} cm"
+                        )
+                    print(text, flush=True)
                     shown += 1
-                if procs["sim"].poll() is not None and time.monotonic() - t0 > 60 * args.actions / args.rate + 60:
-                    break
+                    continue
+                if procs["source"].poll() is not None:
+                    exited = exited or time.monotonic()
+                    if shown >= expected or time.monotonic() - exited > 30.0:
+                        break
                 time.sleep(0.1)
         finally:
-            for name in ("estimator", "recorder", "sim"):
+            for name in ("estimator", "recorder", "source"):
                 if procs[name].poll() is None:
                     procs[name].send_signal(signal.SIGINT)
             for proc in procs.values():
@@ -167,14 +199,16 @@ def run(args: argparse.Namespace) -> int:
             spin.join(timeout=5)
             node.destroy_node()
             ctx.try_shutdown()
-    if procs["sim"].returncode != 0:
-        print(f"multiscope sim: error: sim_node failed (see {out / 'sim.log'})", file=sys.stderr)
+    if procs["source"].returncode != 0:
+        print(
+            f"multiscope {label}: error: {Path(source[0]).name} failed (see {out / (label + '.log')})", file=sys.stderr
+        )
         return 1
     from multiscope_bringup.verbs.estimate import run as estimate  # noqa: PLC0415
     from panda_sim_bridge.core.urdf import WRENCH_TOPIC  # noqa: PLC0415
 
     est_args = argparse.Namespace(
-        bag=out / "bag", tool=args.tool, probe="probe", arms="panda_1,panda_2", seed=args.seed, out=out / "offline"
+        bag=out / "bag", tool=tool, probe="probe", arms="panda_1,panda_2", seed=seed, out=out / "offline"
     )
     rc = estimate(est_args)
     if rc == 0:
