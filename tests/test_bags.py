@@ -52,3 +52,16 @@ def test_fixture_decodes_without_ros(name: str) -> None:
 def test_bag_missing_topic_is_a_clear_error(tmp_path: Path) -> None:
     with pytest.raises(BagError, match="lacks required topic"):
         estimate_bag(BAGS / "wrench_5pokes", "wrench", "probe", arms=("left", "right"))
+
+
+def test_report_renders_from_a_fixture(tmp_path: Path) -> None:
+    import shutil  # noqa: PLC0415
+
+    from multiscope_bringup import cli  # noqa: PLC0415
+
+    shutil.copytree(BAGS / "wrench_5pokes", tmp_path / "run" / "bag")
+    assert cli.main(["report", str(tmp_path / "run")]) == 0
+    png = (tmp_path / "run" / "report.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(png) > 20_000
+    assert cli.main(["report", str(tmp_path / "nothing")]) == 2

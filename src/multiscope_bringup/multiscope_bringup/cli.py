@@ -23,7 +23,7 @@ VERBS: dict[str, tuple[str | None, str]] = {
         "multiscope_bringup.verbs.calibrate",
         "end-effector-to-end-effector ICP calibration of the second arm",
     ),
-    "report": (None, "summarise a run directory"),
+    "report": ("multiscope_bringup.verbs.report", "regenerate a run directory's report.png from its bag"),
     "recover": ("multiscope_bringup.verbs.recover", "repair the bag of a killed recorder into a new bag"),
     "benchmark": ("multiscope_bringup.verbs.benchmark", "speed and accuracy benchmarks"),
 }

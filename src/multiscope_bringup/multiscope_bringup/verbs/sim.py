@@ -227,6 +227,9 @@ def run_system(
             for k, topic in (("joint_states", f"/{a}/joint_states"), ("wrench", WRENCH_TOPIC.format(arm=a)))
         )
         (out / "results.json").write_text(json.dumps(offline, indent=2) + "\n", encoding="utf-8")
+        from multiscope_bringup.report import write_report  # noqa: PLC0415
+
+        write_report(out)
         print(f"live estimates equal offline estimation of the bag: {same}")
         print(f"run directory: {out}")
     return rc
