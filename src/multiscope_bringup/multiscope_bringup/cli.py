@@ -13,8 +13,8 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-# verb -> (module, one-line help). A module of None marks a verb whose issue has not landed yet.
-VERBS: dict[str, tuple[str | None, str]] = {
+# verb -> (module, one-line help)
+VERBS: dict[str, tuple[str, str]] = {
     "demo": ("multiscope_bringup.verbs.demo", "run the main job on the embedded simulated default"),
     "sim": ("multiscope_bringup.verbs.sim", "the live system over DDS: simulator, estimator and recorder nodes"),
     "estimate": ("multiscope_bringup.verbs.estimate", "offline estimation from a recorded bag (no DDS)"),
@@ -29,7 +29,6 @@ VERBS: dict[str, tuple[str | None, str]] = {
 }
 
 EXIT_USAGE = 2
-EXIT_UNAVAILABLE = 3
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -49,8 +48,7 @@ def build_parser() -> OneLineParser:
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=OneLineParser)
     for verb, (module_name, help_text) in VERBS.items():
         verb_parser = sub.add_parser(verb, help=help_text, description=help_text)
-        if module_name is not None:
-            importlib.import_module(module_name).add_arguments(verb_parser)
+        importlib.import_module(module_name).add_arguments(verb_parser)
     return parser
 
 
@@ -67,9 +65,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return EXIT_USAGE
     module_name, _ = VERBS[args.verb]
-    if module_name is None:
-        sys.stderr.write(f"multiscope: error: verb {args.verb!r} is not available in this version yet\n")
-        return EXIT_UNAVAILABLE
     result: int = importlib.import_module(module_name).run(args)
     return result
 
