@@ -19,39 +19,26 @@ from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 Array = NDArray[np.float64]
 _ZERO = QosTime(0, 0)
-SENSOR_QOS = Qos(
-    QosHistory.KEEP_LAST,
-    100,
-    QosReliability.BEST_EFFORT,
-    QosDurability.VOLATILE,
-    _ZERO,
-    _ZERO,
-    QosLiveliness.AUTOMATIC,
-    _ZERO,
-    False,
-)
-LATCHED_QOS = Qos(
-    QosHistory.KEEP_LAST,
-    1,
-    QosReliability.RELIABLE,
-    QosDurability.TRANSIENT_LOCAL,
-    _ZERO,
-    _ZERO,
-    QosLiveliness.AUTOMATIC,
-    _ZERO,
-    False,
-)
-RELIABLE_QOS = Qos(
-    QosHistory.KEEP_LAST,
-    10,
-    QosReliability.RELIABLE,
-    QosDurability.VOLATILE,
-    _ZERO,
-    _ZERO,
-    QosLiveliness.AUTOMATIC,
-    _ZERO,
-    False,
-)
+
+
+def qos(depth: int, reliable: bool, latched: bool, keep_all: bool = False) -> Qos:
+    """A rosbags QoS record (the form rosbag2 writes into metadata.yaml v9)."""
+    return Qos(
+        QosHistory.KEEP_ALL if keep_all else QosHistory.KEEP_LAST,
+        depth,
+        QosReliability.RELIABLE if reliable else QosReliability.BEST_EFFORT,
+        QosDurability.TRANSIENT_LOCAL if latched else QosDurability.VOLATILE,
+        _ZERO,
+        _ZERO,
+        QosLiveliness.AUTOMATIC,
+        _ZERO,
+        False,
+    )
+
+
+SENSOR_QOS = qos(100, reliable=False, latched=False)
+LATCHED_QOS = qos(1, reliable=True, latched=True)
+RELIABLE_QOS = qos(10, reliable=True, latched=False)
 
 
 def msg_dir() -> Path:

@@ -17,27 +17,20 @@ import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import try_shutdown
-from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+from rosbags.interfaces import Qos
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from multiscope_bringup.bag import typestore
+from multiscope_bringup.bag import qos, typestore
 from multiscope_estimator.node.spin import spin_until_shutdown
-
-_ZERO = QosTime(0, 0)
 
 
 def _offered(info: Any) -> Qos:
     q = info.qos_profile
-    return Qos(
-        QosHistory.KEEP_LAST if q.history == HistoryPolicy.KEEP_LAST else QosHistory.KEEP_ALL,
+    return qos(
         int(q.depth),
-        QosReliability.BEST_EFFORT if q.reliability == ReliabilityPolicy.BEST_EFFORT else QosReliability.RELIABLE,
-        QosDurability.TRANSIENT_LOCAL if q.durability == DurabilityPolicy.TRANSIENT_LOCAL else QosDurability.VOLATILE,
-        _ZERO,
-        _ZERO,
-        QosLiveliness.AUTOMATIC,
-        _ZERO,
-        False,
+        reliable=q.reliability != ReliabilityPolicy.BEST_EFFORT,
+        latched=q.durability == DurabilityPolicy.TRANSIENT_LOCAL,
+        keep_all=q.history != HistoryPolicy.KEEP_LAST,
     )
 
 

@@ -6,13 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-
-def _error(text: str) -> tuple[float, float, float, float]:
-    try:
-        x, y, z, yaw = (float(v) for v in text.split(","))
-    except ValueError as err:
-        raise argparse.ArgumentTypeError(f"expected X,Y,Z,YAW_DEG (m, m, m, deg), got {text!r}") from err
-    return x, y, z, yaw
+from multiscope_bringup.verbs.args import float_list
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -20,7 +14,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sim", action="store_true", help="simulate the coupled motion (bag input: not yet)")
     parser.add_argument(
         "--base-error",
-        type=_error,
+        type=float_list(4, "X,Y,Z,YAW_DEG (m, m, m, deg)"),
         default=(0.008, -0.006, 0.004, 0.5),
         help="true error of arm 2's base, X,Y,Z (m), YAW (deg); default 0.008,-0.006,0.004,0.5",
     )

@@ -19,13 +19,9 @@ import time
 from pathlib import Path
 from typing import Any
 
+from multiscope_bringup.verbs.args import float_list
 
-def _pose(text: str) -> tuple[float, float, float]:
-    try:
-        x, z, th = (float(v) for v in text.split(","))
-    except ValueError as err:
-        raise argparse.ArgumentTypeError(f"expected X,Z,THETA (m, m, rad), got {text!r}") from err
-    return x, z, th
+SE2 = float_list(3, "X,Z,THETA (m, m, rad)")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,8 +30,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--actions", type=int, default=5, help="number of pokes (default: 5)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent (paper Sec. V-C)")
-    parser.add_argument("--tool-pose", type=_pose, default=(0.0, 0.0, 0.0), help="true tool in-hand X,Z,THETA")
-    parser.add_argument("--probe-pose", type=_pose, default=(0.0, 0.0, 0.0), help="true probe in-hand X,Z,THETA")
+    parser.add_argument(
+        "--tool-pose",
+        type=SE2,
+        default=(0.0, 0.0, 0.0),
+        help="true tool in-hand X,Z,THETA",
+    )
+    parser.add_argument(
+        "--probe-pose",
+        type=SE2,
+        default=(0.0, 0.0, 0.0),
+        help="true probe in-hand X,Z,THETA",
+    )
     parser.add_argument("--analytic", action="store_true", help="analytic statics instead of the pybullet sim")
     parser.add_argument("--in-process", action="store_true", help="one process, no DDS (deterministic)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default: runs/demo-<time>)")

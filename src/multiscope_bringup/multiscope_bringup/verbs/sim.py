@@ -19,15 +19,11 @@ import time
 from pathlib import Path
 from typing import Any
 
+from multiscope_bringup.verbs.args import float_list
+
+SE2_DEG = float_list(3, "X,Z,THETA_DEG (m, m, deg)")
+
 ROOT = Path(__file__).resolve().parents[4]
-
-
-def _triple(text: str) -> tuple[float, float, float]:
-    try:
-        x, z, th = (float(v) for v in text.split(","))
-    except ValueError as err:
-        raise argparse.ArgumentTypeError(f"expected X,Z,THETA_DEG, got {text!r}") from err
-    return x, z, th
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -37,7 +33,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulator and the estimator")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent")
     parser.add_argument(
-        "--gt-offset", type=_triple, default=(0.0, 0.0, 0.0), help="true tool in-hand pose X,Z (m), THETA (deg)"
+        "--gt-offset",
+        type=SE2_DEG,
+        default=(0.0, 0.0, 0.0),
+        help="true tool in-hand pose X,Z (m), THETA (deg)",
     )
     parser.add_argument("--rate", type=float, default=1.0, help="simulation speed, x real time (default 1)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/sim-<time>)")
