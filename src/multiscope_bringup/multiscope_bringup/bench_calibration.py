@@ -36,6 +36,43 @@ def _trial(seed: int, encoder_noise: float, link_error: float) -> dict[str, floa
     }
 
 
+def _fit(seed: int, base_error: tuple[float, float, float, float]) -> Any:
+    rng = np.random.default_rng(seed)
+    motion = simulate_coupled_motion(60, base_error, rng, 1e-4)
+    kin1 = ArmKinematics(prefixed_urdf("panda_1"), ee_frame("panda_1"), motion.world_T_base1)
+    kin2 = ArmKinematics(
+        perturbed_urdf(prefixed_urdf("panda_2"), 5e-4, rng), ee_frame("panda_2"), motion.world_T_base2_nominal
+    )
+    return calibrate(kin1, kin2, motion.q1, motion.q2, motion.ee1_T_ee2), motion.world_T_base2_nominal
+
+
+def end_to_end(seeds: int) -> dict[str, Any]:
+    """The wrench demo (in process, 5 pokes) with the probe arm's base 1 cm off: believed nominal vs calibrated."""
+    from multiscope_bringup.sim_pipeline import DemoSettings, run_sim_demo  # noqa: PLC0415  (pybullet)
+
+    error = (0.008, -0.006, 0.0, float(np.deg2rad(0.3)))  # 1.0 cm and 0.3 deg
+    out: dict[str, Any] = {"base_error": {"translation_m": list(error[:3]), "yaw_rad": error[3]}, "seeds": seeds}
+    rows: dict[str, list[tuple[float, float]]] = {"no_error": [], "uncalibrated": [], "calibrated": []}
+    for seed in range(seeds):
+        fit, nominal = _fit(100 + seed, error)
+        corrected = tuple(float(v) for v in (fit.correction @ nominal).reshape(16))
+        for name, settings in (
+            ("no_error", DemoSettings(seed=seed)),
+            ("uncalibrated", DemoSettings(seed=seed, probe_base_error=error)),
+            ("calibrated", DemoSettings(seed=seed, probe_base_error=error, estimator_probe_base=corrected)),
+        ):
+            last = run_sim_demo(settings, None, lambda r: None)[-1]
+            rows[name].append((last.tool_trans_err_cm, last.probe_trans_err_cm))
+    for name, vals in rows.items():
+        arr = np.array(vals)
+        out[name] = {
+            "tool_trans_cm_mean": float(arr[:, 0].mean()),
+            "probe_trans_cm_mean": float(arr[:, 1].mean()),
+            "per_seed": arr.tolist(),
+        }
+    return out
+
+
 def run_calibration_benchmark(out_dir: Path, trials: int = 5) -> dict[str, Any]:
     """Run both cases over ``trials`` seeds; write ``out_dir/calibration.json``."""
     cases = {"noise_free": (0.0, 0.0), "encoder_1e-4rad_links_0.5mm": (1e-4, 5e-4)}
@@ -49,6 +86,7 @@ def run_calibration_benchmark(out_dir: Path, trials: int = 5) -> dict[str, Any]:
         result[name] = {
             k: {"median": statistics.median(r[k] for r in rows), "max": max(r[k] for r in rows)} for k in rows[0]
         }
+    result["end_to_end"] = end_to_end(2 if trials < 5 else 4)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "calibration.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
     return result

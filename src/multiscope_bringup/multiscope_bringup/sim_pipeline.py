@@ -24,7 +24,8 @@ from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfi
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.se3 import wrap_angle
 from panda_sim_bridge.core.actions import plan_actions
-from panda_sim_bridge.core.config import SimConfig
+from panda_sim_bridge.core.config import ArmConfig, SimConfig
+from panda_sim_bridge.core.coupled import base_matrix, error_transform
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
 
@@ -43,6 +44,10 @@ class DemoSettings:
     noise_percent: float = 0.0
     seed: int = 0
     estimator: MultiScopeConfig = field(default_factory=MultiScopeConfig)
+    # the simulated probe arm's true base = error (x, y, z m; yaw rad, world frame) composed with its nominal base
+    probe_base_error: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    # what the estimator believes the probe arm's base is (row-major 4x4); None: the nominal base
+    estimator_probe_base: tuple[float, ...] | None = None
 
 
 @dataclass
@@ -75,8 +80,18 @@ def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable
     """Run the simulated pokes through the estimator; record every topic to ``bag_path`` (rosbag2 MCAP) if given."""
     rng = np.random.default_rng(settings.seed)
     sim_rng, plan_rng = (np.random.default_rng(s) for s in rng.integers(2**31, size=2))
+    nominal = SimConfig().arms
+    eyaw = settings.probe_base_error[3]
+    true_probe = error_transform(settings.probe_base_error) @ base_matrix(nominal[1])
+    probe_arm = ArmConfig(
+        nominal[1].name,
+        (float(true_probe[0, 3]), float(true_probe[1, 3]), float(true_probe[2, 3])),
+        nominal[1].base_yaw + eyaw,
+        nominal[1].home,
+    )
     sim = PandaSim(
         SimConfig(
+            arms=(nominal[0], probe_arm),
             tool=settings.tool,
             probe=settings.probe,
             tool_pose=settings.tool_pose,
@@ -87,7 +102,13 @@ def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable
     )
     arms = [a.name for a in sim.config.arms]
     frames = (ee_frame(arms[0]), ee_frame(arms[1]))
-    kin = tuple(ArmKinematics(prefixed_urdf(a), ee_frame(a), sim.world_T_base(i)) for i, a in enumerate(arms))
+    believed = (
+        np.array(settings.estimator_probe_base).reshape(4, 4)
+        if settings.estimator_probe_base is not None
+        else base_matrix(nominal[1])
+    )
+    bases = (base_matrix(nominal[0]), believed)
+    kin = tuple(ArmKinematics(prefixed_urdf(a), ee_frame(a), bases[i]) for i, a in enumerate(arms))
     names = [joint_names(a) for a in arms]
     pipeline = EstimationPipeline(
         load_object(settings.tool),
