@@ -7,7 +7,6 @@ known within ``tolerance_ns``; wrenches that cannot be paired are counted as rej
 
 from __future__ import annotations
 
-import bisect
 from collections import deque
 from dataclasses import dataclass
 
@@ -43,8 +42,12 @@ class _Stream:
     def nearest(self, stamp_ns: int) -> tuple[int, Array] | None:
         if not self.stamps:
             return None
-        stamps = list(self.stamps)
-        i = bisect.bisect_left(stamps, stamp_ns)
+        # stamps increase and queries are near the newest sample: walk back from the end instead of copying the
+        # whole buffer on every call (this runs for every 1 kHz sample)
+        stamps = self.stamps
+        i = len(stamps)
+        while i > 0 and stamps[i - 1] >= stamp_ns:
+            i -= 1
         best = min((j for j in (i - 1, i) if 0 <= j < len(stamps)), key=lambda j: abs(stamps[j] - stamp_ns))
         return stamps[best], self.values[best]
 
