@@ -19,7 +19,6 @@ from typing import Any
 
 import numpy as np
 import rclpy
-from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -29,6 +28,7 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
+from multiscope_estimator.node.boundary import to_time
 from multiscope_msgs.msg import PokeEvent
 from multiscope_msgs.srv import Poke
 from panda_sim_bridge.core.actions import ActionError, plan_action, plan_named_action
@@ -39,11 +39,6 @@ from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, pref
 SENSOR_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-
-
-def stamp(t_ns: int) -> Time:
-    """builtin_interfaces/Time of int ns."""
-    return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
 
 
 class SimNode(Node):
@@ -121,7 +116,7 @@ class SimNode(Node):
 
     def _pose_stamped(self, t_ns: int, frame: str, pose: Any) -> PoseStamped:
         msg = PoseStamped()
-        msg.header.stamp = stamp(t_ns)
+        msg.header.stamp = to_time(t_ns)
         msg.header.frame_id = frame
         msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in pose[:3, 3])
         q = Rotation.from_matrix(pose[:3, :3]).as_quat()
@@ -164,17 +159,17 @@ class SimNode(Node):
     def _publish(self) -> None:
         t_ns = self.sim.time_ns
         clock = Clock()
-        clock.clock = stamp(t_ns)
+        clock.clock = to_time(t_ns)
         self.pub_clock.publish(clock)
         for i in range(2):
             s = self.sim.sample(i)
             js = JointState()
-            js.header.stamp = stamp(t_ns)
+            js.header.stamp = to_time(t_ns)
             js.name = self.names[i]
             js.position, js.velocity, js.effort = s.position.tolist(), s.velocity.tolist(), s.effort.tolist()
             self.pub_js[i].publish(js)
             w = WrenchStamped()
-            w.header.stamp = stamp(t_ns)
+            w.header.stamp = to_time(t_ns)
             w.header.frame_id = self.frames[i]
             f = w.wrench.force
             tq = w.wrench.torque
@@ -234,10 +229,10 @@ class SimNode(Node):
                         paced_step()
                     for rec in self.sim.pokes[n_pokes:]:
                         ev = PokeEvent()
-                        ev.header.stamp = stamp(rec.end_ns)
+                        ev.header.stamp = to_time(rec.end_ns)
                         ev.index = rec.index
-                        ev.start = stamp(rec.contact_start_ns)
-                        ev.end = stamp(rec.contact_end_ns)
+                        ev.start = to_time(rec.contact_start_ns)
+                        ev.end = to_time(rec.contact_end_ns)
                         ev.tool_frame_id, ev.probe_frame_id = self.frames
                         self.pub_poke.publish(ev)
                     n_pokes = len(self.sim.pokes)

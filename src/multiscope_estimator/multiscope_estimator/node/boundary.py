@@ -18,6 +18,13 @@ class InputRejectedError(ValueError):
         self.reason = reason
 
 
+def to_time(t_ns: int) -> Any:
+    """builtin_interfaces/Time of int ns."""
+    from builtin_interfaces.msg import Time  # noqa: PLC0415  (message types only at the boundary)
+
+    return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
+
+
 def stamp_ns(msg: Any) -> int:
     """Header stamp of a message in int ns."""
     return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)

@@ -37,6 +37,7 @@ from multiscope_estimator.node.boundary import (
     pose_covariance,
     se2_pose,
     stamp_ns,
+    to_time,
     wrench_array,
 )
 from multiscope_estimator.node.spin import spin_until_shutdown
@@ -47,12 +48,6 @@ CLOUD_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
 POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 OBJECTS = ("tool", "probe")
-
-
-def _time(t_ns: int) -> Any:
-    from builtin_interfaces.msg import Time  # noqa: PLC0415
-
-    return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
 
 
 def _base_matrix(xyz_yaw: list[float]) -> Any:
@@ -233,10 +228,10 @@ class EstimatorNode(LifecycleNode):
     # ------------------------------------------------------------------------------------------ outputs
     def _publish_poke(self, poke: DetectedPoke) -> None:
         ev = PokeEvent()
-        ev.header.stamp = _time(poke.end_ns)
+        ev.header.stamp = to_time(poke.end_ns)
         assert self.pipeline is not None
         ev.index = len(self.pipeline.pokes) - 1
-        ev.start, ev.end = _time(poke.start_ns), _time(poke.end_ns)
+        ev.start, ev.end = to_time(poke.start_ns), to_time(poke.end_ns)
         ev.tool_frame_id, ev.probe_frame_id = self.frames
         franka = -poke.poke.wrench_ee  # published in the drivers' (libfranka) sign
         for wmsg, w in ((ev.tool_wrench, franka[0]), (ev.probe_wrench, franka[1])):
@@ -262,7 +257,7 @@ class EstimatorNode(LifecycleNode):
         self._publish_status()
 
     def _publish_result(self, res: ActionResult) -> None:
-        stamp = _time(res.stamp_ns)
+        stamp = to_time(res.stamp_ns)
         markers = MarkerArray()
         for k, (obj, est) in enumerate((("tool", res.tool), ("probe", res.probe))):
             frame = self.frames[k]
