@@ -76,6 +76,10 @@ def test_live_demo_over_dds_equals_offline(tmp_path: Path) -> None:
     assert results["live_equals_offline"] is True
     assert len(results["actions"]) == 1
     assert results["tool"]["error"]["trans_m"] < 0.05
+    last = results["actions"][-1]
+    assert last["tool_error"] == results["tool"]["error"]  # the last action's errors are the final ones
+    assert last["probe_error"] == results["probe"]["error"]
+    assert 0.0 < last["latency_s"] < 10.0  # PokeEvent to pose, measured by the CLI's own subscriber
 
 
 @pytest.mark.ros

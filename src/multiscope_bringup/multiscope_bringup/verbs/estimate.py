@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -18,13 +19,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, default=None, help="write results.json into this new directory")
 
 
+def _error(mean: Any, truth: Any) -> dict[str, float]:
+    """``trans_m``: distance in the x-z plane; ``rot_rad``: estimate minus truth, wrapped to (-pi, pi]."""
+    from multiscope_estimator.core.se3 import wrap_angle  # noqa: PLC0415
+
+    return {
+        "trans_m": float(((mean[:2] - truth[:2]) ** 2).sum() ** 0.5),
+        "rot_rad": float(wrap_angle(mean[2] - truth[2])),
+    }
+
+
 def run(args: argparse.Namespace) -> int:
     """Estimate, print one line per poke, optionally write ``results.json``."""
     from multiscope_bringup.offline import BagError, estimate_bag  # noqa: PLC0415
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
     from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
     from multiscope_estimator.core.pipeline import PipelineConfig  # noqa: PLC0415
-    from multiscope_estimator.core.se3 import wrap_angle  # noqa: PLC0415
 
     arms = tuple(args.arms.split(","))
     if len(arms) != 2:
@@ -52,28 +62,29 @@ def run(args: argparse.Namespace) -> int:
         print("multiscope estimate: error: no poke detected in the bag", file=sys.stderr)
         return 1
     out = {**provenance(), "bag": str(args.bag), "seed": args.seed, "rejected": res.rejected, "counts": res.counts}
+    names = {"tool": args.tool, "probe": args.probe}
     for name, est in (("tool", res.results[-1].tool), ("probe", res.results[-1].probe)):
         entry: dict[str, object] = {
-            "name": args.tool if name == "tool" else args.probe,
+            "name": names[name],
             "estimate": dict(zip(("x", "z", "theta"), est.mean.tolist(), strict=True)),
         }
         if name in res.ground_truth:
-            gt = res.ground_truth[name]
-            entry["ground_truth"] = dict(zip(("x", "z", "theta"), gt.tolist(), strict=True))
-            entry["error"] = {
-                "trans_m": float(((est.mean[:2] - gt[:2]) ** 2).sum() ** 0.5),
-                "rot_rad": float(wrap_angle(est.mean[2] - gt[2])),
-            }
+            entry["ground_truth"] = dict(zip(("x", "z", "theta"), res.ground_truth[name].tolist(), strict=True))
+            entry["error"] = _error(est.mean, res.ground_truth[name])
         out[name] = entry
-    out["actions"] = [
-        {
+    actions: list[dict[str, object]] = []
+    for r in res.results:
+        action: dict[str, object] = {
             "index": r.action_index,
             "tool": r.tool.mean.tolist(),
             "probe": r.probe.mean.tolist(),
             "update_s": r.duration_s,
         }
-        for r in res.results
-    ]
+        for name, est in (("tool", r.tool), ("probe", r.probe)):
+            if name in res.ground_truth:
+                action[f"{name}_error"] = _error(est.mean, res.ground_truth[name])
+        actions.append(action)
+    out["actions"] = actions
     print(json.dumps({k: out[k] for k in ("tool", "probe", "rejected")}, indent=2))
     if args.out is not None:
         args.out.mkdir(parents=True)

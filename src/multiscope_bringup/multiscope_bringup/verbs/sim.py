@@ -65,6 +65,11 @@ def _estimator_received(bag: Path) -> dict[str, int]:
     return {str(n): int(c) for n, c in zip(last.input_names, last.received, strict=True)}
 
 
+def _latency(arrivals: dict[str, list[float]], i: int) -> float:
+    """Seconds from the i-th PokeEvent (the estimator saw the release) to the later of the two i-th poses."""
+    return max(arrivals["tool"][i], arrivals["probe"][i]) - arrivals["poke"][i]
+
+
 def run(args: argparse.Namespace) -> int:
     """Validate, then run sim_node with the estimator and the recorder."""
     import math  # noqa: PLC0415
@@ -125,6 +130,8 @@ def run_system(
     from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
 
+    from multiscope_msgs.msg import PokeEvent  # noqa: PLC0415
+
     out.mkdir(parents=True)
     with domain_id() as did:
         env = {**os.environ, "ROS_DOMAIN_ID": str(did)}
@@ -133,11 +140,25 @@ def run_system(
         rclpy.init(context=ctx, domain_id=int(did))
         node = rclpy.create_node("multiscope_cli", context=ctx)
         poses: dict[str, list[Any]] = {"tool": [], "probe": []}
+        # wall-clock arrival of each PokeEvent (published at release) and of each pose: the end-to-end latency
+        arrivals: dict[str, list[float]] = {"poke": [], "tool": [], "probe": []}
+
+        def arrived(key: str, store: list[Any] | None = None) -> Any:
+            def cb(msg: Any) -> None:
+                arrivals[key].append(time.monotonic())
+                if store is not None:
+                    store.append(msg)
+
+            return cb
+
         latched = QoSProfile(
             depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
         )
         for obj, received in poses.items():
-            node.create_subscription(PoseWithCovarianceStamped, f"/multiscope/{obj}/pose", received.append, latched)
+            node.create_subscription(
+                PoseWithCovarianceStamped, f"/multiscope/{obj}/pose", arrived(obj, received), latched
+            )
+        node.create_subscription(PokeEvent, "/multiscope/poke", arrived("poke"), 10)
         executor = SingleThreadedExecutor(context=ctx)
         executor.add_node(node)
         spin = threading.Thread(target=executor.spin, daemon=True)
@@ -172,6 +193,8 @@ def run_system(
                     text = (
                         f"poke {shown}: t={time.monotonic() - t0:5.1f} s  tool ({t.position.x:.4f}, {t.position.z:.4f})"
                     )
+                    if len(arrivals["poke"]) > shown:
+                        text += f"  latency {_latency(arrivals, shown):.2f} s"
                     if gt is not None:
                         text += (
                             f"  tool error {math.hypot(t.position.x - gt[0], t.position.z - gt[1]) * 100:.2f} cm"
@@ -218,6 +241,9 @@ def run_system(
             for a, b in zip(live, offline["actions"], strict=False)
         )
         offline["live_equals_offline"] = same
+        for i, action in enumerate(offline["actions"]):
+            if i < min(len(arrivals["poke"]), len(arrivals["tool"]), len(arrivals["probe"])):
+                action["latency_s"] = _latency(arrivals, i)
         offline["estimator_received"] = _estimator_received(out / "bag")
         # equality is expected whenever the estimator received every message the recorder did
         offline["all_messages_received"] = all(

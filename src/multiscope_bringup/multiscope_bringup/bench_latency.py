@@ -1,0 +1,59 @@
+"""End-to-end latency benchmark: release of a poke to the published update, over DDS, at default settings.
+
+Runs the live system (sim_node, estimator_node, recorder_node as processes, ``multiscope sim``) for a few seeds and
+collects, per poke, the wall time from the arrival of the estimator's PokeEvent (published when it detects the
+release) to the arrival of the later of the two pose updates, as a subscriber beside the operator's tools sees it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import statistics
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from multiscope_estimator.bench.provenance import provenance
+
+TARGET_S = 1.5
+
+
+def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
+    """Run ``trials`` seeds of the 5-poke wrench demo; write and return ``latency.json``."""
+    from multiscope_bringup.verbs.sim import run as run_sim  # noqa: PLC0415
+
+    latencies: list[float] = []
+    updates: list[float] = []
+    per_trial = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for seed in range(trials):
+            run_dir = Path(tmp) / f"seed{seed}"
+            args = argparse.Namespace(
+                tool="wrench", actions=5, seed=seed, noise=0.0, gt_offset=(0.0, 0.0, 0.0), rate=1.0, out=run_dir
+            )
+            with contextlib.redirect_stdout(io.StringIO()):
+                rc = run_sim(args)
+            if rc != 0:
+                raise RuntimeError(f"multiscope sim failed for seed {seed} (rc {rc})")
+            res = json.loads((run_dir / "results.json").read_text())
+            lat = [float(a["latency_s"]) for a in res["actions"] if "latency_s" in a]
+            latencies += lat
+            updates += [float(a["update_s"]) for a in res["actions"]]
+            per_trial.append({"seed": seed, "latency_s": lat, "pokes": len(res["actions"])})
+    result = {
+        **provenance(),
+        "what": "wall time from the PokeEvent (release detected) to both pose updates received, live DDS demo",
+        "target_s": TARGET_S,
+        "pokes": len(latencies),
+        "latency_median_s": statistics.median(latencies),
+        "latency_max_s": max(latencies),
+        "update_median_s": statistics.median(updates),
+        "met": max(latencies) <= TARGET_S,
+        "trials": per_trial,
+    }
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "latency.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    return result
