@@ -10,6 +10,8 @@
   <exec_depend>panda_sim_bridge</exec_depend>
   <exec_depend>multiscope_calibration</exec_depend>
   <exec_depend>multiscope_msgs</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>
