@@ -12,6 +12,8 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>multiscope_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>multiscope_estimator</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

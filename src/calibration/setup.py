@@ -20,5 +20,5 @@ setup(
     description="End-effector-to-end-effector ICP calibration of the base pose of the second arm of a bimanual cell.",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["calibration_node = multiscope_calibration.node:main"]},
 )

@@ -36,6 +36,14 @@ def qos(depth: int, reliable: bool, latched: bool, keep_all: bool = False) -> Qo
     )
 
 
+def pose_to_matrix(pose: Any) -> Array:
+    """(4, 4) matrix of a geometry_msgs/Pose (any message object with ``position`` and ``orientation``)."""
+    from panda_sim_bridge.core.kinematics import pose_matrix  # noqa: PLC0415  (the one quaternion -> matrix)
+
+    p, q = pose.position, pose.orientation
+    return pose_matrix([p.x, p.y, p.z], [q.x, q.y, q.z, q.w])
+
+
 SENSOR_QOS = qos(100, reliable=False, latched=False)
 LATCHED_QOS = qos(1, reliable=True, latched=True)
 RELIABLE_QOS = qos(10, reliable=True, latched=False)

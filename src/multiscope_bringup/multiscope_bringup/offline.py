@@ -18,10 +18,11 @@ from numpy.typing import NDArray
 from rosbags.highlevel import AnyReader
 from scipy.spatial.transform import Rotation
 
-from multiscope_bringup.bag import typestore
+from multiscope_bringup.bag import pose_to_matrix, typestore
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import PipelineConfig
 from multiscope_estimator.core.spec import EstimatorSpec
+from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, wrench_array
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC
 
 Array = NDArray[np.float64]
@@ -39,18 +40,6 @@ class OfflineResult:
     rejected: dict[str, int]
     counts: dict[str, int]
     ground_truth: dict[str, Array]
-
-
-def _stamp(msg: Any) -> int:
-    return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
-
-
-def _pose_matrix(msg: Any) -> Array:
-    p, q = msg.pose.position, msg.pose.orientation
-    out = np.eye(4)
-    out[:3, :3] = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
-    out[:3, 3] = [p.x, p.y, p.z]
-    return out
 
 
 def _first(reader: Any, conn: Any) -> Any:
@@ -112,7 +101,7 @@ def estimate_bag(
                 frames=(f"{arms[0]}_grasptarget", f"{arms[1]}_grasptarget"),
                 urdfs=(latched[f"/{arms[0]}/robot_description"].data, latched[f"/{arms[1]}/robot_description"].data),
                 bases=tuple(
-                    tuple(float(v) for v in _pose_matrix(latched[f"/{a}/base_pose"]).reshape(16)) for a in arms
+                    tuple(float(v) for v in pose_to_matrix(latched[f"/{a}/base_pose"].pose).reshape(16)) for a in arms
                 ),  # type: ignore[arg-type]
                 tool=tool,
                 probe=probe,
@@ -125,16 +114,20 @@ def estimate_bag(
         streams.update({WRENCH_TOPIC.format(arm=a): ("w", i) for i, a in enumerate(arms)})
         counts: dict[str, int] = {}
         conns = [by_topic[t] for t in streams]
+        rejected: dict[str, int] = {}
         for conn, _, raw in reader.messages(connections=conns):
             kind, arm = streams[conn.topic]
             msg: Any = reader.deserialize(raw, conn.msgtype)
             counts[conn.topic] = counts.get(conn.topic, 0) + 1
-            if kind == "js":
-                order = [list(msg.name).index(n) for n in names[arm]]
-                done = pipeline.feed_joint_state(arm, _stamp(msg), np.asarray(msg.position)[order])
-            else:
-                f, t = msg.wrench.force, msg.wrench.torque
-                done = pipeline.feed_wrench(arm, _stamp(msg), np.array([f.x, f.y, f.z, t.x, t.y, t.z]))
+            try:  # the live node's own boundary checks, so that both reject the same messages
+                if kind == "js":
+                    done = pipeline.feed_joint_state(arm, stamp_ns(msg), joint_positions(msg, names[arm]))
+                else:
+                    w = wrench_array(msg, spec.frames[arm], spec.max_force)
+                    done = pipeline.feed_wrench(arm, stamp_ns(msg), w)
+            except InputRejectedError as rej:
+                rejected[rej.reason] = rejected.get(rej.reason, 0) + 1
+                continue
             for poke in done:
                 res = pipeline.update(poke)
                 if on_result is not None:
@@ -147,6 +140,6 @@ def estimate_bag(
                 q = m.pose.orientation
                 theta = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_rotvec()[1]
                 truth[obj] = np.array([m.pose.position.x, m.pose.position.z, theta])
-        return OfflineResult(pipeline.results, pipeline.rejected, counts, truth)
+        return OfflineResult(pipeline.results, {**rejected, **pipeline.rejected}, counts, truth)
     finally:
         reader.close()

@@ -68,6 +68,15 @@ def from_rotation_translation(rot: Array, trans: Array) -> Array:
     return out
 
 
+def xyz_yaw_matrix(xyz_yaw: list[float] | tuple[float, ...] | Array) -> Array:
+    """(4, 4) pose of ``[x, y, z, yaw]`` (m, rad about z): the format of the nodes' ``*_arm_base`` parameters."""
+    x, y, z, yaw = (float(v) for v in xyz_yaw)
+    out = np.eye(4)
+    out[:2, :2] = [[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]]
+    out[:3, 3] = [x, y, z]
+    return out
+
+
 def skew(v: Array) -> Array:
     """Cross-product matrices ``(..., 3, 3)`` of vectors ``(..., 3)``: ``skew(a) @ b == cross(a, b)``."""
     out = np.zeros((*v.shape[:-1], 3, 3))

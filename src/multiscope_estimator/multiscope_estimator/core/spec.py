@@ -38,6 +38,7 @@ class EstimatorSpec:
     pairing_tolerance_ns: int = 5_000_000
     onset_force: float = 0.6
     release_force: float = 0.3
+    max_force: float = 200.0  # N; wrenches above it are rejected as spikes at the message boundary
 
     def to_json(self) -> str:
         """JSON text of the spec."""

@@ -20,7 +20,6 @@ from geometry_msgs.msg import Point, PoseWithCovarianceStamped, Vector3, WrenchS
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import try_shutdown
-from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -30,6 +29,7 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
+from multiscope_estimator.core.se3 import xyz_yaw_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
     InputRejectedError,
@@ -48,13 +48,6 @@ CLOUD_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
 POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 OBJECTS = ("tool", "probe")
-
-
-def _base_matrix(xyz_yaw: list[float]) -> Any:
-    out = np.eye(4)
-    out[:3, :3] = Rotation.from_euler("z", xyz_yaw[3]).as_matrix()
-    out[:3, 3] = xyz_yaw[:3]
-    return out
 
 
 class EstimatorNode(LifecycleNode):
@@ -108,7 +101,7 @@ class EstimatorNode(LifecycleNode):
                 path = self._param(("tool_arm_urdf", "probe_arm_urdf")[i])
                 urdfs.append(Path(path).read_text(encoding="utf-8") if path else self._panda_urdf(a))
             bases = [
-                tuple(float(v) for v in _base_matrix(self._param(f"{r}_arm_base")).reshape(16))
+                tuple(float(v) for v in xyz_yaw_matrix(self._param(f"{r}_arm_base")).reshape(16))
                 for r in ("tool", "probe")
             ]
             self.spec = EstimatorSpec(
@@ -126,6 +119,7 @@ class EstimatorNode(LifecycleNode):
                 pairing_tolerance_ns=int(self._param("pairing_tolerance_s") * 1e9),
                 onset_force=float(self._param("onset_force")),
                 release_force=float(self._param("release_force")),
+                max_force=float(self._param("max_force")),
             )
             self.arms, self.frames = self.spec.arms, self.spec.frames
             self.pipeline = self.spec.build()
@@ -205,7 +199,7 @@ class EstimatorNode(LifecycleNode):
         return cb
 
     def _w_cb(self, arm: int, key: str) -> Any:
-        max_force = float(self._param("max_force"))
+        max_force = self.spec.max_force
 
         def cb(msg: WrenchStamped) -> None:
             self._count(key)

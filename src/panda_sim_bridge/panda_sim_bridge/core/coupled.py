@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from pybullet_utils import bullet_client
 from scipy.spatial.transform import Rotation
 
+from multiscope_estimator.core.se3 import xyz_yaw_matrix
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.ik import solve_ik
 from panda_sim_bridge.core.kinematics import pose_matrix
@@ -41,18 +42,12 @@ class CoupledMotion:
 
 def error_transform(base_error: tuple[float, float, float, float]) -> Array:
     """(4, 4) world-frame error: translation (dx, dy, dz) m and yaw (rad) about the world z."""
-    out = np.eye(4)
-    out[:3, :3] = Rotation.from_euler("z", base_error[3]).as_matrix()
-    out[:3, 3] = base_error[:3]
-    return out
+    return xyz_yaw_matrix(base_error)
 
 
 def base_matrix(arm: ArmConfig) -> Array:
     """(4, 4) world pose of an arm's base from its configuration."""
-    out = np.eye(4)
-    out[:3, :3] = Rotation.from_euler("z", arm.base_yaw).as_matrix()
-    out[:3, 3] = arm.base_xyz
-    return out
+    return xyz_yaw_matrix([*arm.base_xyz, arm.base_yaw])
 
 
 def simulate_coupled_motion(

@@ -1,0 +1,190 @@
+"""``calibration_node``: live EE-to-EE calibration of the probe arm's base, started and stopped by services.
+
+``~/start`` (std_srvs/Trigger) clears the log and starts collecting both arms' joint states (best effort, KEEP_LAST
+100, as the drivers publish them); guide the rigidly attached EEs through the workspace, turning them; ``~/stop``
+pairs the samples by stamp, fits the correction (``core.icp``), and publishes ``/multiscope/calibration``
+(``multiscope_msgs/CalibrationResult``) and ``/multiscope/calibration/probe_arm_base`` (``TransformStamped``,
+world -> corrected base), both reliable and transient local, and writes ``calibration.json``/``calibration.yaml`` into
+``output_dir`` when it is set. A degenerate session is answered with ``success: false`` and the one-line reason;
+the node keeps running. Parameter names are the estimator's, so one parameter file configures both.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import TransformStamped
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.utilities import try_shutdown
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from multiscope_calibration.core.icp import CalibrationConfig, CalibrationError, CalibrationFit, corrected_base
+from multiscope_calibration.core.samples import JointSampleLog
+from multiscope_calibration.core.session import calibrate, write_outputs
+from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.se3 import xyz_yaw_matrix
+from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, to_time
+from multiscope_estimator.node.spin import spin_until_shutdown
+from multiscope_msgs.msg import CalibrationResult
+
+INPUT_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# the simulator's attachment (panda_sim_bridge.core.coupled.EE1_T_EE2): x, y, z (m), roll, pitch, yaw (rad)
+DEFAULT_ATTACHMENT = [0.0, 0.0, 0.02, float(np.pi), 0.0, 0.0]
+
+
+def attachment_matrix(xyz_rpy: list[float]) -> Any:
+    """(4, 4) ``ee1_T_ee2`` from x, y, z (m) and extrinsic roll, pitch, yaw (rad)."""
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_euler("xyz", xyz_rpy[3:]).as_matrix()
+    out[:3, 3] = xyz_rpy[:3]
+    return out
+
+
+def transform_msg(matrix: Any, stamp: Any, frame: str, child: str) -> TransformStamped:
+    """TransformStamped of a (4, 4) ``frame_T_child``."""
+    msg = TransformStamped()
+    msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, frame, child
+    t, q = msg.transform.translation, msg.transform.rotation
+    t.x, t.y, t.z = (float(v) for v in matrix[:3, 3])
+    q.x, q.y, q.z, q.w = (float(v) for v in Rotation.from_matrix(matrix[:3, :3]).as_quat())
+    return msg
+
+
+class CalibrationNode(Node):
+    """See the module docstring."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("multiscope_calibration", **kwargs)
+        d = self.declare_parameter
+        d("tool_arm", "panda_1")
+        d("probe_arm", "panda_2")
+        d("joint_state_topic", "/{arm}/joint_states")
+        d("ee_frame", "{arm}_grasptarget")
+        d("tool_arm_urdf", "")  # path; empty: the pybullet Panda URDF prefixed with the arm name
+        d("probe_arm_urdf", "")
+        d("tool_arm_base", [0.0, 0.0, 0.0, 0.0])
+        d("probe_arm_base", [1.0, 0.0, 0.0, float(np.pi)])
+        d("world_frame", "world")
+        d("attachment", DEFAULT_ATTACHMENT)  # tool EE -> probe EE while attached: x, y, z, roll, pitch, yaw
+        d("pairing_tolerance_s", 0.002)
+        d("max_pairs", 400)
+        d("min_samples", 20)
+        d("output_dir", "")  # write calibration.json / calibration.yaml here on stop (must not exist)
+        p = self._param
+        self.arms = (str(p("tool_arm")), str(p("probe_arm")))
+        self.kin = []
+        for i, arm in enumerate(self.arms):
+            role = ("tool", "probe")[i]
+            path = str(p(f"{role}_arm_urdf"))
+            urdf = Path(path).read_text(encoding="utf-8") if path else self._panda_urdf(arm)
+            base = xyz_yaw_matrix(p(f"{role}_arm_base"))
+            self.kin.append(ArmKinematics(urdf, str(p("ee_frame")).format(arm=arm), base))
+        self.names = [k.joint_names for k in self.kin]
+        self.log = JointSampleLog()
+        self.collecting = False
+        self.rejected: dict[str, int] = {}
+        self.pub_result = self.create_publisher(CalibrationResult, "/multiscope/calibration", LATCHED_QOS)
+        self.pub_base = self.create_publisher(TransformStamped, "/multiscope/calibration/probe_arm_base", LATCHED_QOS)
+        for i, arm in enumerate(self.arms):
+            topic = str(p("joint_state_topic")).format(arm=arm)
+            self.create_subscription(JointState, topic, self._cb(i), INPUT_QOS)
+        self.create_service(Trigger, "~/start", self._on_start)
+        self.create_service(Trigger, "~/stop", self._on_stop)
+        self.fit: CalibrationFit | None = None
+
+    def _param(self, name: str) -> Any:
+        return self.get_parameter(name).value
+
+    @staticmethod
+    def _panda_urdf(arm: str) -> str:
+        from panda_sim_bridge.core.urdf import prefixed_urdf  # noqa: PLC0415  (only for the default URDF)
+
+        return prefixed_urdf(arm)
+
+    def _cb(self, arm: int) -> Any:
+        def cb(msg: JointState) -> None:
+            if not self.collecting:
+                return
+            try:
+                q = joint_positions(msg, self.names[arm])
+            except InputRejectedError as rej:
+                if rej.reason not in self.rejected:
+                    self.get_logger().warning(f"rejecting {self.arms[arm]} joint state: {rej} (further only counted)")
+                self.rejected[rej.reason] = self.rejected.get(rej.reason, 0) + 1
+                return
+            self.log.add(arm, stamp_ns(msg), q)
+
+        return cb
+
+    def _on_start(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        self.log.clear()
+        self.rejected.clear()
+        self.collecting = True
+        response.success, response.message = True, "collecting joint states of " + " and ".join(self.arms)
+        return response
+
+    def _on_stop(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        self.collecting = False
+        try:
+            fit = self.compute()
+        except (CalibrationError, ValueError, OSError) as err:
+            self.get_logger().error(f"calibration failed: {err}")
+            response.success, response.message = False, str(err)
+            return response
+        response.success = True
+        response.message = f"{fit.samples} pairs, RMS {fit.rms_before_m * 1e3:.2f} mm -> {fit.rms_after_m * 1e3:.2f} mm"
+        self.get_logger().info(f"calibration: {response.message}")
+        return response
+
+    def compute(self) -> CalibrationFit:
+        """Pair, fit, publish and (optionally) write the result of the collected session."""
+        tol = int(float(self._param("pairing_tolerance_s")) * 1e9)
+        stamps, q1, q2 = self.log.pairs(tol, int(self._param("max_pairs")))
+        if len(stamps) == 0:
+            raise CalibrationError(f"no joint-state pairs within {tol * 1e-6:.1f} ms (samples {self.log.counts()})")
+        cfg = CalibrationConfig(min_samples=int(self._param("min_samples")))
+        attachment = attachment_matrix(list(self._param("attachment")))
+        fit = calibrate(self.kin[0], self.kin[1], q1, q2, attachment, cfg)
+        nominal = self.kin[1].world_T_base
+        stamp = to_time(int(stamps[-1]))
+        world = str(self._param("world_frame"))
+        result = CalibrationResult()
+        result.header.stamp, result.header.frame_id, result.arm = stamp, world, self.arms[1]
+        result.base_correction = transform_msg(fit.correction, stamp, world, world).transform
+        result.rms_before_m, result.rms_after_m, result.sample_count = fit.rms_before_m, fit.rms_after_m, fit.samples
+        self.pub_result.publish(result)
+        base = corrected_base(nominal, fit)
+        self.pub_base.publish(transform_msg(base, stamp, world, f"{self.arms[1]}_link0"))
+        out = str(self._param("output_dir"))
+        if out:
+            extra = {"source": "calibration_node", "rejected": {**self.rejected, **self.log.rejected}}
+            write_outputs(Path(out), fit, nominal, self.arms[1], extra)
+        self.fit = fit
+        return fit
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of ``ros2 run multiscope_calibration calibration_node``; one-line error on bad parameters."""
+    rclpy.init(args=args)
+    try:
+        node = CalibrationNode()
+    except (OSError, ValueError) as err:
+        print(f"calibration_node: error: {err}")
+        try_shutdown()
+        raise SystemExit(1) from None
+    try:
+        spin_until_shutdown(node)
+    finally:
+        node.destroy_node()
+        try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
