@@ -76,8 +76,26 @@ def errors_cm_deg(res: ActionResult, truth: list[Array]) -> tuple[float, float, 
     )
 
 
-def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable[[DemoRow], None]) -> list[DemoRow]:
-    """Run the simulated pokes through the estimator; record every topic to ``bag_path`` (rosbag2 MCAP) if given."""
+def simulate_pokes(settings: DemoSettings) -> list[DetectedPoke]:
+    """The pokes the estimator's detector finds in a simulated run, without running the filter.
+
+    For benchmarks that estimate one simulated run many times (seeds, ablations).
+    """
+    detected: list[DetectedPoke] = []
+    run_sim_demo(settings, None, lambda r: None, detected)
+    return detected
+
+
+def run_sim_demo(
+    settings: DemoSettings,
+    bag_path: Path | None,
+    on_row: Callable[[DemoRow], None],
+    detect_only: list[DetectedPoke] | None = None,
+) -> list[DemoRow]:
+    """Run the simulated pokes through the estimator; record every topic to ``bag_path`` (rosbag2 MCAP) if given.
+
+    With ``detect_only`` (a list), detected pokes are appended to it and the filter is not run (no rows).
+    """
     rng = np.random.default_rng(settings.seed)
     sim_rng, plan_rng = (np.random.default_rng(s) for s in rng.integers(2**31, size=2))
     nominal = SimConfig().arms
@@ -145,6 +163,9 @@ def run_sim_demo(settings: DemoSettings, bag_path: Path | None, on_row: Callable
             handle(done)
 
     def handle(done: DetectedPoke) -> None:
+        if detect_only is not None:
+            detect_only.append(done)
+            return
         res = pipeline.update(done)
         te, tr, pe, pr = errors_cm_deg(res, truth)
         row = DemoRow(
