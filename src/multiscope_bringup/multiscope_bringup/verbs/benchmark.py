@@ -4,18 +4,38 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the benchmark verb's arguments."""
-    parser.add_argument("which", choices=["speed", "calibration", "latency"], help="which benchmark to run")
+    parser.add_argument("which", choices=["speed", "calibration", "latency", "accuracy"], help="which benchmark to run")
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results"), help="output directory")
     parser.add_argument("--quick", action="store_true", help="fewer repetitions (for a smoke run)")
+    parser.add_argument("--trials", type=int, default=10, help="accuracy: trials per configuration (default 10)")
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the chosen benchmark, print its JSON and write it under ``--out``."""
+    if args.trials < 2:
+        print("multiscope benchmark: error: --trials must be >= 2", file=sys.stderr)
+        return 2
+    if args.which == "accuracy":
+        from multiscope_bringup.evaluation.accuracy import run_accuracy  # noqa: PLC0415
+        from multiscope_bringup.evaluation.report import write_benchmarks_md  # noqa: PLC0415
+
+        doc = run_accuracy(args.out, trials=2 if args.quick else args.trials, quick=args.quick)
+        name = "accuracy_quick.json" if args.quick else "accuracy.json"
+        (args.out / name).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+        summary = {k: doc[k] for k in ("commit", "machine", "wall_s")}
+        summary["tools"] = {t: {k: v for k, v in s.items() if not isinstance(v, list)} for t, s in doc["tools"].items()}
+        print(json.dumps(summary, indent=2))
+        print(f"wrote {args.out / name}")
+        if not args.quick:
+            md = write_benchmarks_md(args.out, Path("BENCHMARKS.md"))
+            print(f"wrote {md}")
+        return 0
     if args.which == "latency":
         from multiscope_bringup.bench_latency import run_latency_benchmark  # noqa: PLC0415
 

@@ -1,0 +1,1 @@
+"""The paper's experiments (Sec. V-VI) as a benchmark: trials, task success, statistics, BENCHMARKS.md."""

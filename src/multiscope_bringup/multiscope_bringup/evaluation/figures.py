@@ -1,0 +1,61 @@
+"""Benchmark figures: the paper's Fig. 8 view per tool and the error against the number of actions."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+
+def write_figures(doc: dict[str, Any], out_dir: Path) -> list[Path]:
+    """``accuracy_<tool>.png`` per tool of the main group and ``accuracy_vs_actions.png``; returns the paths."""
+    import matplotlib as mpl  # noqa: PLC0415
+
+    mpl.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    planes = (("X (cm)", "Z (cm)", 0, 1), ("X (cm)", "theta (deg)", 0, 2), ("Z (cm)", "theta (deg)", 1, 2))
+    for tool in doc["tools"]:
+        recs = [r for r in doc["records"] if r["group"] == "main" and r["tool"] == tool]
+        n = min(len(r["per_action"]) for r in recs)
+        fig, axes = plt.subplots(3, n, figsize=(2.4 * n, 7.0), squeeze=False)
+        for k in range(n):
+            errs = [r["per_action"][k]["tool_error_xz_theta"] for r in recs]
+            for row, (xl, yl, i, j) in enumerate(planes):
+                ax = axes[row][k]
+                ax.scatter([e[i] for e in errs], [e[j] for e in errs], s=14, color=f"C{row}", alpha=0.8)
+                ax.axhline(0, color="k", lw=0.5)
+                ax.axvline(0, color="k", lw=0.5)
+                ax.set_xlabel(xl, fontsize=7)
+                ax.set_ylabel(yl, fontsize=7)
+                ax.tick_params(labelsize=6)
+                if row == 0:
+                    ax.set_title(f"after action {k + 1}", fontsize=8)
+        fig.suptitle(f"{tool}: tool pose error of {len(recs)} trials after each action (commit {doc['commit']})")
+        fig.tight_layout()
+        path = out_dir / f"accuracy_{tool}.png"
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        paths.append(path)
+    fig, ax = plt.subplots(figsize=(6.5, 4.0))
+    for c, tool in enumerate(doc["tools"]):
+        for group, style in (("tools", "-"), ("random_gt", "--")):
+            stats = doc[group].get(tool)
+            if not stats:
+                continue
+            curve = stats["tool_trans_cm_per_action"]
+            xs = list(range(1, len(curve) + 1))
+            label = f"{tool} ({'truth at prior centre' if group == 'tools' else 'random truth'})"
+            ax.plot(xs, [p["median"] for p in curve], style, color=f"C{c}", label=label)
+            ax.fill_between(xs, [p["q25"] for p in curve], [p["q75"] for p in curve], color=f"C{c}", alpha=0.12)
+    ax.set_xlabel("actions")
+    ax.set_ylabel("tool translation error (cm), median and IQR")
+    ax.set_title(f"error against actions (commit {doc['commit']})", fontsize=9)
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    path = out_dir / "accuracy_vs_actions.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    paths.append(path)
+    return paths
