@@ -40,6 +40,7 @@ class OfflineResult:
     rejected: dict[str, int]
     counts: dict[str, int]
     ground_truth: dict[str, Array]
+    warnings: tuple[str, ...] = ()
 
 
 def _first(reader: Any, conn: Any) -> Any:
@@ -47,6 +48,57 @@ def _first(reader: Any, conn: Any) -> Any:
     for _, _, raw in reader.messages(connections=[conn]):
         return reader.deserialize(raw, conn.msgtype)
     raise BagError(f"topic {conn.topic} has no message")
+
+
+def check_definitions(reader: Any, store: Any) -> None:
+    """Raise ``BagError`` when a bag's ``multiscope_msgs`` definitions differ from this workspace's."""
+    from rosbags.typesys import get_types_from_msg  # noqa: PLC0415
+
+    for conn in reader.connections:
+        if not conn.msgtype.startswith("multiscope_msgs/") or conn.msgtype not in store.fielddefs:
+            continue
+        text = getattr(conn.msgdef, "data", "") or ""
+        own = text.split("=" * 80)[0]
+        try:
+            theirs = get_types_from_msg(own, conn.msgtype).get(conn.msgtype)
+        except Exception as err:  # rosbags raises its own parse errors
+            raise BagError(f"topic {conn.topic}: unreadable definition of {conn.msgtype}: {err}") from err
+        if theirs != store.fielddefs[conn.msgtype]:
+            raise BagError(
+                f"topic {conn.topic}: the bag's {conn.msgtype} differs from this workspace's definition "
+                "(recorded with another version of multiscope_msgs)"
+            )
+
+
+def _open(bag: Path, scratch: list[Path]) -> tuple[Any, tuple[str, ...]]:
+    """An open AnyReader on ``bag``; an unfinalised or truncated MCAP is read up to its last complete chunk."""
+    try:
+        reader = AnyReader([bag], default_typestore=typestore())
+        reader.open()
+        return reader, ()
+    except Exception as err:  # rosbags raises several types for corrupt input
+        first = err
+    import tempfile  # noqa: PLC0415
+
+    from multiscope_bringup.recover import recover_bag  # noqa: PLC0415
+
+    tmp = Path(tempfile.mkdtemp(prefix="multiscope-recovered-"))
+    scratch.append(tmp)
+    try:
+        counts = recover_bag(bag, tmp / "bag")
+        if not counts:
+            raise BagError(f"cannot read bag {bag}: {first}")
+        reader = AnyReader([tmp / "bag"], default_typestore=typestore())
+        reader.open()
+    except BagError:
+        raise
+    except Exception as err:  # neither a bag nor a recoverable MCAP prefix
+        raise BagError(f"cannot read bag {bag}: {first}") from err
+    note = (
+        f"bag {bag} is truncated or was not finalised ({first}); read its {sum(counts.values())} complete messages "
+        "up to the last complete chunk"
+    )
+    return reader, (note,)
 
 
 def count_pokes(bag: Path) -> int:
@@ -73,12 +125,10 @@ def estimate_bag(
     if not bag.exists():
         raise BagError(f"bag not found: {bag}")
     cfg = config or PipelineConfig()
+    scratch: list[Path] = []
+    reader, warnings = _open(bag, scratch)
     try:
-        reader = AnyReader([bag], default_typestore=typestore())
-        reader.open()
-    except Exception as err:  # rosbags raises several types for corrupt input
-        raise BagError(f"cannot read bag {bag}: {err}") from err
-    try:
+        check_definitions(reader, typestore())
         by_topic = {c.topic: c for c in reader.connections}
         if "/multiscope/config" in by_topic:
             # the estimator's own spec of the recorded run: the identical pipeline
@@ -140,6 +190,10 @@ def estimate_bag(
                 q = m.pose.orientation
                 theta = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_rotvec()[1]
                 truth[obj] = np.array([m.pose.position.x, m.pose.position.z, theta])
-        return OfflineResult(pipeline.results, {**rejected, **pipeline.rejected}, counts, truth)
+        return OfflineResult(pipeline.results, {**rejected, **pipeline.rejected}, counts, truth, warnings)
     finally:
         reader.close()
+        import shutil  # noqa: PLC0415
+
+        for tmp in scratch:
+            shutil.rmtree(tmp, ignore_errors=True)

@@ -28,6 +28,7 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
+from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.node.boundary import to_time
 from multiscope_msgs.msg import PokeEvent
 from multiscope_msgs.srv import Poke
@@ -251,8 +252,15 @@ class SimNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run panda_sim_bridge sim_node``."""
+    import sys  # noqa: PLC0415
+
     rclpy.init(args=args)
-    node = SimNode()
+    try:
+        node = SimNode()
+    except (ValueError, OSError, RuntimeError, EstimatorError) as err:  # bad parameters: one line, no traceback
+        print(f"sim_node: error: {err}", file=sys.stderr)
+        try_shutdown()
+        raise SystemExit(2) from None
     try:
         while ok(context=node.context):
             rclpy.spin_once(node, timeout_sec=0.1)

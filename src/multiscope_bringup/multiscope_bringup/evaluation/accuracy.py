@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import multiprocessing
 import os
 import statistics
 from collections.abc import Callable, Sequence
@@ -86,7 +87,8 @@ def run_accuracy(
     workers = max(1, os.cpu_count() or 1)
     log(f"accuracy: {len(runs)} simulated runs, {len(suite)} trials, {workers} processes")
     redrawn = 0
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    # spawn, not fork: a caller may hold DDS threads (rclpy) whose locks a forked child would inherit held
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         pokes = dict(zip(runs, pool.map(simulate, runs), strict=True))
         for attempt in range(1, 6):  # random truths the probe cannot reach are drawn again (counted)
             bad = {t for t in suite if pokes[t.run] is None and t.group == "random_gt"}

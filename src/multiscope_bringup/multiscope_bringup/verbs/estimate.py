@@ -58,6 +58,8 @@ def run(args: argparse.Namespace) -> int:
     except (BagError, EstimatorError, ValueError) as err:
         print(f"multiscope estimate: error: {err}", file=sys.stderr)
         return 2
+    for warning in res.warnings:
+        print(f"multiscope estimate: warning: {warning}", file=sys.stderr)
     if not res.results:
         print("multiscope estimate: error: no poke detected in the bag", file=sys.stderr)
         return 1

@@ -32,6 +32,7 @@ class PipelineConfig:
     detector: DetectorConfig = field(default_factory=DetectorConfig)
     filter: MultiScopeConfig = field(default_factory=MultiScopeConfig)
     seed: int = 0
+    time_jump_ns: int = 1_000_000_000  # a stamp this much older than its stream's newest: the source restarted
 
 
 class EstimationPipeline:
@@ -56,6 +57,8 @@ class EstimationPipeline:
         self.filter = MultiScope(*self.models, self.config.filter, np.random.default_rng(self.config.seed))
         self.pokes: list[DetectedPoke] = []
         self.results: list[ActionResult] = []
+        self._latest: dict[str, int] = {}
+        self.time_jumps = 0
 
     def feed_joint_state(self, arm: int, stamp_ns: int, q: Array) -> list[DetectedPoke]:
         """Joint positions of ``arm`` (0 tool, 1 probe) at ``stamp_ns``."""
@@ -66,6 +69,16 @@ class EstimationPipeline:
         return self._feed(f"w{arm}", stamp_ns, np.asarray(wrench_franka, dtype=np.float64))
 
     def _feed(self, stream: str, stamp_ns: int, value: Array) -> list[DetectedPoke]:
+        latest = self._latest.get(stream)
+        if latest is not None and latest - stamp_ns > self.config.time_jump_ns:
+            # the source restarted (a simulator, a driver, a bag played again): its clock started over. Stale
+            # buffers would reject every new sample as "not increasing"; start the streams afresh, keep the filter.
+            self.pairer.clear()
+            self.detector.reset()
+            self._latest.clear()
+            self.time_jumps += 1
+            latest = None
+        self._latest[stream] = stamp_ns if latest is None else max(latest, stamp_ns)
         done = []
         for s in self.pairer.add(stream, stamp_ns, value):
             w_T_ee = np.stack([self.kinematics[i].fk(s.q[i]) for i in range(2)])
@@ -85,4 +98,5 @@ class EstimationPipeline:
     @property
     def rejected(self) -> dict[str, int]:
         """Counted rejections of pairing and detection, by reason."""
-        return {**self.pairer.rejected, **self.detector.rejected}
+        jumps = {"time_jump_backwards_reset": self.time_jumps} if self.time_jumps else {}
+        return {**self.pairer.rejected, **self.detector.rejected, **jumps}

@@ -8,8 +8,14 @@ arms), so inertial loads of a moving arm do not count as contact; a "contact" du
 ``motion_tolerance`` is discarded (the bias of a static window holds only for that pose: the held object's weight
 turns with the EE). Contact starts when either arm's zeroed force exceeds ``onset_force`` and ends when both fall
 below ``release_force``. The reported wrench is the mean zeroed
-wrench over the contact, without its first ``transient_fraction``. Wrenches here are in the core's convention
-(environment on object); convert libfranka readings with ``sensor.from_franka`` first.
+wrench over the contact, without its first ``transient_fraction``. A contact with a gap of more than ``max_gap_s``
+between samples (an arm went silent) is discarded as ``input_gap_during_contact``.
+
+Cost at 1 kHz: the static window's statistics (mean, covariance, stillness) are recomputed at most every
+``refresh_s`` of stamps; between refreshes a sample is compared with the last bias, and a sample that crosses the
+onset threshold triggers a fresh computation before contact is declared, so the decision is the same.
+Wrenches here are in the core's convention (environment on object); convert libfranka readings with
+``sensor.from_franka`` first.
 """
 
 from __future__ import annotations
@@ -40,6 +46,8 @@ class DetectorConfig:
     min_contact_s: float = 0.05
     max_contact_s: float = 10.0
     transient_fraction: float = 0.2
+    max_gap_s: float = 0.1
+    refresh_s: float = 0.01
 
     def __post_init__(self) -> None:
         if not 0 < self.release_force < self.onset_force:
@@ -50,6 +58,8 @@ class DetectorConfig:
             raise ValueError("static window must exceed the guard, min_static_samples >= 2, min_contact_s >= 0")
         if self.max_contact_s <= self.min_contact_s or not 0 <= self.transient_fraction < 1:
             raise ValueError("max_contact_s must exceed min_contact_s and transient_fraction be in [0, 1)")
+        if self.max_gap_s <= 0 or not 0 <= self.refresh_s < self.static_window_s:
+            raise ValueError("max_gap_s must be > 0 and refresh_s in [0, static_window_s)")
 
 
 @dataclass(frozen=True)
@@ -73,6 +83,10 @@ class PokeDetector:
         self._bias: Array | None = None
         self._cov: Array | None = None
         self._static_count = 0
+        self._armed_at: int | None = None  # stamp of the last static-window refresh
+        self._armed_bias: Array | None = None  # its bias and Sigma_m; None while not static
+        self._armed_cov: Array | None = None
+        self._armed_count = 0
         self.rejected: dict[str, int] = {}
 
     @property
@@ -81,10 +95,32 @@ class PokeDetector:
         return bool(self._contact)
 
     def reset(self) -> None:
-        """Forget all state (a new estimation)."""
-        self._static.clear()
-        self._contact.clear()
+        """Forget all state (a new estimation, or input streams that restarted)."""
+        self._end_contact()
         self._bias = self._cov = None
+
+    def _end_contact(self) -> None:
+        self._contact = []
+        self._static.clear()
+        self._armed_at = None
+        self._armed_bias = self._armed_cov = None
+
+    def _refresh(self, stamp_ns: int, ee_pos: Array) -> None:
+        """Recompute the static window's bias and Sigma_m, or disarm when it is not static."""
+        cfg = self.config
+        self._armed_at = stamp_ns
+        self._armed_bias = self._armed_cov = None
+        window = [(x, e) for t, x, e in self._static if stamp_ns - t >= cfg.guard_s * 1e9]
+        if len(window) < cfg.min_static_samples:
+            return
+        arr = np.array([x for x, _ in window])
+        pos = np.array([e for _, e in window] + [ee_pos]).reshape(-1, 2, 3)
+        moving = np.linalg.norm(pos - pos[0], axis=2).max() > cfg.motion_tolerance
+        if moving or max(arr[:, 0:3].std(axis=0).max(), arr[:, 6:9].std(axis=0).max()) > cfg.max_static_std:
+            return  # an arm is moving: not armed
+        self._armed_bias = arr.mean(axis=0)
+        self._armed_cov = np.stack([fit_static_window(arr[:, :6]).covariance, fit_static_window(arr[:, 6:]).covariance])
+        self._armed_count = len(arr)
 
     def _reject(self, reason: str) -> None:
         self.rejected[reason] = self.rejected.get(reason, 0) + 1
@@ -99,45 +135,48 @@ class PokeDetector:
             self._static.append((stamp_ns, w, ee_pos))
             while self._static and stamp_ns - self._static[0][0] > cfg.static_window_s * 1e9:
                 self._static.popleft()
-            window = [(x, e) for t, x, e in self._static if stamp_ns - t >= cfg.guard_s * 1e9]
-            if len(window) < cfg.min_static_samples:
+            stale = self._armed_at is None or stamp_ns - self._armed_at >= cfg.refresh_s * 1e9
+            if stale:
+                self._refresh(stamp_ns, ee_pos)
+            if self._armed_bias is None:
                 return None
-            arr = np.array([x for x, _ in window])
-            pos = np.array([e for _, e in window] + [ee_pos]).reshape(-1, 2, 3)
-            moving = np.linalg.norm(pos - pos[0], axis=2).max() > cfg.motion_tolerance
-            if moving or max(arr[:, 0:3].std(axis=0).max(), arr[:, 6:9].std(axis=0).max()) > cfg.max_static_std:
-                return None  # an arm is moving: not armed
-            bias = arr.mean(axis=0)
-            zeroed = w - bias
-            if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) > cfg.onset_force:
-                self._bias = bias
-                self._cov = np.stack(
-                    [fit_static_window(arr[:, :6]).covariance, fit_static_window(arr[:, 6:]).covariance]
-                )
-                self._static_count = len(arr)
-                self._contact = [(stamp_ns, zeroed, poses)]
+            zeroed = w - self._armed_bias
+            if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) <= cfg.onset_force:
+                return None
+            if not stale:  # decide onset on fresh statistics
+                self._refresh(stamp_ns, ee_pos)
+                if self._armed_bias is None:
+                    return None
+                zeroed = w - self._armed_bias
+                if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) <= cfg.onset_force:
+                    return None
+            self._bias = self._armed_bias
+            self._cov = self._armed_cov
+            self._static_count = self._armed_count
+            self._contact = [(stamp_ns, zeroed, poses)]
             return None
         assert self._bias is not None
         assert self._cov is not None
         zeroed = w - self._bias
+        if stamp_ns - self._contact[-1][0] > cfg.max_gap_s * 1e9:
+            self._reject("input_gap_during_contact")
+            self._end_contact()
+            return None
         onset_pos = self._contact[0][2][:, :3, 3]
         if np.linalg.norm(poses[:, :3, 3] - onset_pos, axis=1).max() > cfg.motion_tolerance:
             self._reject("moved_during_contact")
-            self._contact = []
-            self._static.clear()
+            self._end_contact()
             return None
         self._contact.append((stamp_ns, zeroed, poses))
         duration = stamp_ns - self._contact[0][0]
         if duration > cfg.max_contact_s * 1e9:
             self._reject("contact_never_released")
-            self._contact = []
-            self._static.clear()
+            self._end_contact()
             return None
         if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) >= cfg.release_force:
             return None
         contact = self._contact[:-1]  # the release sample is already below threshold
-        self._contact = []
-        self._static.clear()
+        self._end_contact()
         if duration < cfg.min_contact_s * 1e9 or len(contact) < 2:
             self._reject("contact_too_short")
             return None

@@ -85,6 +85,8 @@ class EstimatorNode(LifecycleNode):
         self.reasons: dict[str, int] = {}
         self._warned: set[str] = set()
         self._subs: list[Any] = []
+        self.input_callbacks: dict[str, Any] = {}  # topic -> the subscription's callback (fault-injection tests)
+        self.last_error = ""
         self.last_duration = 0.0
         self.state_code = EstimatorStatus.STATE_UNCONFIGURED
 
@@ -126,7 +128,8 @@ class EstimatorNode(LifecycleNode):
             self.models = self.pipeline.models
             self.joint_names = [k.joint_names for k in self.pipeline.kinematics]
         except (EstimatorError, OSError, ValueError, TypeError) as err:
-            self.get_logger().error(f"configure failed: {err}")
+            self.last_error = f"configure failed: {err}"
+            self.get_logger().error(self.last_error)
             return TransitionCallbackReturn.FAILURE
         self.pub_cloud = {
             o: self.create_lifecycle_publisher(ParticleCloud, f"/multiscope/{o}/particles", CLOUD_QOS) for o in OBJECTS
@@ -161,10 +164,12 @@ class EstimatorNode(LifecycleNode):
         for i, a in enumerate(self.arms):
             js_topic = self._param("joint_state_topic").format(arm=a)
             w_topic = self._param("wrench_topic").format(arm=a)
+            self.input_callbacks[js_topic] = self._js_cb(i, f"{a}/joint_states")
+            self.input_callbacks[w_topic] = self._w_cb(i, f"{a}/wrench")
+            self._subs.append(self.create_subscription(JointState, js_topic, self.input_callbacks[js_topic], INPUT_QOS))
             self._subs.append(
-                self.create_subscription(JointState, js_topic, self._js_cb(i, f"{a}/joint_states"), INPUT_QOS)
+                self.create_subscription(WrenchStamped, w_topic, self.input_callbacks[w_topic], INPUT_QOS)
             )
-            self._subs.append(self.create_subscription(WrenchStamped, w_topic, self._w_cb(i, f"{a}/wrench"), INPUT_QOS))
         return super().on_activate(state)
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
