@@ -30,7 +30,9 @@ def test_task_errors_along_the_approach_and_gross_misses() -> None:
     assert not task_success(np.array([0.0, 0.0, np.deg2rad(2.0)]), np.zeros(3))
     # the check is relative: the same error on a displaced truth gives the same answer
     truth = np.array([0.01, -0.005, 0.2])
-    assert task_success(truth + [0.001, 0.0, 0.0], truth) == task_success(np.array([0.001, 0.0, 0.0]), np.zeros(3))
+    assert task_success(truth + np.array([0.001, 0.0, 0.0]), truth) == task_success(
+        np.array([0.001, 0.0, 0.0]), np.zeros(3)
+    )
 
 
 @pytest.mark.slow

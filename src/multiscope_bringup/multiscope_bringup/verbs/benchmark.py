@@ -1,4 +1,8 @@
-"""``multiscope benchmark {speed,calibration,latency} [--quick] [--out DIR]``: benchmarks that print numbers."""
+"""``multiscope benchmark NAME [--quick] [--out DIR]``: benchmarks that print numbers and write JSON.
+
+``speed``, ``calibration``, ``latency``, ``accuracy`` (also writes BENCHMARKS.md), ``load`` (1 kHz, 60 s) and
+``reliability`` (runs every reliability case and writes RELIABILITY.md, with ``load.json`` when present).
+"""
 
 from __future__ import annotations
 
@@ -10,7 +14,11 @@ from pathlib import Path
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the benchmark verb's arguments."""
-    parser.add_argument("which", choices=["speed", "calibration", "latency", "accuracy"], help="which benchmark to run")
+    parser.add_argument(
+        "which",
+        choices=["speed", "calibration", "latency", "accuracy", "load", "reliability"],
+        help="which benchmark to run",
+    )
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results"), help="output directory")
     parser.add_argument("--quick", action="store_true", help="fewer repetitions (for a smoke run)")
     parser.add_argument("--trials", type=int, default=10, help="accuracy: trials per configuration (default 10)")
@@ -21,6 +29,20 @@ def run(args: argparse.Namespace) -> int:
     if args.trials < 2:
         print("multiscope benchmark: error: --trials must be >= 2", file=sys.stderr)
         return 2
+    if args.which == "reliability":
+        from multiscope_bringup.reliability.report import write_reliability_md  # noqa: PLC0415
+
+        md, passed = write_reliability_md(args.out, Path("RELIABILITY.md"))
+        print(md.read_text(encoding="utf-8"))
+        print(f"wrote {md}; every case {'passed' if passed else 'did NOT pass'}")
+        return 0 if passed else 1
+    if args.which == "load":
+        from multiscope_bringup.reliability.load import run_load_benchmark  # noqa: PLC0415
+
+        result = run_load_benchmark(args.out, duration_s=15.0 if args.quick else 60.0)
+        print(json.dumps(result, indent=2))
+        print(f"wrote {args.out / 'load.json'}")
+        return 0
     if args.which == "accuracy":
         from multiscope_bringup.evaluation.accuracy import run_accuracy  # noqa: PLC0415
         from multiscope_bringup.evaluation.report import write_benchmarks_md  # noqa: PLC0415

@@ -1,0 +1,162 @@
+"""Load benchmark: two arms at 1 kHz (joint states + wrenches) for 60 s through estimator_node and recorder_node.
+
+Processes: ``load_publisher`` (the fixture's motion and pokes, looped, deadline loop), ``estimator_node``,
+``recorder_node``, and this process's own low-rate subscriber timing each PokeEvent -> pose latency. Measured: the
+publisher's counts against the recorder's (zero loss expected) and the estimator's received counts; the estimator's
+CPU per thread from ``/proc`` (its main thread is ingestion: callbacks, pairing, FK, poke detection; the busiest
+other thread is the MultiSCOPE worker; the rest are DDS threads); its resident memory over time; latency per poke.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+from multiscope_estimator.bench.provenance import provenance
+
+ROOT = Path(__file__).resolve().parents[4]
+TICK = os.sysconf("SC_CLK_TCK")
+
+
+def _thread_cpu(pid: int) -> dict[int, float]:
+    """CPU seconds (user + system) per thread id of ``pid``."""
+    out = {}
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            fields = (task / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        out[int(task.name)] = (int(fields[11]) + int(fields[12])) / TICK
+    return out
+
+
+def _rss_mb(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    return 0.0
+
+
+def _start(exe: str, params: dict[str, Any], env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
+    cmd = [str(ROOT / "install" / exe), "--ros-args"] + [a for k, v in params.items() for a in ("-p", f"{k}:={v}")]
+    return subprocess.Popen(cmd, env=env, stdout=log.open("wb"), stderr=subprocess.STDOUT)
+
+
+def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float = 1000.0) -> dict[str, Any]:
+    """Run the load test; write and return ``load.json``."""
+    import rclpy  # noqa: PLC0415
+    from domain_coordinator import domain_id  # noqa: PLC0415
+    from geometry_msgs.msg import PoseWithCovarianceStamped  # noqa: PLC0415
+    from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
+
+    from multiscope_bringup.offline import BagError  # noqa: PLC0415
+    from multiscope_bringup.verbs.sim import _estimator_received  # noqa: PLC0415
+    from multiscope_msgs.msg import PokeEvent  # noqa: PLC0415
+
+    tmp = Path(tempfile.mkdtemp(prefix="multiscope-load-"))
+    with domain_id() as did:
+        env = {**os.environ, "ROS_DOMAIN_ID": str(did), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+        ctx = rclpy.context.Context()
+        rclpy.init(context=ctx, domain_id=int(did))
+        node = rclpy.create_node("load_probe", context=ctx)
+        arrivals: dict[str, list[float]] = {"poke": [], "tool": [], "probe": []}
+        latched = QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+        )
+
+        def arrived(key: str) -> Any:
+            return lambda _msg: arrivals[key].append(time.monotonic())
+
+        for key, typ, topic, qos in (
+            ("poke", PokeEvent, "/multiscope/poke", 10),
+            ("tool", PoseWithCovarianceStamped, "/multiscope/tool/pose", latched),
+            ("probe", PoseWithCovarianceStamped, "/multiscope/probe/pose", latched),
+        ):
+            node.create_subscription(typ, topic, arrived(key), qos)
+        executor = SingleThreadedExecutor(context=ctx)
+        executor.add_node(node)
+        spin = threading.Thread(target=executor.spin, daemon=True)
+        spin.start()
+        est = _start("multiscope_estimator/lib/multiscope_estimator/estimator_node", {}, env, tmp / "estimator.log")
+        rec = _start(
+            "multiscope_bringup/lib/multiscope_bringup/recorder_node",
+            {"output": str(tmp / "bag")},
+            env,
+            tmp / "rec.log",
+        )
+        time.sleep(4.0)  # configure (SDF cache) and discovery
+        rss = [_rss_mb(est.pid)]
+        cpu0, wall0 = _thread_cpu(est.pid), time.monotonic()
+        pub = subprocess.Popen(
+            [sys.executable, "-m", "multiscope_bringup.reliability.load_publisher", "--duration", str(duration_s),
+             "--rate-hz", str(rate_hz), "--counts", str(tmp / "sent.json")],
+            env=env, stdout=(tmp / "pub.log").open("wb"), stderr=subprocess.STDOUT,
+        )  # fmt: skip
+        while pub.poll() is None:
+            time.sleep(1.0)
+            rss.append(_rss_mb(est.pid))
+        cpu1, wall1 = _thread_cpu(est.pid), time.monotonic()
+        time.sleep(3.0)  # the last update
+        for proc in (est, rec):
+            proc.send_signal(signal.SIGINT)
+        for proc in (est, rec):
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+        executor.shutdown()
+        spin.join(timeout=5)
+        node.destroy_node()
+        ctx.try_shutdown()
+    if pub.returncode != 0:
+        raise RuntimeError(f"load publisher failed, see {tmp / 'pub.log'}")
+    sent = json.loads((tmp / "sent.json").read_text())
+    from rosbags.highlevel import AnyReader  # noqa: PLC0415
+
+    try:
+        with AnyReader([tmp / "bag"]) as reader:
+            recorded = {c.topic: c.msgcount for c in reader.connections}
+    except Exception as err:
+        raise BagError(f"recording unreadable: {err}") from err
+    received = _estimator_received(tmp / "bag")
+    wall = wall1 - wall0
+    per_thread = {tid: cpu1.get(tid, 0.0) - cpu0.get(tid, 0.0) for tid in cpu1}
+    main = per_thread.pop(est.pid, 0.0)
+    worker = max(per_thread.values(), default=0.0)
+    n = min(len(arrivals["poke"]), len(arrivals["tool"]), len(arrivals["probe"]))
+    lat = [max(arrivals["tool"][i], arrivals["probe"][i]) - arrivals["poke"][i] for i in range(n)]
+    lost_rec = {t: c - recorded.get(t, 0) for t, c in sent["sent"].items()}
+    result = {
+        **provenance(),
+        "duration_s": duration_s,
+        "rate_hz_per_topic": rate_hz,
+        "publisher_wall_s": sent["wall_s"],
+        "sent": sent["sent"],
+        "recorded": {t: recorded.get(t, 0) for t in sent["sent"]},
+        "recorder_lost": lost_rec,
+        "estimator_received": received,
+        "estimator_cpu_cores": {
+            "total": (main + sum(per_thread.values())) / wall,
+            "ingestion": (main + sum(per_thread.values()) - worker) / wall,  # everything but the worker
+            "ingestion_main_thread": main / wall,
+            "multiscope_worker": worker / wall,
+            "dds_and_other_threads": (sum(per_thread.values()) - worker) / wall,
+        },
+        "estimator_rss_mb": {"start": rss[0], "max": max(rss), "end": rss[-1]},
+        "pokes_estimated": n,
+        "latency_s": {"median": statistics.median(lat) if lat else None, "max": max(lat) if lat else None},
+        "logs": str(tmp),
+    }
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "load.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    return result

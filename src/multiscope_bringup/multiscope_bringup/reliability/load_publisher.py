@@ -1,0 +1,108 @@
+"""A 1 kHz two-arm publisher for the load benchmark: the wrench fixture's motion and pokes, looped and restamped.
+
+Publishes ``/<arm>/joint_states`` and the external-wrench topic of both arms (best effort, KEEP_LAST 100, like the
+Franka state broadcaster) at ``rate_hz`` with a deadline loop (an rclpy timer cannot hold 1 kHz, see
+RCLPY_LOAD.md); each 100 Hz fixture sample is held for ``rate_hz / 100`` ticks. Stamps are wall time. Writes the
+counts it published to ``--counts`` (JSON) when done.
+
+Run: ``python3 -m multiscope_bringup.reliability.load_publisher --duration 60 --counts sent.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from multiscope_bringup.reliability.streams import ARMS, JS, W, load_stream, stamp
+
+BAG = Path(__file__).resolve().parents[4] / "bags" / "wrench_5pokes"
+
+
+def _tables(bag: Path) -> tuple[list[list[str]], np.ndarray, np.ndarray, list[str]]:
+    """Names per arm, joint positions (ticks, 2, n), wrenches (ticks, 2, 6), frames: one row per fixture stamp."""
+    by_stamp: dict[int, dict[str, object]] = {}
+    names: list[list[str]] = [[], []]
+    frames = ["", ""]
+    for topic, msg in load_stream(bag):
+        row = by_stamp.setdefault(stamp(msg), {})
+        row[topic] = msg
+    q_rows, w_rows = [], []
+    for t in sorted(by_stamp):
+        row = by_stamp[t]
+        if len(row) < 4:
+            continue
+        q_rows.append([np.asarray(row[JS[a]].position, dtype=np.float64) for a in ARMS])  # type: ignore[attr-defined]
+        ws = []
+        for i, a in enumerate(ARMS):
+            m = row[W[a]]
+            f, tq = m.wrench.force, m.wrench.torque  # type: ignore[attr-defined]
+            ws.append([f.x, f.y, f.z, tq.x, tq.y, tq.z])
+            frames[i] = m.header.frame_id  # type: ignore[attr-defined]
+            names[i] = list(row[JS[a]].name)  # type: ignore[attr-defined]
+        w_rows.append(ws)
+    return names, np.array(q_rows), np.array(w_rows), frames
+
+
+def main() -> None:
+    """Publish until ``--duration`` has passed; write the counts."""
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--duration", type=float, default=60.0)
+    parser.add_argument("--rate-hz", type=float, default=1000.0)
+    parser.add_argument("--counts", type=Path, required=True)
+    parser.add_argument("--start-delay", type=float, default=2.0, help="discovery time before the first sample")
+    args = parser.parse_args()
+    import rclpy  # noqa: PLC0415
+    from geometry_msgs.msg import WrenchStamped  # noqa: PLC0415
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
+    from sensor_msgs.msg import JointState  # noqa: PLC0415
+
+    names, q, w, frames = _tables(BAG)
+    hold = max(1, round(args.rate_hz / 100.0))
+    rclpy.init()
+    node = rclpy.create_node("load_publisher")
+    qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
+    pubs_js = [node.create_publisher(JointState, JS[a], qos) for a in ARMS]
+    pubs_w = [node.create_publisher(WrenchStamped, W[a], qos) for a in ARMS]
+    time.sleep(args.start_delay)
+    period = 1.0 / args.rate_hz
+    n = int(args.duration * args.rate_hz)
+    counts = {t: 0 for t in (*JS.values(), *W.values())}
+    t0 = time.monotonic()
+    stamp0 = time.time_ns()
+    zeros = [0.0] * len(names[0])
+    for k in range(n):
+        target = t0 + k * period
+        delay = target - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        tick = (k // hold) % len(q)
+        t_ns = stamp0 + int(k * period * 1e9)
+        for i, arm in enumerate(ARMS):
+            js = JointState()
+            js.header.stamp.sec, js.header.stamp.nanosec = t_ns // 1_000_000_000, t_ns % 1_000_000_000
+            js.name = names[i]
+            js.position = q[tick, i].tolist()
+            js.velocity = zeros
+            js.effort = zeros
+            pubs_js[i].publish(js)
+            ws = WrenchStamped()
+            ws.header.stamp = js.header.stamp
+            ws.header.frame_id = frames[i]
+            f, tq = ws.wrench.force, ws.wrench.torque
+            f.x, f.y, f.z, tq.x, tq.y, tq.z = (float(v) for v in w[tick, i])
+            pubs_w[i].publish(ws)
+            counts[JS[arm]] += 1
+            counts[W[arm]] += 1
+    wall = time.monotonic() - t0
+    args.counts.write_text(json.dumps({"sent": counts, "wall_s": wall, "rate_hz": args.rate_hz}), encoding="utf-8")
+    time.sleep(1.0)  # let the last samples drain before the subscribers are stopped
+    node.destroy_node()
+    rclpy.utilities.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
