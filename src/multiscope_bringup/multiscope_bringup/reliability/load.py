@@ -3,8 +3,9 @@
 Processes: ``load_publisher`` (the fixture's motion and pokes, looped, deadline loop), ``estimator_node``,
 ``recorder_node``, and this process's own low-rate subscriber timing each PokeEvent -> pose latency. Measured: the
 publisher's counts against the recorder's (zero loss expected) and the estimator's received counts; the estimator's
-CPU per thread from ``/proc`` (its main thread is ingestion: callbacks, pairing, FK, poke detection; the busiest
-other thread is the MultiSCOPE worker; the rest are DDS threads); its resident memory over time; latency per poke.
+CPU from ``/proc``: the node's process is ingestion (its main thread: callbacks, pairing, FK, poke detection; other
+threads: DDS and the thread waiting on the update), the MultiSCOPE updates run in its worker child process; resident
+memory of both over time; latency per poke.
 """
 
 from __future__ import annotations
@@ -37,6 +38,21 @@ def _thread_cpu(pid: int) -> dict[int, float]:
             continue
         out[int(task.name)] = (int(fields[11]) + int(fields[12])) / TICK
     return out
+
+
+def _children(pid: int) -> list[int]:
+    """Child process ids of ``pid`` (the MultiSCOPE worker process of the estimator)."""
+    out: list[int] = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            out += [int(c) for c in (task / "children").read_text().split()]
+        except OSError:
+            continue
+    return out
+
+
+def _process_cpu(pids: list[int]) -> float:
+    return sum(sum(_thread_cpu(p).values()) for p in pids if Path(f"/proc/{p}").exists())
 
 
 def _rss_mb(pid: int) -> float:
@@ -95,8 +111,10 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
             tmp / "rec.log",
         )
         time.sleep(4.0)  # configure (SDF cache) and discovery
-        rss = [_rss_mb(est.pid)]
+        kids = _children(est.pid)
+        rss = [_rss_mb(est.pid) + sum(_rss_mb(k) for k in kids)]
         cpu0, wall0 = _thread_cpu(est.pid), time.monotonic()
+        kid0 = _process_cpu(kids)
         pub = subprocess.Popen(
             [sys.executable, "-m", "multiscope_bringup.reliability.load_publisher", "--duration", str(duration_s),
              "--rate-hz", str(rate_hz), "--counts", str(tmp / "sent.json")],
@@ -104,8 +122,9 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
         )  # fmt: skip
         while pub.poll() is None:
             time.sleep(1.0)
-            rss.append(_rss_mb(est.pid))
+            rss.append(_rss_mb(est.pid) + sum(_rss_mb(k) for k in kids))
         cpu1, wall1 = _thread_cpu(est.pid), time.monotonic()
+        kid1 = _process_cpu(kids)
         time.sleep(3.0)  # the last update
         for proc in (est, rec):
             proc.send_signal(signal.SIGINT)
@@ -132,7 +151,6 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
     wall = wall1 - wall0
     per_thread = {tid: cpu1.get(tid, 0.0) - cpu0.get(tid, 0.0) for tid in cpu1}
     main = per_thread.pop(est.pid, 0.0)
-    worker = max(per_thread.values(), default=0.0)
     n = min(len(arrivals["poke"]), len(arrivals["tool"]), len(arrivals["probe"]))
     lat = [max(arrivals["tool"][i], arrivals["probe"][i]) - arrivals["poke"][i] for i in range(n)]
     lost_rec = {t: c - recorded.get(t, 0) for t, c in sent["sent"].items()}
@@ -146,11 +164,10 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
         "recorder_lost": lost_rec,
         "estimator_received": received,
         "estimator_cpu_cores": {
-            "total": (main + sum(per_thread.values())) / wall,
-            "ingestion": (main + sum(per_thread.values()) - worker) / wall,  # everything but the worker
+            "ingestion": (main + sum(per_thread.values())) / wall,  # the node's process: every thread
             "ingestion_main_thread": main / wall,
-            "multiscope_worker": worker / wall,
-            "dds_and_other_threads": (sum(per_thread.values()) - worker) / wall,
+            "other_threads": sum(per_thread.values()) / wall,  # DDS, the thread waiting on the worker
+            "multiscope_worker_process": (kid1 - kid0) / wall,
         },
         "estimator_rss_mb": {"start": rss[0], "max": max(rss), "end": rss[-1]},
         "pokes_estimated": n,

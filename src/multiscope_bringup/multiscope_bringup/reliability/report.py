@@ -76,9 +76,9 @@ def write_reliability_md(results_dir: Path, out: Path) -> tuple[Path, bool]:
             f"| recorded | {sum(load['recorded'].values())} | all |",
             f"| lost by the recorder | {lost} | 0 |",
             f"| received by the estimator | {sum(load['estimator_received'].values())} | |",
-            f"| estimator CPU, ingestion (all but the MultiSCOPE worker) | {cpu['ingestion']:.2f} core | < 0.5 |",
+            f"| estimator CPU, ingestion (the node's process) | {cpu['ingestion']:.2f} core | < 0.5 |",
             f"| of which the Python main thread | {cpu['ingestion_main_thread']:.2f} core | |",
-            f"| MultiSCOPE worker | {cpu['multiscope_worker']:.2f} core | |",
+            f"| MultiSCOPE worker process (updates) | {cpu['multiscope_worker_process']:.2f} core | |",
             f"| estimator RSS start / max / end | {load['estimator_rss_mb']['start']:.0f} / "
             f"{load['estimator_rss_mb']['max']:.0f} / {load['estimator_rss_mb']['end']:.0f} MB | bounded |",
             f"| pokes estimated | {load['pokes_estimated']} | |",

@@ -8,14 +8,16 @@ one; both orders give the same result because the filter state only changes in `
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.multiscope import ActionResult, MultiScope
+from multiscope_estimator.core.multiscope import ActionResult, MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.pairing import StreamPairer
 from multiscope_estimator.core.poke_detector import DetectedPoke, DetectorConfig, PokeDetector
@@ -35,6 +37,14 @@ class PipelineConfig:
     time_jump_ns: int = 1_000_000_000  # a stamp this much older than its stream's newest: the source restarted
 
 
+class PokeFilter(Protocol):
+    """What the pipeline needs of the filter: one update per detected poke (``MultiScope`` or a proxy of it)."""
+
+    def update(self, poke: Poke) -> ActionResult:
+        """Run the filter on one poke."""
+        ...
+
+
 class EstimationPipeline:
     """Stateful pipeline: ``feed_joint_state`` / ``feed_wrench`` in, ``DetectedPoke`` and ``ActionResult`` out."""
 
@@ -44,17 +54,26 @@ class EstimationPipeline:
         probe: ObjectModel,
         kinematics: tuple[ArmKinematics, ArmKinematics],
         config: PipelineConfig,
+        filter_factory: Callable[[], PokeFilter] | None = None,
     ) -> None:
+        """``filter_factory`` makes the filter of each estimation; default an in-process ``MultiScope``.
+
+        The live node passes one that runs the same ``MultiScope`` in a worker process (``node/remote_filter.py``).
+        """
         self.models = (tool, probe)
         self.kinematics = kinematics
         self.config = config
+        self._factory = filter_factory or self._local_filter
         self.reset()
+
+    def _local_filter(self) -> PokeFilter:
+        return MultiScope(*self.models, self.config.filter, np.random.default_rng(self.config.seed))
 
     def reset(self) -> None:
         """Start a new estimation (same seed: a restarted run reproduces the same estimates)."""
         self.pairer = StreamPairer(self.config.pairing_tolerance_ns)
         self.detector = PokeDetector(self.config.detector)
-        self.filter = MultiScope(*self.models, self.config.filter, np.random.default_rng(self.config.seed))
+        self.filter = self._factory()
         self.pokes: list[DetectedPoke] = []
         self.results: list[ActionResult] = []
         self._latest: dict[str, int] = {}

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,7 +17,7 @@ import numpy as np
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.kinematics import ArmKinematics
 from multiscope_estimator.core.objects import load_object
-from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
+from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig, PokeFilter
 from multiscope_estimator.core.poke_detector import DetectorConfig
 
 
@@ -69,12 +70,12 @@ class EstimatorSpec:
             seed=self.seed,
         )
 
-    def build(self) -> EstimationPipeline:
-        """Load models and kinematics and build the pipeline."""
+    def build(self, filter_factory: Callable[[], PokeFilter] | None = None) -> EstimationPipeline:
+        """Load models and kinematics and build the pipeline (``filter_factory``: see ``EstimationPipeline``)."""
         kin = [
             ArmKinematics(u, f, np.array(b, dtype=np.float64).reshape(4, 4))
             for u, f, b in zip(self.urdfs, self.frames, self.bases, strict=True)
         ]
         return EstimationPipeline(
-            load_object(self.tool), load_object(self.probe), (kin[0], kin[1]), self.pipeline_config()
+            load_object(self.tool), load_object(self.probe), (kin[0], kin[1]), self.pipeline_config(), filter_factory
         )

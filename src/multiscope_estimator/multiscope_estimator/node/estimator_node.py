@@ -40,6 +40,7 @@ from multiscope_estimator.node.boundary import (
     to_time,
     wrench_array,
 )
+from multiscope_estimator.node.remote_filter import RemoteFilter
 from multiscope_estimator.node.spin import spin_until_shutdown
 from multiscope_msgs.msg import ContactParticles, EstimatorStatus, Particle, ParticleCloud, PokeEvent
 
@@ -76,6 +77,7 @@ class EstimatorNode(LifecycleNode):
         d("onset_force", 0.6)
         d("release_force", 0.3)
         d("max_force", 200.0)
+        d("update_in_process", True)  # run MultiSCOPE in a worker process (no GIL contention with ingestion)
         self.pipeline: EstimationPipeline | None = None
         self._worker = ThreadPoolExecutor(max_workers=1)
         self._pending: list[Future[None]] = []
@@ -87,6 +89,7 @@ class EstimatorNode(LifecycleNode):
         self._subs: list[Any] = []
         self.input_callbacks: dict[str, Any] = {}  # topic -> the subscription's callback (fault-injection tests)
         self.last_error = ""
+        self._remote: RemoteFilter | None = None
         self.last_duration = 0.0
         self.state_code = EstimatorStatus.STATE_UNCONFIGURED
 
@@ -124,10 +127,14 @@ class EstimatorNode(LifecycleNode):
                 max_force=float(self._param("max_force")),
             )
             self.arms, self.frames = self.spec.arms, self.spec.frames
-            self.pipeline = self.spec.build()
+            factory = None
+            if bool(self._param("update_in_process")):
+                self._remote = RemoteFilter(self.spec.to_json())
+                factory = self._remote.fresh
+            self.pipeline = self.spec.build(factory)
             self.models = self.pipeline.models
             self.joint_names = [k.joint_names for k in self.pipeline.kinematics]
-        except (EstimatorError, OSError, ValueError, TypeError) as err:
+        except (EstimatorError, OSError, ValueError, TypeError, RuntimeError) as err:
             self.last_error = f"configure failed: {err}"
             self.get_logger().error(self.last_error)
             return TransitionCallbackReturn.FAILURE
@@ -342,6 +349,8 @@ class EstimatorNode(LifecycleNode):
     def destroy_node(self) -> None:
         """Finish the running update, then destroy."""
         self._worker.shutdown(wait=True)
+        if self._remote is not None:
+            self._remote.close()
         super().destroy_node()
 
 
