@@ -127,10 +127,8 @@ class EstimatorNode(LifecycleNode):
                 max_force=float(self._param("max_force")),
             )
             self.arms, self.frames = self.spec.arms, self.spec.frames
-            factory = None
-            if bool(self._param("update_in_process")):
-                self._remote = RemoteFilter(self.spec.to_json())
-                factory = self._remote.fresh
+            # the worker process is started by the first reset, after the spec's models and settings validated
+            factory = self._remote_filter if bool(self._param("update_in_process")) else None
             self.pipeline = self.spec.build(factory)
             self.models = self.pipeline.models
             self.joint_names = [k.joint_names for k in self.pipeline.kinematics]
@@ -159,6 +157,11 @@ class EstimatorNode(LifecycleNode):
         self.create_timer(1.0, self._publish_status)
         self.state_code = EstimatorStatus.STATE_WAITING
         return super().on_configure(state)
+
+    def _remote_filter(self) -> RemoteFilter:
+        if self._remote is None:
+            self._remote = RemoteFilter(self.spec.to_json())
+        return self._remote.fresh()
 
     @staticmethod
     def _panda_urdf(arm: str) -> str:

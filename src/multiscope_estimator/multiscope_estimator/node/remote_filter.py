@@ -26,14 +26,18 @@ def _serve(conn: Connection, spec_json: str) -> None:
     from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
     from multiscope_estimator.core.spec import EstimatorSpec  # noqa: PLC0415
 
-    spec = EstimatorSpec.from_json(spec_json)
-    models = (load_object(spec.tool), load_object(spec.probe))
-    cfg = spec.pipeline_config()
+    try:
+        spec = EstimatorSpec.from_json(spec_json)
+        models = (load_object(spec.tool), load_object(spec.probe))
+        cfg = spec.pipeline_config()
 
-    def fresh() -> MultiScope:
-        return MultiScope(*models, cfg.filter, np.random.default_rng(cfg.seed))
+        def fresh() -> MultiScope:
+            return MultiScope(*models, cfg.filter, np.random.default_rng(cfg.seed))
 
-    filt = fresh()
+        filt = fresh()
+    except Exception as err:  # the node reports it in one line
+        conn.send(("error", f"{type(err).__name__}: {err}"))
+        return
     conn.send(("ready", None))
     while True:
         try:
@@ -64,7 +68,11 @@ class RemoteFilter:
         if not self._conn.poll(start_timeout_s):
             self.close()
             raise RuntimeError("the MultiSCOPE worker process did not start")
-        self._call(None)  # the "ready" message
+        try:
+            self._call(None)  # the "ready" message, or the worker's start-up error
+        except RuntimeError:
+            self.close()
+            raise
         self._started = False
 
     def _call(self, request: tuple[Any, ...] | None) -> Any:
