@@ -46,30 +46,70 @@ def _fit(seed: int, base_error: tuple[float, float, float, float]) -> Any:
     return calibrate(kin1, kin2, motion.q1, motion.q2, motion.ee1_T_ee2), motion.world_T_base2_nominal
 
 
-def end_to_end(seeds: int) -> dict[str, Any]:
-    """The wrench demo (in process, 5 pokes) with the probe arm's base 1 cm off: believed nominal vs calibrated."""
-    from multiscope_bringup.sim_pipeline import DemoSettings, run_sim_demo  # noqa: PLC0415  (pybullet)
+def _pokes(job: tuple[int, str, tuple[float, ...] | None, tuple[float, ...] | None]) -> Any:
+    """Detected pokes of one simulated wrench run: (sim seed, condition, true base error, believed probe base)."""
+    from multiscope_bringup.sim_pipeline import DemoSettings, simulate_pokes  # noqa: PLC0415  (pybullet)
+
+    seed, _, error, believed = job
+    settings = DemoSettings(seed=seed)
+    if error is not None:
+        settings = DemoSettings(seed=seed, probe_base_error=error, estimator_probe_base=believed)  # type: ignore[arg-type]
+    return simulate_pokes(settings)
+
+
+def _estimate(job: tuple[int, Any]) -> dict[str, Any]:
+    from multiscope_bringup.evaluation.trials import Run, Trial, estimate  # noqa: PLC0415
+
+    seed, pokes = job
+    return estimate(Trial(Run("wrench"), seed), pokes)
+
+
+def end_to_end(sim_seeds: int, filter_seeds: int) -> dict[str, Any]:
+    """The wrench benchmark with the probe arm's base 1 cm off: estimator told the nominal base vs the calibrated one.
+
+    Each condition is simulated on ``sim_seeds`` action sets and estimated with ``filter_seeds`` filter seeds each (the
+    accuracy benchmark's protocol); "no_error" is the same action sets without a base error. The calibration of each
+    action set is fitted on its own coupled motion (encoder noise 1e-4 rad, 0.5 mm link errors).
+    """
+    import multiprocessing  # noqa: PLC0415
+    from concurrent.futures import ProcessPoolExecutor  # noqa: PLC0415
 
     error = (0.008, -0.006, 0.0, float(np.deg2rad(0.3)))  # 1.0 cm and 0.3 deg
-    out: dict[str, Any] = {"base_error": {"translation_m": list(error[:3]), "yaw_rad": error[3]}, "seeds": seeds}
-    rows: dict[str, list[tuple[float, float]]] = {"no_error": [], "uncalibrated": [], "calibrated": []}
-    for seed in range(seeds):
+    jobs: list[tuple[int, str, tuple[float, ...] | None, tuple[float, ...] | None]] = []
+    for seed in range(sim_seeds):
         fit, nominal = _fit(100 + seed, error)
         corrected = tuple(float(v) for v in (fit.correction @ nominal).reshape(16))
-        for name, settings in (
-            ("no_error", DemoSettings(seed=seed)),
-            ("uncalibrated", DemoSettings(seed=seed, probe_base_error=error)),
-            ("calibrated", DemoSettings(seed=seed, probe_base_error=error, estimator_probe_base=corrected)),
-        ):
-            last = run_sim_demo(settings, None, lambda r: None)[-1]
-            rows[name].append((last.tool_trans_err_cm, last.probe_trans_err_cm))
-    for name, vals in rows.items():
-        arr = np.array(vals)
+        jobs += [
+            (seed, "no_error", None, None),
+            (seed, "uncalibrated", error, None),
+            (seed, "calibrated", error, corrected),
+        ]
+    with ProcessPoolExecutor(mp_context=multiprocessing.get_context("spawn")) as pool:
+        pokes = list(pool.map(_pokes, jobs))
+        est_jobs = [(s, p) for p in pokes for s in range(filter_seeds)]
+        records = list(pool.map(_estimate, est_jobs))
+    out: dict[str, Any] = {
+        "base_error": {"translation_m": list(error[:3]), "yaw_rad": error[3]},
+        "sim_seeds": sim_seeds,
+        "filter_seeds": filter_seeds,
+    }
+    for name in ("no_error", "uncalibrated", "calibrated"):
+        rows = [r for (job, _), r in zip([(j, None) for j in jobs for _ in range(filter_seeds)], records, strict=True)
+                if job[1] == name]  # fmt: skip
+        tool = [r["tool_trans_cm"] for r in rows]
+        probe = [r["probe_trans_cm"] for r in rows]
         out[name] = {
-            "tool_trans_cm_mean": float(arr[:, 0].mean()),
-            "probe_trans_cm_mean": float(arr[:, 1].mean()),
-            "per_seed": arr.tolist(),
+            "trials": len(rows),
+            "tool_trans_cm_mean": statistics.fmean(tool),
+            "tool_trans_cm_sem": statistics.stdev(tool) / len(tool) ** 0.5,
+            "probe_trans_cm_mean": statistics.fmean(probe),
+            "probe_trans_cm_sem": statistics.stdev(probe) / len(probe) ** 0.5,
+            "task_success_rate": statistics.fmean(float(r["task_success"]) for r in rows),
         }
+    base = out["no_error"]["tool_trans_cm_mean"] + out["no_error"]["probe_trans_cm_mean"]
+    cal = out["calibrated"]["tool_trans_cm_mean"] + out["calibrated"]["probe_trans_cm_mean"]
+    out["calibrated_over_baseline"] = cal / base
+    out["target_within_20_percent"] = cal <= 1.2 * base
     return out
 
 
@@ -86,7 +126,7 @@ def run_calibration_benchmark(out_dir: Path, trials: int = 5) -> dict[str, Any]:
         result[name] = {
             k: {"median": statistics.median(r[k] for r in rows), "max": max(r[k] for r in rows)} for k in rows[0]
         }
-    result["end_to_end"] = end_to_end(2 if trials < 5 else 4)
+    result["end_to_end"] = end_to_end(1 if trials < 5 else 3, 2 if trials < 5 else 10)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "calibration.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
     return result
