@@ -11,6 +11,8 @@ import json
 import sys
 from pathlib import Path
 
+DEFAULT_OUT = Path("benchmarks/results")
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the benchmark verb's arguments."""
@@ -19,7 +21,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         choices=["speed", "calibration", "latency", "accuracy", "load", "reliability"],
         help="which benchmark to run",
     )
-    parser.add_argument("--out", type=Path, default=Path("benchmarks/results"), help="output directory")
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory")
     parser.add_argument("--quick", action="store_true", help="fewer repetitions (for a smoke run)")
     parser.add_argument("--trials", type=int, default=10, help="accuracy: trials per configuration (default 10)")
 
@@ -72,4 +74,8 @@ def run(args: argparse.Namespace) -> int:
         result = run_speed(args.out, quick=args.quick)
     print(json.dumps(result, indent=2))
     print(f"wrote {args.out / (args.which + '.json')}")
+    if not args.quick and args.out == DEFAULT_OUT:
+        from multiscope_bringup.evaluation.report import write_benchmarks_md  # noqa: PLC0415
+
+        print(f"wrote {write_benchmarks_md(args.out, Path('BENCHMARKS.md'))}")
     return 0
