@@ -22,3 +22,4 @@
     onset_force: 0.6                       # N, zeroed force that starts a poke
     release_force: 0.3                     # N, below which it ends
     max_force: 200.0                       # N, wrenches above are rejected as spikes
+    update_in_process: true                # MultiSCOPE updates in a worker process (no GIL contention at 1 kHz)
