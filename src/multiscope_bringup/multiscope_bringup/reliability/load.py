@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import statistics
 import subprocess
 import sys
@@ -22,9 +21,9 @@ import time
 from pathlib import Path
 from typing import Any
 
+from multiscope_bringup.processes import estimator_received, start_node, stop_all
 from multiscope_estimator.bench.provenance import provenance
 
-ROOT = Path(__file__).resolve().parents[4]
 TICK = os.sysconf("SC_CLK_TCK")
 
 
@@ -62,11 +61,6 @@ def _rss_mb(pid: int) -> float:
     return 0.0
 
 
-def _start(exe: str, params: dict[str, Any], env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
-    cmd = [str(ROOT / "install" / exe), "--ros-args"] + [a for k, v in params.items() for a in ("-p", f"{k}:={v}")]
-    return subprocess.Popen(cmd, env=env, stdout=log.open("wb"), stderr=subprocess.STDOUT)
-
-
 def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float = 1000.0) -> dict[str, Any]:
     """Run the load test; write and return ``load.json``."""
     import rclpy  # noqa: PLC0415
@@ -76,7 +70,6 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
 
     from multiscope_bringup.offline import BagError  # noqa: PLC0415
-    from multiscope_bringup.verbs.sim import _estimator_received  # noqa: PLC0415
     from multiscope_msgs.msg import PokeEvent  # noqa: PLC0415
 
     tmp = Path(tempfile.mkdtemp(prefix="multiscope-load-"))
@@ -103,8 +96,8 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
         executor.add_node(node)
         spin = threading.Thread(target=executor.spin, daemon=True)
         spin.start()
-        est = _start("multiscope_estimator/lib/multiscope_estimator/estimator_node", {}, env, tmp / "estimator.log")
-        rec = _start(
+        est = start_node("multiscope_estimator/lib/multiscope_estimator/estimator_node", {}, env, tmp / "estimator.log")
+        rec = start_node(
             "multiscope_bringup/lib/multiscope_bringup/recorder_node",
             {"output": str(tmp / "bag")},
             env,
@@ -126,13 +119,7 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
         cpu1, wall1 = _thread_cpu(est.pid), time.monotonic()
         kid1 = _process_cpu(kids)
         time.sleep(3.0)  # the last update
-        for proc in (est, rec):
-            proc.send_signal(signal.SIGINT)
-        for proc in (est, rec):
-            try:
-                proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                proc.kill()
+        stop_all((est, rec), timeout_s=30)
         executor.shutdown()
         spin.join(timeout=5)
         node.destroy_node()
@@ -147,7 +134,7 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
             recorded = {c.topic: c.msgcount for c in reader.connections}
     except Exception as err:
         raise BagError(f"recording unreadable: {err}") from err
-    received = _estimator_received(tmp / "bag")
+    received = estimator_received(tmp / "bag")
     wall = wall1 - wall0
     per_thread = {tid: cpu1.get(tid, 0.0) - cpu0.get(tid, 0.0) for tid in cpu1}
     main = per_thread.pop(est.pid, 0.0)

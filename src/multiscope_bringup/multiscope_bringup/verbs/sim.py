@@ -11,19 +11,16 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import signal
-import subprocess
 import sys
 import threading
 import time
 from pathlib import Path
 from typing import Any
 
+from multiscope_bringup.processes import estimator_received, start_node, stop_all
 from multiscope_bringup.verbs.args import float_list
 
 SE2_DEG = float_list(3, "X,Z,THETA_DEG (m, m, deg)")
-
-ROOT = Path(__file__).resolve().parents[4]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,29 +37,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--rate", type=float, default=1.0, help="simulation speed, x real time (default 1)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/sim-<time>)")
-
-
-def _start(exe: str, params: dict[str, Any], env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
-    cmd = [str(ROOT / "install" / exe), "--ros-args"]
-    for k, v in params.items():
-        cmd += ["-p", f"{k}:={json.dumps(v) if isinstance(v, list) else v}"]
-    return subprocess.Popen(cmd, env=env, stdout=log.open("wb"), stderr=subprocess.STDOUT)
-
-
-def _estimator_received(bag: Path) -> dict[str, int]:
-    """The estimator's own per-input receive counts, from its last recorded EstimatorStatus."""
-    from rosbags.highlevel import AnyReader  # noqa: PLC0415
-
-    from multiscope_bringup.bag import typestore  # noqa: PLC0415
-
-    with AnyReader([bag], default_typestore=typestore()) as reader:
-        conns = [c for c in reader.connections if c.topic == "/multiscope/status"]
-        last: Any = None
-        for conn, _, raw in reader.messages(connections=conns):
-            last = reader.deserialize(raw, conn.msgtype)
-    if last is None:
-        return {}
-    return {str(n): int(c) for n, c in zip(last.input_names, last.received, strict=True)}
 
 
 def _latency(arrivals: dict[str, list[float]], i: int) -> float:
@@ -164,13 +138,13 @@ def run_system(
         spin = threading.Thread(target=executor.spin, daemon=True)
         spin.start()
         procs = {
-            "recorder": _start(
+            "recorder": start_node(
                 "multiscope_bringup/lib/multiscope_bringup/recorder_node",
                 {"output": str(out / "bag")},
                 env,
                 out / "recorder.log",
             ),
-            "estimator": _start(
+            "estimator": start_node(
                 "multiscope_estimator/lib/multiscope_estimator/estimator_node",
                 {"tool": tool, "seed": seed},
                 env,
@@ -179,7 +153,7 @@ def run_system(
         }
         time.sleep(3.0)  # configure and discovery before the first sample
         t0 = time.monotonic()
-        procs["source"] = _start(source[0], source[1], env, out / f"{label}.log")
+        procs["source"] = start_node(source[0], source[1], env, out / f"{label}.log")
         print(
             f"MultiSCOPE over DDS (domain {did}): {Path(source[0]).name}, estimator_node, recorder_node; "
             f"tool={tool}, seed {seed}; logs in {out}"
@@ -209,14 +183,7 @@ def run_system(
                         break
                 time.sleep(0.1)
         finally:
-            for name in ("estimator", "recorder", "source"):
-                if procs[name].poll() is None:
-                    procs[name].send_signal(signal.SIGINT)
-            for proc in procs.values():
-                try:
-                    proc.wait(timeout=20)
-                except subprocess.TimeoutExpired:
-                    proc.kill()
+            stop_all((procs[name] for name in ("estimator", "recorder", "source")), timeout_s=20)
             executor.shutdown()
             spin.join(timeout=5)
             node.destroy_node()
@@ -244,7 +211,7 @@ def run_system(
         for i, action in enumerate(offline["actions"]):
             if i < min(len(arrivals["poke"]), len(arrivals["tool"]), len(arrivals["probe"])):
                 action["latency_s"] = _latency(arrivals, i)
-        offline["estimator_received"] = _estimator_received(out / "bag")
+        offline["estimator_received"] = estimator_received(out / "bag")
         # equality is expected whenever the estimator received every message the recorder did
         offline["all_messages_received"] = all(
             offline["estimator_received"].get(f"{a}/{k}") == offline["counts"].get(topic)

@@ -1,0 +1,52 @@
+"""The workspace's nodes as child processes: start one from ``install/``, stop a group with SIGINT, read its counts.
+
+Shared by ``multiscope sim`` / ``replay`` (the live system) and the load benchmark.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[3]
+
+
+def start_node(exe: str, params: dict[str, Any], env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
+    """``install/<exe> --ros-args -p k:=v ...`` (lists as JSON), output to ``log``."""
+    cmd = [str(ROOT / "install" / exe), "--ros-args"]
+    for k, v in params.items():
+        cmd += ["-p", f"{k}:={json.dumps(v) if isinstance(v, list) else v}"]
+    return subprocess.Popen(cmd, env=env, stdout=log.open("wb"), stderr=subprocess.STDOUT)
+
+
+def stop_all(procs: Iterable[subprocess.Popen[bytes]], timeout_s: float) -> None:
+    """SIGINT every process still running (in the given order), wait up to ``timeout_s`` each, then kill."""
+    procs = list(procs)
+    for proc in procs:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+    for proc in procs:
+        try:
+            proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+
+
+def estimator_received(bag: Path) -> dict[str, int]:
+    """The estimator's own per-input receive counts, from its last recorded EstimatorStatus."""
+    from rosbags.highlevel import AnyReader  # noqa: PLC0415
+
+    from multiscope_bringup.bag import typestore  # noqa: PLC0415
+
+    with AnyReader([bag], default_typestore=typestore()) as reader:
+        conns = [c for c in reader.connections if c.topic == "/multiscope/status"]
+        last: Any = None
+        for conn, _, raw in reader.messages(connections=conns):
+            last = reader.deserialize(raw, conn.msgtype)
+    if last is None:
+        return {}
+    return {str(n): int(c) for n, c in zip(last.input_names, last.received, strict=True)}
