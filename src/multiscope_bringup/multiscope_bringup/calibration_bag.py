@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from rosbags.highlevel import AnyReader
 
 from multiscope_bringup.bag import LATCHED_QOS, BagRecorder, Messages, pose_to_matrix, typestore
-from multiscope_bringup.offline import BagError
+from multiscope_bringup.offline import BagError, first_message
 from multiscope_calibration.core.icp import CalibrationConfig, CalibrationFit
 from multiscope_calibration.core.samples import JointSampleLog
 from multiscope_calibration.core.session import calibrate
@@ -84,12 +84,6 @@ class BagCalibration:
     rejected: dict[str, int]
 
 
-def _latched(reader: Any, conn: Any) -> Any:
-    for _, _, raw in reader.messages(connections=[conn]):
-        return reader.deserialize(raw, conn.msgtype)
-    raise BagError(f"topic {conn.topic} has no message")
-
-
 def calibrate_bag(
     bag: Path,
     arms: tuple[str, str] = ("panda_1", "panda_2"),
@@ -116,16 +110,16 @@ def calibrate_bag(
             raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
         kin = [
             ArmKinematics(
-                _latched(reader, by_topic[f"/{a}/robot_description"]).data,
+                first_message(reader, by_topic[f"/{a}/robot_description"]).data,
                 ee_frame(a),
-                pose_to_matrix(_latched(reader, by_topic[f"/{a}/base_pose"]).pose),
+                pose_to_matrix(first_message(reader, by_topic[f"/{a}/base_pose"]).pose),
             )
             for a in arms
         ]
         if attachment is None:
-            attachment = pose_to_matrix(_latched(reader, by_topic[ATTACHMENT_TOPIC]).pose)
+            attachment = pose_to_matrix(first_message(reader, by_topic[ATTACHMENT_TOPIC]).pose)
         truth_conn = by_topic.get(f"/sim/ground_truth/{arms[1]}/base_pose")
-        true_base = pose_to_matrix(_latched(reader, truth_conn).pose) if truth_conn is not None else None
+        true_base = pose_to_matrix(first_message(reader, truth_conn).pose) if truth_conn is not None else None
         log = JointSampleLog()
         rejected: dict[str, int] = {}
         streams = {by_topic[f"/{a}/joint_states"].topic: i for i, a in enumerate(arms)}

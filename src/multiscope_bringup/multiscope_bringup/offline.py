@@ -43,7 +43,7 @@ class OfflineResult:
     warnings: tuple[str, ...] = ()
 
 
-def _first(reader: Any, conn: Any) -> Any:
+def first_message(reader: Any, conn: Any) -> Any:
     """The first message of a connection (latched topics hold one)."""
     for _, _, raw in reader.messages(connections=[conn]):
         return reader.deserialize(raw, conn.msgtype)
@@ -132,7 +132,7 @@ def estimate_bag(
         by_topic = {c.topic: c for c in reader.connections}
         if "/multiscope/config" in by_topic:
             # the estimator's own spec of the recorded run: the identical pipeline
-            spec = EstimatorSpec.from_json(_first(reader, by_topic["/multiscope/config"]).data)
+            spec = EstimatorSpec.from_json(first_message(reader, by_topic["/multiscope/config"]).data)
             if config is not None:
                 spec = dataclasses.replace(spec, seed=config.seed)
             arms = spec.arms
@@ -145,7 +145,9 @@ def estimate_bag(
         if missing:
             raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
         if spec is None:
-            latched = {t: _first(reader, by_topic[t]) for t in needed if t.endswith(("robot_description", "base_pose"))}
+            latched = {
+                t: first_message(reader, by_topic[t]) for t in needed if t.endswith(("robot_description", "base_pose"))
+            }
             spec = EstimatorSpec(
                 arms=arms,
                 frames=(f"{arms[0]}_grasptarget", f"{arms[1]}_grasptarget"),
@@ -186,7 +188,7 @@ def estimate_bag(
         for obj in ("tool", "probe"):
             gt_conn = by_topic.get(f"/sim/ground_truth/{obj}")
             if gt_conn is not None:
-                m = _first(reader, gt_conn)
+                m = first_message(reader, gt_conn)
                 q = m.pose.orientation
                 theta = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_rotvec()[1]
                 truth[obj] = np.array([m.pose.position.x, m.pose.position.z, theta])

@@ -14,6 +14,7 @@ from typing import Any
 
 from multiscope_bringup.reliability import streams as st
 from multiscope_bringup.reliability.harness import Outcome, feed, make_node, outcome, run_stream
+from multiscope_estimator.node.boundary import stamp_ns
 
 BAG = Path(__file__).resolve().parents[4] / "bags" / "wrench_5pokes"
 
@@ -136,8 +137,8 @@ def clock_restart(s: Setup) -> list[CaseResult]:
 def estimator_restart(s: Setup) -> list[CaseResult]:
     """The estimator killed after two pokes and a new one started on the rest of the run."""
     cut = st.contact_intervals(BAG)[1][1] + 500_000_000
-    head = [(t, m) for t, m in s.stream if st.stamp(m) < cut]
-    rest = [(t, m) for t, m in s.stream if st.stamp(m) >= cut]
+    head = [(t, m) for t, m in s.stream if stamp_ns(m) < cut]
+    rest = [(t, m) for t, m in s.stream if stamp_ns(m) >= cut]
     first = make_node(s.context)
     try:
         feed(first, head)

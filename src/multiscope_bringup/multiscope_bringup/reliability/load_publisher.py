@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from multiscope_bringup.reliability.streams import ARMS, JS, W, load_stream, stamp
+from multiscope_bringup.reliability.streams import ARMS, JS, W, load_stream
+from multiscope_estimator.node.boundary import stamp_ns, to_time
 
 BAG = Path(__file__).resolve().parents[4] / "bags" / "wrench_5pokes"
 
@@ -28,7 +29,7 @@ def _tables(bag: Path) -> tuple[list[list[str]], np.ndarray, np.ndarray, list[st
     names: list[list[str]] = [[], []]
     frames = ["", ""]
     for topic, msg in load_stream(bag):
-        row = by_stamp.setdefault(stamp(msg), {})
+        row = by_stamp.setdefault(stamp_ns(msg), {})
         row[topic] = msg
     q_rows, w_rows = [], []
     for t in sorted(by_stamp):
@@ -83,7 +84,7 @@ def main() -> None:
         t_ns = stamp0 + int(k * period * 1e9)
         for i, arm in enumerate(ARMS):
             js = JointState()
-            js.header.stamp.sec, js.header.stamp.nanosec = t_ns // 1_000_000_000, t_ns % 1_000_000_000
+            js.header.stamp = to_time(t_ns)
             js.name = names[i]
             js.position = q[tick, i].tolist()
             js.velocity = zeros

@@ -15,6 +15,7 @@ from typing import Any
 from rosbags.highlevel import AnyReader
 
 from multiscope_bringup.bag import typestore
+from multiscope_estimator.node.boundary import stamp_ns
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC
 
 Stream = list[tuple[str, Any]]
@@ -32,11 +33,6 @@ def load_stream(bag: Path) -> Stream:
         for conn, _, raw in reader.messages(connections=conns):
             out.append((conn.topic, reader.deserialize(raw, conn.msgtype)))
     return out
-
-
-def stamp(msg: Any) -> int:
-    """Header stamp in ns."""
-    return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
 
 
 def set_stamp(msg: Any, t_ns: int) -> Any:
@@ -89,7 +85,7 @@ def _frame(msg: Any) -> Any:
 
 
 def _backwards(msg: Any) -> Any:
-    return set_stamp(msg, stamp(msg) - 500_000_000)  # under the 1 s that counts as a source restart
+    return set_stamp(msg, stamp_ns(msg) - 500_000_000)  # under the 1 s that counts as a source restart
 
 
 # kind -> (topic, corruption, the rejection reason the node must count)
@@ -150,7 +146,7 @@ def _time(t: Any) -> int:
 def silence_arm(stream: Stream, arm: str, start_ns: int, duration_ns: int) -> Stream:
     """Drop every message of ``arm`` stamped in [start, start + duration)."""
     topics = {JS[arm], W[arm]}
-    return [(t, m) for t, m in stream if not (t in topics and start_ns <= stamp(m) < start_ns + duration_ns)]
+    return [(t, m) for t, m in stream if not (t in topics and start_ns <= stamp_ns(m) < start_ns + duration_ns)]
 
 
 def never_release(stream: Stream, during_ns: int, extra_s: float = 12.0) -> Stream:
@@ -158,10 +154,10 @@ def never_release(stream: Stream, during_ns: int, extra_s: float = 12.0) -> Stre
 
     Both arms hold still in contact and the force never goes away: the detector's ``max_contact_s`` must end it.
     """
-    out = [(t, m) for t, m in stream if stamp(m) < during_ns]
+    out = [(t, m) for t, m in stream if stamp_ns(m) < during_ns]
     last = {t: m for t, m in out}
     period = 10_000_000
-    t_end = max(stamp(m) for _, m in out)
+    t_end = max(stamp_ns(m) for _, m in out)
     for k in range(1, int(extra_s * 1e9 / period)):
         for topic in (*JS.values(), *W.values()):
             out.append((topic, set_stamp(last[topic], t_end + k * period)))
@@ -170,4 +166,4 @@ def never_release(stream: Stream, during_ns: int, extra_s: float = 12.0) -> Stre
 
 def restart_clock(stream: Stream, cut_ns: int) -> Stream:
     """The stream up to ``cut_ns``, then the whole stream again from its first stamp (a simulator restart)."""
-    return [(t, m) for t, m in stream if stamp(m) < cut_ns] + list(stream)
+    return [(t, m) for t, m in stream if stamp_ns(m) < cut_ns] + list(stream)
