@@ -26,7 +26,7 @@ from std_srvs.srv import Trigger
 
 from multiscope_calibration.core.icp import CalibrationConfig, CalibrationError, CalibrationFit, corrected_base
 from multiscope_calibration.core.samples import JointSampleLog
-from multiscope_calibration.core.session import calibrate, write_outputs
+from multiscope_calibration.core.session import attachment_matrix, calibrate, write_outputs
 from multiscope_estimator.core.kinematics import ArmKinematics
 from multiscope_estimator.core.se3 import xyz_yaw_matrix
 from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, to_time
@@ -37,14 +37,6 @@ INPUT_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, his
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # the simulator's attachment (panda_sim_bridge.core.coupled.EE1_T_EE2): x, y, z (m), roll, pitch, yaw (rad)
 DEFAULT_ATTACHMENT = [0.0, 0.0, 0.02, float(np.pi), 0.0, 0.0]
-
-
-def attachment_matrix(xyz_rpy: list[float]) -> Any:
-    """(4, 4) ``ee1_T_ee2`` from x, y, z (m) and extrinsic roll, pitch, yaw (rad)."""
-    out = np.eye(4)
-    out[:3, :3] = Rotation.from_euler("xyz", xyz_rpy[3:]).as_matrix()
-    out[:3, 3] = xyz_rpy[:3]
-    return out
 
 
 def transform_msg(matrix: Any, stamp: Any, frame: str, child: str) -> TransformStamped:

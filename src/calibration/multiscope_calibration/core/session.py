@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import yaml
 from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation
 
 from multiscope_calibration.core.icp import (
     CalibrationConfig,
@@ -20,6 +21,14 @@ from multiscope_calibration.core.icp import (
 from multiscope_estimator.core.kinematics import ArmKinematics
 
 Array = NDArray[np.float64]
+
+
+def attachment_matrix(xyz_rpy: list[float] | tuple[float, ...]) -> Array:
+    """(4, 4) ``ee1_T_ee2`` of the attachment from x, y, z (m) and extrinsic roll, pitch, yaw (rad)."""
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_euler("xyz", list(xyz_rpy[3:])).as_matrix()
+    out[:3, 3] = list(xyz_rpy[:3])
+    return out
 
 
 def attachment_poses(

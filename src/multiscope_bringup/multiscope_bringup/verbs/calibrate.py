@@ -114,7 +114,7 @@ def _from_bag(args: argparse.Namespace) -> int:
     from multiscope_bringup.calibration_bag import calibrate_bag  # noqa: PLC0415
     from multiscope_bringup.offline import BagError  # noqa: PLC0415
     from multiscope_calibration.core.icp import CalibrationError  # noqa: PLC0415
-    from multiscope_calibration.core.session import write_outputs  # noqa: PLC0415
+    from multiscope_calibration.core.session import attachment_matrix, write_outputs  # noqa: PLC0415
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
 
     arms = tuple(args.arms.split(","))
@@ -123,9 +123,7 @@ def _from_bag(args: argparse.Namespace) -> int:
         return 2
     attachment = None
     if args.attachment is not None:
-        attachment = np.eye(4)
-        attachment[:3, :3] = Rotation.from_euler("xyz", args.attachment[3:], degrees=True).as_matrix()
-        attachment[:3, 3] = args.attachment[:3]
+        attachment = attachment_matrix([*args.attachment[:3], *np.deg2rad(args.attachment[3:])])
     try:
         cal = calibrate_bag(args.bag, (arms[0], arms[1]), attachment)
     except (BagError, CalibrationError, ValueError) as err:
