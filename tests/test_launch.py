@@ -75,7 +75,8 @@ def test_launch_starts_installed_nodes_with_their_own_parameters(description: An
     params_file = Path(_resolve(declared["params_file"], config))
     assert params_file.exists()  # installed into share/ by setup.py
     params = yaml.safe_load(params_file.read_text())["/multiscope_estimator"]["ros__parameters"]
-    source = (ROOT / "src/multiscope_estimator/multiscope_estimator/node/estimator_node.py").read_text()
+    node_dir = ROOT / "src/multiscope_estimator/multiscope_estimator/node"
+    source = "".join((node_dir / f).read_text() for f in ("estimator_node.py", "cell.py"))  # cell: shared parameters
     for name in [*params, *estimator.kwargs["parameters"][1]]:
         assert f'd("{name}"' in source, f"estimator_node declares no parameter {name!r}"
     # with the default arguments every remap is the identity onto the file's own topic templates

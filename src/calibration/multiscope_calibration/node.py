@@ -28,8 +28,8 @@ from multiscope_calibration.core.icp import CalibrationConfig, CalibrationError,
 from multiscope_calibration.core.samples import JointSampleLog
 from multiscope_calibration.core.session import attachment_matrix, calibrate, write_outputs
 from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.se3 import xyz_yaw_matrix
 from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, to_time
+from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
 from multiscope_estimator.node.spin import spin_until_shutdown
 from multiscope_msgs.msg import CalibrationResult
 
@@ -54,15 +54,8 @@ class CalibrationNode(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("multiscope_calibration", **kwargs)
+        declare_cell_parameters(self)
         d = self.declare_parameter
-        d("tool_arm", "panda_1")
-        d("probe_arm", "panda_2")
-        d("joint_state_topic", "/{arm}/joint_states")
-        d("ee_frame", "{arm}_grasptarget")
-        d("tool_arm_urdf", "")  # path; empty: the pybullet Panda URDF prefixed with the arm name
-        d("probe_arm_urdf", "")
-        d("tool_arm_base", [0.0, 0.0, 0.0, 0.0])
-        d("probe_arm_base", [1.0, 0.0, 0.0, float(np.pi)])
         d("world_frame", "world")
         d("attachment", DEFAULT_ATTACHMENT)  # tool EE -> probe EE while attached: x, y, z, roll, pitch, yaw
         d("pairing_tolerance_s", 0.002)
@@ -70,14 +63,9 @@ class CalibrationNode(Node):
         d("min_samples", 20)
         d("output_dir", "")  # write calibration.json / calibration.yaml here on stop (must not exist)
         p = self._param
-        self.arms = (str(p("tool_arm")), str(p("probe_arm")))
-        self.kin = []
-        for i, arm in enumerate(self.arms):
-            role = ("tool", "probe")[i]
-            path = str(p(f"{role}_arm_urdf"))
-            urdf = Path(path).read_text(encoding="utf-8") if path else self._panda_urdf(arm)
-            base = xyz_yaw_matrix(p(f"{role}_arm_base"))
-            self.kin.append(ArmKinematics(urdf, str(p("ee_frame")).format(arm=arm), base))
+        cell = read_cell(self)
+        self.arms = cell.arms
+        self.kin = [ArmKinematics(u, f, b) for u, f, b in zip(cell.urdfs, cell.frames, cell.bases, strict=True)]
         self.names = [k.joint_names for k in self.kin]
         self.log = JointSampleLog()
         self.collecting = False
@@ -93,12 +81,6 @@ class CalibrationNode(Node):
 
     def _param(self, name: str) -> Any:
         return self.get_parameter(name).value
-
-    @staticmethod
-    def _panda_urdf(arm: str) -> str:
-        from panda_sim_bridge.core.urdf import prefixed_urdf  # noqa: PLC0415  (only for the default URDF)
-
-        return prefixed_urdf(arm)
 
     def _cb(self, arm: int) -> Any:
         def cb(msg: JointState) -> None:

@@ -14,7 +14,6 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import rclpy
 from geometry_msgs.msg import Point, PoseWithCovarianceStamped, Vector3, WrenchStamped
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
@@ -29,7 +28,6 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.se3 import xyz_yaw_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
     InputRejectedError,
@@ -40,6 +38,7 @@ from multiscope_estimator.node.boundary import (
     to_time,
     wrench_array,
 )
+from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
 from multiscope_estimator.node.remote_filter import RemoteFilter
 from multiscope_estimator.node.spin import spin_until_shutdown
 from multiscope_msgs.msg import ContactParticles, EstimatorStatus, Particle, ParticleCloud, PokeEvent
@@ -56,16 +55,9 @@ class EstimatorNode(LifecycleNode):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("multiscope_estimator", **kwargs)
+        declare_cell_parameters(self)
         d = self.declare_parameter
-        d("tool_arm", "panda_1")
-        d("probe_arm", "panda_2")
-        d("joint_state_topic", "/{arm}/joint_states")
         d("wrench_topic", "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame")
-        d("ee_frame", "{arm}_grasptarget")
-        d("tool_arm_urdf", "")  # path; empty: the pybullet Panda URDF prefixed with the arm name
-        d("probe_arm_urdf", "")
-        d("tool_arm_base", [0.0, 0.0, 0.0, 0.0])  # x, y, z (m), yaw (rad) in the world
-        d("probe_arm_base", [1.0, 0.0, 0.0, float(np.pi)])
         d("tool", "wrench")
         d("probe", "probe")
         d("seed", 0)
@@ -100,19 +92,12 @@ class EstimatorNode(LifecycleNode):
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Load models and kinematics, build the pipeline, create publishers."""
         try:
-            arms = (str(self._param("tool_arm")), str(self._param("probe_arm")))
-            urdfs = []
-            for i, a in enumerate(arms):
-                path = self._param(("tool_arm_urdf", "probe_arm_urdf")[i])
-                urdfs.append(Path(path).read_text(encoding="utf-8") if path else self._panda_urdf(a))
-            bases = [
-                tuple(float(v) for v in xyz_yaw_matrix(self._param(f"{r}_arm_base")).reshape(16))
-                for r in ("tool", "probe")
-            ]
+            cell = read_cell(self)
+            bases = [tuple(float(v) for v in b.reshape(16)) for b in cell.bases]
             self.spec = EstimatorSpec(
-                arms=arms,
-                frames=(self._param("ee_frame").format(arm=arms[0]), self._param("ee_frame").format(arm=arms[1])),
-                urdfs=(urdfs[0], urdfs[1]),
+                arms=cell.arms,
+                frames=cell.frames,
+                urdfs=cell.urdfs,
                 bases=(bases[0], bases[1]),
                 tool=str(self._param("tool")),
                 probe=str(self._param("probe")),
@@ -162,12 +147,6 @@ class EstimatorNode(LifecycleNode):
         if self._remote is None:
             self._remote = RemoteFilter(self.spec.to_json())
         return self._remote.fresh()
-
-    @staticmethod
-    def _panda_urdf(arm: str) -> str:
-        from panda_sim_bridge.core.urdf import prefixed_urdf  # noqa: PLC0415  (only for the default URDF)
-
-        return prefixed_urdf(arm)
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Subscribe to both arms' joint states and wrenches."""
