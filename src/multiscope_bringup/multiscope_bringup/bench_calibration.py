@@ -87,6 +87,7 @@ def end_to_end(sim_seeds: int, filter_seeds: int) -> dict[str, Any]:
     with ProcessPoolExecutor(mp_context=multiprocessing.get_context("spawn")) as pool:
         pokes = list(pool.map(_pokes, jobs))
         est_jobs = [(s, p) for p in pokes for s in range(filter_seeds)]
+        conditions = [job[1] for job in jobs for _ in range(filter_seeds)]  # the condition of each est_jobs entry
         records = list(pool.map(_estimate, est_jobs))
     out: dict[str, Any] = {
         "base_error": {"translation_m": list(error[:3]), "yaw_rad": error[3]},
@@ -94,8 +95,7 @@ def end_to_end(sim_seeds: int, filter_seeds: int) -> dict[str, Any]:
         "filter_seeds": filter_seeds,
     }
     for name in ("no_error", "uncalibrated", "calibrated"):
-        rows = [r for (job, _), r in zip([(j, None) for j in jobs for _ in range(filter_seeds)], records, strict=True)
-                if job[1] == name]  # fmt: skip
+        rows = [r for c, r in zip(conditions, records, strict=True) if c == name]
         tool = [r["tool_trans_cm"] for r in rows]
         probe = [r["probe_trans_cm"] for r in rows]
         out[name] = {

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.cpf import ClpSet, measure, move
 from multiscope_estimator.core.multiscope import Poke
-from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.objects import ObjectModel, load_object
 from multiscope_estimator.core.resample import low_variance_resample
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points
 from multiscope_estimator.core.segmentation import init_clps_by_face, init_clps_uniform, segment_tool
@@ -37,9 +37,15 @@ def true_contact_obj(poke: Poke, tool_truth: Array, probe_truth: Array) -> Array
     return np.asarray(transform_points(invert(w_T_tool), tip_w)[0], dtype=np.float64)
 
 
-def _run(clps: ClpSet, poke: Poke, steps: int, rng: np.random.Generator, truth: Array) -> list[tuple[float, float]]:
-    cfg = MultiScopeConfig()
-    model = load_object("wrench")
+def _run(
+    clps: ClpSet,
+    model: ObjectModel,
+    cfg: MultiScopeConfig,
+    poke: Poke,
+    steps: int,
+    rng: np.random.Generator,
+    truth: Array,
+) -> list[tuple[float, float]]:
     ee_T_obj = se2_to_matrix(np.zeros((1, 3)))
     weight = weight_matrix(poke.wrench_cov[0], cfg.wrench_sigma_floor)
     out = []
@@ -71,7 +77,7 @@ def run_clp_study(poke: Poke, seeds: int = 20, steps: int = 30, converged_mm: fl
                     p, nrm = init_clps_by_face(seg, (1, 2, 4)[i], 1, rng)
                 else:
                     p, nrm = init_clps_uniform(model, n, rng)
-                trace = _run(ClpSet(p[None], nrm[None]), poke, steps, rng, truth)
+                trace = _run(ClpSet(p[None], nrm[None]), model, cfg, poke, steps, rng, truth)
                 errs.append(trace[-1][0])
                 werrs.append(trace[-1][1])
                 conv.append(next((k + 1 for k, (e, _) in enumerate(trace) if e < converged_mm), steps + 1))

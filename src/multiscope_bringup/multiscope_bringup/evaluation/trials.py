@@ -16,13 +16,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_bringup.evaluation.task import task_success
-from multiscope_bringup.sim_pipeline import DemoSettings, simulate_pokes
+from multiscope_bringup.sim_pipeline import DemoSettings, errors_cm_deg, simulate_pokes
 from multiscope_estimator.core.config import LossWeights, MultiScopeConfig
 from multiscope_estimator.core.grasp import sample_valid_grasps
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel, load_object
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.se3 import wrap_angle
 
 Array = NDArray[np.float64]
 
@@ -106,9 +105,9 @@ def estimate(trial: Trial, pokes: list[DetectedPoke]) -> dict[str, Any]:
     for k in order:
         res = filt.update(pokes[k].poke)
         row: dict[str, Any] = {"action": k, "update_s": res.duration_s}
-        for name, est, gt in (("tool", res.tool, truth[0]), ("probe", res.probe, truth[1])):
-            row[f"{name}_trans_cm"] = float(np.linalg.norm(est.mean[:2] - gt[:2]) * 100)
-            row[f"{name}_rot_deg"] = float(np.rad2deg(wrap_angle(est.mean[2] - gt[2])))
+        errors = errors_cm_deg(res, list(truth))  # tool trans, tool rot, probe trans, probe rot
+        for i, (name, est, gt) in enumerate((("tool", res.tool, truth[0]), ("probe", res.probe, truth[1]))):
+            row[f"{name}_trans_cm"], row[f"{name}_rot_deg"] = errors[2 * i], errors[2 * i + 1]
             row[f"{name}_error_xz_theta"] = [*((est.mean[:2] - gt[:2]) * 100).tolist(), row[f"{name}_rot_deg"]]
         per_action.append(row)
         final = res
