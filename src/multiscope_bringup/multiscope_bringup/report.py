@@ -42,6 +42,23 @@ def _read(bag: Path) -> tuple[dict[str, list[tuple[Array, Array]]], dict[str, Ar
     return clouds, truth
 
 
+PLANES = (("X (cm)", "Z (cm)", 0, 1), ("X (cm)", "theta (deg)", 0, 2), ("Z (cm)", "theta (deg)", 1, 2))
+
+
+def plot_error_planes(axes: list[Any], err: Array, title: str, sizes: Any, alpha: float) -> None:
+    """The paper's Fig. 8 view in one column of 3 axes: errors (N, 3), cm, cm, deg, in X-Z, X-theta, Z-theta."""
+    for row, (xl, yl, i, j) in enumerate(PLANES):
+        ax = axes[row]
+        ax.scatter(err[:, i], err[:, j], s=sizes, alpha=alpha, color=f"C{row}")
+        ax.axhline(0, color="k", lw=0.5)
+        ax.axvline(0, color="k", lw=0.5)
+        ax.set_xlabel(xl, fontsize=7)
+        ax.set_ylabel(yl, fontsize=7)
+        ax.tick_params(labelsize=6)
+        if row == 0:
+            ax.set_title(title, fontsize=8)
+
+
 def write_report(run_dir: Path) -> Path:
     """Render ``run_dir/report.png`` from ``run_dir/bag``; returns its path."""
     import matplotlib as mpl  # noqa: PLC0415
@@ -54,20 +71,11 @@ def write_report(run_dir: Path) -> Path:
     if n == 0:
         raise ValueError(f"no particle clouds in {run_dir / 'bag'}")
     fig, axes = plt.subplots(4, n, figsize=(2.6 * n, 9.5), squeeze=False)
-    planes = (("X (cm)", "Z (cm)", 0, 1), ("X (cm)", "theta (deg)", 0, 2), ("Z (cm)", "theta (deg)", 1, 2))
     scale = np.array([100.0, 100.0, 180.0 / np.pi])
     for k, (poses, w) in enumerate(clouds["tool"]):
         err = (poses - truth["tool"]) * scale
-        for row, (xl, yl, i, j) in enumerate(planes):
-            ax = axes[row][k]
-            ax.scatter(err[:, i], err[:, j], s=10 + 200 * w / max(w.max(), 1e-12), alpha=0.6, color=f"C{row}")
-            ax.axhline(0, color="k", lw=0.5)
-            ax.axvline(0, color="k", lw=0.5)
-            ax.set_xlabel(xl, fontsize=7)
-            ax.set_ylabel(yl, fontsize=7)
-            ax.tick_params(labelsize=6)
-            if row == 0:
-                ax.set_title(f"tool after poke {k}", fontsize=8)
+        sizes = 10 + 200 * w / max(w.max(), 1e-12)
+        plot_error_planes([axes[row][k] for row in range(3)], err, f"tool after poke {k}", sizes, alpha=0.6)
     gs = axes[3][0].get_gridspec()
     for ax in axes[3]:
         ax.remove()

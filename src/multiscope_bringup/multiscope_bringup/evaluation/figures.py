@@ -5,6 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from multiscope_bringup.report import plot_error_planes
+
 
 def write_figures(doc: dict[str, Any], out_dir: Path) -> list[Path]:
     """``accuracy_<tool>.png`` per tool of the main group and ``accuracy_vs_actions.png``; returns the paths."""
@@ -15,23 +19,13 @@ def write_figures(doc: dict[str, Any], out_dir: Path) -> list[Path]:
 
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
-    planes = (("X (cm)", "Z (cm)", 0, 1), ("X (cm)", "theta (deg)", 0, 2), ("Z (cm)", "theta (deg)", 1, 2))
     for tool in doc["tools"]:
         recs = [r for r in doc["records"] if r["group"] == "main" and r["tool"] == tool]
         n = min(len(r["per_action"]) for r in recs)
         fig, axes = plt.subplots(3, n, figsize=(2.4 * n, 7.0), squeeze=False)
         for k in range(n):
-            errs = [r["per_action"][k]["tool_error_xz_theta"] for r in recs]
-            for row, (xl, yl, i, j) in enumerate(planes):
-                ax = axes[row][k]
-                ax.scatter([e[i] for e in errs], [e[j] for e in errs], s=14, color=f"C{row}", alpha=0.8)
-                ax.axhline(0, color="k", lw=0.5)
-                ax.axvline(0, color="k", lw=0.5)
-                ax.set_xlabel(xl, fontsize=7)
-                ax.set_ylabel(yl, fontsize=7)
-                ax.tick_params(labelsize=6)
-                if row == 0:
-                    ax.set_title(f"after action {k + 1}", fontsize=8)
+            errs = np.array([r["per_action"][k]["tool_error_xz_theta"] for r in recs])
+            plot_error_planes([axes[row][k] for row in range(3)], errs, f"after action {k + 1}", 14, alpha=0.8)
         fig.suptitle(f"{tool}: tool pose error of {len(recs)} trials after each action (commit {doc['commit']})")
         fig.tight_layout()
         path = out_dir / f"accuracy_{tool}.png"
