@@ -36,15 +36,21 @@ class Outcome:
         )
 
 
-def make_node(context: Any, params: dict[str, Any] | None = None) -> Any:
-    """A configured, active ``EstimatorNode`` (parameters as name -> value)."""
+def new_node(context: Any, params: dict[str, Any] | None = None) -> Any:
+    """An unconfigured ``EstimatorNode`` with ``params`` (name -> value) overriding its defaults."""
     import rclpy  # noqa: PLC0415
-    from rclpy.lifecycle import TransitionCallbackReturn  # noqa: PLC0415
 
     from multiscope_estimator.node.estimator_node import EstimatorNode  # noqa: PLC0415
 
     overrides = [rclpy.parameter.Parameter(k, value=v) for k, v in (params or {}).items()]
-    node = EstimatorNode(context=context, parameter_overrides=overrides)
+    return EstimatorNode(context=context, parameter_overrides=overrides)
+
+
+def make_node(context: Any, params: dict[str, Any] | None = None) -> Any:
+    """A configured, active ``EstimatorNode`` (parameters as name -> value)."""
+    from rclpy.lifecycle import TransitionCallbackReturn  # noqa: PLC0415
+
+    node = new_node(context, params)
     if node.trigger_configure() != TransitionCallbackReturn.SUCCESS:
         node.destroy_node()
         raise RuntimeError("estimator_node failed to configure")

@@ -11,20 +11,16 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_bringup.reliability.cases import BAG, CaseResult
+from multiscope_bringup.reliability.harness import new_node
 
 ROOT = Path(__file__).resolve().parents[4]
 
 
 def _configure(context: Any, params: dict[str, Any]) -> tuple[bool, str]:
     """Whether estimator_node configures with ``params``; its error log line if not."""
-    import rclpy  # noqa: PLC0415
     from rclpy.lifecycle import TransitionCallbackReturn  # noqa: PLC0415
 
-    from multiscope_estimator.node.estimator_node import EstimatorNode  # noqa: PLC0415
-
-    node = EstimatorNode(
-        context=context, parameter_overrides=[rclpy.parameter.Parameter(k, value=v) for k, v in params.items()]
-    )
+    node = new_node(context, params)
     try:
         ok = node.trigger_configure() == TransitionCallbackReturn.SUCCESS
         return ok, node.last_error
