@@ -103,6 +103,10 @@ class StreamPairer:
             out.append(PairedSample(t, (js0, js1), (w0, w1)))
         return out
 
+    def latest(self, stream: str) -> int | None:
+        """The newest accepted stamp of ``stream`` (ns), None when empty."""
+        return self._streams[stream].latest
+
     def clear(self) -> None:
         """Forget everything buffered."""
         for s in self._streams.values():

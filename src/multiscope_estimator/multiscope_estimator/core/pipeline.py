@@ -76,7 +76,6 @@ class EstimationPipeline:
         self.filter = self._factory()
         self.pokes: list[DetectedPoke] = []
         self.results: list[ActionResult] = []
-        self._latest: dict[str, int] = {}
         self.time_jumps = 0
 
     def feed_joint_state(self, arm: int, stamp_ns: int, q: Array) -> list[DetectedPoke]:
@@ -88,16 +87,13 @@ class EstimationPipeline:
         return self._feed(f"w{arm}", stamp_ns, np.asarray(wrench_franka, dtype=np.float64))
 
     def _feed(self, stream: str, stamp_ns: int, value: Array) -> list[DetectedPoke]:
-        latest = self._latest.get(stream)
+        latest = self.pairer.latest(stream)
         if latest is not None and latest - stamp_ns > self.config.time_jump_ns:
             # the source restarted (a simulator, a driver, a bag played again): its clock started over. Stale
             # buffers would reject every new sample as "not increasing"; start the streams afresh, keep the filter.
             self.pairer.clear()
             self.detector.reset()
-            self._latest.clear()
             self.time_jumps += 1
-            latest = None
-        self._latest[stream] = stamp_ns if latest is None else max(latest, stamp_ns)
         done = []
         for s in self.pairer.add(stream, stamp_ns, value):
             w_T_ee = np.stack([self.kinematics[i].fk(s.q[i]) for i in range(2)])
