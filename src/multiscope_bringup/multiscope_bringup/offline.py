@@ -70,10 +70,10 @@ def check_definitions(reader: Any, store: Any) -> None:
             )
 
 
-def _open(bag: Path, scratch: list[Path]) -> tuple[Any, tuple[str, ...]]:
+def _open(bag: Path, store: Any, scratch: list[Path]) -> tuple[Any, tuple[str, ...]]:
     """An open AnyReader on ``bag``; an unfinalised or truncated MCAP is read up to its last complete chunk."""
     try:
-        reader = AnyReader([bag], default_typestore=typestore())
+        reader = AnyReader([bag], default_typestore=store)
         reader.open()
         return reader, ()
     except Exception as err:  # rosbags raises several types for corrupt input
@@ -88,7 +88,7 @@ def _open(bag: Path, scratch: list[Path]) -> tuple[Any, tuple[str, ...]]:
         counts = recover_bag(bag, tmp / "bag")
         if not counts:
             raise BagError(f"cannot read bag {bag}: {first}")
-        reader = AnyReader([tmp / "bag"], default_typestore=typestore())
+        reader = AnyReader([tmp / "bag"], default_typestore=store)
         reader.open()
     except BagError:
         raise
@@ -126,9 +126,10 @@ def estimate_bag(
         raise BagError(f"bag not found: {bag}")
     cfg = config or PipelineConfig()
     scratch: list[Path] = []
-    reader, warnings = _open(bag, scratch)
+    store = typestore()
+    reader, warnings = _open(bag, store, scratch)
     try:
-        check_definitions(reader, typestore())
+        check_definitions(reader, store)
         by_topic = {c.topic: c for c in reader.connections}
         if "/multiscope/config" in by_topic:
             # the estimator's own spec of the recorded run: the identical pipeline
