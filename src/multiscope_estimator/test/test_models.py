@@ -119,3 +119,59 @@ def test_segmentation_separates_wrench_jaw_faces(wrench: ObjectModel) -> None:
     # the two outer handle sides (+x and -x) are separate faces too, and the two flat sides (+y, -y)
     outer = {face_at(-0.007), face_at(0.007)}
     assert len(outer) == 2
+
+
+_OPEN_MESH_UNDER_LIMIT = """
+import resource, sys, time
+import numpy as np, trimesh
+resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))  # 3 GiB of address space (threads reserve some)
+from multiscope_estimator.core.objects import load_object
+t0 = time.perf_counter()
+model = load_object(sys.argv[1], use_cache=False)
+inside = model.sdf(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.2]]))
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
+print(f"{time.perf_counter() - t0:.2f} {peak:.3f} {inside[0]:.5f} {inside[1]:.5f} {model.watertight}")
+"""
+
+
+def test_open_mesh_of_many_triangles_loads_bounded(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """An open 50k-triangle wrench (2 % of its triangles removed) loads in a subprocess limited to 3 GiB."""
+    import subprocess  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+
+    mesh = load_mesh("wrench")
+    while len(mesh.faces) < 50_000:
+        mesh = mesh.subdivide()
+    keep = np.random.default_rng(0).random(len(mesh.faces)) > 0.02
+    holed = trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False)
+    assert not holed.is_watertight
+    path = tmp_path / "open_wrench.stl"
+    holed.export(path)
+    out = subprocess.run(
+        [sys.executable, "-c", _OPEN_MESH_UNDER_LIMIT, str(path)],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    _seconds, peak_gb, inside, outside, watertight = out.stdout.split()
+    assert float(peak_gb) < 2.0  # the issue's bound; the ray vote this replaced grew past 24 GiB
+    assert float(inside) < -1e-3 and float(outside) > 0.05  # the handle's centre is inside, 20 cm up is outside
+    assert watertight == "False"
+
+
+def test_oversized_meshes_are_refused_before_building(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    from multiscope_estimator.core import objects  # noqa: PLC0415
+
+    big = trimesh.creation.box(extents=[20.0, 10.0, 30.0])  # a box in millimetres read as metres
+    with pytest.raises(ModelError, match="is the mesh in metres"):
+        build_object(big, "mm_box", use_cache=False)
+    path = tmp_path / "many.stl"
+    trimesh.creation.icosphere(subdivisions=4, radius=0.02).export(path)  # 5,120 triangles
+    monkeypatch.setattr(objects, "MAX_TRIANGLES", 1000)
+    with pytest.raises(ModelError, match="triangles"):
+        load_mesh(str(path))
+    monkeypatch.setattr(objects, "MAX_MESH_FILE_BYTES", 100)
+    with pytest.raises(ModelError, match="MB"):
+        load_mesh(str(path))

@@ -1,6 +1,7 @@
 """``multiscope benchmark NAME [--quick] [--out DIR]``: benchmarks that print numbers and write JSON.
 
-``speed``, ``calibration``, ``latency``, ``accuracy`` (also writes BENCHMARKS.md), ``load`` (1 kHz, 60 s) and
+``speed``, ``mesh`` (object model build time and memory), ``calibration``, ``latency``, ``accuracy`` (also
+writes BENCHMARKS.md), ``load`` (1 kHz, 60 s) and
 ``reliability`` (runs every reliability case and writes RELIABILITY.md, with ``load.json`` when present).
 """
 
@@ -18,7 +19,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the benchmark verb's arguments."""
     parser.add_argument(
         "which",
-        choices=["speed", "calibration", "latency", "accuracy", "load", "reliability"],
+        choices=["speed", "mesh", "calibration", "latency", "accuracy", "load", "reliability"],
         help="which benchmark to run",
     )
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory")
@@ -38,6 +39,12 @@ def run(args: argparse.Namespace) -> int:
         print(md.read_text(encoding="utf-8"))
         print(f"wrote {md}; every case {'passed' if passed else 'did NOT pass'}")
         return 0 if passed else 1
+    if args.which == "mesh":
+        from multiscope_estimator.bench.mesh import run_mesh_benchmark  # noqa: PLC0415
+
+        doc = run_mesh_benchmark(args.out, quick=args.quick)
+        print(f"wrote {args.out / ('mesh_quick.json' if args.quick else 'mesh.json')}")
+        return 0 if doc["all_targets_met"] else 1
     if args.which == "load":
         from multiscope_bringup.reliability.load import run_load_benchmark  # noqa: PLC0415
 

@@ -25,6 +25,11 @@ from multiscope_estimator.core.shapes import BUILTIN_OBJECTS
 Array = NDArray[np.float64]
 LOG = logging.getLogger(__name__)
 MESH_SUFFIXES = (".stl", ".obj", ".ply")
+# Limits on a user's mesh, checked before and right after parsing so a huge file is refused in one line instead of
+# filling memory: a binary STL of 10^6 triangles is 50 MB (ASCII about 250 MB); building the model of a
+# 2 x 10^5-triangle mesh takes a few seconds and well under 1 GB (``multiscope benchmark mesh``).
+MAX_MESH_FILE_BYTES = 300_000_000
+MAX_TRIANGLES = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -67,7 +72,7 @@ def _mesh_key(mesh: trimesh.Trimesh, resolution: float, padding: float) -> str:
     h = hashlib.sha256()
     h.update(np.ascontiguousarray(mesh.vertices, dtype=np.float64).tobytes())
     h.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
-    h.update(np.array([resolution, padding, 2.0]).tobytes())  # 2.0: version of the SDF construction
+    h.update(np.array([resolution, padding, 3.0]).tobytes())  # 3.0: SDF construction version (libigl)
     return h.hexdigest()[:32]
 
 
@@ -82,12 +87,19 @@ def load_mesh(name_or_path: str) -> trimesh.Trimesh:
         raise ModelError(msg)
     if not path.is_file():
         raise ModelError(f"mesh file not found: {path}")
+    size = path.stat().st_size
+    if size > MAX_MESH_FILE_BYTES:
+        raise ModelError(f"mesh file {path} is {size / 1e6:.0f} MB (at most {MAX_MESH_FILE_BYTES / 1e6:.0f} MB)")
     try:
         loaded = trimesh.load(path, force="mesh")
     except Exception as err:  # trimesh raises many types for bad files
         raise ModelError(f"cannot read mesh {path}: {err}") from err
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise ModelError(f"mesh {path} has no triangles")
+    if len(loaded.faces) > MAX_TRIANGLES:
+        raise ModelError(f"mesh {path} has {len(loaded.faces):,} triangles (at most {MAX_TRIANGLES:,}); decimate it")
+    if not np.isfinite(loaded.vertices).all():
+        raise ModelError(f"mesh {path} has NaN or infinite vertices")
     return loaded
 
 
@@ -117,7 +129,7 @@ def build_object(
     if mesh.area <= 0:
         raise ModelError(f"mesh {name!r} has zero area")
     if not mesh.is_watertight:
-        LOG.warning("mesh %r is not watertight: inside test by ray vote, SDF sign may be wrong near holes", name)
+        LOG.warning("mesh %r is not watertight: inside test by winding number, SDF sign is approximate at holes", name)
     rng = np.random.default_rng(seed)
     key = _mesh_key(mesh, resolution, padding)
     cache_file = _cache_dir() / f"sdf-{key}.npz"
@@ -129,7 +141,7 @@ def build_object(
         except (OSError, ValueError, KeyError):
             LOG.warning("ignoring unreadable SDF cache %s", cache_file)
     if sdf is None:
-        sdf = build_sdf_grid(mesh, resolution, padding, rng)
+        sdf = build_sdf_grid(mesh, resolution, padding)
         if use_cache:
             try:
                 cache_file.parent.mkdir(parents=True, exist_ok=True)

@@ -2,40 +2,47 @@
 
 Sign convention: **negative inside, positive outside** (robotics convention; trimesh's own is the opposite).
 
-Construction (why not ``trimesh.proximity.signed_distance``: it costs 100-180 us per point, about 20 s for a 1 mm
-grid of a 12 cm tool):
-- unsigned distance: nearest neighbour in a scipy cKDTree over a dense even sampling of the surface (spacing
-  ``resolution / 4``). Its error is at most about half the sample spacing at the surface and shrinks quadratically
-  away from it; against trimesh's exact distance tests bound it against the exact distance of a box.
-- inside test: ``mesh.contains`` (ray parity) for watertight meshes; for meshes that are not watertight, a majority
-  vote of ray parity along three skewed directions, which tolerates small holes that flip a single ray's parity.
+Construction: libigl's ``signed_distance`` per grid point, in chunks: the exact distance to the nearest triangle
+(AABB tree) with the sign of the generalised winding number (``fast_winding_number``, Barill et al. 2018), inside
+where it exceeds 1/2. The winding number is exact for watertight meshes and degrades gracefully on open ones
+(holes, missing caps, self-intersections: the usual CAD export). About 1 s for a 1 mm grid of a 12 cm tool, 2 s
+at 5 x 10^4 triangles, in bounded memory. (What it replaces: ray parity flips on every hole, and a vote over
+several rays kept every hit of every ray in memory, so an open 1.3k-triangle mesh grew past 24 GiB; trimesh's
+``proximity.signed_distance`` costs 100-180 us per point, about 20 s per grid.)
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import igl
 import numpy as np
 import trimesh
 from numpy.typing import NDArray
 from scipy.ndimage import map_coordinates
-from scipy.spatial import cKDTree
+
+from multiscope_estimator.core.errors import ModelError
 
 Array = NDArray[np.float64]
+# Largest SDF grid built (voxels): 8 M float64 values are 64 MB; the construction's temporaries (grid points,
+# distances, inside flags) stay under about 0.6 GB. A 1 mm grid of a 20 x 20 x 20 cm box is 8 M voxels.
+MAX_VOXELS = 8_000_000
 
-_VOTE_DIRECTIONS = np.array([[0.5773, 0.5774, 0.5773], [-0.6, 0.64, 0.48], [0.36, -0.48, 0.8]])
+_CHUNK = 200_000  # grid points per libigl call (bounds its temporaries: closest points and faces per point)
 
 
-def inside_by_ray_vote(mesh: trimesh.Trimesh, points: Array) -> NDArray[np.bool_]:
-    """Inside test robust to small holes: majority of ray-parity votes along three fixed skewed directions."""
-    votes = np.zeros(len(points), dtype=np.int64)
-    for direction in _VOTE_DIRECTIONS:
-        d = direction / np.linalg.norm(direction)
-        dirs = np.broadcast_to(d, points.shape)
-        _, ray_idx = mesh.ray.intersects_id(points, dirs, multiple_hits=True, return_locations=False)[:2]
-        hits = np.bincount(np.asarray(ray_idx, dtype=np.int64), minlength=len(points))
-        votes += hits % 2
-    return np.asarray(votes >= 2)
+def signed_distance(mesh: trimesh.Trimesh, points: Array) -> Array:
+    """Exact distance to ``mesh`` at ``points`` (N, 3), negative inside by winding number (open meshes too), m."""
+    verts = np.ascontiguousarray(mesh.vertices, dtype=np.float64)
+    faces = np.ascontiguousarray(mesh.faces, dtype=np.int64)
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    out = np.empty(len(pts))
+    for s in range(0, len(pts), _CHUNK):
+        chunk = np.ascontiguousarray(pts[s : s + _CHUNK])
+        out[s : s + len(chunk)] = igl.signed_distance(
+            chunk, verts, faces, igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER
+        )[0]
+    return out
 
 
 @dataclass(frozen=True)
@@ -82,22 +89,23 @@ class SdfGrid:
         return np.asarray((g / np.maximum(norm, 1e-12)).reshape(pts.shape), dtype=np.float64)
 
 
-def build_sdf_grid(
-    mesh: trimesh.Trimesh,
-    resolution: float,
-    padding: float,
-    rng: np.random.Generator,
-) -> SdfGrid:
-    """Sample the signed distance of ``mesh`` on a grid of ``resolution`` covering its bounds plus ``padding`` (m)."""
+def build_sdf_grid(mesh: trimesh.Trimesh, resolution: float, padding: float) -> SdfGrid:
+    """Sample the signed distance of ``mesh`` on a grid of ``resolution`` covering its bounds plus ``padding`` (m).
+
+    Raises ``ModelError`` before allocating anything when the grid would exceed ``MAX_VOXELS``.
+    """
     lo = mesh.bounds[0] - padding
     hi = mesh.bounds[1] + padding
     shape = np.ceil((hi - lo) / resolution).astype(int) + 1
+    n_voxels = int(np.prod(shape))
+    if n_voxels > MAX_VOXELS:  # refuse before any grid memory is allocated
+        size_cm = np.round((hi - lo) * 100, 1).tolist()
+        msg = (
+            f"object too large for a {resolution * 1e3:g} mm SDF grid: {size_cm} cm with padding is {n_voxels:,} "
+            f"voxels (at most {MAX_VOXELS:,}); is the mesh in metres?"
+        )
+        raise ModelError(msg)
     axes = [lo[i] + resolution * np.arange(shape[i]) for i in range(3)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    spacing = resolution / 4.0
-    n_samples = int(min(2_000_000, max(20_000, mesh.area / spacing**2)))
-    samples, _ = trimesh.sample.sample_surface(mesh, n_samples, seed=int(rng.integers(2**31)))
-    dist, _ = cKDTree(samples).query(grid, workers=-1)
-    inside = mesh.contains(grid) if mesh.is_watertight else inside_by_ray_vote(mesh, grid)
-    values = np.where(inside, -dist, dist).reshape(tuple(shape))
+    values = signed_distance(mesh, grid).reshape(tuple(shape))
     return SdfGrid(origin=np.asarray(lo, dtype=np.float64), resolution=float(resolution), values=values)
