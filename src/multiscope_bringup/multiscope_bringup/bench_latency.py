@@ -32,7 +32,16 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
         for seed in range(trials):
             run_dir = Path(tmp) / f"seed{seed}"
             args = argparse.Namespace(
-                tool="wrench", actions=5, seed=seed, noise=0.0, gt_offset=(0.0, 0.0, 0.0), rate=1.0, out=run_dir
+                tool="wrench",
+                probe="probe",
+                random_gt=False,
+                gt_offset=None,
+                probe_gt_offset=None,
+                actions=5,
+                seed=seed,
+                noise=0.0,
+                rate=1.0,
+                out=run_dir,
             )
             with contextlib.redirect_stdout(io.StringIO()):
                 rc = run_sim(args)

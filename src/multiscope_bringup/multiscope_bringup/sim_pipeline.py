@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 from multiscope_bringup.bag import LATCHED_QOS, RELIABLE_QOS, SENSOR_QOS, BagRecorder, Messages
 from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.grasp import sample_valid_grasps
 from multiscope_estimator.core.kinematics import ArmKinematics
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import load_object
@@ -63,6 +64,23 @@ class DemoRow:
     memory_dropped: bool
     tool_mean: list[float]
     probe_mean: list[float]
+
+
+def random_ground_truth(
+    tool: str, probe: str, seed: int, config: MultiScopeConfig | None = None
+) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """True in-hand poses (tool, probe), each uniform among the valid grasps inside the estimator's prior.
+
+    Seeded by ``seed`` alone (its own stream: the simulator's and the estimator's draws are unaffected); raises
+    ``GraspError`` when an object has no valid grasp in the prior.
+    """
+    cfg = config or MultiScopeConfig()
+    rng = np.random.default_rng([seed, 0x6774])  # 0x6774: "gt", keeps this stream apart from seed's other uses
+    out = []
+    for name, prior in ((tool, cfg.prior_tool), (probe, cfg.prior_probe)):
+        pose = sample_valid_grasps(load_object(name), 1, prior, cfg.gripper, rng)[0]
+        out.append((float(pose[0]), float(pose[1]), float(pose[2])))
+    return out[0], out[1]
 
 
 def errors_cm_deg(res: ActionResult, truth: list[Array]) -> tuple[float, float, float, float]:

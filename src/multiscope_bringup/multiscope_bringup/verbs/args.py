@@ -19,3 +19,60 @@ def float_list(count: int, what: str) -> Callable[[str], tuple[float, ...]]:
         return values
 
     return parse
+
+
+SE2_DEG = float_list(3, "X,Z,THETA_DEG (m, m, deg)")
+
+
+def add_object_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--tool``, ``--probe`` (built-in name or mesh path) and the true in-hand poses (``--random-gt`` or offsets)."""
+    parser.add_argument(
+        "--tool", default="wrench", help="tool: built-in (wrench, hex_key, pawl, gear) or a .stl/.obj/.ply in metres"
+    )
+    parser.add_argument("--probe", default="probe", help="probe: built-in (probe) or a .stl/.obj/.ply in metres")
+    parser.add_argument(
+        "--random-gt",
+        action="store_true",
+        help="draw both true in-hand poses uniformly among valid grasps in the estimator's prior (seeded by --seed)",
+    )
+    parser.add_argument(
+        "--gt-offset", type=SE2_DEG, default=None, help="true tool in-hand pose X,Z (m), THETA (deg); default 0,0,0"
+    )
+    parser.add_argument(
+        "--probe-gt-offset",
+        type=SE2_DEG,
+        default=None,
+        help="true probe in-hand pose X,Z (m), THETA (deg); default 0,0,0",
+    )
+
+
+def resolve_objects(args: argparse.Namespace) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """The true (tool, probe) in-hand poses in (m, m, rad); raises ``ValueError`` with a one-line reason.
+
+    Also checks that both objects load (built-in name or a usable mesh) before anything starts.
+    """
+    import math  # noqa: PLC0415
+
+    from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
+    from multiscope_estimator.core.objects import load_mesh  # noqa: PLC0415
+
+    for what in ("tool", "probe"):
+        try:
+            load_mesh(getattr(args, what))
+        except EstimatorError as err:
+            raise ValueError(f"--{what}: {err}") from err
+    if args.random_gt and (args.gt_offset is not None or args.probe_gt_offset is not None):
+        raise ValueError("--random-gt draws both poses; do not combine it with --gt-offset/--probe-gt-offset")
+    if args.random_gt:
+        from multiscope_bringup.sim_pipeline import random_ground_truth  # noqa: PLC0415
+
+        try:
+            return random_ground_truth(args.tool, args.probe, args.seed)
+        except EstimatorError as err:
+            raise ValueError(f"--random-gt: {err}") from err
+    tool = args.gt_offset or (0.0, 0.0, 0.0)
+    probe = args.probe_gt_offset or (0.0, 0.0, 0.0)
+    return (
+        (tool[0], tool[1], math.radians(tool[2])),
+        (probe[0], probe[1], math.radians(probe[2])),
+    )

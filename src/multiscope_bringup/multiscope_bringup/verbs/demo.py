@@ -19,29 +19,15 @@ import time
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.verbs.args import float_list
-
-SE2 = float_list(3, "X,Z,THETA (m, m, rad)")
+from multiscope_bringup.verbs.args import add_object_arguments, resolve_objects
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the demo verb's arguments."""
-    parser.add_argument("--tool", default="wrench", help="built-in tool: wrench, hex_key, pawl, gear (default wrench)")
+    add_object_arguments(parser)
     parser.add_argument("--actions", type=int, default=5, help="number of pokes (default: 5)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent (paper Sec. V-C)")
-    parser.add_argument(
-        "--tool-pose",
-        type=SE2,
-        default=(0.0, 0.0, 0.0),
-        help="true tool in-hand X,Z,THETA",
-    )
-    parser.add_argument(
-        "--probe-pose",
-        type=SE2,
-        default=(0.0, 0.0, 0.0),
-        help="true probe in-hand X,Z,THETA",
-    )
     parser.add_argument("--analytic", action="store_true", help="analytic statics instead of the pybullet sim")
     parser.add_argument("--in-process", action="store_true", help="one process, no DDS (deterministic)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default: runs/demo-<time>)")
@@ -54,39 +40,29 @@ def _fail(msg: str) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Run the demo and write ``result.json`` (and the bag) into the run directory."""
-    import numpy as np  # noqa: PLC0415
-
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
     from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
-    from multiscope_estimator.core.shapes import BUILTIN_OBJECTS  # noqa: PLC0415
 
     if args.actions < 1:
         return _fail("--actions must be >= 1")
-    if args.tool not in BUILTIN_OBJECTS or args.tool == "probe":
-        return _fail(f"unknown tool {args.tool!r} (built-in tools: wrench, hex_key, pawl, gear)")
     if not (args.in_process or args.analytic):
         from multiscope_bringup.verbs import sim  # noqa: PLC0415
 
-        if args.probe_pose != (0.0, 0.0, 0.0):
-            return _fail("--probe-pose needs --in-process (the live demo keeps the probe at [0, 0, 0])")
-        x, z, th = args.tool_pose
-        sim_args = argparse.Namespace(
-            tool=args.tool,
-            actions=args.actions,
-            seed=args.seed,
-            noise=args.noise,
-            gt_offset=(x, z, float(np.degrees(th))),
-            rate=2.0,
-            out=args.out,
-        )
-        return int(sim.run(sim_args))
+        return int(sim.run(argparse.Namespace(**{**vars(args), "rate": 2.0})))
+    try:
+        tool_pose, probe_pose = resolve_objects(args)
+    except ValueError as err:
+        return _fail(str(err))
+    if args.analytic and args.probe != "probe":
+        return _fail("--analytic models the built-in probe only")
     out: Path = args.out or Path("runs") / time.strftime("demo-%Y%m%d-%H%M%S")
     if out.exists():
         return _fail(f"output directory {out} exists (refusing to overwrite)")
     mode = "analytic" if args.analytic else "pybullet"
     print(
-        f"MultiSCOPE demo ({mode}): tool={args.tool} probe=probe, truth tool {args.tool_pose} probe "
-        f"{args.probe_pose}, {args.actions} pokes, seed {args.seed}, noise {args.noise}%"
+        f"MultiSCOPE demo ({mode}): tool={args.tool} probe={args.probe}, truth (m, m, rad) tool "
+        f"{[round(v, 4) for v in tool_pose]} probe {[round(v, 4) for v in probe_pose]}, {args.actions} pokes, "
+        f"seed {args.seed}, noise {args.noise}%"
     )
     print("poke  tool_err_cm  tool_rot_deg  probe_err_cm  probe_rot_deg  update_s  memory_dropped")
 
@@ -103,14 +79,15 @@ def run(args: argparse.Namespace) -> int:
         if args.analytic:
             from multiscope_bringup.analytic_demo import run_analytic_demo  # noqa: PLC0415
 
-            rows = run_analytic_demo(args.tool, args.actions, args.seed, args.tool_pose, args.probe_pose, show)
+            rows = run_analytic_demo(args.tool, args.actions, args.seed, tool_pose, probe_pose, show)
         else:
             from multiscope_bringup.sim_pipeline import DemoSettings, run_sim_demo  # noqa: PLC0415
 
             settings = DemoSettings(
                 tool=args.tool,
-                tool_pose=args.tool_pose,
-                probe_pose=args.probe_pose,
+                probe=args.probe,
+                tool_pose=tool_pose,
+                probe_pose=probe_pose,
                 actions=args.actions,
                 noise_percent=args.noise,
                 seed=args.seed,
@@ -124,6 +101,7 @@ def run(args: argparse.Namespace) -> int:
         **provenance(),
         "mode": mode,
         "settings": {k: v for k, v in vars(args).items() if k != "out"},
+        "ground_truth": {"tool": list(tool_pose), "probe": list(probe_pose)},
         "actions": [vars(r) for r in rows],
     }
     (out / "result.json").write_text(json.dumps(result, indent=2, default=str) + "\n", encoding="utf-8")

@@ -17,6 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the replay verb's arguments."""
     parser.add_argument("bag", type=Path, help="rosbag2 directory (MCAP)")
     parser.add_argument("--tool", default="wrench", help="tool: built-in name or mesh path (default wrench)")
+    parser.add_argument("--probe", default="probe", help="probe: built-in name or mesh path (default probe)")
     parser.add_argument("--seed", type=int, default=0, help="estimator seed")
     parser.add_argument("--rate", type=float, default=1.0, help="replay speed factor (default 1)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/replay-<time>)")
@@ -47,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
     }
     return run_system(
         out,
-        args.tool,
+        (args.tool, args.probe),
         args.seed,
         ("multiscope_bringup/lib/multiscope_bringup/replay_node", params),
         expected,

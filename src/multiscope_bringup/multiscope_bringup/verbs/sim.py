@@ -18,23 +18,18 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_bringup.processes import estimator_received, start_node, stop_all
-from multiscope_bringup.verbs.args import float_list
+from multiscope_bringup.verbs.args import add_object_arguments, resolve_objects
 
-SE2_DEG = float_list(3, "X,Z,THETA_DEG (m, m, deg)")
+Pose = tuple[float, float, float]
+OBJECTS = ("tool", "probe")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the sim verb's arguments."""
-    parser.add_argument("--tool", default="wrench", help="built-in tool (wrench, hex_key, pawl, gear)")
+    add_object_arguments(parser)
     parser.add_argument("--actions", type=int, default=5, help="pokes (default 5)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulator and the estimator")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent")
-    parser.add_argument(
-        "--gt-offset",
-        type=SE2_DEG,
-        default=(0.0, 0.0, 0.0),
-        help="true tool in-hand pose X,Z (m), THETA (deg)",
-    )
     parser.add_argument("--rate", type=float, default=1.0, help="simulation speed, x real time (default 1)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/sim-<time>)")
 
@@ -46,11 +41,6 @@ def _latency(arrivals: dict[str, list[float]], i: int) -> float:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, then run sim_node with the estimator and the recorder."""
-    import math  # noqa: PLC0415
-
-    if args.tool not in ("wrench", "hex_key", "pawl", "gear"):
-        print(f"multiscope sim: error: unknown tool {args.tool!r} (wrench, hex_key, pawl, gear)", file=sys.stderr)
-        return 2
     if args.actions < 1 or args.rate <= 0:
         print("multiscope sim: error: --actions must be >= 1 and --rate > 0", file=sys.stderr)
         return 2
@@ -58,13 +48,19 @@ def run(args: argparse.Namespace) -> int:
     if out.exists():
         print(f"multiscope sim: error: output directory {out} exists", file=sys.stderr)
         return 2
-    gt = (args.gt_offset[0], args.gt_offset[1], math.radians(args.gt_offset[2]))
+    try:
+        gt = resolve_objects(args)
+    except ValueError as err:
+        print(f"multiscope sim: error: {err}", file=sys.stderr)
+        return 2
     sim_params = {
         "tool": args.tool,
+        "probe": args.probe,
         "actions": args.actions,
         "seed": args.seed,
         "noise_percent": float(args.noise),
-        "tool_pose": list(gt),
+        "tool_pose": list(gt[0]),
+        "probe_pose": list(gt[1]),
         "real_time_factor": float(args.rate),
         "shutdown_when_done": "true",
         "start_delay_s": 0.5,
@@ -72,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     }
     return run_system(
         out,
-        args.tool,
+        (args.tool, args.probe),
         args.seed,
         ("panda_sim_bridge/lib/panda_sim_bridge/sim_node", sim_params),
         args.actions,
@@ -83,11 +79,11 @@ def run(args: argparse.Namespace) -> int:
 
 def run_system(
     out: Path,
-    tool: str,
+    objects: tuple[str, str],
     seed: int,
     source: tuple[str, dict[str, Any]],
     expected: int,
-    gt: tuple[float, float, float] | None,
+    gt: tuple[Pose, Pose] | None,
     label: str,
 ) -> int:
     """Run estimator_node and recorder_node, then the ``source`` node (sim_node or replay_node), over DDS.
@@ -146,7 +142,7 @@ def run_system(
             ),
             "estimator": start_node(
                 "multiscope_estimator/lib/multiscope_estimator/estimator_node",
-                {"tool": tool, "seed": seed},
+                {"tool": objects[0], "probe": objects[1], "seed": seed},
                 env,
                 out / "estimator.log",
             ),
@@ -156,7 +152,7 @@ def run_system(
         procs["source"] = start_node(source[0], source[1], env, out / f"{label}.log")
         print(
             f"MultiSCOPE over DDS (domain {did}): {Path(source[0]).name}, estimator_node, recorder_node; "
-            f"tool={tool}, seed {seed}; logs in {out}"
+            f"tool={objects[0]}, probe={objects[1]}, seed {seed}; logs in {out}"
         )
         shown = 0
         exited: float | None = None
@@ -170,9 +166,10 @@ def run_system(
                     if len(arrivals["poke"]) > shown:
                         text += f"  latency {_latency(arrivals, shown):.2f} s"
                     if gt is not None:
+                        (tx, tz, _), (px, pz, _) = gt
                         text += (
-                            f"  tool error {math.hypot(t.position.x - gt[0], t.position.z - gt[1]) * 100:.2f} cm"
-                            f"  probe error {math.hypot(p.position.x, p.position.z) * 100:.2f} cm"
+                            f"  tool error {math.hypot(t.position.x - tx, t.position.z - tz) * 100:.2f} cm"
+                            f"  probe error {math.hypot(p.position.x - px, p.position.z - pz) * 100:.2f} cm"
                         )
                     print(text, flush=True)
                     shown += 1
@@ -197,7 +194,7 @@ def run_system(
     from panda_sim_bridge.core.urdf import WRENCH_TOPIC  # noqa: PLC0415
 
     est_args = argparse.Namespace(
-        bag=out / "bag", tool=tool, probe="probe", arms="panda_1,panda_2", seed=seed, out=out / "offline"
+        bag=out / "bag", tool=objects[0], probe=objects[1], arms="panda_1,panda_2", seed=seed, out=out / "offline"
     )
     rc = estimate(est_args)
     if rc == 0:
@@ -208,6 +205,10 @@ def run_system(
             for a, b in zip(live, offline["actions"], strict=False)
         )
         offline["live_equals_offline"] = same
+        if gt is not None:
+            offline["ground_truth"] = {
+                obj: dict(zip(("x", "z", "theta"), pose, strict=True)) for obj, pose in zip(OBJECTS, gt, strict=True)
+            }
         for i, action in enumerate(offline["actions"]):
             if i < min(len(arrivals["poke"]), len(arrivals["tool"]), len(arrivals["probe"])):
                 action["latency_s"] = _latency(arrivals, i)

@@ -103,6 +103,18 @@ def load_mesh(name_or_path: str) -> trimesh.Trimesh:
     return loaded
 
 
+def tip_point(mesh: trimesh.Trimesh, band: float = 0.5e-3) -> Array:
+    """The object's tip in its frame (m): the centre of the vertices within ``band`` of its largest z.
+
+    By the object convention (+z out of the gripper along the long axis) this is where a probe touches with its tip;
+    for the built-in probe it is ``shapes.PROBE_TIP_OBJ``.
+    """
+    verts = np.asarray(mesh.vertices, dtype=np.float64)
+    top = verts[verts[:, 2] >= verts[:, 2].max() - band]
+    lo, hi = top.min(axis=0), top.max(axis=0)
+    return np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, verts[:, 2].max()])
+
+
 def build_object(
     mesh: trimesh.Trimesh,
     name: str,

@@ -40,12 +40,16 @@ def plan_action(
     min_z: float = 0.01,
     max_normal_y: float = 0.3,
     max_ik_error: float = 1e-3,
-    max_tries: int = 200,
+    max_tries: int = 1000,
+    tries_per_bin: int = 40,
 ) -> PokeAction:
     """Sample tool points until one is reachable; raises ``ActionError`` after ``max_tries`` IK attempts.
 
     Candidates whose normals differ most from ``previous_normals`` are tried first (a poke along an already poked
-    direction adds little: shifting both objects along the line of action leaves every wrench unchanged).
+    direction adds little: shifting both objects along the line of action leaves every wrench unchanged). The
+    candidates are binned by that similarity (0.1 steps) and at most ``tries_per_bin`` IK attempts are spent in a
+    bin before the next is tried: the most novel directions are often the ones the probe arm cannot reach, and a
+    plain budget spent on them alone gave up on about 1 in 13 random grasps.
     """
     w_T_tool = sim.object_pose(0)
     towards_probe = np.asarray(sim.config.arms[1].base_xyz) - w_T_tool[:3, 3]
@@ -57,19 +61,31 @@ def plan_action(
     if len(ok) == 0:
         raise ActionError("no tool surface point faces the probe arm")
     order = rng.permutation(ok)
+    bins = np.zeros(len(order))
     if previous_normals:
-        similarity = (nrm[order] @ np.asarray(previous_normals).T).max(axis=1)
-        order = order[np.argsort(np.round(similarity, 1), kind="stable")]
-    tries = 0
-    for idx in order:
+        bins = np.round((nrm[order] @ np.asarray(previous_normals).T).max(axis=1), 1)
+        order, bins = order[np.argsort(bins, kind="stable")], np.sort(bins, kind="stable")
+    # try sequence: up to tries_per_bin / 4 points of each bin in bin order, then every remaining point in bin order
+    per_bin = max(1, tries_per_bin // 4)
+    rank_in_bin = np.zeros(len(order), dtype=np.int64)
+    for b in np.unique(bins):
+        members = np.flatnonzero(bins == b)
+        rank_in_bin[members] = np.arange(len(members))
+    sequence = np.concatenate([order[rank_in_bin < per_bin], order[rank_in_bin >= per_bin]])
+    tries, best = 0, np.inf
+    for idx in sequence:
         for roll in (0.0, np.pi / 2, -np.pi / 2, np.pi):
             q, err = sim.solve_ik(sim.probe_target(pts[idx], nrm[idx], roll))
             tries += 1
+            best = min(best, err)
             if err <= max_ik_error:
                 return PokeAction(pts[idx], nrm[idx], q, err)
-            if tries >= max_tries:
-                raise ActionError(f"no reachable poke within {max_tries} IK attempts (best residual {err:.4f} m)")
-    raise ActionError("no reachable poke among the candidate points")
+        if tries >= max_tries:
+            break
+    msg = f"no reachable poke among {len(ok)} candidate points ({tries} IK attempts, best residual {best:.4f} m)"
+    if not np.isfinite(best):
+        msg += ": every target was outside the probe arm's joint limits or orientation reach"
+    raise ActionError(msg)
 
 
 def plan_named_action(sim: PandaSim, point_obj: Array, normal_out_obj: Array, max_ik_error: float = 1e-3) -> PokeAction:

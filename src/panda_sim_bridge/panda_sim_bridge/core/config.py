@@ -45,7 +45,8 @@ class SimConfig:
 
     Attributes:
         arms: (tool arm, probe arm).
-        tool / probe: built-in object names (``multiscope_estimator.core.shapes``).
+        tool / probe: built-in object names or mesh paths (STL/OBJ/PLY, m, the object convention of
+            ``multiscope_estimator.core.shapes``).
         tool_pose / probe_pose: ground-truth in-hand poses (x m, z m, theta rad) in the EE x-z plane.
         physics_rate: physics steps per second (Hz).
         control_rate: IK/target update and sampling rate (Hz); must divide ``physics_rate``.

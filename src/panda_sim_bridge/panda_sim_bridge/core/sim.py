@@ -20,8 +20,8 @@ import trimesh
 from numpy.typing import NDArray
 from pybullet_utils import bullet_client
 
+from multiscope_estimator.core.objects import load_mesh, tip_point
 from multiscope_estimator.core.se3 import se2_to_matrix
-from multiscope_estimator.core.shapes import BUILTIN_OBJECTS, PROBE_TIP_OBJ
 from panda_sim_bridge.core.config import PokeTiming, SimConfig
 from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, solve_ik
 from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
@@ -68,6 +68,7 @@ class PandaSim:
     def __init__(self, config: SimConfig, rng: np.random.Generator, gui: bool = False) -> None:
         self.config = config
         self.rng = rng
+        self._gui = gui
         self._client: Any = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
         self._shadow: Any = bullet_client.BulletClient(connection_mode=pybullet.DIRECT)  # IK without touching arms
         c = self._client
@@ -75,7 +76,9 @@ class PandaSim:
         c.setTimeStep(1.0 / config.physics_rate)
         self.arms = [self._load_arm(c, a.base_xyz, a.base_yaw) for a in config.arms]
         self._shadow_arm = self._load_arm(self._shadow, config.arms[1].base_xyz, config.arms[1].base_yaw)
-        self.meshes = [BUILTIN_OBJECTS[config.tool](), BUILTIN_OBJECTS[config.probe]()]
+        # built-in names or mesh files in the object convention (core.shapes): same loader as the estimator
+        self.meshes = [load_mesh(config.tool), load_mesh(config.probe)]
+        self.probe_tip_obj = tip_point(self.meshes[1])
         self.in_hand = [np.array(config.tool_pose, dtype=np.float64), np.array(config.probe_pose, dtype=np.float64)]
         self._targets = [np.array(a.home, dtype=np.float64) for a in config.arms]
         for arm, home in zip(self.arms, self._targets, strict=True):
@@ -109,9 +112,15 @@ class PandaSim:
         half_thickness = float(mesh.extents[1]) / 2.0
         for j in FINGER_INDICES:
             c.resetJointState(arm, j, half_thickness)
-        verts = mesh.vertices.tolist()
-        col = c.createCollisionShape(pybullet.GEOM_MESH, vertices=verts)  # convex hull: collisions are disabled
-        vis = c.createVisualShape(pybullet.GEOM_MESH, vertices=verts, indices=mesh.faces.reshape(-1).tolist())
+        # collision shape: the mesh's convex hull (object-object collisions are disabled; pokes are applied forces);
+        # a visual shape only with a GUI (a user's 10^5-triangle mesh would cost seconds for nothing in DIRECT mode)
+        hull = mesh.convex_hull.vertices.tolist()
+        col = c.createCollisionShape(pybullet.GEOM_MESH, vertices=hull)
+        vis = -1
+        if self._gui:
+            verts, idx = mesh.vertices.tolist(), mesh.faces.reshape(-1).tolist()
+            vis = c.createVisualShape(pybullet.GEOM_MESH, vertices=verts, indices=idx)
+        # inertia from the mesh: centre of mass of the solid when it is one, else of its surface
         com = np.asarray(mesh.center_mass if mesh.is_volume else mesh.centroid, dtype=np.float64)
         ee_T_obj = se2_to_matrix(self.in_hand[i])
         w_T_obj = self.ee_pose(i) @ ee_T_obj
@@ -322,7 +331,7 @@ class PandaSim:
         )
         w_T_probe = np.eye(4)
         w_T_probe[:3, :3] = rot
-        w_T_probe[:3, 3] = point_w - rot @ PROBE_TIP_OBJ
+        w_T_probe[:3, 3] = point_w - rot @ self.probe_tip_obj
         return w_T_probe @ np.linalg.inv(se2_to_matrix(self.in_hand[1]))
 
     def solve_ik(self, w_T_ee: Array, seeds: int = 5) -> tuple[Array, float]:
