@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from multiscope_bringup.evaluation.task import JAW_HALF_WIDTH, SCREW_SIDE, task_success
+from multiscope_evaluation.task import JAW_HALF_WIDTH, SCREW_SIDE, task_success
 
 
 def test_task_tolerance_is_the_jaw_clearance() -> None:

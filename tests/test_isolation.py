@@ -37,3 +37,18 @@ def test_tests_use_their_own_domain_and_localhost() -> None:
     conftest = (Path(__file__).parent / "conftest.py").read_text(encoding="utf-8")
     assert 'os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"' in conftest
     assert "domain_coordinator" in conftest
+
+
+def test_no_runtime_package_imports_the_evaluation_package() -> None:
+    """Evaluation sits on top: the runtime packages work (and ship) without it; the CLI only names its verb module."""
+    pattern = re.compile(r"^\s*(from|import)\s+multiscope_evaluation\b")
+    hits = []
+    for pkg in ("multiscope_estimator", "panda_sim_bridge", "calibration", "multiscope_bringup"):
+        for path in (SRC / pkg).rglob("*.py"):
+            hits += [
+                f"{path.relative_to(SRC)}:{n}"
+                for n, line in enumerate(path.read_text().splitlines(), 1)
+                if pattern.match(line)
+            ]
+    assert not hits, hits
+    assert (SRC / "multiscope_evaluation/multiscope_evaluation/accuracy.py").is_file()

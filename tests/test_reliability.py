@@ -10,7 +10,7 @@ from collections.abc import Iterator
 
 import pytest
 
-from multiscope_bringup.reliability.cases import RUNTIME_CASES, Setup, setup
+from multiscope_evaluation.reliability.cases import RUNTIME_CASES, Setup, setup
 
 pytestmark = pytest.mark.ros
 

@@ -7,8 +7,8 @@ from typing import Any
 
 import pytest
 
-from multiscope_bringup.reliability.cases import CaseResult
-from multiscope_bringup.reliability.startup import cli_cases, node_cases, process_cases
+from multiscope_evaluation.reliability.cases import CaseResult
+from multiscope_evaluation.reliability.startup import cli_cases, node_cases, process_cases
 
 
 def _check(rows: list[CaseResult]) -> None:

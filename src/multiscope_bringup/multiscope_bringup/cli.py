@@ -25,7 +25,8 @@ VERBS: dict[str, tuple[str, str]] = {
     ),
     "report": ("multiscope_bringup.verbs.report", "regenerate a run directory's report.png from its bag"),
     "recover": ("multiscope_bringup.verbs.recover", "repair the bag of a killed recorder into a new bag"),
-    "benchmark": ("multiscope_bringup.verbs.benchmark", "speed and accuracy benchmarks"),
+    # provided by the multiscope_evaluation package (not a runtime dependency: the verb is left out without it)
+    "benchmark": ("multiscope_evaluation.verb", "accuracy, speed, mesh, latency, calibration, load, reliability"),
 }
 
 EXIT_USAGE = 2
@@ -47,8 +48,14 @@ def build_parser() -> OneLineParser:
     )
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=OneLineParser)
     for verb, (module_name, help_text) in VERBS.items():
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as err:
+            if err.name is None or not module_name.startswith(err.name):
+                raise
+            continue  # an optional package (multiscope_evaluation) that this installation lacks
         verb_parser = sub.add_parser(verb, help=help_text, description=help_text)
-        importlib.import_module(module_name).add_arguments(verb_parser)
+        module.add_arguments(verb_parser)
     return parser
 
 

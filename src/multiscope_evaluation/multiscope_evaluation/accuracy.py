@@ -18,9 +18,9 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.evaluation.trials import LOSS_ROWS, Run, Trial, estimate, random_truth, simulate
 from multiscope_estimator.bench.provenance import provenance
 from multiscope_estimator.core.poke_detector import DetectedPoke
+from multiscope_evaluation.trials import LOSS_ROWS, Run, Trial, estimate, random_truth, simulate
 
 TOOLS = ("wrench", "hex_key", "pawl", "gear")
 METRICS = ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")
@@ -131,7 +131,7 @@ def run_accuracy(
         "records": records,
     }
     doc["loss_ablation"]["full"] = doc["tools"]["wrench"]
-    from multiscope_bringup.evaluation.clp_init import run_clp_study, write_clp_figure  # noqa: PLC0415
+    from multiscope_evaluation.clp_init import run_clp_study, write_clp_figure  # noqa: PLC0415
 
     wrench_run = pokes[Run("wrench")]
     assert wrench_run is not None
@@ -140,7 +140,7 @@ def run_accuracy(
     figure = write_clp_figure(study, out_dir / "clp_init.png", doc["commit"])
     if not quick:
         (out_dir / "clp_init.json").write_text(json.dumps(study, indent=2) + "\n", encoding="utf-8")
-    from multiscope_bringup.evaluation.figures import write_figures  # noqa: PLC0415
+    from multiscope_evaluation.figures import write_figures  # noqa: PLC0415
 
     doc["figures"] = [str(p.name) for p in [*write_figures(doc, out_dir), figure]]
     return doc

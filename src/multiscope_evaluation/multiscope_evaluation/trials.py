@@ -15,13 +15,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_bringup.evaluation.task import task_success
 from multiscope_bringup.sim_pipeline import DemoSettings, errors_cm_deg, simulate_pokes
 from multiscope_estimator.core.config import LossWeights, MultiScopeConfig
 from multiscope_estimator.core.grasp import sample_valid_grasps
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel, load_object
 from multiscope_estimator.core.poke_detector import DetectedPoke
+from multiscope_evaluation.task import task_success
 
 Array = NDArray[np.float64]
 

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.reliability import streams as st
-from multiscope_bringup.reliability.harness import Outcome, feed, make_node, outcome, run_stream
 from multiscope_estimator.node.boundary import stamp_ns
+from multiscope_evaluation.reliability import streams as st
+from multiscope_evaluation.reliability.harness import Outcome, feed, make_node, outcome, run_stream
 
 BAG = Path(__file__).resolve().parents[4] / "bags" / "wrench_5pokes"
 

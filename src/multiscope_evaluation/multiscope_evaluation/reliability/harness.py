@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_bringup.reliability.streams import Stream
+from multiscope_evaluation.reliability.streams import Stream
 
 Array = NDArray[np.float64]
 

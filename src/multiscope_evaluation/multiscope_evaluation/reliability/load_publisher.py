@@ -5,7 +5,7 @@ Franka state broadcaster) at ``rate_hz`` with a deadline loop (an rclpy timer ca
 RCLPY_LOAD.md); each 100 Hz fixture sample is held for ``rate_hz / 100`` ticks. Stamps are wall time. Writes the
 counts it published to ``--counts`` (JSON) when done.
 
-Run: ``python3 -m multiscope_bringup.reliability.load_publisher --duration 60 --counts sent.json``.
+Run: ``python3 -m multiscope_evaluation.reliability.load_publisher --duration 60 --counts sent.json``.
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from multiscope_bringup.reliability.streams import ARMS, JS, W, load_stream
 from multiscope_estimator.node.boundary import stamp_ns, to_time
+from multiscope_evaluation.reliability.streams import ARMS, JS, W, load_stream
 
 BAG = Path(__file__).resolve().parents[4] / "bags" / "wrench_5pokes"
 

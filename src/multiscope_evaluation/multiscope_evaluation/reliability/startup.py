@@ -10,8 +10,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.reliability.cases import BAG, CaseResult
-from multiscope_bringup.reliability.harness import new_node
+from multiscope_evaluation.reliability.cases import BAG, CaseResult
+from multiscope_evaluation.reliability.harness import new_node
 
 ROOT = Path(__file__).resolve().parents[4]
 

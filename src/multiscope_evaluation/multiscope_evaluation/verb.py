@@ -33,28 +33,28 @@ def run(args: argparse.Namespace) -> int:
         print("multiscope benchmark: error: --trials must be >= 2", file=sys.stderr)
         return 2
     if args.which == "reliability":
-        from multiscope_bringup.reliability.report import write_reliability_md  # noqa: PLC0415
+        from multiscope_evaluation.reliability.report import write_reliability_md  # noqa: PLC0415
 
         md, passed = write_reliability_md(args.out, Path("RELIABILITY.md"))
         print(md.read_text(encoding="utf-8"))
         print(f"wrote {md}; every case {'passed' if passed else 'did NOT pass'}")
         return 0 if passed else 1
     if args.which == "mesh":
-        from multiscope_estimator.bench.mesh import run_mesh_benchmark  # noqa: PLC0415
+        from multiscope_evaluation.mesh import run_mesh_benchmark  # noqa: PLC0415
 
         doc = run_mesh_benchmark(args.out, quick=args.quick)
         print(f"wrote {args.out / ('mesh_quick.json' if args.quick else 'mesh.json')}")
         return 0 if doc["all_targets_met"] else 1
     if args.which == "load":
-        from multiscope_bringup.reliability.load import run_load_benchmark  # noqa: PLC0415
+        from multiscope_evaluation.reliability.load import run_load_benchmark  # noqa: PLC0415
 
         result = run_load_benchmark(args.out, duration_s=15.0 if args.quick else 60.0)
         print(json.dumps(result, indent=2))
         print(f"wrote {args.out / 'load.json'}")
         return 0
     if args.which == "accuracy":
-        from multiscope_bringup.evaluation.accuracy import run_accuracy  # noqa: PLC0415
-        from multiscope_bringup.evaluation.report import write_benchmarks_md  # noqa: PLC0415
+        from multiscope_evaluation.accuracy import run_accuracy  # noqa: PLC0415
+        from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
 
         doc = run_accuracy(args.out, trials=2 if args.quick else args.trials, quick=args.quick)
         name = "accuracy_quick.json" if args.quick else "accuracy.json"
@@ -68,21 +68,21 @@ def run(args: argparse.Namespace) -> int:
             print(f"wrote {md}")
         return 0
     if args.which == "latency":
-        from multiscope_bringup.bench_latency import run_latency_benchmark  # noqa: PLC0415
+        from multiscope_evaluation.latency import run_latency_benchmark  # noqa: PLC0415
 
         result = run_latency_benchmark(args.out, trials=1 if args.quick else 3)
     elif args.which == "calibration":
-        from multiscope_bringup.bench_calibration import run_calibration_benchmark  # noqa: PLC0415
+        from multiscope_evaluation.calibration_e2e import run_calibration_benchmark  # noqa: PLC0415
 
         result = run_calibration_benchmark(args.out, trials=2 if args.quick else 5)
     else:
-        from multiscope_estimator.bench.speed import run_speed  # noqa: PLC0415  (heavy imports only when used)
+        from multiscope_evaluation.speed import run_speed  # noqa: PLC0415  (heavy imports only when used)
 
         result = run_speed(args.out, quick=args.quick)
     print(json.dumps(result, indent=2))
     print(f"wrote {args.out / (args.which + '.json')}")
     if not args.quick and args.out == DEFAULT_OUT:
-        from multiscope_bringup.evaluation.report import write_benchmarks_md  # noqa: PLC0415
+        from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
 
         print(f"wrote {write_benchmarks_md(args.out, Path('BENCHMARKS.md'))}")
     return 0

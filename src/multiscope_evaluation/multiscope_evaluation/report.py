@@ -6,8 +6,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.evaluation import paper
-from multiscope_bringup.evaluation.accuracy import METRICS
+from multiscope_evaluation import paper
+from multiscope_evaluation.accuracy import METRICS
 
 HEAD = "| {key} | tool trans (cm) | tool rot (deg) | probe trans (cm) | probe rot (deg) | task success | trials |"
 

@@ -58,7 +58,7 @@ def _pokes(job: tuple[int, str, tuple[float, ...] | None, tuple[float, ...] | No
 
 
 def _estimate(job: tuple[int, Any]) -> dict[str, Any]:
-    from multiscope_bringup.evaluation.trials import Run, Trial, estimate  # noqa: PLC0415
+    from multiscope_evaluation.trials import Run, Trial, estimate  # noqa: PLC0415
 
     seed, pokes = job
     return estimate(Trial(Run("wrench"), seed), pokes)

@@ -109,7 +109,7 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
         cpu0, wall0 = _thread_cpu(est.pid), time.monotonic()
         kid0 = _process_cpu(kids)
         pub = subprocess.Popen(
-            [sys.executable, "-m", "multiscope_bringup.reliability.load_publisher", "--duration", str(duration_s),
+            [sys.executable, "-m", "multiscope_evaluation.reliability.load_publisher", "--duration", str(duration_s),
              "--rate-hz", str(rate_hz), "--counts", str(tmp / "sent.json")],
             env=env, stdout=(tmp / "pub.log").open("wb"), stderr=subprocess.STDOUT,
         )  # fmt: skip

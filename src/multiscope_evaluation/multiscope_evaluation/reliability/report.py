@@ -7,9 +7,9 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.reliability.cases import RUNTIME_CASES, CaseResult, setup
-from multiscope_bringup.reliability.startup import cli_cases, node_cases, process_cases
 from multiscope_estimator.bench.provenance import provenance
+from multiscope_evaluation.reliability.cases import RUNTIME_CASES, CaseResult, setup
+from multiscope_evaluation.reliability.startup import cli_cases, node_cases, process_cases
 
 
 def run_all_cases() -> dict[str, list[CaseResult]]:

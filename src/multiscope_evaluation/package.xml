@@ -1,0 +1,26 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>multiscope_evaluation</name>
+  <version>0.1.0</version>
+  <description>Evaluation of MultiSCOPE-ROS: the paper's experiments and the random-truth protocol as Dask trials,
+    speed, mesh, latency, calibration and load benchmarks, the reliability harness, BENCHMARKS.md and
+    RELIABILITY.md. No runtime package imports it.</description>
+  <maintainer email="maintainers@multiscope-ros.org">MultiSCOPE-ROS maintainers</maintainer>
+  <license>Apache-2.0</license>
+  <exec_depend>multiscope_bringup</exec_depend>
+  <exec_depend>multiscope_estimator</exec_depend>
+  <exec_depend>panda_sim_bridge</exec_depend>
+  <exec_depend>multiscope_calibration</exec_depend>
+  <exec_depend>multiscope_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-fcl</exec_depend>
+  <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
