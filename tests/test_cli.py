@@ -47,3 +47,39 @@ def test_root_script_dispatches() -> None:
 
 def test_python_is_311() -> None:
     assert sys.version_info[:2] == (3, 11)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["sim", "--random-gt", "--gt-offset", "0,0,5"], "do not combine"),
+        (["sim", "--tool", "/no/such/tool.stl"], "mesh file not found"),
+        (["sim", "--probe", "spanner"], "--probe: unknown object"),
+        (["demo", "--in-process", "--tool", "tool.step"], "not a built-in"),
+        (["sim", "--gt-offset", "0,0"], "X,Z,THETA_DEG"),
+    ],
+)
+def test_object_and_truth_arguments_fail_in_one_line(
+    argv: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    try:
+        rc = cli.main([*argv, "--out", str(tmp_path / "run")])
+    except SystemExit as exc:  # argparse's own errors (OneLineParser) exit
+        rc = exc.code
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err, err
+    assert not (tmp_path / "run").exists()
+
+
+def test_random_gt_draws_both_objects_inside_the_prior_by_seed() -> None:
+    from multiscope_bringup.sim_pipeline import random_ground_truth  # noqa: PLC0415
+    from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
+
+    cfg = MultiScopeConfig()
+    draws = [random_ground_truth("hex_key", "probe", s) for s in range(6)]
+    assert random_ground_truth("hex_key", "probe", 3) == draws[3]  # seeded
+    assert len({d[0] for d in draws}) == 6 and len({d[1] for d in draws}) == 6
+    for tool, probe in draws:
+        for pose, prior in ((tool, cfg.prior_tool), (probe, cfg.prior_probe)):
+            assert abs(pose[0]) <= prior.half_x and abs(pose[1]) <= prior.half_z and abs(pose[2]) <= prior.half_theta

@@ -25,7 +25,7 @@ def test_demo_unknown_tool_is_one_line(tmp_path: Path, capsys: pytest.CaptureFix
     assert cli.main(["demo", "--tool", "spanner", "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1
-    assert "unknown tool" in err
+    assert "unknown object 'spanner'" in err
 
 
 def test_sim_demo_records_a_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -53,7 +53,41 @@ def test_offline_estimate_of_the_demo_bag_is_bit_identical(tmp_path: Path) -> No
     est = json.loads((tmp_path / "est" / "results.json").read_text())
     assert [a["tool"] for a in est["actions"]] == [a["tool_mean"] for a in demo["actions"]]
     assert [a["probe"] for a in est["actions"]] == [a["probe_mean"] for a in demo["actions"]]
-    assert est["tool"]["error"]["trans_m"] >= 0
+
+
+@pytest.mark.slow
+def test_random_truth_demo_with_a_user_mesh_beats_the_prior(tmp_path: Path) -> None:
+    """A user's open mesh (the wrench with holes, as an STL) at a random truth for both objects, end to end.
+
+    Judged against the no-data baseline of the same run (the estimator's initial particle mean for that seed), over
+    two seeds: a do-nothing estimator scores exactly the baseline and fails.
+    """
+    import numpy as np  # noqa: PLC0415
+    import trimesh  # noqa: PLC0415
+
+    from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
+    from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
+    from multiscope_estimator.core.objects import load_mesh, load_object  # noqa: PLC0415
+
+    mesh = load_mesh("wrench").subdivide()
+    keep = np.random.default_rng(0).random(len(mesh.faces)) > 0.01
+    path = tmp_path / "my_wrench.stl"
+    trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False).export(path)
+    errors, baselines = [], []
+    for seed in (1, 2):
+        out = tmp_path / f"run{seed}"
+        argv = ["demo", "--in-process", "--tool", str(path), "--random-gt", "--seed", str(seed), "--out", str(out)]
+        assert cli.main(argv) == 0
+        data = json.loads((out / "result.json").read_text())
+        truth = np.array(data["ground_truth"]["tool"])
+        assert np.linalg.norm(truth[:2]) > 0 and data["ground_truth"]["probe"] != [0.0, 0.0, 0.0]
+        assert len(data["actions"]) == 5
+        errors.append(np.linalg.norm(np.array(data["actions"][-1]["tool_mean"][:2]) - truth[:2]))
+        prior = MultiScope(
+            load_object(str(path)), load_object("probe"), MultiScopeConfig(), np.random.default_rng(seed)
+        )
+        baselines.append(np.linalg.norm(prior.prior_means[0][:2] - truth[:2]))
+    assert np.mean(errors) <= 0.5 * np.mean(baselines), (errors, baselines)
 
 
 def test_estimate_bad_bag_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -75,7 +109,7 @@ def test_live_demo_over_dds_equals_offline(tmp_path: Path) -> None:
         pytest.skip("best-effort inputs: the estimator missed messages the recorder got, so no equality is owed")
     assert results["live_equals_offline"] is True
     assert len(results["actions"]) == 1
-    assert results["tool"]["error"]["trans_m"] < 0.05
+    assert results["tool"]["error"]["trans_m"] < 0.05  # one poke: the code path (accuracy: the slow tests above)
     last = results["actions"][-1]
     assert last["tool_error"] == results["tool"]["error"]  # the last action's errors are the final ones
     assert last["probe_error"] == results["probe"]["error"]

@@ -35,18 +35,52 @@ def test_task_errors_along_the_approach_and_gross_misses() -> None:
     )
 
 
+def test_diagnosis_classes() -> None:
+    from multiscope_evaluation.trials import diagnose  # noqa: PLC0415
+
+    good = {"tool_trans_cm": 0.2, "tool_rot_deg": -1.0, "probe_trans_cm": 0.1, "probe_rot_deg": 1.4}
+    assert diagnose(good, truth_score=5.0, estimate_score=1.0) == "converged"
+    bad = {**good, "probe_rot_deg": 1.6}  # one object outside the bound is enough
+    assert diagnose(bad, truth_score=1.0, estimate_score=5.0) == "search_failure"
+    assert diagnose(bad, truth_score=5.0, estimate_score=1.0) == "ambiguity"
+    assert diagnose(bad, truth_score=2.0, estimate_score=2.0) == "ambiguity"
+
+
+@pytest.mark.slow
+def test_trials_on_a_dask_cluster_equal_trials_in_process() -> None:
+    """Two filter seeds of one random-truth run (two pokes each), on a 2-worker LocalCluster and in this process."""
+    from multiscope_evaluation.runner import run_two_stage  # noqa: PLC0415
+    from multiscope_evaluation.trials import Trial, estimate, random_truth_run, simulate  # noqa: PLC0415
+
+    run = random_truth_run("wrench", 1000)
+    trials = [(Trial(run, seed, actions=(0, 1), group="random_truth"), 0) for seed in (0, 1)]
+    results = [run_two_stage(simulate, [run], estimate, trials, workers=w, in_process=w is None) for w in (2, None)]
+    (dask_pokes, dask_records), (local_pokes, local_records) = results
+
+    def strip(rec: dict) -> dict:  # update times are wall clock
+        return {**rec, "per_action": [{k: v for k, v in a.items() if k != "update_s"} for a in rec["per_action"]]}
+
+    assert len(dask_pokes[0]) == len(local_pokes[0]) == 5
+    assert [strip(r) for r in dask_records] == [strip(r) for r in local_records]
+    assert dask_records[0]["tool_trans_cm"] != dask_records[1]["tool_trans_cm"]  # the seeds differ, the ways do not
+
+
 @pytest.mark.slow
 def test_quick_accuracy_benchmark_runs(tmp_path: Path) -> None:
     from multiscope_bringup import cli  # noqa: PLC0415
 
     assert cli.main(["benchmark", "accuracy", "--quick", "--out", str(tmp_path)]) == 0
     doc = json.loads((tmp_path / "accuracy_quick.json").read_text())
-    stats = doc["tools"]["wrench"]
-    for key in ("tool_trans_cm_mean", "tool_trans_cm_std", "tool_rot_deg_mean", "probe_trans_cm_mean"):
-        assert np.isfinite(stats[key])
-    assert 0.0 <= stats["task_success_rate"] <= 1.0
-    assert stats["tool_trans_cm_mean"] < 3.0  # looser than any target: the code path, not the accuracy
-    assert {"random_gt", "loss_ablation", "action_ablation", "clp_init"} <= set(doc)
+    honest = doc["protocols"]["random_truth"]["tools"]["wrench"]
+    for key in ("tool_trans_cm_mean", "tool_trans_cm_median", "tool_abs_rot_deg_mean", "probe_trans_cm_mean"):
+        assert np.isfinite(honest[key])
+    assert honest["planning_success_rate"] == 1.0
+    assert sum(honest["diagnosis"].values()) == honest["trials"] == 2
+    # relative to the no-data baseline of the same trials (truths away from the prior centre): a do-nothing
+    # estimator scores exactly the baseline and fails this
+    assert honest["tool_trans_cm_mean"] <= 0.5 * honest["null_tool_trans_cm_mean"]
+    assert {"tools", "loss_ablation", "action_ablation", "clp_init"} <= set(doc)
     assert all((tmp_path / f).exists() for f in doc["figures"])
-    # per-trial records carry every action's errors
-    assert all(len(r["per_action"]) == len(r["actions_used"]) for r in doc["records"])
+    # per-trial records carry every action's errors and the baseline
+    planned = [r for r in doc["records"] if r["planned"]]
+    assert all(len(r["per_action"]) == len(r["actions_used"]) and "null_tool_trans_cm" in r for r in planned)

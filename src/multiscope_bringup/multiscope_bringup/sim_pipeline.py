@@ -85,7 +85,12 @@ def random_ground_truth(
 
 def errors_cm_deg(res: ActionResult, truth: list[Array]) -> tuple[float, float, float, float]:
     """Translation (cm) and signed rotation (deg) errors of both objects' point estimates against the truth."""
-    t, p = res.tool.mean - truth[0], res.probe.mean - truth[1]
+    return pose_errors_cm_deg(res.tool.mean, res.probe.mean, truth)
+
+
+def pose_errors_cm_deg(tool: Array, probe: Array, truth: list[Array]) -> tuple[float, float, float, float]:
+    """``errors_cm_deg`` of two (x, z, theta) poses: tool trans, tool rot, probe trans, probe rot (cm, deg)."""
+    t, p = np.asarray(tool) - truth[0], np.asarray(probe) - truth[1]
     return (
         float(np.linalg.norm(t[:2]) * 100),
         float(np.rad2deg(wrap_angle(t[2]))),

@@ -1,39 +1,44 @@
-"""``multiscope benchmark accuracy``: the paper's simulated experiments plus a harder protocol, in parallel.
+"""``multiscope benchmark accuracy``: the honest protocol first, then the paper's experiments; trials on Dask.
 
-Stage 1 simulates every run once (processes over the cores); stage 2 estimates every trial on its run's pokes.
-Groups: ``main`` (each tool, truth [0, 0, 0]_EE, 10 seeds on one action set, Table III / Sec. VI-A),
-``random_gt`` (truth drawn inside the prior per trial, its own simulation), ``noise_5`` / ``noise_8`` (wrench,
-Sec. VI-A3, a fresh noise draw per trial), ``loss:<row>`` (Table I, 5 seeds) and ``action:<k>`` (Table II).
+Groups: ``random_truth`` (the headline: for every tool, ``ACTION_SETS`` simulated runs, each with both true in-hand
+poses drawn among the valid grasps of the estimator's prior and its own action set, times ``FILTER_SEEDS``), ``main``
+(the paper's protocol: truth [0, 0, 0]_EE, 10 filter seeds on one action set, Table III / Sec. VI-A), ``noise_5`` /
+``noise_8`` (wrench, Sec. VI-A3, a fresh noise draw per trial), ``loss:<row>`` (Table I, 5 seeds) and
+``action:<k>`` (Table II). Every summary carries the no-data baseline (the estimator's initial particle mean on the
+same trials), medians beside means, the mean absolute rotation error and the diagnosis counts.
+Seeds: benchmark action sets are sim seeds 0..ACTION_SETS-1 and filter seeds 0..; tuning uses seeds >= 1000 only.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
-import multiprocessing
 import os
 import statistics
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 from multiscope_estimator.bench.provenance import provenance
-from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_evaluation.trials import LOSS_ROWS, Run, Trial, estimate, random_truth, simulate
+from multiscope_evaluation.runner import run_two_stage
+from multiscope_evaluation.trials import LOSS_ROWS, Run, Trial, estimate, random_truth_run, simulate
 
 TOOLS = ("wrench", "hex_key", "pawl", "gear")
 METRICS = ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")
+ACTION_SETS = 10  # random_truth: simulated runs per tool (sim seeds 0..9)
+FILTER_SEEDS = 3  # random_truth: filter seeds per run
+DIAGNOSES = ("converged", "search_failure", "ambiguity")
 
 
 def plan(trials: int, quick: bool) -> list[Trial]:
     """Every trial of the suite (``quick``: a few wrench trials touching each code path)."""
     out: list[Trial] = []
     tools = ("wrench",) if quick else TOOLS
+    sets, seeds = (2, 1) if quick else (ACTION_SETS, FILTER_SEEDS)
     for tool in tools:
+        for s in range(sets):
+            run = random_truth_run(tool, s)
+            out += [Trial(run, seed, group="random_truth") for seed in range(seeds)]
         out += [Trial(Run(tool), seed, group="main") for seed in range(trials)]
-        n_random = 1 if quick else trials
-        out += [Trial(Run(tool, random_truth(tool, i), sim_seed=i), i, group="random_gt") for i in range(n_random)]
     if not quick:
         for pct in (5.0, 8.0):
             out += [
@@ -47,28 +52,43 @@ def plan(trials: int, quick: bool) -> list[Trial]:
     return out
 
 
-def _redraw(trial: Trial, attempt: int) -> Trial:
-    truth = random_truth(trial.run.tool, trial.seed + 1000 * attempt)
-    return dataclasses.replace(trial, run=dataclasses.replace(trial.run, truth=truth))
-
-
-def _estimate_job(job: tuple[Trial, list[DetectedPoke]]) -> dict[str, Any]:
-    return estimate(*job)
+def _stats(values: Sequence[float]) -> tuple[float, float, float]:
+    """Mean, sample standard deviation (0 for one value) and median."""
+    return (
+        statistics.fmean(values),
+        statistics.stdev(values) if len(values) > 1 else 0.0,
+        statistics.median(values),
+    )
 
 
 def summarise(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
-    """Mean and standard deviation (sample) of each metric, task success rate, and the trial count."""
-    out: dict[str, Any] = {"trials": len(records)}
+    """Statistics of a group of trial records.
+
+    Per metric mean, std, median (and of |rotation|), the no-data baseline of the same trials, task success,
+    diagnosis counts, planning success and the error per action (median, quartiles).
+    """
+    planned = [r for r in records if r["planned"]]
+    out: dict[str, Any] = {
+        "trials": len(planned),
+        "action_sets": len({(r["sim_seed"], tuple(r["truth"]), tuple(r["probe_truth"])) for r in records}),
+        "planning_success_rate": len(planned) / len(records) if records else None,
+    }
+    if not planned:
+        return out
     for m in METRICS:
-        values = [r[m] for r in records]
-        out[f"{m}_mean"] = statistics.fmean(values)
-        out[f"{m}_std"] = statistics.stdev(values) if len(values) > 1 else 0.0
-    successes = [r["task_success"] for r in records if "task_success" in r]
+        out[f"{m}_mean"], out[f"{m}_std"], out[f"{m}_median"] = _stats([r[m] for r in planned])
+        out[f"null_{m}_mean"], _, out[f"null_{m}_median"] = _stats([r[f"null_{m}"] for r in planned])
+    for obj in ("tool", "probe"):
+        out[f"{obj}_abs_rot_deg_mean"] = statistics.fmean(abs(r[f"{obj}_rot_deg"]) for r in planned)
+        out[f"null_{obj}_abs_rot_deg_mean"] = statistics.fmean(abs(r[f"null_{obj}_rot_deg"]) for r in planned)
+    successes = [r["task_success"] for r in planned if "task_success" in r]
     out["task_success_rate"] = sum(successes) / len(successes) if successes else None
+    null_successes = [r["null_task_success"] for r in planned if "null_task_success" in r]
+    out["null_task_success_rate"] = sum(null_successes) / len(null_successes) if null_successes else None
+    out["diagnosis"] = {d: sum(r["diagnosis"] == d for r in planned) for d in DIAGNOSES}
     per_action: list[dict[str, float]] = []
-    n_actions = min(len(r["per_action"]) for r in records)
-    for k in range(n_actions):
-        errs = sorted(r["per_action"][k]["tool_trans_cm"] for r in records)
+    for k in range(min(len(r["per_action"]) for r in planned)):
+        errs = sorted(r["per_action"][k]["tool_trans_cm"] for r in planned)
         q = statistics.quantiles(errs, n=4) if len(errs) > 1 else [errs[0]] * 3
         per_action.append({"median": statistics.median(errs), "q25": q[0], "q75": q[2]})
     out["tool_trans_cm_per_action"] = per_action
@@ -76,65 +96,73 @@ def summarise(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
 
 
 def run_accuracy(
-    out_dir: Path, trials: int = 10, quick: bool = False, log: Callable[[str], None] = print
+    out_dir: Path,
+    trials: int = 10,
+    quick: bool = False,
+    log: Callable[[str], None] = print,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    in_process: bool = False,
 ) -> dict[str, Any]:
-    """Run the suite, write ``accuracy.json`` and the figures; returns the JSON document."""
+    """Run the suite (Dask, see ``runner``), write the figures; returns the JSON document of ``accuracy.json``."""
     import time  # noqa: PLC0415
 
     t0 = time.monotonic()
+    out_dir.mkdir(parents=True, exist_ok=True)
     suite = plan(trials, quick)
     runs = sorted({t.run for t in suite}, key=repr)
-    workers = max(1, os.cpu_count() or 1)
-    log(f"accuracy: {len(runs)} simulated runs, {len(suite)} trials, {workers} processes")
-    redrawn = 0
-    # spawn, not fork: a caller may hold DDS threads (rclpy) whose locks a forked child would inherit held
-    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        pokes = dict(zip(runs, pool.map(simulate, runs), strict=True))
-        for attempt in range(1, 6):  # random truths the probe cannot reach are drawn again (counted)
-            bad = {t for t in suite if pokes[t.run] is None and t.group == "random_gt"}
-            if not bad:
-                break
-            redrawn += len(bad)
-            suite = [
-                dataclasses.replace(
-                    t, run=dataclasses.replace(t.run, truth=random_truth(t.run.tool, t.seed + 1000 * attempt))
-                )
-                if t in bad
-                else t
-                for t in suite
-            ]
-            fresh = sorted({t.run for t in suite if t.run not in pokes}, key=repr)
-            pokes.update(zip(fresh, pool.map(simulate, fresh), strict=True))
-        log(f"accuracy: simulated in {time.monotonic() - t0:.0f} s ({redrawn} unreachable random truths redrawn)")
-        short = sorted({repr(t.run) for t in suite if len(pokes[t.run] or []) < 5})
-        if short:
-            raise RuntimeError(f"runs with fewer than 5 detected pokes: {short}")
-        jobs = [(t, pokes[t.run] or []) for t in suite]
-        records = list(pool.map(_estimate_job, jobs, chunksize=1))
-    log(f"accuracy: estimated in {time.monotonic() - t0:.0f} s")
+    index = {run: i for i, run in enumerate(runs)}
+    where = "in process" if in_process else (f"scheduler {scheduler}" if scheduler else "a local Dask cluster")
+    log(f"accuracy: {len(runs)} simulated runs, {len(suite)} trials, on {where}")
+    pokes, records = run_two_stage(
+        simulate,
+        runs,
+        estimate,
+        [(t, index[t.run]) for t in suite],
+        scheduler=scheduler,
+        workers=workers,
+        in_process=in_process,
+        desc="accuracy",
+    )
+    log(f"accuracy: simulated and estimated in {time.monotonic() - t0:.0f} s")
+    short = sorted(repr(r) for r, p in zip(runs, pokes, strict=True) if not isinstance(p, str) and len(p) < 5)
+    if short:
+        raise RuntimeError(f"runs with fewer than 5 detected pokes: {short}")
+    failed = {repr(r): p for r, p in zip(runs, pokes, strict=True) if isinstance(p, str)}
     groups: dict[str, list[dict[str, Any]]] = {}
     for rec in records:
-        key = f"{rec['group']}/{rec['tool']}" if rec["group"] in ("main", "random_gt") else rec["group"]
+        key = f"{rec['group']}/{rec['tool']}" if rec["group"] in ("main", "random_truth") else rec["group"]
         groups.setdefault(key, []).append(rec)
+
+    def of(prefix: str, sep: str) -> dict[str, Any]:
+        return {k.split(sep, 1)[1]: summarise(v) for k, v in groups.items() if k.startswith(prefix)}
+
     doc: dict[str, Any] = {
         **provenance(),
         "quick": quick,
         "trials_per_configuration": trials,
         "wall_s": round(time.monotonic() - t0, 1),
-        "processes": workers,
-        "random_truths_redrawn": redrawn,
-        "tools": {k.split("/")[1]: summarise(v) for k, v in groups.items() if k.startswith("main/")},
-        "random_gt": {k.split("/")[1]: summarise(v) for k, v in groups.items() if k.startswith("random_gt/")},
+        "processes": 1 if in_process else (workers or os.cpu_count() or 1),
+        "scheduler": scheduler or ("in process" if in_process else "LocalCluster"),
+        "unplanned_runs": failed,
+        "protocols": {
+            "random_truth": {
+                "description": "both true in-hand poses uniform among valid grasps inside the estimator's prior, "
+                "one simulated action set per sim seed, several filter seeds per set",
+                "tools": of("random_truth/", "/"),
+            }
+        },
+        "tools": of("main/", "/"),
         "noise": {k.split("_")[1]: summarise(v) for k, v in groups.items() if k.startswith("noise_")},
-        "loss_ablation": {k.split(":")[1]: summarise(v) for k, v in groups.items() if k.startswith("loss:")},
-        "action_ablation": {k.split(":")[1]: summarise(v) for k, v in groups.items() if k.startswith("action:")},
+        "loss_ablation": of("loss:", ":"),
+        "action_ablation": of("action:", ":"),
         "records": records,
     }
     doc["loss_ablation"]["full"] = doc["tools"]["wrench"]
     from multiscope_evaluation.clp_init import run_clp_study, write_clp_figure  # noqa: PLC0415
 
-    wrench_run = pokes[Run("wrench")]
-    assert wrench_run is not None
+    wrench_run = pokes[index[Run("wrench")]]
+    assert not isinstance(wrench_run, str)
     study = {**provenance(), **run_clp_study(wrench_run[3].poke, seeds=3 if quick else 20)}
     doc["clp_init"] = study
     figure = write_clp_figure(study, out_dir / "clp_init.png", doc["commit"])

@@ -34,9 +34,9 @@ def write_figures(doc: dict[str, Any], out_dir: Path) -> list[Path]:
         paths.append(path)
     fig, ax = plt.subplots(figsize=(6.5, 4.0))
     for c, tool in enumerate(doc["tools"]):
-        for group, style in (("tools", "-"), ("random_gt", "--")):
-            stats = doc[group].get(tool)
-            if not stats:
+        for group, style in (("tools", "-"), ("random_truth", "--")):
+            stats = (doc["tools"] if group == "tools" else doc["protocols"]["random_truth"]["tools"]).get(tool)
+            if not stats or "tool_trans_cm_per_action" not in stats:
                 continue
             curve = stats["tool_trans_cm_per_action"]
             xs = list(range(1, len(curve) + 1))

@@ -7,36 +7,92 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_evaluation import paper
-from multiscope_evaluation.accuracy import METRICS
 
-HEAD = "| {key} | tool trans (cm) | tool rot (deg) | probe trans (cm) | probe rot (deg) | task success | trials |"
+HEAD = (
+    "| {key} | tool trans (cm) | median | no data | tool rot (deg) | mean abs | no data | probe trans (cm) | median "
+    "| no data | task success | no data | trials |"
+)
+COLUMNS = 13
+RANDOM_HEAD = (
+    "| tool | action sets | planned | tool trans (cm) | median | no data | tool rot (deg) | mean abs | no data "
+    "| probe trans (cm) | median | no data | task success | no data | converged | search failure | ambiguity |"
+)
 
 
 def _fmt(m: float, s: float) -> str:
     return f"{m:.2f} ± {s:.2f}"
 
 
+def _rate(stats: dict[str, Any], key: str) -> str:
+    rate = stats.get(key)
+    return "-" if rate is None else f"{round(rate * stats['trials'])}/{stats['trials']}"
+
+
+def _cells(stats: dict[str, Any]) -> list[str]:
+    """Estimate beside the no-data baseline for both objects, then task success (ours, no data)."""
+    return [
+        _fmt(stats["tool_trans_cm_mean"], stats["tool_trans_cm_std"]),
+        f"{stats['tool_trans_cm_median']:.2f}",
+        f"{stats['null_tool_trans_cm_mean']:.2f}",
+        _fmt(stats["tool_rot_deg_mean"], stats["tool_rot_deg_std"]),
+        f"{stats['tool_abs_rot_deg_mean']:.2f}",
+        f"{stats['null_tool_abs_rot_deg_mean']:.2f}",
+        _fmt(stats["probe_trans_cm_mean"], stats["probe_trans_cm_std"]),
+        f"{stats['probe_trans_cm_median']:.2f}",
+        f"{stats['null_probe_trans_cm_mean']:.2f}",
+        _rate(stats, "task_success_rate"),
+        _rate(stats, "null_task_success_rate"),
+    ]
+
+
 def _ours(stats: dict[str, Any]) -> str:
-    cells = [_fmt(stats[f"{m}_mean"], stats[f"{m}_std"]) for m in METRICS]
-    rate = stats.get("task_success_rate")
-    success = "-" if rate is None else f"{round(rate * stats['trials'])}/{stats['trials']}"
-    return " | ".join([*cells, success, str(stats["trials"])])
+    return " | ".join([*_cells(stats), str(stats["trials"])])
 
 
 def _paper(row: paper.Row | None) -> str:
     if row is None:
-        return " | ".join(["-"] * 6)
-    cells = [_fmt(float(row[i] or 0.0), float(row[i + 1] or 0.0)) for i in (0, 2, 4, 6)]
-    return " | ".join([*cells, "-" if row[8] is None else f"{row[8]:.0%}", "paper"])
+        return " | ".join(["-"] * (COLUMNS - 1))
+    t, r, p = (_fmt(float(row[i] or 0.0), float(row[i + 1] or 0.0)) for i in (0, 2, 4))
+    success = "-" if row[8] is None else f"{row[8]:.0%}"
+    return " | ".join([t, "-", "-", r, "-", "-", p, "-", "-", success, "-", "paper"])
 
 
 def _table(title: str, key: str, ours: dict[str, Any], theirs: dict[str, paper.Row], source: str) -> list[str]:
-    lines = [f"### {title}", "", f"Paper values: {source}.", "", HEAD.format(key=key), "|---" * 7 + "|"]
+    lines = [f"### {title}", "", f"Paper values: {source}.", "", HEAD.format(key=key), "|---" * COLUMNS + "|"]
     for name, stats in ours.items():
         lines.append(f"| {name} (ours) | {_ours(stats)} |")
         if name in theirs:
             lines.append(f"| {name} (paper) | {_paper(theirs[name])} |")
     return [*lines, ""]
+
+
+def random_truth_table(doc: dict[str, Any]) -> list[str]:
+    """The headline table: random truth for both objects, every tool, with baselines and diagnosis counts."""
+    proto = doc.get("protocols", {}).get("random_truth", {}).get("tools", {})
+    lines = [RANDOM_HEAD, "|---" * 17 + "|"]
+    for tool, st in proto.items():
+        planned = f"{st['planning_success_rate']:.0%}"
+        if st["trials"] == 0:
+            lines.append(f"| {tool} | {st['action_sets']} | {planned} |" + " - |" * 14)
+            continue
+        d = st["diagnosis"]
+        cells = [str(st["action_sets"]), planned, *_cells(st), str(d["converged"]), str(d["search_failure"])]
+        lines.append(f"| {tool} | {' | '.join([*cells, str(d['ambiguity'])])} |")
+    return lines
+
+
+def accuracy_summary(doc: dict[str, Any]) -> list[str]:
+    """What ``benchmark accuracy`` prints: provenance, the random-truth table and the paper-protocol table."""
+    return [
+        f"accuracy at {_provenance(doc)}; {doc['wall_s']:.0f} s wall on {doc.get('scheduler')}",
+        "",
+        "random truth (headline): both true poses drawn inside the prior, trials = action sets x filter seeds",
+        *random_truth_table(doc),
+        "",
+        *_table(
+            "paper protocol: truth [0, 0, 0]_EE, one action set", "tool", doc["tools"], paper.TABLE_III, "Table III"
+        ),
+    ]
 
 
 def _provenance(doc: dict[str, Any]) -> str:
@@ -99,8 +155,9 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
         "Generated from `benchmarks/results/*.json` by `./multiscope benchmark NAME` (each run rewrites this file);",
         "do not edit by hand.",
         "Errors: translation in the EE x-z plane (cm), signed rotation estimate minus truth (deg), mean ± sample std",
-        "over trials. Task success: the wrench planned onto an 8.9 mm square screw head with the estimate and",
-        "swept with the true pose, FCL collision checks along the approach (`evaluation/task.py`).",
+        "over trials, median beside; *no data* columns: the same trials answered with the estimator's initial",
+        "particle mean. Task success: the wrench planned onto an 8.9 mm square screw head with the estimate and",
+        "swept with the true pose, FCL collision checks along the approach (`multiscope_evaluation/task.py`).",
         "",
     ]
     acc_path = results / "accuracy.json"
@@ -112,19 +169,26 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
             f"{_provenance(acc)}; {acc['processes']} processes, {acc['wall_s']:.0f} s wall.",
             "",
         ]
+        lines += [
+            "### Headline: random truth for both objects (not in the paper)",
+            "",
+            "Per trial both true in-hand poses are drawn uniformly among the valid grasps inside the estimator's",
+            "prior (tool +-3 cm, +-45 deg; probe +-1 cm, +-45 deg); each action set is its own simulation (sim seeds",
+            "0-9), estimated with 3 filter seeds. *No data*: the mean of the estimator's own initial particles on the",
+            "same trials (what a do-nothing estimator reports). Diagnosis: `converged` both objects under 0.3 cm and",
+            "1.5 deg; `search_failure` the true pose pair scores better (S_OPP, last poke) than the estimate: the",
+            "filter did not find it; `ambiguity` the estimate scores as well or better: the data cannot tell them",
+            "apart.",
+            "",
+            *random_truth_table(acc),
+            "",
+        ]
         lines += _table(
-            "Main results: truth [0, 0, 0]_EE, 5 actions",
+            "Paper protocol: truth [0, 0, 0]_EE, one action set (sim seed 0), 10 filter seeds",
             "tool",
             acc["tools"],
             paper.TABLE_III,
             "Table III, wrench task success from Sec. VI-A2",
-        )
-        lines += _table(
-            "Harder protocol: truth drawn inside the prior per trial (not in the paper)",
-            "tool",
-            acc["random_gt"],
-            {},
-            "none (the paper does not run it)",
         )
         lines += _table("Noise injection (wrench)", "noise %", acc["noise"], paper.NOISE, "Sec. VI-A3, 5 trials each")
         lines += _table("Loss ablation (wrench)", "losses", acc["loss_ablation"], paper.TABLE_I, "Table I, 5 trials")

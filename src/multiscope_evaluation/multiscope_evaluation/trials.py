@@ -1,4 +1,9 @@
-"""One benchmark trial: simulated pokes (cached per simulated run) estimated with a given filter config and seed.
+"""One benchmark trial: simulated pokes (one simulation per run) estimated with a given filter config and seed.
+
+Every trial also records the no-data baseline (the mean of the estimator's own initial prior particles, the answer of
+a do-nothing estimator) and a diagnosis: the final estimate and the true pose pair are both scored with S_OPP on the
+last poke (``MultiScope.score_pose_pairs``), so a wrong answer is either a ``search_failure`` (the truth explains
+the data better: the filter did not find it) or an ``ambiguity`` (the data cannot tell the two apart).
 
 A *run* is one simulation (tool, ground truth, noise, action plan); as in the paper's Sec. VI-A, several filter seeds
 are estimated on the same run's pokes ("10 MultiSCOPE trials on this set of actions"). Ablations re-estimate the same
@@ -15,15 +20,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_bringup.sim_pipeline import DemoSettings, errors_cm_deg, simulate_pokes
+from multiscope_bringup.sim_pipeline import DemoSettings, pose_errors_cm_deg, random_ground_truth, simulate_pokes
 from multiscope_estimator.core.config import LossWeights, MultiScopeConfig
-from multiscope_estimator.core.grasp import sample_valid_grasps
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel, load_object
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_evaluation.task import task_success
 
 Array = NDArray[np.float64]
+OBJECTS = ("tool", "probe")
+CONVERGED_CM = 0.3  # diagnosis: a trial has converged when both objects are within these (issue 12)
+CONVERGED_DEG = 1.5
 
 # Table I rows: which losses are on (P, C, F, Gamma, M)
 LOSS_ROWS: dict[str, tuple[bool, bool, bool, bool, bool]] = {
@@ -41,18 +48,33 @@ LOSS_ROWS: dict[str, tuple[bool, bool, bool, bool, bool]] = {
 
 @dataclass(frozen=True)
 class Run:
-    """One simulated run: the tool, the true in-hand pose of the tool, wrench noise (%), simulation seed."""
+    """One simulated run: the tool, both true in-hand poses, wrench noise (%), simulation seed (the action set)."""
 
     tool: str
     truth: tuple[float, float, float] = (0.0, 0.0, 0.0)
     noise_percent: float = 0.0
     sim_seed: int = 0
+    probe_truth: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def settings(self) -> DemoSettings:
-        """The simulator settings of this run (the probe's true pose is [0, 0, 0]_EE)."""
+        """The simulator settings of this run."""
         return DemoSettings(
-            tool=self.tool, tool_pose=self.truth, noise_percent=self.noise_percent, seed=self.sim_seed, actions=5
+            tool=self.tool,
+            tool_pose=self.truth,
+            probe_pose=self.probe_truth,
+            noise_percent=self.noise_percent,
+            seed=self.sim_seed,
+            actions=5,
         )
+
+
+def random_truth_run(tool: str, sim_seed: int) -> Run:
+    """The random-truth protocol's run ``sim_seed``: both truths drawn in the prior (``random_ground_truth``).
+
+    The same draw as ``multiscope sim --tool TOOL --random-gt --seed SIM_SEED``.
+    """
+    tool_pose, probe_pose = random_ground_truth(tool, "probe", sim_seed)
+    return Run(tool, tool_pose, sim_seed=sim_seed, probe_truth=probe_pose)
 
 
 @dataclass(frozen=True)
@@ -66,24 +88,14 @@ class Trial:
     group: str = ""
 
 
-def random_truth(tool: str, index: int) -> tuple[float, float, float]:
-    """A valid grasp drawn uniformly inside the estimator's prior (the harder protocol); seeded by ``index``.
-
-    Some draws leave no rim point the probe arm can reach; the benchmark then draws again with ``index + 1000``.
-    """
-    cfg = MultiScopeConfig()
-    pose = sample_valid_grasps(load_object(tool), 1, cfg.prior_tool, cfg.gripper, np.random.default_rng(10_000 + index))
-    return (float(pose[0, 0]), float(pose[0, 1]), float(pose[0, 2]))
-
-
-def simulate(run: Run) -> list[DetectedPoke] | None:
-    """The pokes detected in a simulated run; None when no reachable poke exists for its true pose."""
+def simulate(run: Run) -> list[DetectedPoke] | str:
+    """The pokes detected in a simulated run, or the planner's one-line reason when it could not plan them."""
     from panda_sim_bridge.core.actions import ActionError  # noqa: PLC0415
 
     try:
         return simulate_pokes(run.settings())
-    except ActionError:
-        return None
+    except ActionError as err:
+        return str(err)
 
 
 @cache
@@ -96,32 +108,71 @@ def _config(losses: str) -> MultiScopeConfig:
     return dataclasses.replace(MultiScopeConfig(), losses=LossWeights(use_p=p, use_c=c, use_f=f, use_gamma=g, use_m=m))
 
 
-def estimate(trial: Trial, pokes: list[DetectedPoke]) -> dict[str, Any]:
-    """Estimate ``trial`` on its run's pokes; per action: errors (cm, deg, signed), update time; task success."""
+def _errors(tool_mean: Array, probe_mean: Array, truth: tuple[Array, Array]) -> dict[str, Any]:
+    """Translation (cm) and signed rotation (deg) errors of both objects, and the (x, z, theta) error of each."""
+    values = pose_errors_cm_deg(tool_mean, probe_mean, list(truth))
+    row: dict[str, Any] = {}
+    for i, (name, est, gt) in enumerate((("tool", tool_mean, truth[0]), ("probe", probe_mean, truth[1]))):
+        row[f"{name}_trans_cm"], row[f"{name}_rot_deg"] = values[2 * i], values[2 * i + 1]
+        row[f"{name}_error_xz_theta"] = [*((est[:2] - gt[:2]) * 100).tolist(), row[f"{name}_rot_deg"]]
+    return row
+
+
+def diagnose(errors: dict[str, Any], truth_score: float, estimate_score: float) -> str:
+    """The trial's class: ``converged``, ``search_failure`` or ``ambiguity``.
+
+    ``converged``: both objects under 0.3 cm and 1.5 deg; else ``search_failure`` when the true pose pair scores
+    better (lower S_OPP) than the estimate on the same data; else ``ambiguity`` (the data cannot tell them apart).
+    """
+    if all(errors[f"{o}_trans_cm"] < CONVERGED_CM and abs(errors[f"{o}_rot_deg"]) < CONVERGED_DEG for o in OBJECTS):
+        return "converged"
+    return "search_failure" if truth_score < estimate_score else "ambiguity"
+
+
+def estimate(trial: Trial, pokes: list[DetectedPoke] | str) -> dict[str, Any]:
+    """Estimate ``trial`` on its run's pokes; returns the trial's record.
+
+    Per action the errors (cm, deg) and update time; the no-data baseline (the estimator's initial particle mean),
+    task success, the diagnosis; ``planned`` False when the run could not be planned (``pokes`` is its reason).
+    """
+    base: dict[str, Any] = {
+        "group": trial.group,
+        "tool": trial.run.tool,
+        "seed": trial.seed,
+        "sim_seed": trial.run.sim_seed,
+        "losses": trial.losses,
+        "truth": list(trial.run.truth),
+        "probe_truth": list(trial.run.probe_truth),
+        "noise_percent": trial.run.noise_percent,
+    }
+    if isinstance(pokes, str):
+        return {**base, "planned": False, "planning_error": pokes}
     filt = MultiScope(_model(trial.run.tool), _model("probe"), _config(trial.losses), np.random.default_rng(trial.seed))
-    truth = (np.array(trial.run.truth), np.zeros(3))
+    truth = (np.array(trial.run.truth), np.array(trial.run.probe_truth))
+    prior_mean = filt.prior_means
+    null = _errors(prior_mean[0], prior_mean[1], truth)
     order = list(range(len(pokes))) if trial.actions is None else list(trial.actions)
     per_action = []
     for k in order:
         res = filt.update(pokes[k].poke)
-        row: dict[str, Any] = {"action": k, "update_s": res.duration_s}
-        errors = errors_cm_deg(res, list(truth))  # tool trans, tool rot, probe trans, probe rot
-        for i, (name, est, gt) in enumerate((("tool", res.tool, truth[0]), ("probe", res.probe, truth[1]))):
-            row[f"{name}_trans_cm"], row[f"{name}_rot_deg"] = errors[2 * i], errors[2 * i + 1]
-            row[f"{name}_error_xz_theta"] = [*((est.mean[:2] - gt[:2]) * 100).tolist(), row[f"{name}_rot_deg"]]
-        per_action.append(row)
+        per_action.append({"action": k, "update_s": res.duration_s, **_errors(res.tool.mean, res.probe.mean, truth)})
         final = res
+    last = per_action[-1]
+    scores = filt.score_pose_pairs(
+        np.stack([final.tool.mean, truth[0]]), np.stack([final.probe.mean, truth[1]]), np.random.default_rng(trial.seed)
+    )
     out: dict[str, Any] = {
-        "group": trial.group,
-        "tool": trial.run.tool,
-        "seed": trial.seed,
-        "losses": trial.losses,
+        **base,
+        "planned": True,
         "actions_used": order,
-        "truth": list(trial.run.truth),
-        "noise_percent": trial.run.noise_percent,
         "per_action": per_action,
-        **{k: per_action[-1][k] for k in ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")},
+        **{k: last[k] for k in ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")},
+        **{f"null_{k}": null[k] for k in ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")},
+        "score_estimate": float(scores[0]),
+        "score_truth": float(scores[1]),
+        "diagnosis": diagnose(last, float(scores[1]), float(scores[0])),
     }
     if trial.run.tool == "wrench":
         out["task_success"] = task_success(final.tool.mean, truth[0])
+        out["null_task_success"] = task_success(prior_mean[0], truth[0])
     return out

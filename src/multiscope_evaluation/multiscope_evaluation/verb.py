@@ -25,6 +25,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory")
     parser.add_argument("--quick", action="store_true", help="fewer repetitions (for a smoke run)")
     parser.add_argument("--trials", type=int, default=10, help="accuracy: trials per configuration (default 10)")
+    parser.add_argument(
+        "--scheduler", default=None, help="accuracy: address of an existing Dask scheduler (default: a LocalCluster)"
+    )
+    parser.add_argument("--workers", type=int, default=None, help="accuracy: LocalCluster processes (default: cores)")
+    parser.add_argument("--in-process", action="store_true", help="accuracy: run every trial here, without Dask")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -56,12 +61,23 @@ def run(args: argparse.Namespace) -> int:
         from multiscope_evaluation.accuracy import run_accuracy  # noqa: PLC0415
         from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
 
-        doc = run_accuracy(args.out, trials=2 if args.quick else args.trials, quick=args.quick)
+        if args.workers is not None and args.workers < 1:
+            print("multiscope benchmark: error: --workers must be >= 1", file=sys.stderr)
+            return 2
+        doc = run_accuracy(
+            args.out,
+            trials=2 if args.quick else args.trials,
+            quick=args.quick,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            in_process=args.in_process,
+        )
         name = "accuracy_quick.json" if args.quick else "accuracy.json"
+        args.out.mkdir(parents=True, exist_ok=True)
         (args.out / name).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-        summary = {k: doc[k] for k in ("commit", "machine", "wall_s")}
-        summary["tools"] = {t: {k: v for k, v in s.items() if not isinstance(v, list)} for t, s in doc["tools"].items()}
-        print(json.dumps(summary, indent=2))
+        from multiscope_evaluation.report import accuracy_summary  # noqa: PLC0415
+
+        print("\n".join(accuracy_summary(doc)))
         print(f"wrote {args.out / name}")
         if not args.quick:
             md = write_benchmarks_md(args.out, Path("BENCHMARKS.md"))

@@ -180,20 +180,24 @@ class MultiScope:
             for m, p in zip(self.models, priors, strict=True)
         ]
         self.weights = np.full(config.n_opp, 1.0 / config.n_opp)
+        # the no-data baseline: what the filter would answer without a poke (the mean of its initial particles)
+        self.prior_means = tuple(weighted_se2_mean(p, self.weights)[0] for p in self.poses)
         self.memory = _Memory()
         self.n_actions = 0
         self._last: _Candidates | None = None
         self._last_sc: float | None = None
+        self._last_scoring: tuple[Poke, list[float]] | None = None  # last poke and its eps_min (for score_pose_pairs)
 
     # ----------------------------------------------------------------------------------------------- pieces
-    def _init_clps(self, obj: int, n_opp: int) -> ClpSet:
+    def _init_clps(self, obj: int, n_opp: int, rng: np.random.Generator | None = None) -> ClpSet:
         cfg = self.config
+        rng = self.rng if rng is None else rng
         pts, nrm = [], []
         for _ in range(n_opp):
             if cfg.clp_init == "faces":
-                p, n = init_clps_by_face(self.segmentations[obj], cfg.n_per_face, cfg.n_clp_min, self.rng)
+                p, n = init_clps_by_face(self.segmentations[obj], cfg.n_per_face, cfg.n_clp_min, rng)
             else:
-                p, n = init_clps_uniform(self.models[obj], cfg.n_clp_min, self.rng)
+                p, n = init_clps_uniform(self.models[obj], cfg.n_clp_min, rng)
             pts.append(p)
             nrm.append(n)
         return ClpSet(np.stack(pts), np.stack(nrm))
@@ -241,34 +245,46 @@ class MultiScope:
         return out  # OPPs that found no valid perturbation within the cap stay where they were
 
     def _step_candidates(self, clps: list[ClpSet], poke: Poke, weights_w: Array, n_cpf: int) -> _Candidates:
+        return self._measure_pairs(self.poses, clps, poke, weights_w, n_cpf, self.rng)
+
+    def _measure_pairs(
+        self,
+        poses: list[Array],
+        clps: list[ClpSet],
+        poke: Poke,
+        weights_w: Array,
+        n_cpf: int,
+        rng: np.random.Generator,
+    ) -> _Candidates:
+        """CPFGrasp for every OPP of ``poses`` (per object (n, 3)) and the losses of all n x n cross pairs."""
         cfg = self.config
         meas, new_clps = [], []
         for obj in range(2):
             c, m = run_cpf(
                 clps[obj],
                 self.models[obj],
-                se2_to_matrix(self.poses[obj]),
+                se2_to_matrix(poses[obj]),
                 poke.wrench_ee[obj],
                 weights_w[obj],
                 n_cpf,
                 cfg.cpf,
-                self.rng,
+                rng,
             )
             new_clps.append(c)
             meas.append(m)
-        n = cfg.n_opp
+        n = len(poses[0])
         eps = [losses.wrench_error(meas[o].weights, meas[o].wrenches_ee, poke.wrench_ee[o]) for o in range(2)]
         world = [losses.to_world(poke.w_T_ee[o], meas[o].points_ee, meas[o].forces_ee) for o in range(2)]
         l_c, l_f = losses.contact_and_alignment(
             meas[0].weights, world[0][0], world[0][1], meas[1].weights, world[1][0], world[1][1]
         )
-        w_T_obj = [poke.w_T_ee[o] @ se2_to_matrix(self.poses[o]) for o in range(2)]
+        w_T_obj = [poke.w_T_ee[o] @ se2_to_matrix(poses[o]) for o in range(2)]
         l_p = losses.penetration(
             self.models[0], w_T_obj[0], self.probe_points_obj, w_T_obj[1], cfg.pen_depth_tolerance, cfg.pen_threshold
         )
         ti, pj = np.divmod(np.arange(n * n), n)  # pair k = (tool ti[k], probe pj[k])
         return _Candidates(
-            poses=[self.poses[0][ti], self.poses[1][pj]],
+            poses=[poses[0][ti], poses[1][pj]],
             clps=[new_clps[0].take(ti), new_clps[1].take(pj)],
             meas=[_take_meas(meas[0], ti), _take_meas(meas[1], pj)],
             l_c=l_c.reshape(-1),
@@ -335,6 +351,7 @@ class MultiScope:
         self.weights = self._pair_weights(final_scores)
         self._last = final
         self._last_sc = float(self._score(final, eps_min, with_memory=False).mean())
+        self._last_scoring = (poke, [float(e) for e in eps_min])
         result = ActionResult(
             action_index=self.n_actions,
             stamp_ns=poke.stamp_ns,
@@ -354,6 +371,37 @@ class MultiScope:
         )
         self.n_actions += 1
         return result
+
+    def score_pose_pairs(
+        self, tool_poses: Array, probe_poses: Array, rng: np.random.Generator, repeats: int = 3
+    ) -> Array:
+        """S_OPP of given (tool, probe) pose pairs on the last poke, as the filter's last step scored its pairs.
+
+        Same data, memory (the contact clouds of the earlier actions), eps_min and weights as that step; each pair's
+        CLPs start fresh and get the same CPF schedule as one action of the filter (``cpf_steps_first``, then
+        ``cpf_steps`` per later SCOPE step) with the OPPs held fixed. CPFGrasp is stochastic, so the best of
+        ``repeats`` runs is returned per pair (K,). For evaluation (is the truth scored better than the estimate?);
+        ``rng`` is the caller's, the filter's own stream is not touched.
+        """
+        if self._last_scoring is None:
+            raise ValueError("score_pose_pairs needs at least one update")
+        poke, eps_min = self._last_scoring
+        cfg = self.config
+        poses = [np.atleast_2d(np.asarray(tool_poses, dtype=np.float64)), np.atleast_2d(np.asarray(probe_poses))]
+        k = len(poses[0])
+        if poses[1].shape != poses[0].shape or poses[0].shape[1] != 3:
+            raise ValueError("tool_poses and probe_poses must both be (K, 3)")
+        weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
+        diagonal = np.arange(k) * k + np.arange(k)  # pair (i, i) of the k x k cross pairs
+        best = np.full(k, np.inf)
+        for _ in range(repeats):
+            clps = [self._init_clps(o, k, rng) for o in range(2)]
+            for step in range(cfg.n_scope_steps):
+                n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
+                cand = self._measure_pairs(poses, clps, poke, weights_w, n_cpf, rng).take(diagonal)
+                clps = cand.clps
+            best = np.minimum(best, self._score(cand, eps_min, with_memory=True))
+        return best
 
     def _estimate(self, obj: int, final: _Candidates) -> ObjectEstimate:
         mean, cov = weighted_se2_mean(final.poses[obj], self.weights)
