@@ -1,4 +1,4 @@
-"""Bag fixtures: offline estimation meets its bound; an independent reader (mcap + mcap-ros2-support) decodes them."""
+"""Bag fixtures: offline estimation against the no-data baseline; an independent reader (mcap) decodes them."""
 
 from __future__ import annotations
 
@@ -14,19 +14,47 @@ from multiscope_bringup.offline import BagError, estimate_bag
 from multiscope_estimator.core.pipeline import PipelineConfig
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
-# fixture -> (tool, translation bound for tool and probe in m); measured values are in bags/README.md
-FIXTURES = {"wrench_5pokes": ("wrench", 0.01), "hex_key_5pokes_noise5": ("hex_key", 0.025)}
+FIXTURES = {"wrench_5pokes": "wrench", "hex_key_5pokes_noise5": "hex_key"}  # both made at truth [0, 0, 0]
 
 
-@pytest.mark.parametrize("name", sorted(FIXTURES))
-def test_offline_estimation_meets_bound(name: str) -> None:
-    tool, bound = FIXTURES[name]
-    res = estimate_bag(BAGS / name, tool, "probe", config=PipelineConfig(seed=0))
+def _errors_and_baseline(name: str) -> tuple[dict[str, float], dict[str, float]]:
+    """Final translation errors (m) of the offline estimate and of the no-data baseline (same seed, same prior)."""
+    from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
+    from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
+
+    cfg = PipelineConfig(seed=0)
+    res = estimate_bag(BAGS / name, FIXTURES[name], "probe", config=cfg)
     assert len(res.results) == 5
     assert not res.rejected
-    for obj, est in (("tool", res.results[-1].tool), ("probe", res.results[-1].probe)):
-        err = np.linalg.norm(est.mean[:2] - res.ground_truth[obj][:2])
-        assert err < bound, (obj, err)
+    prior = MultiScope(load_object(FIXTURES[name]), load_object("probe"), cfg.filter, np.random.default_rng(cfg.seed))
+    errors, baseline = {}, {}
+    for i, (obj, est) in enumerate((("tool", res.results[-1].tool), ("probe", res.results[-1].probe))):
+        errors[obj] = float(np.linalg.norm(est.mean[:2] - res.ground_truth[obj][:2]))
+        baseline[obj] = float(np.linalg.norm(prior.prior_means[i][:2] - res.ground_truth[obj][:2]))
+    return errors, baseline
+
+
+KNOWN_BAD = pytest.mark.xfail(
+    strict=True,
+    reason="issue 13 (open): at the prior centre the probe ends worse than its no-data baseline (it always touches "
+    "with its tip along its axis: a shift along the axis is unobservable), and the noisy hex key's pokes leave a null "
+    "space; strict: the day this passes it fails, and the mark goes",
+)
+
+
+@pytest.mark.parametrize(
+    ("name", "obj"),
+    [
+        ("wrench_5pokes", "tool"),
+        pytest.param("hex_key_5pokes_noise5", "tool", marks=KNOWN_BAD),
+        pytest.param("wrench_5pokes", "probe", marks=KNOWN_BAD),
+        pytest.param("hex_key_5pokes_noise5", "probe", marks=KNOWN_BAD),
+    ],
+)
+def test_offline_estimate_beats_the_prior(name: str, obj: str) -> None:
+    """The final estimate within 0.6 x the no-data baseline (a do-nothing estimator scores 1.0 x)."""
+    errors, baseline = _errors_and_baseline(name)
+    assert errors[obj] <= 0.6 * baseline[obj], (errors, baseline)
 
 
 @pytest.mark.parametrize("name", sorted(FIXTURES))

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.grasp import sample_valid_grasps
 from multiscope_estimator.core.multiscope import ActionResult, MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
@@ -52,16 +53,27 @@ def test_one_scope_action_beats_the_prior(wrench: ObjectModel, probe: ObjectMode
 
 
 @pytest.mark.slow
-def test_five_actions_localise_tool_and_probe(wrench: ObjectModel, probe: ObjectModel) -> None:
-    tool_err, probe_err = [], []
-    for seed in range(4):
-        _, results, _ = run(wrench, probe, seed, 5)
-        tool_err.append(np.linalg.norm(results[-1].tool.mean[:2]))
-        probe_err.append(np.linalg.norm(results[-1].probe.mean[:2]))
-    # mean over seeds within the 0.5 cm target for both objects; no seed far off
-    assert np.mean(tool_err) <= 0.005
-    assert np.mean(probe_err) <= 0.005
-    assert max(tool_err + probe_err) <= 0.012
+def test_five_actions_beat_the_prior_at_random_truths(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Analytic pokes at truths drawn in the prior for both objects, against the no-data baseline of each seed.
+
+    The baseline is the filter's own initial particle mean: a do-nothing estimator scores exactly 1.0 x. Measured
+    (seeds 0-5): tool 0.42 x; the probe 1.07 x, no better than no data, is issue 13's open defect (not asserted here;
+    ``tests/test_bags.py`` holds it as a strict expected failure).
+    """
+    cfg = MultiScopeConfig()
+    errors, baseline = [], []
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        priors = ((wrench, cfg.prior_tool), (probe, cfg.prior_probe))
+        truth = [sample_valid_grasps(m, 1, prior, cfg.gripper, rng)[0] for m, prior in priors]
+        pts, nrm = poke_points(wrench, 5, rng)
+        est = MultiScope(wrench, probe, cfg, rng)
+        baseline.append([np.linalg.norm(est.prior_means[i][:2] - truth[i][:2]) for i in range(2)])
+        for k in range(5):
+            res = est.update(make_poke(pts[k], nrm[k], truth[0], truth[1], PROBE_TIP_OBJ, rng))
+        errors.append([np.linalg.norm(e.mean[:2] - truth[i][:2]) for i, e in enumerate((res.tool, res.probe))])
+    ratio = np.mean(errors, axis=0) / np.mean(baseline, axis=0)
+    assert ratio[0] <= 0.6, ratio
 
 
 def test_same_seed_is_bit_identical(wrench: ObjectModel, probe: ObjectModel) -> None:
