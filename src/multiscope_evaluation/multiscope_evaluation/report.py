@@ -204,6 +204,26 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
     cal_path = results / "calibration.json"
     if cal_path.exists():
         lines += _calibration(json.loads(cal_path.read_text()))
+    mesh_path = results / "mesh.json"
+    if mesh_path.exists():
+        mesh = json.loads(mesh_path.read_text())
+        t = mesh["targets"]
+        lines += [
+            "## Object models from meshes (build time and peak memory)",
+            "",
+            f"{_provenance(mesh)}; the wrench subdivided, closed or with 2 % of its triangles removed, loaded from STL",
+            f"in a fresh process, SDF cache off. Target: <= {t['build_s']:g} s and {t['peak_gib']:g} GiB up to "
+            f"{t['up_to_triangles']:,} triangles.",
+            "",
+            "| triangles | watertight | build (s) | peak memory (GiB) | target |",
+            "|---|---|---|---|---|",
+            *[
+                f"| {c['triangles']:,} | {c['watertight']} | {c['build_s']:.2f} | {c['peak_gib']:.3f} | "
+                f"{'met' if c['target_met'] else 'MISSED'} |"
+                for c in mesh["cases"]
+            ],
+            "",
+        ]
     for name in ("speed", "latency"):
         path = results / f"{name}.json"
         if path.exists():
