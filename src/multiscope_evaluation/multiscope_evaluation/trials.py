@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_bringup.sim_pipeline import DemoSettings, pose_errors_cm_deg, random_ground_truth, simulate_pokes
-from multiscope_estimator.core.config import LossWeights, MultiScopeConfig
+from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel, load_object
 from multiscope_estimator.core.poke_detector import DetectedPoke
@@ -86,6 +86,7 @@ class Trial:
     losses: str = "full"
     actions: tuple[int, ...] | None = None
     group: str = ""
+    config: MultiScopeConfig | None = None  # None: the defaults (tuning passes candidates here)
 
 
 def simulate(run: Run) -> list[DetectedPoke] | str:
@@ -103,9 +104,11 @@ def _model(name: str) -> ObjectModel:
     return load_object(name)
 
 
-def _config(losses: str) -> MultiScopeConfig:
+def _config(losses: str, base: MultiScopeConfig | None = None) -> MultiScopeConfig:
+    cfg = base or MultiScopeConfig()
     p, c, f, g, m = LOSS_ROWS[losses]
-    return dataclasses.replace(MultiScopeConfig(), losses=LossWeights(use_p=p, use_c=c, use_f=f, use_gamma=g, use_m=m))
+    switches = {"use_p": p, "use_c": c, "use_f": f, "use_gamma": g, "use_m": m}
+    return dataclasses.replace(cfg, losses=dataclasses.replace(cfg.losses, **switches))
 
 
 def _errors(tool_mean: Array, probe_mean: Array, truth: tuple[Array, Array]) -> dict[str, Any]:
@@ -147,7 +150,8 @@ def estimate(trial: Trial, pokes: list[DetectedPoke] | str) -> dict[str, Any]:
     }
     if isinstance(pokes, str):
         return {**base, "planned": False, "planning_error": pokes}
-    filt = MultiScope(_model(trial.run.tool), _model("probe"), _config(trial.losses), np.random.default_rng(trial.seed))
+    cfg = _config(trial.losses, trial.config)
+    filt = MultiScope(_model(trial.run.tool), _model("probe"), cfg, np.random.default_rng(trial.seed))
     truth = (np.array(trial.run.truth), np.array(trial.run.probe_truth))
     prior_mean = filt.prior_means
     null = _errors(prior_mean[0], prior_mean[1], truth)

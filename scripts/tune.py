@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""Tuning on seeds >= 1000 only: candidate filter settings on the random-truth protocol (never the benchmark's seeds).
+
+    source scripts/env.sh && python3 scripts/tune.py [--sets 4] [--seeds 2] [--tools wrench,hex_key] [NAME ...]
+
+Prints one row per candidate and tool and appends the result, stamped with commit and machine, to
+``benchmarks/results/tuning.jsonl``. The candidates below are every setting that was tried; the note of the change
+that adopts one names the run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from pathlib import Path
+
+from multiscope_estimator.bench.provenance import provenance
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_evaluation.tuning import run_tuning, tuning_table
+
+BASE = MultiScopeConfig()
+CANDIDATES = {
+    "default": BASE,
+    # the SCOPE reference's scale: distances in metres with contact_scaler 20, pen_scaler 0.005 (SCOPE_REFERENCE.md)
+    "reference_scale": dataclasses.replace(
+        BASE, losses=dataclasses.replace(BASE.losses, eta_c=20.0, eta_m=20.0, eta_p=0.005)
+    ),
+    "more_opps_20": dataclasses.replace(BASE, n_opp=20),
+}
+
+
+def main() -> int:
+    """Run the named candidates (default: all) and print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("names", nargs="*", default=list(CANDIDATES), help=f"candidates ({', '.join(CANDIDATES)})")
+    parser.add_argument("--sets", type=int, default=4, help="action sets per tool (sim seeds 1000..)")
+    parser.add_argument("--seeds", type=int, default=2, help="filter seeds per set (1000..)")
+    parser.add_argument("--tools", default="wrench,hex_key,pawl,gear")
+    args = parser.parse_args()
+    unknown = [n for n in args.names if n not in CANDIDATES]
+    if unknown:
+        parser.error(f"unknown candidates {unknown}")
+    result = run_tuning({n: CANDIDATES[n] for n in args.names}, args.tools.split(","), args.sets, args.seeds)
+    print("\n".join(tuning_table(result)))
+    doc = {**provenance(), "sets": args.sets, "seeds": args.seeds, "result": result}
+    out = Path("benchmarks/results/tuning.jsonl")
+    with out.open("a", encoding="utf-8") as f:
+        f.write(json.dumps(doc) + "\n")
+    print(f"appended {out} at {doc['commit']}")
+    return 0
+
+
+if __name__ == "__main__":  # Dask spawns workers: the guard keeps them from running main()
+    raise SystemExit(main())
