@@ -111,11 +111,12 @@ def test_score_pose_pairs_prefers_the_truth_and_leaves_the_filter_alone(
     state = est.rng.bit_generator.state
     truth = np.zeros(3)
     wrong = [np.array([0.008, 0.0, 0.0]), np.array([0.0, 0.0, np.deg2rad(10.0)])]
-    scores = est.score_pose_pairs(
+    scores, no_memory = est.score_pose_pairs(
         np.stack([truth, *wrong, truth]), np.stack([truth, truth, truth, wrong[0]]), np.random.default_rng(5)
     )
-    assert scores.shape == (4,)
+    assert scores.shape == no_memory.shape == (4,)
     assert scores[0] < scores[1:].min()
+    assert np.all(no_memory <= scores + 1e-12)  # L_M >= 0
     assert est.rng.bit_generator.state == state  # the filter's own stream is untouched
     assert all(np.array_equal(a, b) for a, b in zip(before, est.poses, strict=True))
     assert results[-1].tool.poses.shape[0] == est.config.n_opp

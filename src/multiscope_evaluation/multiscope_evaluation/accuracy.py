@@ -18,6 +18,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from multiscope_estimator.bench.provenance import provenance
 from multiscope_evaluation.runner import run_two_stage
 from multiscope_evaluation.trials import LOSS_ROWS, Run, Trial, estimate, random_truth_run, simulate
@@ -86,6 +88,11 @@ def summarise(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     null_successes = [r["null_task_success"] for r in planned if "null_task_success" in r]
     out["null_task_success_rate"] = sum(null_successes) / len(null_successes) if null_successes else None
     out["diagnosis"] = {d: sum(r["diagnosis"] == d for r in planned) for d in DIAGNOSES}
+    # of the ambiguities, those where the truth wins once the memory loss is left out: memory locked a wrong answer in
+    out["ambiguity_truth_better_without_memory"] = sum(
+        r["diagnosis"] == "ambiguity" and r.get("score_truth_no_memory", np.inf) < r.get("score_estimate_no_memory", 0)
+        for r in planned
+    )
     per_action: list[dict[str, float]] = []
     for k in range(min(len(r["per_action"]) for r in planned)):
         errs = sorted(r["per_action"][k]["tool_trans_cm"] for r in planned)

@@ -162,7 +162,7 @@ def estimate(trial: Trial, pokes: list[DetectedPoke] | str) -> dict[str, Any]:
         per_action.append({"action": k, "update_s": res.duration_s, **_errors(res.tool.mean, res.probe.mean, truth)})
         final = res
     last = per_action[-1]
-    scores = filt.score_pose_pairs(
+    scores, scores_c = filt.score_pose_pairs(
         np.stack([final.tool.mean, truth[0]]), np.stack([final.probe.mean, truth[1]]), np.random.default_rng(trial.seed)
     )
     out: dict[str, Any] = {
@@ -174,6 +174,9 @@ def estimate(trial: Trial, pokes: list[DetectedPoke] | str) -> dict[str, Any]:
         **{f"null_{k}": null[k] for k in ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")},
         "score_estimate": float(scores[0]),
         "score_truth": float(scores[1]),
+        # the same without the memory loss (S_C): truth better here but not above means memory decided it
+        "score_estimate_no_memory": float(scores_c[0]),
+        "score_truth_no_memory": float(scores_c[1]),
         "diagnosis": diagnose(last, float(scores[1]), float(scores[0])),
     }
     if trial.run.tool == "wrench":

@@ -113,3 +113,28 @@ def test_named_action_pokes_the_given_point() -> None:
     with pytest.raises(ActionError, match="unreachable"):
         plan_named_action(sim, np.array([-0.007, 0.0, 0.04]), np.array([-1.0, 0.0, 0.0]))  # faces away from the probe
     sim.close()
+
+
+def test_flank_pokes_touch_with_the_flank_and_do_not_pierce_the_tool() -> None:
+    sim = PandaSim(SimConfig(tool="pawl"), np.random.default_rng(5))
+    try:
+        sim.settle(0.2)
+        actions = plan_actions(sim, 2, np.random.default_rng(6), flank_every=2)
+        tip, flank = actions
+        np.testing.assert_allclose(tip.probe_point, PROBE_TIP_OBJ)
+        assert flank.probe_point is not None and flank.probe_point[2] < PROBE_TIP_OBJ[2] - 5e-3
+        w_T_tool = sim.object_pose(0)
+        point_w = w_T_tool[:3, :3] @ flank.point_obj + w_T_tool[:3, 3]
+        pts, nrm = sim.probe_flank(50)
+        k = int(np.argmin(np.linalg.norm(pts - flank.probe_point, axis=1)))
+        for roll in (0.0, 1.0):
+            target = sim.probe_target(flank.point_obj, flank.normal_obj, roll, (pts[k], nrm[k]))
+            w_T_probe = target @ se2_to_matrix(np.array(sim.config.probe_pose))
+            np.testing.assert_allclose(w_T_probe[:3, :3] @ pts[k] + w_T_probe[:3, 3], point_w, atol=1e-9)
+            # the probe's outward normal at the contact opposes the tool's
+            assert (w_T_probe[:3, :3] @ nrm[k]) @ (w_T_tool[:3, :3] @ flank.normal_obj) == pytest.approx(-1.0)
+        # a pose that buries the probe 1 cm into the tool is refused by the planner's check
+        deep = sim.probe_target(flank.point_obj - 0.01 * flank.normal_obj, flank.normal_obj, 0.0)
+        assert sim.probe_penetration(deep, flank.point_obj) > 5e-4
+    finally:
+        sim.close()

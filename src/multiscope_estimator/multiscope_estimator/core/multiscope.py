@@ -374,14 +374,14 @@ class MultiScope:
 
     def score_pose_pairs(
         self, tool_poses: Array, probe_poses: Array, rng: np.random.Generator, repeats: int = 3
-    ) -> Array:
-        """S_OPP of given (tool, probe) pose pairs on the last poke, as the filter's last step scored its pairs.
+    ) -> tuple[Array, Array]:
+        """S_OPP and S_C (without memory) of given (tool, probe) pose pairs, as the last step scored its pairs.
 
         Same data, memory (the contact clouds of the earlier actions), eps_min and weights as that step; each pair's
         CLPs start fresh and get the same CPF schedule as one action of the filter (``cpf_steps_first``, then
         ``cpf_steps`` per later SCOPE step) with the OPPs held fixed. CPFGrasp is stochastic, so the best of
-        ``repeats`` runs is returned per pair (K,). For evaluation (is the truth scored better than the estimate?);
-        ``rng`` is the caller's, the filter's own stream is not touched.
+        ``repeats`` runs is returned per pair, (K,) each. For evaluation (is the truth scored better than the
+        estimate, and is memory what decides it?); ``rng`` is the caller's, the filter's own stream is not touched.
         """
         if self._last_scoring is None:
             raise ValueError("score_pose_pairs needs at least one update")
@@ -393,7 +393,7 @@ class MultiScope:
             raise ValueError("tool_poses and probe_poses must both be (K, 3)")
         weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
         diagonal = np.arange(k) * k + np.arange(k)  # pair (i, i) of the k x k cross pairs
-        best = np.full(k, np.inf)
+        best, best_c = np.full(k, np.inf), np.full(k, np.inf)
         for _ in range(repeats):
             clps = [self._init_clps(o, k, rng) for o in range(2)]
             for step in range(cfg.n_scope_steps):
@@ -401,7 +401,8 @@ class MultiScope:
                 cand = self._measure_pairs(poses, clps, poke, weights_w, n_cpf, rng).take(diagonal)
                 clps = cand.clps
             best = np.minimum(best, self._score(cand, eps_min, with_memory=True))
-        return best
+            best_c = np.minimum(best_c, self._score(cand, eps_min, with_memory=False))
+        return best, best_c
 
     def _estimate(self, obj: int, final: _Candidates) -> ObjectEstimate:
         mean, cov = weighted_se2_mean(final.poses[obj], self.weights)

@@ -24,12 +24,19 @@ class ActionError(RuntimeError):
 
 @dataclass(frozen=True)
 class PokeAction:
-    """A planned poke: tool point and outward normal (tool object frame, m), probe arm joint target (7, rad)."""
+    """A planned poke: tool point and outward normal (tool object frame, m), probe arm joint target (7, rad).
+
+    ``probe_point`` is where the probe touches (probe frame, m): its tip, or a point on its flank.
+    """
 
     point_obj: Array
     normal_obj: Array
     q_target: Array
     ik_error_m: float
+    probe_point: Array | None = None
+
+
+MAX_PENETRATION_M = 5e-4  # deepest the probe may pass into the tool away from the contact (the estimator's L_P)
 
 
 def plan_action(
@@ -42,6 +49,7 @@ def plan_action(
     max_ik_error: float = 1e-3,
     max_tries: int = 1000,
     tries_per_bin: int = 40,
+    flank: bool = False,
 ) -> PokeAction:
     """Sample tool points until one is reachable; raises ``ActionError`` after ``max_tries`` IK attempts.
 
@@ -50,6 +58,10 @@ def plan_action(
     candidates are binned by that similarity (0.1 steps) and at most ``tries_per_bin`` IK attempts are spent in a
     bin before the next is tried: the most novel directions are often the ones the probe arm cannot reach, and a
     plain budget spent on them alone gave up on about 1 in 13 random grasps.
+
+    ``flank``: the probe touches with a point of its flank instead of its tip (``PandaSim.probe_flank``), so the
+    wrench on the probe is not always along its own axis (a tip poke never sees a probe shift along that axis).
+    Every plan is checked for the probe passing through the tool away from the contact (``MAX_PENETRATION_M``).
     """
     w_T_tool = sim.object_pose(0)
     towards_probe = np.asarray(sim.config.arms[1].base_xyz) - w_T_tool[:3, 3]
@@ -72,17 +84,30 @@ def plan_action(
         members = np.flatnonzero(bins == b)
         rank_in_bin[members] = np.arange(len(members))
     sequence = np.concatenate([order[rank_in_bin < per_bin], order[rank_in_bin >= per_bin]])
-    tries, best = 0, np.inf
-    for idx in sequence:
+    contacts: list[tuple[Array, Array] | None] = [None]
+    if flank:
+        fp, fn = sim.probe_flank(3 * len(sequence))
+        contacts = [(fp[i], fn[i]) for i in range(len(fp))] or [None]
+    tries, best, pierced = 0, np.inf, 0
+    for k, idx in enumerate(sequence):
+        contact = contacts[k % len(contacts)]
         for roll in (0.0, np.pi / 2, -np.pi / 2, np.pi):
-            q, err = sim.solve_ik(sim.probe_target(pts[idx], nrm[idx], roll))
+            target = sim.probe_target(pts[idx], nrm[idx], roll, contact)
+            q, err = sim.solve_ik(target)
             tries += 1
             best = min(best, err)
             if err <= max_ik_error:
-                return PokeAction(pts[idx], nrm[idx], q, err)
+                if sim.probe_penetration(target, pts[idx]) > MAX_PENETRATION_M:
+                    pierced += 1
+                    continue
+                probe_point = sim.probe_tip_obj if contact is None else contact[0]
+                return PokeAction(pts[idx], nrm[idx], q, err, np.asarray(probe_point))
         if tries >= max_tries:
             break
-    msg = f"no reachable poke among {len(ok)} candidate points ({tries} IK attempts, best residual {best:.4f} m)"
+    msg = (
+        f"no reachable poke among {len(ok)} candidate points ({tries} IK attempts, best residual {best:.4f} m, "
+        f"{pierced} reachable but through the tool)"
+    )
     if not np.isfinite(best):
         msg += ": every target was outside the probe arm's joint limits or orientation reach"
     raise ActionError(msg)
@@ -101,11 +126,22 @@ def plan_named_action(sim: PandaSim, point_obj: Array, normal_out_obj: Array, ma
     raise ActionError(f"named poke at {np.round(point_obj, 4).tolist()} unreachable (best residual {best:.4f} m)")
 
 
-def plan_actions(sim: PandaSim, n: int, rng: np.random.Generator) -> list[PokeAction]:
-    """``n`` reachable pokes with spread normals (see ``plan_action``)."""
+def plan_actions(sim: PandaSim, n: int, rng: np.random.Generator, flank_every: int = 0) -> list[PokeAction]:
+    """``n`` reachable pokes with spread normals (see ``plan_action``).
+
+    Every ``flank_every``-th one (the 2nd, 4th, ...) touches with the probe's flank when it can (else its tip);
+    ``flank_every = 0``: tip pokes only.
+    """
     actions: list[PokeAction] = []
-    for _ in range(n):
-        actions.append(plan_action(sim, rng, [a.normal_obj for a in actions]))
+    for k in range(n):
+        previous = [a.normal_obj for a in actions]
+        flank = flank_every > 0 and k % flank_every == flank_every - 1
+        try:
+            actions.append(plan_action(sim, rng, previous, flank=flank))
+        except ActionError:
+            if not flank:
+                raise
+            actions.append(plan_action(sim, rng, previous))
     return actions
 
 

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from pybullet_utils import bullet_client
 
 from multiscope_estimator.core.objects import load_mesh, tip_point
+from multiscope_estimator.core.sdf import signed_distance
 from multiscope_estimator.core.se3 import se2_to_matrix
 from panda_sim_bridge.core.config import PokeTiming, SimConfig
 from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, solve_ik
@@ -60,6 +61,20 @@ class PokeRecord:
     point_w: Array
     normal_w: Array
     ik_error_m: float
+
+
+def _frame_on(z: Array) -> Array:
+    """A rotation (3, 3) whose third column is the unit vector ``z`` (the first column as level as possible)."""
+    z = z / np.linalg.norm(z)
+    ref = np.array([0.0, 0.0, -1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    x = ref - (ref @ z) * z
+    x /= np.linalg.norm(x)
+    return np.stack([x, np.cross(z, x), z], axis=1)
+
+
+def _rot_z(angle: float) -> Array:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 class PandaSim:
@@ -315,24 +330,62 @@ class PandaSim:
             "contact_end_ns": 0,
         }
 
-    def probe_target(self, point_obj: Array, normal_out_obj: Array, roll: float) -> Array:
-        """World pose (4, 4) of the probe arm's EE that puts the probe tip on the tool point, axis along -normal."""
+    def probe_target(
+        self, point_obj: Array, normal_out_obj: Array, roll: float, probe_contact: tuple[Array, Array] | None = None
+    ) -> Array:
+        """World pose (4, 4) of the probe arm's EE that puts the probe on the tool point ``point_obj`` (tool frame).
+
+        Without ``probe_contact`` the probe touches with its tip, its axis along the tool's inward normal. With
+        ``probe_contact = (point, outward normal)`` on the probe (probe frame, e.g. a point on its flank) the probe is
+        turned so that its outward normal there opposes the tool's; ``roll`` turns it about the contact normal.
+        """
         w_T_tool = self.object_pose(0)
         point_w = w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3]
-        z = -(w_T_tool[:3, :3] @ normal_out_obj)
-        z /= np.linalg.norm(z)
-        ref = np.array([0.0, 0.0, -1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-        x = ref - (ref @ z) * z
-        x /= np.linalg.norm(x)
-        y = np.cross(z, x)
-        rot = (
-            np.stack([x, y, z], axis=1)
-            @ pose_matrix([0, 0, 0], self._client.getQuaternionFromEuler([0, 0, roll]))[:3, :3]
-        )
+        into_tool = -(w_T_tool[:3, :3] @ normal_out_obj)
+        into_tool /= np.linalg.norm(into_tool)
+        if probe_contact is None:
+            local_point, local_dir = self.probe_tip_obj, np.array([0.0, 0.0, 1.0])  # the tip, pushed along +z
+        else:
+            local_point, local_dir = np.asarray(probe_contact[0]), np.asarray(probe_contact[1], dtype=np.float64)
+            local_dir = local_dir / np.linalg.norm(local_dir)
+        # a rotation taking local_dir onto into_tool: a frame built on each, then the roll about into_tool
+        rot = _frame_on(into_tool) @ _rot_z(roll) @ _frame_on(local_dir).T
         w_T_probe = np.eye(4)
         w_T_probe[:3, :3] = rot
-        w_T_probe[:3, 3] = point_w - rot @ self.probe_tip_obj
+        w_T_probe[:3, 3] = point_w - rot @ local_point
         return w_T_probe @ np.linalg.inv(se2_to_matrix(self.in_hand[1]))
+
+    def probe_penetration(self, w_T_probe_ee: Array, point_obj: Array, n_points: int = 400) -> float:
+        """Deepest penetration (m) of the probe into the tool at a probe EE pose, ignoring 3 mm around the contact.
+
+        Collisions between the objects are disabled (pokes are applied forces), so a poke whose probe body would pass
+        through the tool elsewhere must be rejected by the planner: its data would contradict the geometry.
+        """
+        if not hasattr(self, "_probe_samples"):
+            pts, _ = trimesh.sample.sample_surface_even(self.meshes[1], n_points, seed=0)
+            self._probe_samples = np.asarray(pts, dtype=np.float64)
+        w_T_probe = w_T_probe_ee @ se2_to_matrix(self.in_hand[1])
+        tool_T_probe = np.linalg.solve(self.object_pose(0), w_T_probe)
+        pts = self._probe_samples @ tool_T_probe[:3, :3].T + tool_T_probe[:3, 3]
+        far = np.linalg.norm(pts - point_obj, axis=1) > 3e-3
+        if not far.any():
+            return 0.0
+        depth = -signed_distance(self.meshes[0], pts[far])
+        return float(max(0.0, depth.max()))
+
+    def probe_flank(self, n: int) -> tuple[Array, Array]:
+        """Up to ``n`` probe surface points and outward normals (probe frame) for flank contacts.
+
+        On the rim (|normal y| <= 0.3, not the flat sides), clear of the fingers (z > 0.035 m) and at least 5 mm short
+        of the tip (a touch there is a tip touch).
+        """
+        mesh = self.meshes[1]
+        pts, face = trimesh.sample.sample_surface(mesh, 20 * n, seed=int(self.rng.integers(2**31)))
+        nrm = np.asarray(mesh.face_normals[face], dtype=np.float64)
+        pts = np.asarray(pts, dtype=np.float64)
+        rim = np.abs(nrm[:, 1]) <= 0.3
+        ok = np.flatnonzero(rim & (pts[:, 2] > 0.035) & (pts[:, 2] < self.probe_tip_obj[2] - 5e-3))[:n]
+        return pts[ok], nrm[ok]
 
     def solve_ik(self, w_T_ee: Array, seeds: int = 5) -> tuple[Array, float]:
         """IK of the probe arm for an EE pose on the shadow robot (``core.ik``); joints (7,) and residual (m)."""
