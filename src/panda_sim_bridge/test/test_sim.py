@@ -121,7 +121,7 @@ def test_flank_pokes_touch_with_the_flank_and_do_not_pierce_the_tool() -> None:
         sim.settle(0.2)
         actions = plan_actions(sim, 2, np.random.default_rng(6), flank_every=2)
         tip, flank = actions
-        np.testing.assert_allclose(tip.probe_point, PROBE_TIP_OBJ)
+        np.testing.assert_allclose(tip.probe_point, PROBE_TIP_OBJ, atol=1e-12)
         assert flank.probe_point is not None and flank.probe_point[2] < PROBE_TIP_OBJ[2] - 5e-3
         w_T_tool = sim.object_pose(0)
         point_w = w_T_tool[:3, :3] @ flank.point_obj + w_T_tool[:3, 3]
