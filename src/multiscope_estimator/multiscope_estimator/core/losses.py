@@ -1,8 +1,9 @@
 """SCOPE and MultiSCOPE losses over all tool/probe OPP pairs (paper Eqs. 1-5 and 8).
 
-Shapes: ``T`` tool OPPs, ``P`` probe OPPs, ``a``/``b`` CLPs. World-frame quantities come from each arm's
-``w_T_ee`` at the poke. Pairwise CLP sums are evaluated in chunks of tool OPPs so memory stays bounded at large
-particle counts (cost is O(T P a b), quadratic in the OPP count).
+Shapes: ``T`` tool OPPs, ``P`` probe OPPs, ``K`` pairs, ``a``/``b`` CLPs. World-frame quantities come from each
+arm's ``w_T_ee`` at the poke. The costly losses (L_C, L_F: O(a b) per pair; L_P: O(Q) per pair) are evaluated for
+given pairs; cheap lower bounds of L_C and L_F over all T x P pairs let the filter evaluate them only where they can
+change its selection (``MultiScope._top``).
 """
 
 from __future__ import annotations
@@ -20,33 +21,51 @@ _CHUNK_ELEMENTS = 4_000_000
 def contact_and_alignment(
     w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: Array
 ) -> tuple[Array, Array]:
-    """L_C (Eq. 2, m) and L_F (Eq. 3, N) for every pair.
+    """L_C (Eq. 2, m) and L_F (Eq. 3, N) of K given tool/probe pairs.
 
     Args:
-        w_t: (T, a) tool CLP weights.
-        r_t: (T, a, 3) tool world contact points, m.
-        f_t: (T, a, 3) world contact forces on the tool, N.
-        w_p: (P, b) probe CLP weights.
-        r_p: (P, b, 3) probe world contact points, m.
-        f_p: (P, b, 3) world contact forces on the probe (equal and opposite to the tool's when consistent).
+        w_t: (K, a) tool CLP weights.
+        r_t: (K, a, 3) tool world contact points, m.
+        f_t: (K, a, 3) world contact forces on the tool, N.
+        w_p: (K, b) probe CLP weights.
+        r_p: (K, b, 3) probe world contact points, m.
+        f_p: (K, b, 3) world contact forces on the probe (equal and opposite to the tool's when consistent).
 
     Returns:
-        (T, P) ``sum s_t s_p |r_t - r_p|`` and ``sum s_t s_p |f_t + f_p|``.
+        (K,) ``sum s_t s_p |r_t - r_p|`` and ``sum s_t s_p |f_t + f_p|``, evaluated in chunks of pairs so memory
+        stays bounded.
 
     """
-    n_t, n_a = w_t.shape
-    n_p, n_b = w_p.shape
-    chunk = max(1, _CHUNK_ELEMENTS // max(1, n_p * n_a * n_b))
-    l_c = np.empty((n_t, n_p))
-    l_f = np.empty((n_t, n_p))
-    ww_all = w_t[:, None, :, None] * w_p[None, :, None, :]
-    for s in range(0, n_t, chunk):
-        e = min(n_t, s + chunk)
-        ww = ww_all[s:e]
-        dr = np.linalg.norm(r_t[s:e, None, :, None, :] - r_p[None, :, None, :, :], axis=-1)
-        df = np.linalg.norm(f_t[s:e, None, :, None, :] + f_p[None, :, None, :, :], axis=-1)
+    n_k, n_a = w_t.shape
+    n_b = w_p.shape[1]
+    chunk = max(1, _CHUNK_ELEMENTS // max(1, n_a * n_b))
+    l_c = np.empty(n_k)
+    l_f = np.empty(n_k)
+    for s in range(0, n_k, chunk):
+        e = min(n_k, s + chunk)
+        ww = w_t[s:e, :, None] * w_p[s:e, None, :]
+        dr = np.linalg.norm(r_t[s:e, :, None, :] - r_p[s:e, None, :, :], axis=-1)
+        df = np.linalg.norm(f_t[s:e, :, None, :] + f_p[s:e, None, :, :], axis=-1)
         l_c[s:e] = (ww * dr).sum(axis=(-1, -2))
         l_f[s:e] = (ww * df).sum(axis=(-1, -2))
+    return l_c, l_f
+
+
+def contact_and_alignment_bounds(
+    w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: Array
+) -> tuple[Array, Array]:
+    """Lower bounds of L_C and L_F per (tool, probe) OPP pair, (T, P) each, from per-OPP weighted means only.
+
+    By the triangle inequality ``|sum s_t s_p (r_t - r_p)| <= sum s_t s_p |r_t - r_p|`` (weights >= 0), and the left
+    side needs only each OPP's weight sum ``W`` and weighted sum ``S``: ``L_C >= |W_p S_t - W_t S_p|``, likewise
+    ``L_F >= |W_p S_ft + W_t S_fp|`` (with normalised weights: the distance of the weighted means). Arguments as
+    ``contact_and_alignment`` but per OPP: (T, a, ...) for the tool and (P, b, ...) for the probe.
+    """
+    wt, wp = w_t.sum(axis=1), w_p.sum(axis=1)
+    st_r, st_f = (np.einsum("ka,kai->ki", w_t, x) for x in (r_t, f_t))
+    sp_r, sp_f = (np.einsum("kb,kbi->ki", w_p, x) for x in (r_p, f_p))
+    l_c = np.linalg.norm(wp[None, :, None] * st_r[:, None, :] - wt[:, None, None] * sp_r[None, :, :], axis=-1)
+    l_f = np.linalg.norm(wp[None, :, None] * st_f[:, None, :] + wt[:, None, None] * sp_f[None, :, :], axis=-1)
     return l_c, l_f
 
 
@@ -58,20 +77,37 @@ def penetration(
     depth_tolerance: float,
     threshold: float,
 ) -> Array:
-    """L_P (Eq. 1): ``max(0, N_pen - threshold)`` per pair, N_pen the probe points deeper than ``depth_tolerance``.
+    """L_P (Eq. 1): ``max(0, N_pen - threshold)`` for every (tool, probe) pair, (T, P); see ``penetration_pairs``."""
+    ti, pj = np.divmod(np.arange(len(w_T_tool) * len(w_T_probe)), len(w_T_probe))
+    pen = penetration_pairs(tool, w_T_tool[ti], probe_points_obj, w_T_probe[pj], depth_tolerance, threshold)
+    return pen.reshape(len(w_T_tool), len(w_T_probe))
+
+
+def penetration_pairs(
+    tool: ObjectModel,
+    w_T_tool: Array,
+    probe_points_obj: Array,
+    w_T_probe: Array,
+    depth_tolerance: float,
+    threshold: float,
+) -> Array:
+    """L_P (Eq. 1) of K given pairs: ``max(0, N_pen - threshold)``, N_pen the probe points deeper than the tolerance.
 
     Args:
         tool: the tool model (its SDF is looked up).
-        w_T_tool: (T, 4, 4) world from tool object frame per tool OPP.
+        w_T_tool: (K, 4, 4) world from tool object frame per pair.
         probe_points_obj: (Q, 3) probe surface points in the probe object frame.
-        w_T_probe: (P, 4, 4) world from probe object frame per probe OPP.
+        w_T_probe: (K, 4, 4) world from probe object frame per pair.
         depth_tolerance: penetration depth below which a point does not count, m.
         threshold: epsilon_pp, the count tolerated.
 
+    Returns:
+        (K,) per pair.
+
     """
-    tool_T_probe = np.einsum("tij,pjk->tpik", invert(w_T_tool), w_T_probe)
+    tool_T_probe = np.einsum("kij,kjl->kil", invert(w_T_tool), w_T_probe)
     pts = transform_points(
-        tool_T_probe, np.broadcast_to(probe_points_obj, (*tool_T_probe.shape[:2], *probe_points_obj.shape))
+        tool_T_probe, np.broadcast_to(probe_points_obj, (len(tool_T_probe), *probe_points_obj.shape))
     )
     n_pen = (tool.sdf(pts) < -depth_tolerance).sum(axis=-1)
     return np.asarray(np.maximum(0.0, n_pen - threshold), dtype=np.float64)

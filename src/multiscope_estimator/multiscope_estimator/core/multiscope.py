@@ -94,10 +94,14 @@ class _Candidates:
     poses: list[Array]  # per object (K, 3)
     clps: list[ClpSet]  # per object, K rows
     meas: list[ClpMeasurement]  # per object, K rows
-    l_c: Array
+    l_c: Array  # L_C, L_F, L_P per pair: NaN until computed (``MultiScope._top`` computes them where they matter)
     l_f: Array
     l_p: Array
+    lb_c: Array  # lower bounds of L_C and L_F per pair (``losses.contact_and_alignment_bounds``)
+    lb_f: Array
     eps: list[Array]  # per object (K,)
+    w_T_obj: list[Array]  # per object (K, 4, 4): world from object frame at this poke
+    w_T_ee: Array  # (2, 4, 4) the poke's EE poses (every pair of one update shares them)
 
     def take(self, idx: NDArray[np.intp]) -> _Candidates:
         return _Candidates(
@@ -107,7 +111,11 @@ class _Candidates:
             l_c=self.l_c[idx],
             l_f=self.l_f[idx],
             l_p=self.l_p[idx],
+            lb_c=self.lb_c[idx],
+            lb_f=self.lb_f[idx],
             eps=[e[idx] for e in self.eps],
+            w_T_obj=[w[idx] for w in self.w_T_obj],
+            w_T_ee=self.w_T_ee,
         )
 
     @staticmethod
@@ -122,7 +130,11 @@ class _Candidates:
             l_c=np.concatenate([a.l_c, b.l_c]),
             l_f=np.concatenate([a.l_f, b.l_f]),
             l_p=np.concatenate([a.l_p, b.l_p]),
+            lb_c=np.concatenate([a.lb_c, b.lb_c]),
+            lb_f=np.concatenate([a.lb_f, b.lb_f]),
             eps=[np.concatenate([x, y]) for x, y in zip(a.eps, b.eps, strict=True)],
+            w_T_obj=[np.concatenate([x, y]) for x, y in zip(a.w_T_obj, b.w_T_obj, strict=True)],
+            w_T_ee=a.w_T_ee,
         )
 
 
@@ -203,14 +215,76 @@ class MultiScope:
         return ClpSet(np.stack(pts), np.stack(nrm))
 
     def _score(self, cand: _Candidates, eps_min: list[float], with_memory: bool) -> Array:
+        """S_C or S_OPP (Eqs. 6-7) of every pair; computes the pair losses where they are still unknown."""
+        self._fill_pair_losses(cand, np.arange(len(cand.l_c)))
+        return self._score_per_object(cand, eps_min, with_memory) + self._pair_terms(cand, exact=True)
+
+    def _pair_terms(self, cand: _Candidates, exact: bool) -> Array:
+        """eta_C L_C + eta_F L_F + eta_P L_P per pair; ``exact=False``: a lower bound where a loss is unknown."""
         lw = self.config.losses
         s = np.zeros(len(cand.l_c))
-        if lw.use_p:
-            s += lw.eta_p * cand.l_p
-        if lw.use_c:
-            s += lw.eta_c * cand.l_c
-        if lw.use_f:
-            s += lw.eta_f * cand.l_f
+        for use, eta, value, bound in (
+            (lw.use_c, lw.eta_c, cand.l_c, cand.lb_c),
+            (lw.use_f, lw.eta_f, cand.l_f, cand.lb_f),
+            (lw.use_p, lw.eta_p, cand.l_p, np.zeros(len(cand.l_p))),  # L_P >= 0
+        ):
+            if use:
+                s += eta * (value if exact else np.where(np.isnan(value), bound, value))
+        return s
+
+    def _fill_pair_losses(self, cand: _Candidates, idx: NDArray[np.intp]) -> None:
+        """L_C, L_F and L_P of the pairs ``idx`` where they are not known yet (in place)."""
+        todo = idx[np.isnan(cand.l_c[idx])]
+        if len(todo):
+            world = [
+                losses.to_world(cand.w_T_ee[o], cand.meas[o].points_ee[todo], cand.meas[o].forces_ee[todo])
+                for o in range(2)
+            ]
+            w = [cand.meas[o].weights[todo] for o in range(2)]
+            cand.l_c[todo], cand.l_f[todo] = losses.contact_and_alignment(
+                w[0], world[0][0], world[0][1], w[1], world[1][0], world[1][1]
+            )
+        todo = idx[np.isnan(cand.l_p[idx])]
+        if len(todo):  # also when L_P is not scored (ablations): it is reported with the selection
+            cfg = self.config
+            cand.l_p[todo] = losses.penetration_pairs(
+                self.models[0],
+                cand.w_T_obj[0][todo],
+                self.probe_points_obj,
+                cand.w_T_obj[1][todo],
+                cfg.pen_depth_tolerance,
+                cfg.pen_threshold,
+            )
+
+    def _top(
+        self, cand: _Candidates, eps_min: list[float], with_memory: bool, n: int
+    ) -> tuple[NDArray[np.intp], Array]:
+        """The ``n`` best pairs by score and their scores, computing the costly pair losses only where needed.
+
+        Exact, by bounds (pruning, not an approximation): L_P >= 0, and L_C, L_F are at least the distances of the
+        CLPs' weighted sums (``losses.contact_and_alignment_bounds``), so every pair's score has a cheap lower bound.
+        Pairs are taken in order of that bound and their exact losses computed for the first m of them; once the
+        n-th best exact score among those is no higher than the bound of the next pair, no other pair can enter the
+        top n (else m doubles). The pair count grows as n_opp^2 while exact losses are needed for a few times n_opp,
+        so a step costs close to linear in n_opp. Ties are broken by pair index, as a stable sort would.
+        """
+        per_object = self._score_per_object(cand, eps_min, with_memory)
+        lower = per_object + self._pair_terms(cand, exact=False)
+        order = np.argsort(lower, kind="stable")
+        m = min(len(order), 2 * n)
+        while True:
+            head = order[:m]
+            self._fill_pair_losses(cand, head)
+            full = per_object[head] + self._pair_terms(cand, exact=True)[head]
+            best = np.lexsort((head, full))[:n]
+            if m == len(order) or full[best[-1]] <= lower[order[m]]:
+                return head[best], full[best]
+            m = min(len(order), 2 * m)
+
+    def _score_per_object(self, cand: _Candidates, eps_min: list[float], with_memory: bool) -> Array:
+        """The score terms that depend on each object's OPP alone: eta_Gamma L_Gamma and L_M (S_OPP only)."""
+        lw = self.config.losses
+        s = np.zeros(len(cand.l_c))
         if lw.use_gamma:
             s += lw.eta_gamma * (cand.eps[0] - eps_min[0] + cand.eps[1] - eps_min[1])
         if with_memory and lw.use_m:
@@ -218,11 +292,18 @@ class MultiScope:
         return s
 
     def _memory_loss(self, cand: _Candidates) -> Array:
-        """L_M (Eq. 8) per pair: both objects' weighted contact-cloud distances to their surfaces, m."""
+        """L_M (Eq. 8) per pair: both objects' weighted contact-cloud distances to their surfaces, m.
+
+        Each object's term depends on its own pose only, so it is evaluated once per distinct OPP (n of them among
+        the n x n pairs) and spread over the pairs.
+        """
         total = np.zeros(len(cand.l_c))
         for obj in range(2):
             pts, w = self.memory.cloud(obj)
-            total += losses.memory(self.models[obj], se2_to_matrix(cand.poses[obj]), pts, w)
+            if len(pts) == 0:
+                continue
+            unique, inverse = np.unique(cand.poses[obj], axis=0, return_inverse=True)
+            total += losses.memory(self.models[obj], se2_to_matrix(unique), pts, w)[inverse.reshape(-1)]
         return total
 
     def _pair_weights(self, scores: Array) -> Array:
@@ -275,35 +356,38 @@ class MultiScope:
         n = len(poses[0])
         eps = [losses.wrench_error(meas[o].weights, meas[o].wrenches_ee, poke.wrench_ee[o]) for o in range(2)]
         world = [losses.to_world(poke.w_T_ee[o], meas[o].points_ee, meas[o].forces_ee) for o in range(2)]
-        l_c, l_f = losses.contact_and_alignment(
+        lb_c, lb_f = losses.contact_and_alignment_bounds(
             meas[0].weights, world[0][0], world[0][1], meas[1].weights, world[1][0], world[1][1]
         )
         w_T_obj = [poke.w_T_ee[o] @ se2_to_matrix(poses[o]) for o in range(2)]
-        l_p = losses.penetration(
-            self.models[0], w_T_obj[0], self.probe_points_obj, w_T_obj[1], cfg.pen_depth_tolerance, cfg.pen_threshold
-        )
         ti, pj = np.divmod(np.arange(n * n), n)  # pair k = (tool ti[k], probe pj[k])
         return _Candidates(
             poses=[poses[0][ti], poses[1][pj]],
             clps=[new_clps[0].take(ti), new_clps[1].take(pj)],
             meas=[_take_meas(meas[0], ti), _take_meas(meas[1], pj)],
-            l_c=l_c.reshape(-1),
-            l_f=l_f.reshape(-1),
-            l_p=l_p.reshape(-1),
+            l_c=np.full(n * n, np.nan),  # the pair losses are computed on demand (_top)
+            l_f=np.full(n * n, np.nan),
+            l_p=np.full(n * n, np.nan),
+            lb_c=lb_c.reshape(-1),
+            lb_f=lb_f.reshape(-1),
             eps=[eps[0][ti], eps[1][pj]],
+            w_T_obj=[w_T_obj[0][ti], w_T_obj[1][pj]],
+            w_T_ee=poke.w_T_ee,
         )
 
-    def _update_memory(self, cand: _Candidates, s_c0: Array) -> bool:
-        """Add the previous action's contacts, weighted by S_C0 of the un-noised pairs; True if memory dropped."""
+    def _update_memory(self, top: NDArray[np.intp], top_s: Array) -> bool:
+        """Add the previous action's contacts, weighted by S_C0 of the best un-noised pairs; True if dropped.
+
+        ``top`` are those pairs (indices into this step's n x n grid) and ``top_s`` their scores.
+        """
         assert self._last is not None
         n = self.config.n_opp
-        top = np.argsort(s_c0, kind="stable")[:n]
-        w = self._pair_weights(s_c0[top])
+        w = self._pair_weights(top_s)
         ti, pj = np.divmod(top, n)
         # the un-noised pairs of the last action are this step's OPPs in order: tool i is last pair i's tool
         means = [np.einsum("kc,kci->ki", m.weights, m.points_ee) for m in self._last.meas]
         entry = (means[0][ti], w, means[1][pj], w)
-        dropped = bool(self._last_sc is not None and float(s_c0[top].mean()) > self.config.delta_c * self._last_sc)
+        dropped = bool(self._last_sc is not None and float(top_s.mean()) > self.config.delta_c * self._last_sc)
         self.memory.clouds.append(entry)
         self.memory.dropped.append(dropped)
         return dropped
@@ -326,17 +410,16 @@ class MultiScope:
             cand = self._step_candidates(clps, poke, weights_w, cfg.cpf_steps_first if step == 0 else cfg.cpf_steps)
             eps_min = [min(eps_min[o], float(cand.eps[o].min())) for o in range(2)]
             if step == 0:
-                s = self._score(cand, eps_min, with_memory=False)  # S_C
+                top, sel_s = self._top(cand, eps_min, False, n)  # S_C
                 if self.n_actions > 0 and self._last is not None:
-                    dropped = self._update_memory(cand, s)
+                    dropped = self._update_memory(top, sel_s)
                     if dropped:
                         noise_factor = cfg.dropout_noise_scale
             else:
                 if prev is not None:
                     cand = _Candidates.concat(cand, prev)
-                s = self._score(cand, eps_min, with_memory=True)  # S_OPP
-            top = np.argsort(s, kind="stable")[:n]
-            sel, sel_s = cand.take(top), s[top]
+                top, sel_s = self._top(cand, eps_min, True, n)  # S_OPP
+            sel = cand.take(top)
             if step + 1 == cfg.n_scope_steps:
                 final, final_scores = sel, sel_s
                 break
