@@ -9,4 +9,4 @@ ruff format --check .
 echo "== mypy"
 mypy
 echo "== pytest"
-python3 -m pytest "$@"
+python3 -m pytest --durations=15 -rsx "$@"

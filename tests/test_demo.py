@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -100,13 +101,30 @@ def test_estimate_bad_bag_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixt
     assert "Traceback" not in err
 
 
+def _run_twice_if_lost(run: Any) -> dict[str, Any]:
+    """``run(k)`` -> results.json of a live run; a second run when the first lost messages, a failure if it does too.
+
+    Never a skip: lost best-effort messages are how a regression of the node's ingestion shows. Loss is read from
+    the estimator's final counts (the line estimator_node prints on exit) against what the recorder wrote.
+    """
+    first = run(0)
+    if first["all_messages_received"]:
+        return first
+    assert first["estimator_received_source"] == "final counts"
+    second = run(1)
+    assert second["all_messages_received"], (first["estimator_received"], second["estimator_received"])
+    return second
+
+
 @pytest.mark.ros
 def test_live_demo_over_dds_equals_offline(tmp_path: Path) -> None:
-    out = tmp_path / "live"
-    assert cli.main(["demo", "--actions", "1", "--out", str(out)]) == 0
-    results = json.loads((out / "results.json").read_text())
-    if not results["all_messages_received"]:
-        pytest.skip("best-effort inputs: the estimator missed messages the recorder got, so no equality is owed")
+    def run(k: int) -> dict[str, Any]:
+        out = tmp_path / f"live{k}"
+        assert cli.main(["demo", "--actions", "1", "--out", str(out)]) == 0
+        return json.loads((out / "results.json").read_text())
+
+    results = _run_twice_if_lost(run)
+    assert results["estimator_received_source"] == "final counts"
     assert results["live_equals_offline"] is True
     assert len(results["actions"]) == 1
     assert results["tool"]["error"]["trans_m"] < 0.05  # one poke: the code path (accuracy: the slow tests above)
@@ -121,10 +139,13 @@ def test_replay_of_a_fixture_reproduces_its_estimates(tmp_path: Path) -> None:
     bags = Path(__file__).resolve().parents[1] / "bags"
     assert cli.main(["estimate", str(bags / "wrench_5pokes"), "--out", str(tmp_path / "offline")]) == 0
     original = json.loads((tmp_path / "offline" / "results.json").read_text())
-    assert cli.main(["replay", str(bags / "wrench_5pokes"), "--rate", "2", "--out", str(tmp_path / "replay")]) == 0
-    replayed = json.loads((tmp_path / "replay" / "results.json").read_text())
-    if not replayed["all_messages_received"]:
-        pytest.skip("best-effort inputs: the estimator missed messages the recorder got")
+
+    def run(k: int) -> dict[str, Any]:
+        out = tmp_path / f"replay{k}"
+        assert cli.main(["replay", str(bags / "wrench_5pokes"), "--rate", "2", "--out", str(out)]) == 0
+        return json.loads((out / "results.json").read_text())
+
+    replayed = _run_twice_if_lost(run)
     assert replayed["live_equals_offline"] is True
     assert [a["tool"] for a in replayed["actions"]] == [a["tool"] for a in original["actions"]]
 

@@ -33,7 +33,19 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_live_estimates_equal_offline(ros_context: Any) -> None:
-    ctx = ros_context
+    """Never skipped: a run whose best-effort inputs lost messages is run again; a second loss fails the test.
+
+    Loss is read from the node's own final counters (``est.received``) against what a capture node on the same
+    graph received, not from a status message.
+    """
+    first = _attempt(ros_context)
+    if first is not None:
+        second = _attempt(ros_context)
+        assert second is None, f"messages lost in two runs in a row: {first}; then {second}"
+
+
+def _attempt(ctx: Any) -> str | None:
+    """One run of the live check; returns why no equality is owed (messages lost), or None once every check passed."""
     listener = rclpy.create_node("capture", context=ctx)
     inputs: list[tuple[str, Any]] = []
     outputs: dict[str, list[Any]] = {"pose": [], "cloud": [], "poke": [], "status": [], "sim_poke": []}
@@ -100,7 +112,7 @@ def test_live_estimates_equal_offline(ros_context: Any) -> None:
     counts = {k: sum(1 for n, _ in inputs if n == k) for k in ("jspanda_1", "jspanda_2", "wpanda_1", "wpanda_2")}
     if len(est_results) < 2 and sum(counts.values()) > sum(received.values()):
         # best-effort inputs on a loaded 2-core machine: a burst lost inside a contact discards that poke (counted)
-        pytest.skip(f"the estimator lost messages the capture node got; rejections {reasons}")
+        return f"the estimator lost messages the capture node got ({received} of {counts}); rejections {reasons}"
     assert len(est_results) == 2, f"both pokes detected and estimated live; rejections {reasons}"
     assert len(outputs["poke"]) == 2
     # outputs carry the measurement stamp of the poke, in the holding arm's EE frame
@@ -110,7 +122,7 @@ def test_live_estimates_equal_offline(ros_context: Any) -> None:
     assert abs(last.pose.pose.position.x - est_results[-1].tool.mean[0]) < 1e-15
     # offline over the very messages the node received gives the same estimates (when nothing was lost)
     if counts["jspanda_1"] != received.get("panda_1/joint_states"):
-        pytest.skip("the capture node and the estimator did not receive the same messages")
+        return f"the capture node and the estimator did not receive the same messages ({received} of {counts})"
     kin = tuple(
         ArmKinematics(prefixed_urdf(a), ee_frame(a), base)
         for a, base in (
@@ -131,3 +143,4 @@ def test_live_estimates_equal_offline(ros_context: Any) -> None:
     for live, off in zip(est_results, pipe.results, strict=True):
         assert np.allclose(live.tool.mean, off.tool.mean, atol=1e-6)
         assert np.allclose(live.probe.mean, off.probe.mean, atol=1e-6)
+    return None

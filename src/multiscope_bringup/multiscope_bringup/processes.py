@@ -36,8 +36,22 @@ def stop_all(procs: Iterable[subprocess.Popen[bytes]], timeout_s: float) -> None
             proc.kill()
 
 
+def estimator_final_counts(log: Path) -> dict[str, int] | None:
+    """The per-input receive counts estimator_node printed on exit (its log), None when it did not get there."""
+    from multiscope_estimator.node.estimator_node import FINAL_COUNTS_PREFIX  # noqa: PLC0415  (imports rclpy)
+
+    try:
+        lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError:
+        return None
+    for line in reversed(lines):
+        if line.startswith(FINAL_COUNTS_PREFIX):
+            return {str(k): int(v) for k, v in json.loads(line[len(FINAL_COUNTS_PREFIX) :]).items()}
+    return None
+
+
 def estimator_received(bag: Path) -> dict[str, int]:
-    """The estimator's own per-input receive counts, from its last recorded EstimatorStatus."""
+    """The estimator's per-input receive counts from its last recorded EstimatorStatus (up to 1 s stale)."""
     from rosbags.highlevel import AnyReader  # noqa: PLC0415
 
     from multiscope_bringup.bag import typestore  # noqa: PLC0415

@@ -8,6 +8,7 @@ measurement stamp. See the package README for topics, QoS and parameters.
 
 from __future__ import annotations
 
+import json
 import threading
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -48,6 +49,7 @@ CLOUD_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
 POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 OBJECTS = ("tool", "probe")
+FINAL_COUNTS_PREFIX = "multiscope_estimator final input counts: "
 
 
 class EstimatorNode(LifecycleNode):
@@ -351,6 +353,9 @@ def main(args: list[str] | None = None) -> None:
     try:
         spin_until_shutdown(node)
     finally:
+        # the final per-input receive counts, one JSON line: what a supervisor compares with a recording (the last
+        # 1 Hz status can be up to a second stale)
+        print(FINAL_COUNTS_PREFIX + json.dumps(dict(sorted(node.received.items()))), flush=True)
         node.destroy_node()
         try_shutdown()
 
