@@ -29,6 +29,9 @@ CANDIDATES = {
     # memory loss at a tenth of its weight: the truth loses to wrong estimates mostly on L_M (diagnosis)
     "memory_light": dataclasses.replace(BASE, losses=dataclasses.replace(BASE.losses, eta_m=200.0)),
     "more_opps_20": dataclasses.replace(BASE, n_opp=20),
+    "reference_scale_summed": dataclasses.replace(
+        BASE, memory_summed=True, losses=dataclasses.replace(BASE.losses, eta_c=20.0, eta_m=20.0, eta_p=0.005)
+    ),
     "reference_scale_20": dataclasses.replace(
         BASE, n_opp=20, losses=dataclasses.replace(BASE.losses, eta_c=20.0, eta_m=20.0, eta_p=0.005)
     ),

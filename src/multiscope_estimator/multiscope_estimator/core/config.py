@@ -56,6 +56,7 @@ class MultiScopeConfig:
         n_probe_points: probe surface points used for L_P.
         wrench_sigma_floor: (sigma_F N, sigma_T N m) added in quadrature to the measured Sigma_m.
         max_noise_tries: capped re-draws of a perturbed OPP that is not a valid grasp.
+        memory_summed: L_M sums every kept action's contact cloud (Eq. 8) instead of averaging them.
 
     """
 
@@ -78,6 +79,7 @@ class MultiScopeConfig:
     n_probe_points: int = 300
     wrench_sigma_floor: tuple[float, float] = (0.02, 0.002)
     max_noise_tries: int = 20
+    memory_summed: bool = False
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)

@@ -54,18 +54,28 @@ def contact_and_alignment(
 def contact_and_alignment_bounds(
     w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: Array
 ) -> tuple[Array, Array]:
-    """Lower bounds of L_C and L_F per (tool, probe) OPP pair, (T, P) each, from per-OPP weighted means only.
+    """Lower bounds of L_C and L_F for every (tool, probe) OPP pair, (T, P) each, at O(T P (a + b)) cost.
 
-    By the triangle inequality ``|sum s_t s_p (r_t - r_p)| <= sum s_t s_p |r_t - r_p|`` (weights >= 0), and the left
-    side needs only each OPP's weight sum ``W`` and weighted sum ``S``: ``L_C >= |W_p S_t - W_t S_p|``, likewise
-    ``L_F >= |W_p S_ft + W_t S_fp|`` (with normalised weights: the distance of the weighted means). Arguments as
-    ``contact_and_alignment`` but per OPP: (T, a, ...) for the tool and (P, b, ...) for the probe.
+    The norm is convex, so averaging one side first cannot increase it (Jensen):
+    ``sum_ab s_a s_b |r_a - r_b| >= sum_a s_a |r_a - rbar_p| W_p`` with ``rbar_p`` the probe CLPs' weighted mean and
+    ``W`` the weight sums, and the same with the roles swapped; the larger of the two is the bound (likewise for
+    ``|f_a + f_b|``). Arguments as ``contact_and_alignment`` but per OPP: (T, a, ...) tool, (P, b, ...) probe.
     """
     wt, wp = w_t.sum(axis=1), w_p.sum(axis=1)
-    st_r, st_f = (np.einsum("ka,kai->ki", w_t, x) for x in (r_t, f_t))
-    sp_r, sp_f = (np.einsum("kb,kbi->ki", w_p, x) for x in (r_p, f_p))
-    l_c = np.linalg.norm(wp[None, :, None] * st_r[:, None, :] - wt[:, None, None] * sp_r[None, :, :], axis=-1)
-    l_f = np.linalg.norm(wp[None, :, None] * st_f[:, None, :] + wt[:, None, None] * sp_f[None, :, :], axis=-1)
+    mean_t = [np.einsum("ka,kai->ki", w_t, x) / wt[:, None] for x in (r_t, f_t)]
+    mean_p = [np.einsum("kb,kbi->ki", w_p, x) / wp[:, None] for x in (r_p, f_p)]
+
+    def one_side(w: Array, x: Array, other_mean: Array, sign: float) -> Array:
+        # (T_or_P, a) weights, (., a, 3) values, (other, 3) means -> (., other) sum_a w_a |x_a + sign * mean|
+        d = np.linalg.norm(x[:, None, :, :] + sign * other_mean[None, :, None, :], axis=-1)
+        return np.asarray(np.einsum("ka,kja->kj", w, d), dtype=np.float64)
+
+    l_c = np.maximum(
+        one_side(w_t, r_t, mean_p[0], -1.0) * wp[None, :], one_side(w_p, r_p, mean_t[0], -1.0).T * wt[:, None]
+    )
+    l_f = np.maximum(
+        one_side(w_t, f_t, mean_p[1], 1.0) * wp[None, :], one_side(w_p, f_p, mean_t[1], 1.0).T * wt[:, None]
+    )
     return l_c, l_f
 
 

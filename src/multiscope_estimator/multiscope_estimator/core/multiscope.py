@@ -162,12 +162,13 @@ class _Memory:
     clouds: list[tuple[Array, Array, Array, Array]] = field(default_factory=list)  # (tool pts, w, probe pts, w)
     dropped: list[bool] = field(default_factory=list)
 
-    def cloud(self, obj: int) -> tuple[Array, Array]:
+    def cloud(self, obj: int, summed: bool) -> tuple[Array, Array]:
+        """Points and weights of the kept actions; each action's weights sum to 1 (``summed``, Eq. 8) or to 1 / k."""
         kept = [c for c, d in zip(self.clouds, self.dropped, strict=True) if not d]
         if not kept:
             return np.zeros((0, 3)), np.zeros(0)
         pts = np.concatenate([c[2 * obj] for c in kept])
-        w = np.concatenate([c[2 * obj + 1] for c in kept]) / len(kept)  # each action weighs the same
+        w = np.concatenate([c[2 * obj + 1] for c in kept]) / (1 if summed else len(kept))
         return pts, w
 
 
@@ -299,7 +300,7 @@ class MultiScope:
         """
         total = np.zeros(len(cand.l_c))
         for obj in range(2):
-            pts, w = self.memory.cloud(obj)
+            pts, w = self.memory.cloud(obj, self.config.memory_summed)
             if len(pts) == 0:
                 continue
             unique, inverse = np.unique(cand.poses[obj], axis=0, return_inverse=True)
