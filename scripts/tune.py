@@ -35,6 +35,12 @@ CANDIDATES = {
     "reference_scale_20": dataclasses.replace(
         BASE, n_opp=20, losses=dataclasses.replace(BASE.losses, eta_c=20.0, eta_m=20.0, eta_p=0.005)
     ),
+    "reference_scale_20_summed": dataclasses.replace(
+        BASE,
+        n_opp=20,
+        memory_summed=True,
+        losses=dataclasses.replace(BASE.losses, eta_c=20.0, eta_m=20.0, eta_p=0.005),
+    ),
 }
 
 
