@@ -91,6 +91,15 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
         "cpf_step": cpf_speedup(tool, cfg.n_opp, 40, 20),
         "scaling": scaling,
     }
+    at_50 = next(r["per_action_s_median"] for r in scaling if r["n_opp"] == 50 and r["n_clp"] == 20)
+    result["targets"] = {
+        "per_action_at_defaults_le_1.0_s": {"value": result["per_action_s_median"], "n_opp": cfg.n_opp},
+        "per_action_at_50_opps_le_1.5_s": {"value": at_50},
+    }
+    result["targets"]["per_action_at_defaults_le_1.0_s"]["met"] = result["per_action_s_median"] <= 1.0
+    result["targets"]["per_action_at_50_opps_le_1.5_s"]["met"] = at_50 <= 1.5
+    for name, t in result["targets"].items():
+        print(f"speed target {name}: {t['value']:.2f} s -> {'met' if t['met'] else 'MISSED'}")
     result["cpf_step_speedup_vs_loop"] = result["cpf_step"]["speedup"]
     result["cpf_step_speedup_vs_loop_large_batch"] = cpf_speedup(tool, 100, 50, 5)["speedup"]
     out_dir.mkdir(parents=True, exist_ok=True)

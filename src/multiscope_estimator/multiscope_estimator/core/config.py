@@ -15,15 +15,19 @@ from multiscope_estimator.core.segmentation import SegmentationConfig
 class LossWeights:
     """Weights eta of the pair score (Eqs. 6-7) and switches for the loss ablation.
 
-    Units: ``eta_c`` and ``eta_m`` per metre (2000 = 20 per cm, the SCOPE reference's contact scaler per cm),
-    ``eta_f`` and ``eta_gamma`` per N (wrench norms mix N and N m), ``eta_p`` per penetrating point.
+    Units: ``eta_c`` and ``eta_m`` per metre, ``eta_f`` and ``eta_gamma`` per N (wrench norms mix N and N m),
+    ``eta_p`` per penetrating point. The defaults are the SCOPE reference's scale (contact scaler 20 on distances
+    in metres, alignment 1, penetration 0.005; ``shared/SCOPE_REFERENCE.md``). The earlier 2000 per metre read the
+    reference's 20 as per centimetre: 100x, so 1 mm of L_C cost a factor e^-1 and the selection collapsed; on tuning
+    seeds (1000-1005, ``scripts/tune.py``, ``benchmarks/results/tuning.jsonl``) the reference scale took the
+    random-truth tool error from 1.22 to 1.04 cm (mean over the four tools) and |rotation| from 11.8 to 9.2 deg.
     """
 
-    eta_p: float = 0.05
-    eta_c: float = 2000.0
+    eta_p: float = 0.005
+    eta_c: float = 20.0
     eta_f: float = 1.0
     eta_gamma: float = 2.0
-    eta_m: float = 2000.0
+    eta_m: float = 20.0
     use_p: bool = True
     use_c: bool = True
     use_f: bool = True
@@ -60,7 +64,7 @@ class MultiScopeConfig:
 
     """
 
-    n_opp: int = 10
+    n_opp: int = 20  # tuning seeds: 1.04 -> 1.00 cm; 0.66 s per action on 2 cores (pruned pair selection)
     n_scope_steps: int = 30
     cpf_steps_first: int = 30
     cpf_steps: int = 5

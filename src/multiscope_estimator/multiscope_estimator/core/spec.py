@@ -32,7 +32,7 @@ class EstimatorSpec:
     tool: str = "wrench"
     probe: str = "probe"
     seed: int = 0
-    n_opp: int = 10
+    n_opp: int = MultiScopeConfig().n_opp
     n_scope_steps: int = 30
     n_clp_min: int = 20
     mu: float = 0.4

@@ -25,6 +25,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import Marker, MarkerArray
 
+from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
@@ -63,7 +64,7 @@ class EstimatorNode(LifecycleNode):
         d("tool", "wrench")
         d("probe", "probe")
         d("seed", 0)
-        d("n_opp", 10)
+        d("n_opp", MultiScopeConfig().n_opp)
         d("n_scope_steps", 30)
         d("n_clp_min", 20)
         d("mu", 0.4)
