@@ -204,6 +204,29 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
     cal_path = results / "calibration.json"
     if cal_path.exists():
         lines += _calibration(json.loads(cal_path.read_text()))
+    tuning_path = results / "tuning.jsonl"
+    if tuning_path.exists():
+        from multiscope_evaluation.tuning import tuning_table  # noqa: PLC0415
+
+        lines += [
+            "## Tuning runs (sim seeds >= 1000 only; `scripts/tune.py`)",
+            "",
+            "Every run of the tuning script, oldest first: random truth for both objects, the candidates on the same",
+            "simulated runs. The benchmark's seeds (0-9) are never used for tuning. A commit marked -dirty measured",
+            "uncommitted code (e.g. the flank-contact planner trial at a60faf5, which was not adopted).",
+            "",
+        ]
+        for raw in tuning_path.read_text(encoding="utf-8").splitlines():
+            run = json.loads(raw)
+            head, *rows = tuning_table(run["result"])
+            lines += [
+                f"{_provenance(run)}; {run['sets']} action sets x {run['seeds']} filter seeds per tool:",
+                "",
+                f"| {head} |",
+                "|---" * (head.count("|") + 1) + "|",
+                *[f"| {r} |" for r in rows],
+                "",
+            ]
     mesh_path = results / "mesh.json"
     if mesh_path.exists():
         mesh = json.loads(mesh_path.read_text())

@@ -44,7 +44,7 @@ def run_tuning(
 def tuning_table(result: dict[str, dict[str, Any]]) -> list[str]:
     """One line per candidate and tool: tool cm (no data), |rot| deg, probe cm (no data), success, diagnosis."""
     lines = [
-        "candidate | tool | tool cm (no data) | tool |rot| deg | probe cm (no data) | task | conv/search/ambig "
+        "candidate | tool | tool cm (no data) | tool abs rot (deg) | probe cm (no data) | task | conv/search/ambig "
         "(ambig. decided by memory)"
     ]
     for name, tools in result.items():
@@ -59,6 +59,6 @@ def tuning_table(result: dict[str, dict[str, Any]]) -> list[str]:
                 f"{st['tool_abs_rot_deg_mean']:.2f} | {st['probe_trans_cm_mean']:.2f} "
                 f"({st['null_probe_trans_cm_mean']:.2f}) | {'-' if rate is None else f'{rate:.2f}'} | "
                 f"{d['converged']}/{d['search_failure']}/{d['ambiguity']} "
-                f"({st['ambiguity_truth_better_without_memory']})"
+                f"({st.get('ambiguity_truth_better_without_memory', '-')})"
             )
     return lines
