@@ -79,20 +79,6 @@ def contact_and_alignment_bounds(
     return l_c, l_f
 
 
-def penetration(
-    tool: ObjectModel,
-    w_T_tool: Array,
-    probe_points_obj: Array,
-    w_T_probe: Array,
-    depth_tolerance: float,
-    threshold: float,
-) -> Array:
-    """L_P (Eq. 1): ``max(0, N_pen - threshold)`` for every (tool, probe) pair, (T, P); see ``penetration_pairs``."""
-    ti, pj = np.divmod(np.arange(len(w_T_tool) * len(w_T_probe)), len(w_T_probe))
-    pen = penetration_pairs(tool, w_T_tool[ti], probe_points_obj, w_T_probe[pj], depth_tolerance, threshold)
-    return pen.reshape(len(w_T_tool), len(w_T_probe))
-
-
 def penetration_pairs(
     tool: ObjectModel,
     w_T_tool: Array,
