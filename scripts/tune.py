@@ -35,6 +35,13 @@ CANDIDATES = {
     "reference_scale_20": dataclasses.replace(
         BASE, n_opp=20, losses=dataclasses.replace(BASE.losses, eta_c=20.0, eta_m=20.0, eta_p=0.005)
     ),
+    # epsilon_Gamma in noise units: with sigma_F about 0.02 N, eta_gamma 0.04 keeps a force error's weight as before
+    "mahalanobis_0.04": dataclasses.replace(
+        BASE, wrench_loss_mahalanobis=True, losses=dataclasses.replace(BASE.losses, eta_gamma=0.04)
+    ),
+    "mahalanobis_0.2": dataclasses.replace(
+        BASE, wrench_loss_mahalanobis=True, losses=dataclasses.replace(BASE.losses, eta_gamma=0.2)
+    ),
     "reference_scale_20_summed": dataclasses.replace(
         BASE,
         n_opp=20,

@@ -61,6 +61,7 @@ class MultiScopeConfig:
         wrench_sigma_floor: (sigma_F N, sigma_T N m) added in quadrature to the measured Sigma_m.
         max_noise_tries: capped re-draws of a perturbed OPP that is not a valid grasp.
         memory_summed: L_M sums every kept action's contact cloud (Eq. 8) instead of averaging them.
+        wrench_loss_mahalanobis: epsilon_Gamma in units of the measured noise (Sigma_m) instead of N and N m mixed.
 
     """
 
@@ -84,6 +85,7 @@ class MultiScopeConfig:
     wrench_sigma_floor: tuple[float, float] = (0.02, 0.002)
     max_noise_tries: int = 20
     memory_summed: bool = False
+    wrench_loss_mahalanobis: bool = False
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)

@@ -109,9 +109,19 @@ def penetration_pairs(
     return np.asarray(np.maximum(0.0, n_pen - threshold), dtype=np.float64)
 
 
-def wrench_error(weights: Array, wrenches_est: Array, wrench_meas: Array) -> Array:
-    """epsilon_Gamma (Eq. 4) per OPP: ``sum_i s_i |Gamma_i - Gamma_EE|`` (Euclidean norm, SI units); (n_opp,)."""
-    return np.asarray((weights * np.linalg.norm(wrenches_est - wrench_meas, axis=-1)).sum(axis=-1), dtype=np.float64)
+def wrench_error(weights: Array, wrenches_est: Array, wrench_meas: Array, weight: Array | None = None) -> Array:
+    """epsilon_Gamma (Eq. 4) per OPP: ``sum_i s_i |Gamma_i - Gamma_EE|``; (n_opp,).
+
+    ``weight`` None: the Euclidean norm in SI units (N and N m mixed, as the paper writes it). ``weight`` W (6, 6),
+    the inverse of the measured Sigma_m: the Mahalanobis norm ``sqrt(d^T W d)``, so force and torque errors count in
+    units of their own noise (dimensionless).
+    """
+    d = wrenches_est - wrench_meas
+    if weight is None:
+        norm = np.linalg.norm(d, axis=-1)
+    else:
+        norm = np.sqrt(np.maximum(np.einsum("...i,ij,...j->...", d, weight, d), 0.0))
+    return np.asarray((weights * norm).sum(axis=-1), dtype=np.float64)
 
 
 def memory(model: ObjectModel, ee_T_obj: Array, cloud_ee: Array, cloud_w: Array) -> Array:

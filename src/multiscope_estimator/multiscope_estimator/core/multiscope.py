@@ -355,7 +355,13 @@ class MultiScope:
             new_clps.append(c)
             meas.append(m)
         n = len(poses[0])
-        eps = [losses.wrench_error(meas[o].weights, meas[o].wrenches_ee, poke.wrench_ee[o]) for o in range(2)]
+        mahalanobis = cfg.wrench_loss_mahalanobis
+        eps = [
+            losses.wrench_error(
+                meas[o].weights, meas[o].wrenches_ee, poke.wrench_ee[o], weights_w[o] if mahalanobis else None
+            )
+            for o in range(2)
+        ]
         world = [losses.to_world(poke.w_T_ee[o], meas[o].points_ee, meas[o].forces_ee) for o in range(2)]
         lb_c, lb_f = losses.contact_and_alignment_bounds(
             meas[0].weights, world[0][0], world[0][1], meas[1].weights, world[1][0], world[1][1]
