@@ -3,9 +3,9 @@
 
     source scripts/env.sh && python3 scripts/tune.py [--sets 4] [--seeds 2] [--tools wrench,hex_key] [NAME ...]
 
-Prints one row per candidate and tool and appends the result, stamped with commit and machine, to
-``benchmarks/results/tuning.jsonl``. The candidates below are every setting that was tried; the note of the change
-that adopts one names the run.
+Prints one row per candidate and tool, appends the result, stamped with commit and machine, to
+``benchmarks/results/tuning.jsonl`` and rewrites BENCHMARKS.md (its tuning section lists every run). The
+candidates below are every setting that was tried; the note of the change that adopts one names the run.
 """
 
 from __future__ import annotations
@@ -69,6 +69,9 @@ def main() -> int:
     with out.open("a", encoding="utf-8") as f:
         f.write(json.dumps(doc) + "\n")
     print(f"appended {out} at {doc['commit']}")
+    from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
+
+    print(f"wrote {write_benchmarks_md(out.parent, Path('BENCHMARKS.md'))} (its tuning section)")
     return 0
 
 
