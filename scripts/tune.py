@@ -42,6 +42,11 @@ CANDIDATES = {
     "mahalanobis_0.2": dataclasses.replace(
         BASE, wrench_loss_mahalanobis=True, losses=dataclasses.replace(BASE.losses, eta_gamma=0.2)
     ),
+    # more search where the Mahalanobis score turned ambiguities into search failures
+    "opps_30": dataclasses.replace(BASE, n_opp=30),
+    "mahalanobis_0.2_opps_30": dataclasses.replace(
+        BASE, n_opp=30, wrench_loss_mahalanobis=True, losses=dataclasses.replace(BASE.losses, eta_gamma=0.2)
+    ),
     "reference_scale_20_summed": dataclasses.replace(
         BASE,
         n_opp=20,
