@@ -14,7 +14,7 @@
     tool: wrench                           # built-in name (wrench, hex_key, pawl, gear) or a mesh path
     probe: probe
     seed: 0
-    n_opp: 20                              # object pose particles per object
+    n_opp: 30                              # object pose particles per object
     n_scope_steps: 30                      # SCOPE steps per poke
     n_clp_min: 20                          # contact location particles per OPP (at least)
     mu: 0.4                                # friction coefficient of the cone

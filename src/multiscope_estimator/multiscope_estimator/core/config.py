@@ -65,7 +65,7 @@ class MultiScopeConfig:
 
     """
 
-    n_opp: int = 20  # tuning seeds: 1.04 -> 1.00 cm; 0.66 s per action on 2 cores (pruned pair selection)
+    n_opp: int = 30  # tuning seeds 1000-1005: 10 -> 20 -> 30 OPPs, 1.04 -> 1.00 -> 0.69 cm (pruned selection)
     n_scope_steps: int = 30
     cpf_steps_first: int = 30
     cpf_steps: int = 5
