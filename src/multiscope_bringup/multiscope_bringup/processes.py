@@ -50,6 +50,17 @@ def estimator_final_counts(log: Path) -> dict[str, int] | None:
     return None
 
 
+def estimator_counts(log: Path, bag: Path) -> tuple[dict[str, int], str]:
+    """The estimator's per-input receive counts and their source: its final line in ``log``, else ``bag``'s status.
+
+    The last recorded status can be up to 1 s stale; it is the fallback when the node did not exit cleanly.
+    """
+    final = estimator_final_counts(log)
+    if final is not None:
+        return final, "final counts"
+    return estimator_received(bag), "last status (may be stale)"
+
+
 def estimator_received(bag: Path) -> dict[str, int]:
     """The estimator's per-input receive counts from its last recorded EstimatorStatus (up to 1 s stale)."""
     from rosbags.highlevel import AnyReader  # noqa: PLC0415

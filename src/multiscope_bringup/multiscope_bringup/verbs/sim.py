@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.processes import estimator_final_counts, estimator_received, start_node, stop_all
+from multiscope_bringup.processes import estimator_counts, start_node, stop_all
 from multiscope_bringup.verbs.args import add_object_arguments, resolve_objects
 
 Pose = tuple[float, float, float]
@@ -212,9 +212,9 @@ def run_system(
         for i, action in enumerate(offline["actions"]):
             if i < min(len(arrivals["poke"]), len(arrivals["tool"]), len(arrivals["probe"])):
                 action["latency_s"] = _latency(arrivals, i)
-        final = estimator_final_counts(out / "estimator.log")
-        offline["estimator_received"] = final if final is not None else estimator_received(out / "bag")
-        offline["estimator_received_source"] = "final counts" if final is not None else "last status (may be stale)"
+        offline["estimator_received"], offline["estimator_received_source"] = estimator_counts(
+            out / "estimator.log", out / "bag"
+        )
         # equality is expected whenever the estimator received every message the recorder did
         offline["all_messages_received"] = all(
             offline["estimator_received"].get(f"{a}/{k}") == offline["counts"].get(topic)

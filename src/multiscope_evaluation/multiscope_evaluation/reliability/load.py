@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.processes import estimator_received, start_node, stop_all
+from multiscope_bringup.processes import estimator_counts, start_node, stop_all
 from multiscope_estimator.bench.provenance import provenance
 
 TICK = os.sysconf("SC_CLK_TCK")
@@ -134,7 +134,7 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
             recorded = {c.topic: c.msgcount for c in reader.connections}
     except Exception as err:
         raise BagError(f"recording unreadable: {err}") from err
-    received = estimator_received(tmp / "bag")
+    received, _ = estimator_counts(tmp / "estimator.log", tmp / "bag")
     wall = wall1 - wall0
     per_thread = {tid: cpu1.get(tid, 0.0) - cpu0.get(tid, 0.0) for tid in cpu1}
     main = per_thread.pop(est.pid, 0.0)
