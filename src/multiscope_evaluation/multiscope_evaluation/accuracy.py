@@ -18,14 +18,12 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from multiscope_estimator.bench.provenance import provenance
+from multiscope_estimator.core.multiscope import OBJECTS
 from multiscope_evaluation.runner import run_two_stage
-from multiscope_evaluation.trials import LOSS_ROWS, Run, Trial, estimate, random_truth_run, simulate
+from multiscope_evaluation.trials import LOSS_ROWS, METRICS, Run, Trial, estimate, random_truth_run, simulate
 
 TOOLS = ("wrench", "hex_key", "pawl", "gear")
-METRICS = ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")
 ACTION_SETS = 10  # random_truth: simulated runs per tool (sim seeds 0..9)
 FILTER_SEEDS = 3  # random_truth: filter seeds per run
 DIAGNOSES = ("converged", "search_failure", "ambiguity")
@@ -80,7 +78,7 @@ def summarise(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     for m in METRICS:
         out[f"{m}_mean"], out[f"{m}_std"], out[f"{m}_median"] = _stats([r[m] for r in planned])
         out[f"null_{m}_mean"], _, out[f"null_{m}_median"] = _stats([r[f"null_{m}"] for r in planned])
-    for obj in ("tool", "probe"):
+    for obj in OBJECTS:
         out[f"{obj}_abs_rot_deg_mean"] = statistics.fmean(abs(r[f"{obj}_rot_deg"]) for r in planned)
         out[f"null_{obj}_abs_rot_deg_mean"] = statistics.fmean(abs(r[f"null_{obj}_rot_deg"]) for r in planned)
     successes = [r["task_success"] for r in planned if "task_success" in r]
@@ -90,8 +88,7 @@ def summarise(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     out["diagnosis"] = {d: sum(r["diagnosis"] == d for r in planned) for d in DIAGNOSES}
     # of the ambiguities, those where the truth wins once the memory loss is left out: memory locked a wrong answer in
     out["ambiguity_truth_better_without_memory"] = sum(
-        r["diagnosis"] == "ambiguity" and r.get("score_truth_no_memory", np.inf) < r.get("score_estimate_no_memory", 0)
-        for r in planned
+        r["diagnosis"] == "ambiguity" and r["score_truth_no_memory"] < r["score_estimate_no_memory"] for r in planned
     )
     per_action: list[dict[str, float]] = []
     for k in range(min(len(r["per_action"]) for r in planned)):

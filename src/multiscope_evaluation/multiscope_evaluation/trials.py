@@ -22,13 +22,13 @@ from numpy.typing import NDArray
 
 from multiscope_bringup.sim_pipeline import DemoSettings, pose_errors_cm_deg, random_ground_truth, simulate_pokes
 from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.multiscope import MultiScope
+from multiscope_estimator.core.multiscope import OBJECTS, MultiScope
 from multiscope_estimator.core.objects import ObjectModel, load_object
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_evaluation.task import task_success
 
 Array = NDArray[np.float64]
-OBJECTS = ("tool", "probe")
+METRICS = ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")  # per trial and per action
 CONVERGED_CM = 0.3  # diagnosis: a trial has converged when both objects are within these (issue 12)
 CONVERGED_DEG = 1.5
 
@@ -170,8 +170,8 @@ def estimate(trial: Trial, pokes: list[DetectedPoke] | str) -> dict[str, Any]:
         "planned": True,
         "actions_used": order,
         "per_action": per_action,
-        **{k: last[k] for k in ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")},
-        **{f"null_{k}": null[k] for k in ("tool_trans_cm", "tool_rot_deg", "probe_trans_cm", "probe_rot_deg")},
+        **{k: last[k] for k in METRICS},
+        **{f"null_{k}": null[k] for k in METRICS},
         "score_estimate": float(scores[0]),
         "score_truth": float(scores[1]),
         # the same without the memory loss (S_C): truth better here but not above means memory decided it

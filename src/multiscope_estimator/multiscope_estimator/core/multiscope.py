@@ -326,9 +326,6 @@ class MultiScope:
                 break
         return out  # OPPs that found no valid perturbation within the cap stay where they were
 
-    def _step_candidates(self, clps: list[ClpSet], poke: Poke, weights_w: Array, n_cpf: int) -> _Candidates:
-        return self._measure_pairs(self.poses, clps, poke, weights_w, n_cpf, self.rng)
-
     def _measure_pairs(
         self,
         poses: list[Array],
@@ -414,7 +411,8 @@ class MultiScope:
         final: _Candidates | None = None
         final_scores = np.zeros(n)
         for step in range(cfg.n_scope_steps):
-            cand = self._step_candidates(clps, poke, weights_w, cfg.cpf_steps_first if step == 0 else cfg.cpf_steps)
+            n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
+            cand = self._measure_pairs(self.poses, clps, poke, weights_w, n_cpf, self.rng)
             eps_min = [min(eps_min[o], float(cand.eps[o].min())) for o in range(2)]
             if step == 0:
                 top, sel_s = self._top(cand, eps_min, False, n)  # S_C

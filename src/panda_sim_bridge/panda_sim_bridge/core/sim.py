@@ -19,6 +19,7 @@ import pybullet
 import trimesh
 from numpy.typing import NDArray
 from pybullet_utils import bullet_client
+from scipy.spatial.transform import Rotation
 
 from multiscope_estimator.core.objects import load_mesh, tip_point
 from multiscope_estimator.core.sdf import signed_distance
@@ -72,11 +73,6 @@ def _frame_on(z: Array) -> Array:
     return np.stack([x, np.cross(z, x), z], axis=1)
 
 
-def _rot_z(angle: float) -> Array:
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 class PandaSim:
     """Two Pandas on one table holding a tool (arm 0) and a probe (arm 1); see the module docstring."""
 
@@ -94,6 +90,9 @@ class PandaSim:
         # built-in names or mesh files in the object convention (core.shapes): same loader as the estimator
         self.meshes = [load_mesh(config.tool), load_mesh(config.probe)]
         self.probe_tip_obj = tip_point(self.meshes[1])
+        # probe surface samples for the planner's penetration check (``probe_penetration``), fixed per simulation
+        samples, _ = trimesh.sample.sample_surface_even(self.meshes[1], 400, seed=0)
+        self._probe_samples = np.asarray(samples, dtype=np.float64)
         self.in_hand = [np.array(config.tool_pose, dtype=np.float64), np.array(config.probe_pose, dtype=np.float64)]
         self._targets = [np.array(a.home, dtype=np.float64) for a in config.arms]
         for arm, home in zip(self.arms, self._targets, strict=True):
@@ -349,21 +348,18 @@ class PandaSim:
             local_point, local_dir = np.asarray(probe_contact[0]), np.asarray(probe_contact[1], dtype=np.float64)
             local_dir = local_dir / np.linalg.norm(local_dir)
         # a rotation taking local_dir onto into_tool: a frame built on each, then the roll about into_tool
-        rot = _frame_on(into_tool) @ _rot_z(roll) @ _frame_on(local_dir).T
+        rot = _frame_on(into_tool) @ Rotation.from_euler("z", roll).as_matrix() @ _frame_on(local_dir).T
         w_T_probe = np.eye(4)
         w_T_probe[:3, :3] = rot
         w_T_probe[:3, 3] = point_w - rot @ local_point
         return w_T_probe @ np.linalg.inv(se2_to_matrix(self.in_hand[1]))
 
-    def probe_penetration(self, w_T_probe_ee: Array, point_obj: Array, n_points: int = 400) -> float:
+    def probe_penetration(self, w_T_probe_ee: Array, point_obj: Array) -> float:
         """Deepest penetration (m) of the probe into the tool at a probe EE pose, ignoring 3 mm around the contact.
 
         Collisions between the objects are disabled (pokes are applied forces), so a poke whose probe body would pass
         through the tool elsewhere must be rejected by the planner: its data would contradict the geometry.
         """
-        if not hasattr(self, "_probe_samples"):
-            pts, _ = trimesh.sample.sample_surface_even(self.meshes[1], n_points, seed=0)
-            self._probe_samples = np.asarray(pts, dtype=np.float64)
         w_T_probe = w_T_probe_ee @ se2_to_matrix(self.in_hand[1])
         tool_T_probe = np.linalg.solve(self.object_pose(0), w_T_probe)
         pts = self._probe_samples @ tool_T_probe[:3, :3].T + tool_T_probe[:3, 3]
