@@ -98,12 +98,16 @@ def test_calibration_node_start_stop_over_dds(ros_context: Any, tmp_path: Path) 
     import rclpy  # noqa: PLC0415
     from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
     from rosbags.highlevel import AnyReader  # noqa: PLC0415
+    from scipy.spatial.transform import Rotation  # noqa: PLC0415
     from sensor_msgs.msg import JointState  # noqa: PLC0415
     from std_srvs.srv import Trigger  # noqa: PLC0415
 
     from multiscope_bringup.bag import typestore  # noqa: PLC0415
     from multiscope_calibration.node import LATCHED_QOS, CalibrationNode  # noqa: PLC0415
+    from multiscope_estimator.core.se3 import base_matrix  # noqa: PLC0415
+    from multiscope_estimator.node.tf import TF_STATIC_QOS  # noqa: PLC0415
     from multiscope_msgs.msg import CalibrationResult  # noqa: PLC0415
+    from tf2_msgs.msg import TFMessage  # noqa: PLC0415
 
     with AnyReader([BAG], default_typestore=typestore()) as reader:
         by_topic = {c.topic: c for c in reader.connections}
@@ -129,6 +133,8 @@ def test_calibration_node_start_stop_over_dds(ros_context: Any, tmp_path: Path) 
     executor.add_node(peer)
     results: list[Any] = []
     peer.create_subscription(CalibrationResult, "/multiscope/calibration", results.append, LATCHED_QOS)
+    statics: list[Any] = []
+    peer.create_subscription(TFMessage, "/tf_static", statics.append, TF_STATIC_QOS)
     pubs = {t: peer.create_publisher(JointState, t, 1000) for t in ("/panda_1/joint_states", "/panda_2/joint_states")}
     start = peer.create_client(Trigger, "/multiscope_calibration/start")
     stop = peer.create_client(Trigger, "/multiscope_calibration/stop")
@@ -152,7 +158,8 @@ def test_calibration_node_start_stop_over_dds(ros_context: Any, tmp_path: Path) 
         for topic, msg in samples:
             js = JointState()
             js.header.stamp.sec, js.header.stamp.nanosec = msg.header.stamp.sec, msg.header.stamp.nanosec
-            js.name, js.position = list(msg.name), [float(v) for v in msg.position]
+            # the 7 arm joints only, as franka_ros2's measured_joint_states (fingers come on the gripper's topic)
+            js.name, js.position = list(msg.name)[:7], [float(v) for v in msg.position][:7]
             pubs[topic].publish(js)
             executor.spin_once(timeout_sec=0.0)
         spin_for(1.0)
@@ -163,6 +170,14 @@ def test_calibration_node_start_stop_over_dds(ros_context: Any, tmp_path: Path) 
         assert results[-1].rms_after_m < 3e-3 < results[-1].rms_before_m
         written = json.loads((tmp_path / "out" / "calibration.json").read_text())
         assert written["rms_after_m"] == pytest.approx(results[-1].rms_after_m)
+        # the corrected base on /tf_static, the full 6-DoF pose the parameter file gets
+        (tf,) = statics[-1].transforms
+        assert (tf.header.frame_id, tf.child_frame_id) == ("world", "panda_2_link0")
+        t, q = tf.transform.translation, tf.transform.rotation
+        got = np.eye(4)
+        got[:3, :3] = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+        got[:3, 3] = [t.x, t.y, t.z]
+        np.testing.assert_allclose(got, base_matrix(written["corrected_base"]), atol=1e-9)
     finally:
         executor.shutdown()
         node.destroy_node()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import tempfile
 import threading
 import time
 from pathlib import Path
@@ -25,7 +26,7 @@ from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfi
 from multiscope_estimator.node.boundary import joint_positions, stamp_ns, wrench_array
 from multiscope_estimator.node.estimator_node import EstimatorNode
 from multiscope_msgs.msg import EstimatorStatus, ParticleCloud, PokeEvent
-from panda_sim_bridge.core.urdf import ee_frame, prefixed_urdf
+from panda_sim_bridge.core.urdf import ee_frame, prefixed_urdf, urdf_parameters
 from panda_sim_bridge.sim_node import WRENCH_TOPIC
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -68,7 +69,10 @@ def _attempt(ctx: Any) -> str | None:
     listener.create_subscription(PokeEvent, "/multiscope/poke", outputs["poke"].append, QoSProfile(depth=10))
     listener.create_subscription(PokeEvent, "/sim/poke", outputs["sim_poke"].append, QoSProfile(depth=10))
     listener.create_subscription(EstimatorStatus, "/multiscope/status", outputs["status"].append, QoSProfile(depth=10))
-    est = EstimatorNode(context=ctx, parameter_overrides=[Parameter("seed", value=5)])
+    cell = urdf_parameters(Path(tempfile.mkdtemp(prefix="multiscope-urdf-")))
+    est = EstimatorNode(
+        context=ctx, parameter_overrides=[Parameter("seed", value=5), *(Parameter(k, value=v) for k, v in cell.items())]
+    )
     assert est.trigger_configure() == TransitionCallbackReturn.SUCCESS
     assert est.trigger_activate() == TransitionCallbackReturn.SUCCESS
     executor = SingleThreadedExecutor(context=ctx)

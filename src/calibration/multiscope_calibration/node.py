@@ -2,10 +2,11 @@
 
 ``~/start`` (std_srvs/Trigger) clears the log and starts collecting both arms' joint states (best effort, KEEP_LAST
 100, as the drivers publish them); guide the rigidly attached EEs through the workspace, turning them; ``~/stop``
-pairs the samples by stamp, fits the correction (``core.icp``), and publishes ``/multiscope/calibration``
-(``multiscope_msgs/CalibrationResult``) and ``/multiscope/calibration/probe_arm_base`` (``TransformStamped``,
-world -> corrected base), both reliable and transient local, and writes ``calibration.json``/``calibration.yaml`` into
-``output_dir`` when it is set. A degenerate session is answered with ``success: false`` and the one-line reason;
+pairs the samples by stamp, fits the full 6-DoF correction (``core.icp``), and publishes ``multiscope/calibration``
+(``multiscope_msgs/CalibrationResult``), ``multiscope/calibration/probe_arm_base`` (``TransformStamped``,
+``world_frame`` -> corrected base), both reliable and transient local, the corrected ``world_frame -> base_frame`` of
+the probe arm on ``/tf_static``, and writes ``calibration.json``/``calibration.yaml`` into ``output_dir`` when set.
+A degenerate session is answered with ``success: false`` and the one-line reason;
 the node keeps running. Parameter names are the estimator's, so one parameter file configures both.
 """
 
@@ -20,7 +21,6 @@ from geometry_msgs.msg import TransformStamped
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import try_shutdown
-from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
@@ -31,22 +31,13 @@ from multiscope_estimator.core.kinematics import ArmKinematics
 from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, to_time
 from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
 from multiscope_estimator.node.spin import spin_until_shutdown
+from multiscope_estimator.node.tf import create_tf_publishers, tf_message, transform_msg
 from multiscope_msgs.msg import CalibrationResult
 
 INPUT_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # the simulator's attachment (panda_sim_bridge.core.coupled.EE1_T_EE2): x, y, z (m), roll, pitch, yaw (rad)
 DEFAULT_ATTACHMENT = [0.0, 0.0, 0.02, float(np.pi), 0.0, 0.0]
-
-
-def transform_msg(matrix: Any, stamp: Any, frame: str, child: str) -> TransformStamped:
-    """TransformStamped of a (4, 4) ``frame_T_child``."""
-    msg = TransformStamped()
-    msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, frame, child
-    t, q = msg.transform.translation, msg.transform.rotation
-    t.x, t.y, t.z = (float(v) for v in matrix[:3, 3])
-    q.x, q.y, q.z, q.w = (float(v) for v in Rotation.from_matrix(matrix[:3, :3]).as_quat())
-    return msg
 
 
 class CalibrationNode(Node):
@@ -56,24 +47,24 @@ class CalibrationNode(Node):
         super().__init__("multiscope_calibration", **kwargs)
         declare_cell_parameters(self)
         d = self.declare_parameter
-        d("world_frame", "world")
         d("attachment", DEFAULT_ATTACHMENT)  # tool EE -> probe EE while attached: x, y, z, roll, pitch, yaw
         d("pairing_tolerance_s", 0.002)
         d("max_pairs", 400)
         d("min_samples", 20)
         d("output_dir", "")  # write calibration.json / calibration.yaml here on stop (must not exist)
-        p = self._param
         cell = read_cell(self)
         self.arms = cell.arms
+        self.cell = cell
         self.kin = [ArmKinematics(u, f, b) for u, f, b in zip(cell.urdfs, cell.frames, cell.bases, strict=True)]
         self.names = [k.joint_names for k in self.kin]
         self.log = JointSampleLog()
         self.collecting = False
         self.rejected: dict[str, int] = {}
-        self.pub_result = self.create_publisher(CalibrationResult, "/multiscope/calibration", LATCHED_QOS)
-        self.pub_base = self.create_publisher(TransformStamped, "/multiscope/calibration/probe_arm_base", LATCHED_QOS)
+        self.pub_result = self.create_publisher(CalibrationResult, "multiscope/calibration", LATCHED_QOS)
+        self.pub_base = self.create_publisher(TransformStamped, "multiscope/calibration/probe_arm_base", LATCHED_QOS)
+        _, self.pub_tf_static = create_tf_publishers(self)
         for i, arm in enumerate(self.arms):
-            topic = str(p("joint_state_topic")).format(arm=arm)
+            topic = cell.joint_state_topic.format(arm=arm)
             self.create_subscription(JointState, topic, self._cb(i), INPUT_QOS)
         self.create_service(Trigger, "~/start", self._on_start)
         self.create_service(Trigger, "~/stop", self._on_stop)
@@ -128,14 +119,16 @@ class CalibrationNode(Node):
         fit = calibrate(self.kin[0], self.kin[1], q1, q2, attachment, cfg)
         nominal = self.kin[1].world_T_base
         stamp = to_time(int(stamps[-1]))
-        world = str(self._param("world_frame"))
+        world = self.cell.world_frame
         result = CalibrationResult()
         result.header.stamp, result.header.frame_id, result.arm = stamp, world, self.arms[1]
         result.base_correction = transform_msg(fit.correction, stamp, world, world).transform
         result.rms_before_m, result.rms_after_m, result.sample_count = fit.rms_before_m, fit.rms_after_m, fit.samples
         self.pub_result.publish(result)
         base = corrected_base(nominal, fit)
-        self.pub_base.publish(transform_msg(base, stamp, world, f"{self.arms[1]}_link0"))
+        corrected = transform_msg(base, stamp, world, self.cell.base_frames[1])
+        self.pub_base.publish(corrected)
+        self.pub_tf_static.publish(tf_message([corrected]))
         out = str(self._param("output_dir"))
         if out:
             extra = {"source": "calibration_node", "rejected": {**self.rejected, **self.log.rejected}}
@@ -149,7 +142,7 @@ def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
     try:
         node = CalibrationNode()
-    except (OSError, ValueError) as err:
+    except (OSError, ValueError) as err:  # a missing URDF, no robot description, a malformed base
         print(f"calibration_node: error: {err}")
         try_shutdown()
         raise SystemExit(1) from None

@@ -11,6 +11,7 @@ from scipy.spatial.transform import Rotation
 
 from multiscope_calibration.core.icp import CalibrationError, corrected_base, fit_correction
 from multiscope_calibration.core.session import write_outputs
+from multiscope_estimator.core.se3 import base_matrix
 
 
 def random_poses(n: int, rng: np.random.Generator, rot_deg: float = 40.0) -> np.ndarray:
@@ -80,10 +81,10 @@ def test_yaml_round_trip_into_node_parameters(tmp_path: Path) -> None:
     nominal[:3, 3] = [1.0, 0.0, 0.0]
     write_outputs(tmp_path / "cal", fit, nominal, "panda_2", {})
     doc = yaml.safe_load((tmp_path / "cal" / "calibration.yaml").read_text())
-    base = doc["/multiscope_estimator"]["ros__parameters"]["probe_arm_base"]
+    base = doc["/**"]["ros__parameters"]["probe_arm_base"]
     expected = c @ nominal
-    np.testing.assert_allclose(base[:3], expected[:3, 3], atol=1e-12)
-    assert base[3] == pytest.approx(np.arctan2(expected[1, 0], expected[0, 0]))
+    assert len(base) == 6  # the full 6-DoF base: roll and pitch are not dropped
+    np.testing.assert_allclose(base_matrix(base), expected, atol=1e-12)
     # the file is a valid ROS 2 parameter file for the estimator node
     import rclpy  # noqa: PLC0415
     from rclpy.context import Context  # noqa: PLC0415
@@ -93,7 +94,7 @@ def test_yaml_round_trip_into_node_parameters(tmp_path: Path) -> None:
     ctx = Context()
     rclpy.init(context=ctx, args=["--ros-args", "--params-file", str(tmp_path / "cal" / "calibration.yaml")])
     try:
-        node = EstimatorNode(context=ctx)
+        node = EstimatorNode(context=ctx)  # a ``/**`` section applies to every node name
         assert node.get_parameter("probe_arm_base").value == pytest.approx(base)
         node.destroy_node()
     finally:

@@ -151,6 +151,7 @@ def run_sim_demo(
     bases = (base_matrix(nominal[0]), believed)
     kin = tuple(ArmKinematics(prefixed_urdf(a), ee_frame(a), bases[i]) for i, a in enumerate(arms))
     names = [joint_names(a) for a in arms]
+    chain = [[names[i].index(n) for n in kin[i].joint_names] for i in range(2)]  # the joints FK reads
     pipeline = EstimationPipeline(
         load_object(settings.tool),
         load_object(settings.probe),
@@ -179,7 +180,7 @@ def run_sim_demo(
                 record(WRENCH_TOPIC.format(arm=a), msgs.wrench_stamped(t_ns, frames[i], smp.wrench_franka), t_ns)
         detected = []
         for i in (1, 0):  # the tool wrench last: it completes the pair (any order works, see StreamPairer)
-            detected += pipeline.feed_joint_state(i, t_ns, samples[i].position)
+            detected += pipeline.feed_joint_state(i, t_ns, samples[i].position[chain[i]])
         detected += pipeline.feed_wrench(1, t_ns, samples[1].wrench_franka)
         detected += pipeline.feed_wrench(0, t_ns, samples[0].wrench_franka)
         for done in detected:

@@ -66,8 +66,8 @@ def test_fk_from_joint_states_reproduces_pybullet(poked: tuple[PandaSim, Log]) -
     sim, _ = poked
     for i, arm in enumerate(sim.config.arms):
         kin = ArmKinematics(prefixed_urdf(arm.name), ee_frame(arm.name), sim.world_T_base(i))
-        assert kin.joint_names == joint_names(arm.name)
-        got = kin.fk(sim.sample(i).position)
+        assert kin.joint_names == joint_names(arm.name)[:7]  # the fingers cannot move the EE: not in its chain
+        got = kin.fk(sim.sample(i).position[:7])
         np.testing.assert_allclose(got, sim.ee_pose(i), atol=1e-6)
 
 

@@ -150,9 +150,3 @@ def fit_correction(
 def corrected_base(world_T_base_nominal: Array, fit: CalibrationFit) -> Array:
     """``C @ world_T_base2_nominal``: the corrected base pose of arm 2."""
     return np.asarray(fit.correction @ world_T_base_nominal, dtype=np.float64)
-
-
-def base_parameter(world_T_base: Array) -> list[float]:
-    """[x, y, z, yaw] of a base pose, the format of the nodes' ``*_arm_base`` parameters (roll/pitch dropped)."""
-    yaw = float(np.arctan2(world_T_base[1, 0], world_T_base[0, 0]))  # Z of an intrinsic Z-Y-X decomposition
-    return [float(v) for v in world_T_base[:3, 3]] + [yaw]

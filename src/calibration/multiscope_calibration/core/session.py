@@ -14,11 +14,11 @@ from scipy.spatial.transform import Rotation
 from multiscope_calibration.core.icp import (
     CalibrationConfig,
     CalibrationFit,
-    base_parameter,
     corrected_base,
     fit_correction,
 )
 from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.se3 import base_values
 
 Array = NDArray[np.float64]
 
@@ -35,10 +35,9 @@ def attachment_poses(
     kin1: ArmKinematics, kin2: ArmKinematics, q1: Array, q2: Array, ee1_T_ee2: Array
 ) -> tuple[Array, Array]:
     """The attachment frame (arm 1's EE) through each arm: ``w_T_a1 = FK1(q1)``, ``w_T_a2 = FK2(q2) ee2_T_ee1``."""
-    pad = np.zeros(kin1.model.nq - q1.shape[1])
-    a1 = np.stack([kin1.fk(np.concatenate([q, pad])) for q in q1])
+    a1 = np.stack([kin1.fk(q) for q in q1])
     ee2_T_ee1 = np.linalg.inv(ee1_T_ee2)
-    a2 = np.stack([kin2.fk(np.concatenate([q, pad])) @ ee2_T_ee1 for q in q2])
+    a2 = np.stack([kin2.fk(q) @ ee2_T_ee1 for q in q2])
     return a1, a2
 
 
@@ -72,16 +71,15 @@ def write_outputs(
             "matrix": fit.correction.tolist(),
             "direction": "sends arm 2's nominal frame onto the truth: world_T_base2 = C @ nominal",
         },
-        "corrected_base": base_parameter(corrected),
+        "corrected_base": base_values(corrected),
     }
     out.mkdir(parents=True, exist_ok=False)
     (out / "calibration.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
-    doc = {
-        node: {"ros__parameters": {"probe_arm_base": base_parameter(corrected)}}
-        for node in ("/multiscope_estimator", "/sim_node")
-    }  # separate dicts: no YAML anchors
+    # every node of the cell reads the cell's parameters (``/**``); the simulator is the truth and is not given it
+    doc = {"/**": {"ros__parameters": {"probe_arm_base": base_values(corrected)}}}
     (out / "calibration.yaml").write_text(
-        f"# Calibrated base of {arm} (x, y, z m; yaw rad). Load with --ros-args --params-file this file.\n"
+        f"# Calibrated base of {arm}: x, y, z (m), roll, pitch, yaw (rad, fixed axes). Load after the cell's\n"
+        "# parameter file: --ros-args --params-file cell.yaml --params-file this file.\n"
         + yaml.safe_dump(doc, sort_keys=False),
         encoding="utf-8",
     )

@@ -101,6 +101,7 @@ def run_system(
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
 
     from multiscope_msgs.msg import PokeEvent  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import urdf_parameters  # noqa: PLC0415
 
     out.mkdir(parents=True)
     with domain_id() as did:
@@ -142,7 +143,7 @@ def run_system(
             ),
             "estimator": start_node(
                 "multiscope_estimator/lib/multiscope_estimator/estimator_node",
-                {"tool": objects[0], "probe": objects[1], "seed": seed},
+                {"tool": objects[0], "probe": objects[1], "seed": seed, **urdf_parameters(out / "urdf")},
                 env,
                 out / "estimator.log",
             ),

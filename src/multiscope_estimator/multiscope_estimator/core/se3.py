@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation
 
 Array = NDArray[np.float64]
 
@@ -69,12 +70,35 @@ def from_rotation_translation(rot: Array, trans: Array) -> Array:
 
 
 def xyz_yaw_matrix(xyz_yaw: list[float] | tuple[float, ...] | Array) -> Array:
-    """(4, 4) pose of ``[x, y, z, yaw]`` (m, rad about z): the format of the nodes' ``*_arm_base`` parameters."""
+    """(4, 4) pose of ``[x, y, z, yaw]`` (m, rad about z): an arm base mounted upright."""
     x, y, z, yaw = (float(v) for v in xyz_yaw)
     out = np.eye(4)
     out[:2, :2] = [[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]]
     out[:3, 3] = [x, y, z]
     return out
+
+
+def base_matrix(values: list[float] | tuple[float, ...] | Array) -> Array:
+    """(4, 4) pose of the nodes' ``*_arm_base`` parameters.
+
+    ``[x, y, z, roll, pitch, yaw]`` (m; rad about the fixed x, y, z axes, as tf2's ``setRPY`` and URDF's ``rpy``),
+    or the upright short form ``[x, y, z, yaw]``.
+    """
+    v = [float(a) for a in values]
+    if len(v) == 4:
+        return xyz_yaw_matrix(v)
+    if len(v) != 6 or not np.isfinite(v).all():
+        raise ValueError(f"a base pose is [x, y, z, roll, pitch, yaw] (or [x, y, z, yaw]), got {v}")
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_euler("xyz", v[3:]).as_matrix()
+    out[:3, 3] = v[:3]
+    return out
+
+
+def base_values(world_T_base: Array) -> list[float]:
+    """``[x, y, z, roll, pitch, yaw]`` of a pose: the inverse of ``base_matrix``."""
+    rpy = Rotation.from_matrix(np.asarray(world_T_base)[:3, :3]).as_euler("xyz")
+    return [float(a) for a in world_T_base[:3, 3]] + [float(a) for a in rpy]
 
 
 def skew(v: Array) -> Array:

@@ -2,7 +2,8 @@
 
 The live node builds its pipeline from a spec and publishes the spec (``/multiscope/config``, transient local);
 offline estimation of a bag rebuilds the very same pipeline from it, so the same bag and seed give bit-identical
-estimates (base poses are stored as the exact matrices the node used, URDFs as text).
+estimates (base poses are stored as the exact matrices the node used, URDFs as text). The input topics are stored as
+the node resolved them, so a bag from any cell names its own inputs.
 """
 
 from __future__ import annotations
@@ -23,12 +24,18 @@ from multiscope_estimator.core.poke_detector import DetectorConfig
 
 @dataclass(frozen=True)
 class EstimatorSpec:
-    """Arms, frames, URDF texts, world_T_base matrices (row-major 16), objects and filter settings."""
+    """Arms, frames, URDF texts, world_T_base matrices (row-major 16), input topics, objects and filter settings.
+
+    ``joint_state_topics`` / ``wrench_topics``: the fully resolved input topics per arm (tool arm first); empty in
+    specs recorded before they were stored (the simulator's names then apply).
+    """
 
     arms: tuple[str, str]
     frames: tuple[str, str]
     urdfs: tuple[str, str]
     bases: tuple[tuple[float, ...], tuple[float, ...]]
+    joint_state_topics: tuple[str, ...] = ()
+    wrench_topics: tuple[str, ...] = ()
     tool: str = "wrench"
     probe: str = "probe"
     seed: int = 0
@@ -49,8 +56,8 @@ class EstimatorSpec:
     def from_json(text: str) -> EstimatorSpec:
         """Parse ``to_json`` output; raises ``ValueError`` on malformed text."""
         data = json.loads(text)
-        for key in ("arms", "frames", "urdfs"):
-            data[key] = tuple(data[key])
+        for key in ("arms", "frames", "urdfs", "joint_state_topics", "wrench_topics"):
+            data[key] = tuple(data.get(key, ()))
         data["bases"] = tuple(tuple(float(v) for v in b) for b in data["bases"])
         return EstimatorSpec(**data)
 

@@ -1,9 +1,12 @@
 """``estimator_node``: the live MultiSCOPE estimator, a lifecycle node over ``core.pipeline.EstimationPipeline``.
 
 configure: parameters -> object models, kinematics, pipeline, publishers. activate: subscriptions (best effort,
-KEEP_LAST 100, for 1 kHz inputs with the EventsExecutor). Each detected poke is published as a PokeEvent at once and
-its MultiSCOPE update runs on a worker thread while the executor keeps receiving; the outputs carry the poke's
-measurement stamp. See the package README for topics, QoS and parameters.
+KEEP_LAST 100, for 1 kHz inputs with the EventsExecutor). cleanup: everything configure made is destroyed. Each
+detected poke is published as a PokeEvent at once and its MultiSCOPE update runs on a worker thread while the
+executor keeps receiving; the outputs carry the poke's measurement stamp. Topics are relative (they resolve under the
+node's namespace: ``multiscope/...`` is ``/multiscope/...`` by default); TF goes to ``/tf`` and health to
+``/diagnostics``, the standard absolute names. With ``autostart`` false the node waits for a lifecycle manager.
+See the package README for topics, QoS and parameters.
 """
 
 from __future__ import annotations
@@ -12,24 +15,25 @@ import json
 import threading
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
-from pathlib import Path
 from typing import Any
 
 import rclpy
-from geometry_msgs.msg import Point, PoseWithCovarianceStamped, Vector3, WrenchStamped
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import Point, PoseArray, PoseWithCovarianceStamped, Vector3, WrenchStamped
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import try_shutdown
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import MarkerArray
 
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
+from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
     InputRejectedError,
@@ -43,7 +47,18 @@ from multiscope_estimator.node.boundary import (
 from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
 from multiscope_estimator.node.remote_filter import RemoteFilter
 from multiscope_estimator.node.spin import spin_until_shutdown
+from multiscope_estimator.node.tf import TF_QOS, tf_message, transform_msg
+from multiscope_estimator.node.visual import (
+    COLOURS,
+    contact_arrows,
+    delete_all,
+    diagnostics,
+    marker_geometry,
+    mesh_marker,
+    pose_array,
+)
 from multiscope_msgs.msg import ContactParticles, EstimatorStatus, Particle, ParticleCloud, PokeEvent
+from tf2_msgs.msg import TFMessage
 
 INPUT_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 CLOUD_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
@@ -51,6 +66,13 @@ POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durabilit
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 OBJECTS = ("tool", "probe")
 FINAL_COUNTS_PREFIX = "multiscope_estimator final input counts: "
+STATE_NAMES = {
+    EstimatorStatus.STATE_UNCONFIGURED: "unconfigured",
+    EstimatorStatus.STATE_WAITING: "waiting for a poke",
+    EstimatorStatus.STATE_IN_CONTACT: "in contact",
+    EstimatorStatus.STATE_UPDATING: "updating",
+    EstimatorStatus.STATE_ERROR: "error",
+}
 
 
 class EstimatorNode(LifecycleNode):
@@ -60,7 +82,9 @@ class EstimatorNode(LifecycleNode):
         super().__init__("multiscope_estimator", **kwargs)
         declare_cell_parameters(self)
         d = self.declare_parameter
-        d("wrench_topic", "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame")
+        d("autostart", True)  # configure and activate at start; false: leave it to a lifecycle manager
+        d("tool_frame", "multiscope_tool")  # TF child of the tool arm's EE frame: the tool's mean pose
+        d("probe_frame", "multiscope_probe")  # TF child of the probe arm's EE frame
         d("tool", "wrench")
         d("probe", "probe")
         d("seed", 0)
@@ -87,6 +111,7 @@ class EstimatorNode(LifecycleNode):
         self._remote: RemoteFilter | None = None
         self.last_duration = 0.0
         self.state_code = EstimatorStatus.STATE_UNCONFIGURED
+        self._made: list[tuple[str, Any]] = []  # (kind, entity) created by configure, destroyed by cleanup
 
     # ------------------------------------------------------------------------------------------ lifecycle
     def _param(self, name: str) -> Any:
@@ -102,6 +127,10 @@ class EstimatorNode(LifecycleNode):
                 frames=cell.frames,
                 urdfs=cell.urdfs,
                 bases=(bases[0], bases[1]),
+                joint_state_topics=tuple(
+                    self.resolve_topic_name(cell.joint_state_topic.format(arm=a)) for a in cell.arms
+                ),
+                wrench_topics=tuple(self.resolve_topic_name(cell.wrench_topic.format(arm=a)) for a in cell.arms),
                 tool=str(self._param("tool")),
                 probe=str(self._param("probe")),
                 seed=int(self._param("seed")),
@@ -120,31 +149,63 @@ class EstimatorNode(LifecycleNode):
             self.pipeline = self.spec.build(factory)
             self.models = self.pipeline.models
             self.joint_names = [k.joint_names for k in self.pipeline.kinematics]
-        except (EstimatorError, OSError, ValueError, TypeError, RuntimeError) as err:
+        except (EstimatorError, OSError, ValueError, TypeError, RuntimeError, KeyError, IndexError) as err:
             self.last_error = f"configure failed: {err}"
             self.get_logger().error(self.last_error)
             return TransitionCallbackReturn.FAILURE
-        self.pub_cloud = {
-            o: self.create_lifecycle_publisher(ParticleCloud, f"/multiscope/{o}/particles", CLOUD_QOS) for o in OBJECTS
-        }
-        self.pub_pose = {
-            o: self.create_lifecycle_publisher(PoseWithCovarianceStamped, f"/multiscope/{o}/pose", POSE_QOS)
-            for o in OBJECTS
-        }
-        self.pub_contacts = {
-            o: self.create_lifecycle_publisher(ContactParticles, f"/multiscope/{o}/contacts", CLOUD_QOS)
-            for o in OBJECTS
-        }
-        self.pub_markers = self.create_lifecycle_publisher(MarkerArray, "/multiscope/markers", EVENT_QOS)
-        self.pub_status = self.create_lifecycle_publisher(EstimatorStatus, "/multiscope/status", EVENT_QOS)
-        self.pub_poke = self.create_lifecycle_publisher(PokeEvent, "/multiscope/poke", EVENT_QOS)
+        self.child_frames = (str(self._param("tool_frame")), str(self._param("probe_frame")))
+        pub = self._lifecycle_publisher
+        self.pub_cloud = {o: pub(ParticleCloud, f"multiscope/{o}/particles", CLOUD_QOS) for o in OBJECTS}
+        self.pub_pose_array = {o: pub(PoseArray, f"multiscope/{o}/particle_poses", CLOUD_QOS) for o in OBJECTS}
+        self.pub_pose = {o: pub(PoseWithCovarianceStamped, f"multiscope/{o}/pose", POSE_QOS) for o in OBJECTS}
+        self.pub_contacts = {o: pub(ContactParticles, f"multiscope/{o}/contacts", CLOUD_QOS) for o in OBJECTS}
+        self.pub_markers = pub(MarkerArray, "multiscope/markers", EVENT_QOS)
+        self.pub_status = pub(EstimatorStatus, "multiscope/status", EVENT_QOS)
+        self.pub_poke = pub(PokeEvent, "multiscope/poke", EVENT_QOS)
+        self.pub_tf = pub(TFMessage, "/tf", TF_QOS)
+        self.pub_diagnostics = pub(DiagnosticArray, "/diagnostics", EVENT_QOS)
+        self.marker_meshes = [marker_geometry(m.mesh) for m in self.models]
         # the spec of this run, latched, so that a recording of it can be estimated offline bit for bit
-        self.pub_config = self.create_publisher(String, "/multiscope/config", POSE_QOS)
+        self.pub_config = self.create_publisher(String, "multiscope/config", POSE_QOS)
         self.pub_config.publish(String(data=self.spec.to_json()))
-        self.create_service(Trigger, "~/reset", self._on_reset)
-        self.create_timer(1.0, self._publish_status)
+        self._made += [
+            ("publisher", self.pub_config),
+            ("service", self.create_service(Trigger, "~/reset", self._on_reset)),
+            ("timer", self.create_timer(1.0, self._publish_status)),
+        ]
         self.state_code = EstimatorStatus.STATE_WAITING
         return super().on_configure(state)
+
+    def _resolve(self, template: str, arm: str) -> str:
+        """The full name of an input topic template for ``arm`` (relative names under this node's namespace)."""
+        return str(self.resolve_topic_name(template.format(arm=arm)))
+
+    def _lifecycle_publisher(self, msg_type: Any, topic: str, qos: QoSProfile) -> Any:
+        publisher = self.create_lifecycle_publisher(msg_type, topic, qos)
+        self._made.append(("lifecycle_publisher", publisher))
+        return publisher
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Destroy what configure made: publishers, service, timer, the pipeline and the worker process."""
+        self.wait_idle()
+        for kind, entity in reversed(self._made):
+            getattr(self, f"destroy_{kind}")(entity)
+        self._made.clear()
+        if self._remote is not None:
+            self._remote.close()
+            self._remote = None
+        self.pipeline = None
+        self.state_code = EstimatorStatus.STATE_UNCONFIGURED
+        return super().on_cleanup(state)
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Shut down from any state: unsubscribe and free as cleanup does."""
+        for s in self._subs:
+            self.destroy_subscription(s)
+        self._subs.clear()
+        if self._made:
+            self.on_cleanup(state)
+        return TransitionCallbackReturn.SUCCESS
 
     def _remote_filter(self) -> RemoteFilter:
         if self._remote is None:
@@ -154,8 +215,7 @@ class EstimatorNode(LifecycleNode):
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Subscribe to both arms' joint states and wrenches."""
         for i, a in enumerate(self.arms):
-            js_topic = self._param("joint_state_topic").format(arm=a)
-            w_topic = self._param("wrench_topic").format(arm=a)
+            js_topic, w_topic = self.spec.joint_state_topics[i], self.spec.wrench_topics[i]
             self.input_callbacks[js_topic] = self._js_cb(i, f"{a}/joint_states")
             self.input_callbacks[w_topic] = self._w_cb(i, f"{a}/wrench")
             self._subs.append(self.create_subscription(JointState, js_topic, self.input_callbacks[js_topic], INPUT_QOS))
@@ -240,6 +300,7 @@ class EstimatorNode(LifecycleNode):
             result = self.pipeline.update(poke)
         except Exception as err:  # a failed update must not kill the node; it is reported and counted
             self._count("update", "update_failed", str(err))
+            self.last_error = f"update failed: {err}"
             self.state_code = EstimatorStatus.STATE_ERROR
             return
         self.last_duration = time.perf_counter() - t0
@@ -250,6 +311,7 @@ class EstimatorNode(LifecycleNode):
     def _publish_result(self, res: ActionResult) -> None:
         stamp = to_time(res.stamp_ns)
         markers = MarkerArray()
+        transforms = []
         for k, (obj, est) in enumerate((("tool", res.tool), ("probe", res.probe))):
             frame = self.frames[k]
             cloud = ParticleCloud()
@@ -260,33 +322,33 @@ class EstimatorNode(LifecycleNode):
                 p.weight = float(w)
                 cloud.particles.append(p)
             self.pub_cloud[obj].publish(cloud)
+            self.pub_pose_array[obj].publish(pose_array(cloud.header, est.poses))
             pwc = PoseWithCovarianceStamped()
             pwc.header.stamp, pwc.header.frame_id = stamp, frame
             se2_pose(pwc.pose.pose, est.mean)
             pwc.pose.covariance = pose_covariance(est.covariance)
             self.pub_pose[obj].publish(pwc)
+            transforms.append(transform_msg(se2_to_matrix(est.mean), stamp, frame, self.child_frames[k]))
             contacts = ContactParticles()
             contacts.header.stamp, contacts.header.frame_id, contacts.object_id = stamp, frame, obj
             contacts.points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.points_ee]
             contacts.forces = [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.forces_ee]
             contacts.weights = [float(w) for w in est.contacts.weights]
             self.pub_contacts[obj].publish(contacts)
-            m = Marker()
-            m.header.stamp, m.header.frame_id, m.ns, m.id = stamp, frame, obj, k
-            m.type, m.action = Marker.MESH_RESOURCE, Marker.ADD
-            m.mesh_resource = f"file://{self._mesh_file(k)}"
-            se2_pose(m.pose, est.mean)
-            m.scale.x = m.scale.y = m.scale.z = 1.0
-            m.color.r, m.color.g, m.color.b, m.color.a = (0.9, 0.5, 0.1, 0.8) if k == 0 else (0.2, 0.4, 0.9, 0.8)
-            markers.markers.append(m)
+            body = ParticleCloud().header
+            body.stamp, body.frame_id = stamp, self.child_frames[k]
+            markers.markers.append(mesh_marker(body, obj, 0, *self.marker_meshes[k], COLOURS[obj]))
+            if len(est.contacts.weights):
+                arrows = contact_arrows(
+                    contacts.header,
+                    f"{obj}_contacts",
+                    est.contacts.points_ee,
+                    est.contacts.forces_ee,
+                    est.contacts.weights,
+                )
+                markers.markers += arrows
+        self.pub_tf.publish(tf_message(transforms))
         self.pub_markers.publish(markers)
-
-    def _mesh_file(self, k: int) -> Path:
-        path = Path.home() / ".cache" / "multiscope" / f"marker-{self.models[k].name}.stl"
-        if not path.exists():
-            path.parent.mkdir(parents=True, exist_ok=True)
-            self.models[k].mesh.export(path)
-        return path
 
     def _publish_status(self) -> None:
         if self.pipeline is None:
@@ -304,8 +366,22 @@ class EstimatorNode(LifecycleNode):
         reasons = {**self.reasons, **self.pipeline.rejected}
         st.rejection_reasons = sorted(reasons)
         st.rejection_counts = [reasons[r] for r in st.rejection_reasons]
+        values: dict[str, Any] = {"pokes processed": st.pokes_processed, "last update (s)": f"{self.last_duration:.3f}"}
+        values.update({f"received {k}": n for k, n in zip(keys, st.received, strict=True)})
+        values.update({f"rejected: {r}": reasons[r] for r in st.rejection_reasons})
+        error = self.last_error if self.state_code == EstimatorStatus.STATE_ERROR else ""
+        diag = diagnostics(
+            st.header.stamp,
+            f"{self.get_name()}: estimation",
+            STATE_NAMES.get(st.state, "unknown"),
+            error,
+            values,
+            sum(reasons.values()),
+            "/".join(self.arms),
+        )
         try:
             self.pub_status.publish(st)
+            self.pub_diagnostics.publish(diag)
         except Exception as err:  # publishing while inactive is refused by lifecycle publishers
             self.get_logger().debug(f"status not published: {err}")
 
@@ -317,6 +393,10 @@ class EstimatorNode(LifecycleNode):
             f.result()
         assert self.pipeline is not None
         self.pipeline.reset()
+        try:
+            self.pub_markers.publish(delete_all())
+        except Exception as err:  # inactive: nothing is drawn to clear
+            self.get_logger().debug(f"markers not cleared: {err}")
         response.success = True
         response.message = "estimation reset"
         return response
@@ -336,21 +416,25 @@ class EstimatorNode(LifecycleNode):
         self._worker.shutdown(wait=True)
         if self._remote is not None:
             self._remote.close()
+            self._remote = None
         super().destroy_node()
 
 
 def main(args: list[str] | None = None) -> None:
-    """Entry point of ``ros2 run multiscope_estimator estimator_node`` (configures and activates itself).
+    """Entry point of ``ros2 run multiscope_estimator estimator_node``.
 
-    Exits 1 with a one-line error when configuration fails; SIGINT and SIGTERM end it cleanly.
+    With ``autostart`` (the default) it configures and activates itself and exits 1 with a one-line error when
+    configuration fails; otherwise it waits in ``unconfigured`` for a lifecycle manager. SIGINT and SIGTERM end it
+    cleanly.
     """
     rclpy.init(args=args)
     node = EstimatorNode()
-    if node.trigger_configure() != TransitionCallbackReturn.SUCCESS:
-        node.destroy_node()
-        try_shutdown()
-        raise SystemExit(1)
-    node.trigger_activate()
+    if bool(node.get_parameter("autostart").value):
+        if node.trigger_configure() != TransitionCallbackReturn.SUCCESS:
+            node.destroy_node()
+            try_shutdown()
+            raise SystemExit(1)
+        node.trigger_activate()
     try:
         spin_until_shutdown(node)
     finally:

@@ -37,12 +37,17 @@ class Outcome:
 
 
 def new_node(context: Any, params: dict[str, Any] | None = None) -> Any:
-    """An unconfigured ``EstimatorNode`` with ``params`` (name -> value) overriding its defaults."""
+    """An unconfigured ``EstimatorNode`` of the simulated cell, ``params`` (name -> value) overriding its defaults."""
+    import tempfile  # noqa: PLC0415
+    from pathlib import Path  # noqa: PLC0415
+
     import rclpy  # noqa: PLC0415
 
     from multiscope_estimator.node.estimator_node import EstimatorNode  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import urdf_parameters  # noqa: PLC0415
 
-    overrides = [rclpy.parameter.Parameter(k, value=v) for k, v in (params or {}).items()]
+    cell = urdf_parameters(Path(tempfile.mkdtemp(prefix="multiscope-urdf-")))
+    overrides = [rclpy.parameter.Parameter(k, value=v) for k, v in {**cell, **(params or {})}.items()]
     return EstimatorNode(context=context, parameter_overrides=overrides)
 
 

@@ -23,6 +23,7 @@ from typing import Any
 
 from multiscope_bringup.processes import estimator_counts, start_node, stop_all
 from multiscope_estimator.bench.provenance import provenance
+from panda_sim_bridge.core.urdf import urdf_parameters
 
 TICK = os.sysconf("SC_CLK_TCK")
 
@@ -96,7 +97,12 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
         executor.add_node(node)
         spin = threading.Thread(target=executor.spin, daemon=True)
         spin.start()
-        est = start_node("multiscope_estimator/lib/multiscope_estimator/estimator_node", {}, env, tmp / "estimator.log")
+        est = start_node(
+            "multiscope_estimator/lib/multiscope_estimator/estimator_node",
+            urdf_parameters(tmp / "urdf"),
+            env,
+            tmp / "estimator.log",
+        )
         rec = start_node(
             "multiscope_bringup/lib/multiscope_bringup/recorder_node",
             {"output": str(tmp / "bag")},

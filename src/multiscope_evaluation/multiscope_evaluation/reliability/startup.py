@@ -12,6 +12,7 @@ from typing import Any
 
 from multiscope_evaluation.reliability.cases import BAG, CaseResult
 from multiscope_evaluation.reliability.harness import new_node
+from panda_sim_bridge.core.urdf import urdf_parameters
 
 ROOT = Path(__file__).resolve().parents[4]
 
@@ -81,13 +82,14 @@ def process_cases(tmp: Path) -> list[CaseResult]:
     """Executables started with bad parameters: one line on stderr, non-zero exit."""
     existing = tmp / "exists"
     existing.mkdir()
+    urdfs = [f"{k}:={v}" for k, v in urdf_parameters(tmp / "urdf").items()]
     runs = [
         ("sim_node: publish rate not a divisor of the physics rate", "panda_sim_bridge/lib/panda_sim_bridge/sim_node",
          ["-p", "publish_rate:=333"]),
         ("recorder_node: output path exists", "multiscope_bringup/lib/multiscope_bringup/recorder_node",
          ["-p", f"output:={existing}"]),
         ("estimator_node: unknown tool (process exit)", "multiscope_estimator/lib/multiscope_estimator/estimator_node",
-         ["-p", "tool:=spanner"]),
+         ["-p", "tool:=spanner", *(a for u in urdfs for a in ("-p", u))]),
     ]  # fmt: skip
     rows = []
     for name, exe, params in runs:

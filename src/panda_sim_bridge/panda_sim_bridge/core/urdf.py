@@ -11,6 +11,8 @@ from pathlib import Path
 
 import pybullet_data
 
+from multiscope_estimator.node.cell import WRENCH_TOPIC as CELL_WRENCH_TOPIC
+
 PANDA_URDF = Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf"
 ARM_JOINTS = 7
 EE_LINK = "grasptarget"
@@ -19,8 +21,8 @@ EE_LINK = "grasptarget"
 Franka's ``hand_tcp`` is 0.1034 m along the hand's z; set the real robot's EE frame parameter accordingly."""
 
 
-WRENCH_TOPIC = "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
-"""franka_ros2's external-wrench topic of an arm (``str.format(arm=...)``)."""
+WRENCH_TOPIC = "/" + CELL_WRENCH_TOPIC
+"""franka_ros2's external-wrench topic of an arm (``str.format(arm=...)``), as the simulator publishes it."""
 
 
 def joint_names(arm: str) -> list[str]:
@@ -39,3 +41,20 @@ def prefixed_urdf(arm: str) -> str:
     text = text.replace("package://meshes/", f"file://{PANDA_URDF.parent / 'meshes'}/")
     text = text.replace('name="panda_', f'name="{arm}_').replace('link="panda_', f'link="{arm}_')
     return text.replace('<robot name="panda"', f'<robot name="{arm}"')
+
+
+def write_urdfs(directory: Path, arms: tuple[str, ...]) -> list[Path]:
+    """Write each arm's prefixed URDF to ``directory/<arm>.urdf`` (the estimator's ``*_arm_urdf`` parameters)."""
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for arm in arms:
+        path = directory / f"{arm}.urdf"
+        path.write_text(prefixed_urdf(arm), encoding="utf-8")
+        paths.append(path)
+    return paths
+
+
+def urdf_parameters(directory: Path, arms: tuple[str, str] = ("panda_1", "panda_2")) -> dict[str, str]:
+    """``tool_arm_urdf`` / ``probe_arm_urdf`` parameters of the simulated cell, URDFs written into ``directory``."""
+    tool, probe = write_urdfs(directory, arms)
+    return {"tool_arm_urdf": str(tool), "probe_arm_urdf": str(probe)}
