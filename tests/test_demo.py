@@ -121,9 +121,10 @@ def test_live_demo_over_dds_equals_offline(tmp_path: Path) -> None:
     def run(k: int) -> dict[str, Any]:
         out = tmp_path / f"live{k}"
         assert cli.main(["demo", "--actions", "1", "--out", str(out)]) == 0
-        return json.loads((out / "results.json").read_text())
+        return {**json.loads((out / "results.json").read_text()), "run_dir": str(out)}
 
     results = _run_twice_if_lost(run)
+    _check_recorded_tf(Path(results["run_dir"]) / "bag")
     assert results["estimator_received_source"] == "final counts"
     assert results["live_equals_offline"] is True
     assert len(results["actions"]) == 1
@@ -153,3 +154,54 @@ def test_replay_of_a_fixture_reproduces_its_estimates(tmp_path: Path) -> None:
 def test_replay_missing_bag_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert cli.main(["replay", str(tmp_path / "none")]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def _check_recorded_tf(bag: Path) -> None:
+    """The recorded /tf: the estimator's EE -> tool transform is its published pose; the simulator's link tree,
+    composed from world (``/tf_static``) to the EE, is the forward kinematics of the joint state of that stamp."""
+    import numpy as np  # noqa: PLC0415
+    from rosbags.highlevel import AnyReader  # noqa: PLC0415
+    from scipy.spatial.transform import Rotation  # noqa: PLC0415
+
+    from multiscope_bringup.bag import typestore  # noqa: PLC0415
+    from multiscope_estimator.core.kinematics import ArmKinematics  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import prefixed_urdf  # noqa: PLC0415
+
+    def matrix(t: Any) -> Any:
+        out = np.eye(4)
+        out[:3, :3] = Rotation.from_quat([t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w]).as_matrix()
+        out[:3, 3] = [t.translation.x, t.translation.y, t.translation.z]
+        return out
+
+    with AnyReader([bag], default_typestore=typestore()) as reader:
+        by = {c.topic: c for c in reader.connections}
+
+        def read(topic: str) -> list[Any]:
+            return [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(connections=[by[topic]])]
+
+        tf, static, poses, states = (
+            read("/tf"),
+            read("/tf_static"),
+            read("/multiscope/tool/pose"),
+            read("/panda_1/joint_states"),
+        )
+    estimated = [t for m in tf for t in m.transforms if t.child_frame_id == "multiscope_tool"]
+    assert len(estimated) == len(poses) == 1, (len(estimated), len(poses))
+    assert estimated[0].header.frame_id == "panda_1_grasptarget"
+    assert estimated[0].header.stamp == poses[0].header.stamp, (estimated[0].header, poses[0].header)
+    p = poses[0].pose.pose.position
+    t = estimated[0].transform.translation
+    assert (t.x, t.y, t.z) == (p.x, p.y, p.z), (t, p)
+    edges = {t.child_frame_id: t for m in static for t in m.transforms}
+    assert edges["panda_1_link0"].header.frame_id == "world"
+    # one moving-joint message of the simulator: compose world -> EE through the tree and compare with FK
+    sim = next(m for m in tf if any(t.child_frame_id == "panda_1_link1" for t in m.transforms))
+    tree = {**edges, **{t.child_frame_id: t for t in sim.transforms}}
+    frame, composed = "panda_1_grasptarget", np.eye(4)
+    while frame != "world":
+        composed = matrix(tree[frame].transform) @ composed
+        frame = tree[frame].header.frame_id
+    stamp = sim.transforms[0].header.stamp
+    state = next(s for s in states if s.header.stamp == stamp)
+    kin = ArmKinematics(prefixed_urdf("panda_1"), "panda_1_grasptarget", matrix(edges["panda_1_link0"].transform))
+    np.testing.assert_allclose(composed, kin.fk(np.asarray(state.position)[:7]), atol=1e-9)

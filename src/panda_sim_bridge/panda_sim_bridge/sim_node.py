@@ -5,8 +5,10 @@ Per arm ``<arm>``: ``/<arm>/joint_states`` (sensor_msgs/JointState) and
 ``<arm>_grasptarget``, libfranka sign), best effort at ``publish_rate``; ``/<arm>/robot_description``
 (std_msgs/String) and ``/<arm>/base_pose`` (geometry_msgs/PoseStamped in ``world``), transient local. Also ``/clock``,
 ``/sim/ground_truth/{tool,probe}`` (PoseStamped in the holding arm's EE frame, transient local) and ``/sim/poke``
-(multiscope_msgs/PokeEvent per executed poke). Service ``~/poke`` (multiscope_msgs/srv/Poke) runs pokes on request;
-``actions`` > 0 runs that many at start.
+(multiscope_msgs/PokeEvent per executed poke). TF as robot_state_publisher and a static mounting publish it: each
+arm's movable joints on ``/tf`` at ``tf_rate`` (Hz, sim time), its fixed joints and ``world -> <arm>_link0`` on
+``/tf_static``. Service ``~/poke`` (multiscope_msgs/srv/Poke) runs pokes on request; ``actions`` > 0 runs that many
+at start.
 """
 
 from __future__ import annotations
@@ -30,11 +32,13 @@ from std_msgs.msg import String
 
 from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.node.boundary import to_time
+from multiscope_estimator.node.tf import create_tf_publishers, tf_message, transform_msg
 from multiscope_msgs.msg import PokeEvent
 from multiscope_msgs.srv import Poke
 from panda_sim_bridge.core.actions import ActionError, plan_action, plan_named_action
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.sim import PandaSim
+from panda_sim_bridge.core.tf_tree import ArmTree
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
 
 SENSOR_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
@@ -65,6 +69,7 @@ class SimNode(Node):
         self.seed = int(p("seed", 0).value)
         self.initial_actions = int(p("actions", 5).value)
         self.shutdown_when_done = bool(p("shutdown_when_done", False).value)
+        self.tf_period_ns = int(1e9 / float(p("tf_rate", 50.0).value))
         self.start_delay = float(p("start_delay_s", 0.0).value)  # let recorders discover the topics first
         self.wait_for_subscribers = int(p("wait_for_subscribers", 0).value)  # ... or wait until N subscribed
         # named actions: JSON {"name": [x, y, z, nx, ny, nz]} of tool points and outward normals (tool frame, m);
@@ -82,6 +87,18 @@ class SimNode(Node):
         self.pub_clock = self.create_publisher(Clock, "/clock", SENSOR_QOS)
         self.pub_poke = self.create_publisher(PokeEvent, "/sim/poke", EVENT_QOS)
         self._latched = []
+        self.trees = [ArmTree(prefixed_urdf(a)) for a in self.arms]
+        self.pub_tf, pub_static = create_tf_publishers(self)
+        statics = []
+        for i, tree in enumerate(self.trees):
+            statics.append(transform_msg(self.sim.world_T_base(i), to_time(0), "world", tree.root))
+            statics += [
+                transform_msg(m, to_time(0), e.parent, e.child)
+                for e, m in tree.transforms(np.zeros(len(tree.joint_names)), moving=False)
+            ]
+        pub_static.publish(tf_message(statics))
+        self._latched.append(pub_static)
+        self._next_tf_ns = 0
         for i, a in enumerate(self.arms):
             desc = self.create_publisher(String, f"/{a}/robot_description", LATCHED_QOS)
             desc.publish(String(data=prefixed_urdf(a)))
@@ -162,8 +179,10 @@ class SimNode(Node):
         clock = Clock()
         clock.clock = to_time(t_ns)
         self.pub_clock.publish(clock)
+        positions = []
         for i in range(2):
             s = self.sim.sample(i)
+            positions.append(s.position)
             js = JointState()
             js.header.stamp = to_time(t_ns)
             js.name = self.names[i]
@@ -176,6 +195,15 @@ class SimNode(Node):
             tq = w.wrench.torque
             f.x, f.y, f.z, tq.x, tq.y, tq.z = (float(v) for v in s.wrench_franka)
             self.pub_w[i].publish(w)
+        if t_ns >= self._next_tf_ns:
+            self._next_tf_ns = t_ns + self.tf_period_ns
+            stamp = to_time(t_ns)
+            moving = [
+                transform_msg(m, stamp, e.parent, e.child)
+                for i, tree in enumerate(self.trees)
+                for e, m in tree.transforms(positions[i], moving=True)
+            ]
+            self.pub_tf.publish(tf_message(moving))
 
     def _step(self) -> None:
         self.sim.step_control()

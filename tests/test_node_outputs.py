@@ -1,0 +1,171 @@
+"""What estimator_node gives a real cell: arm-only joint states, TF, standard visual types, diagnostics, lifecycle.
+
+The wrench fixture's input stream goes through a real, configured node's subscription callbacks (no DDS traffic,
+see ``multiscope_evaluation.reliability.harness``); every publisher's messages are captured.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from multiscope_evaluation.reliability.harness import feed, make_node, new_node, outcome, run_stream
+from multiscope_evaluation.reliability.streams import load_stream
+
+pytestmark = pytest.mark.ros
+BAG = Path(__file__).resolve().parents[1] / "bags" / "wrench_5pokes"
+ARM_JOINTS = 7
+
+
+@pytest.fixture(scope="module")
+def stream() -> list[tuple[str, Any]]:
+    """The first two pokes of the wrench fixture (joint states carry 9 joints: 7 arm joints and the 2 fingers)."""
+    full = load_stream(BAG)
+    ends = [i for i, (t, m) in enumerate(full) if t.endswith("joint_states") and m.header.stamp.sec >= 6]
+    return full[: ends[0]]
+
+
+@pytest.fixture(scope="module")
+def context() -> Iterator[Any]:
+    rclpy = pytest.importorskip("rclpy")
+    from domain_coordinator import domain_id  # noqa: PLC0415
+
+    with domain_id() as did:
+        ctx = rclpy.context.Context()
+        rclpy.init(context=ctx, domain_id=int(did))
+        try:
+            yield ctx
+        finally:
+            ctx.try_shutdown()
+
+
+def _capture(node: Any) -> dict[str, list[Any]]:
+    """Wrap the publishers of ``node``: every published message, by attribute name."""
+    got: dict[str, list[Any]] = {}
+
+    def wrap(name: str, pub: Any) -> None:
+        got[name] = []
+        original = pub.publish
+
+        def publish(msg: Any) -> None:
+            got[name].append(msg)
+            original(msg)
+
+        pub.publish = publish
+
+    for name in ("pub_tf", "pub_markers", "pub_diagnostics"):
+        wrap(name, getattr(node, name))
+    for obj in ("tool", "probe"):
+        wrap(f"pose_array_{obj}", node.pub_pose_array[obj])
+        wrap(f"cloud_{obj}", node.pub_cloud[obj])
+        wrap(f"pose_{obj}", node.pub_pose[obj])
+    return got
+
+
+def test_arm_only_joint_states_give_the_same_estimates(context: Any, stream: list[tuple[str, Any]]) -> None:
+    """franka_ros2's measured_joint_states carry the 7 arm joints only; the URDF has a hand and two fingers."""
+    arm_only = []
+    for topic, msg in stream:
+        if not topic.endswith("joint_states"):
+            arm_only.append((topic, msg))
+            continue
+        assert len(msg.name) == ARM_JOINTS + 2  # the fixture's full joint states
+        short = copy.deepcopy(msg)
+        short.name, short.position = list(msg.name)[:ARM_JOINTS], np.asarray(msg.position)[:ARM_JOINTS]
+        short.velocity, short.effort = np.asarray(msg.velocity)[:ARM_JOINTS], np.asarray(msg.effort)[:ARM_JOINTS]
+        arm_only.append((topic, short))
+    full = run_stream(context, stream)
+    reduced = run_stream(context, arm_only)
+    assert len(full.estimates) == 2
+    assert not reduced.reasons, reduced.reasons
+    assert reduced.same_estimates(full)
+
+
+def test_tf_pose_arrays_markers_and_diagnostics(context: Any, stream: list[tuple[str, Any]]) -> None:
+    from std_srvs.srv import Trigger  # noqa: PLC0415
+    from visualization_msgs.msg import Marker  # noqa: PLC0415
+
+    node = make_node(context)
+    try:
+        got = _capture(node)
+        feed(node, stream)
+        result = outcome(node)
+        node._publish_status()
+        node._on_reset(Trigger.Request(), Trigger.Response())
+    finally:
+        node.destroy_node()
+    assert len(result.estimates) == 2
+    # TF: EE frame -> object frame, the mean pose, with the pose's stamp
+    for k, obj in enumerate(("tool", "probe")):
+        pose = got[f"pose_{obj}"][-1]
+        tf = next(t for t in got["pub_tf"][-1].transforms if t.child_frame_id == f"multiscope_{obj}")
+        assert tf.header.frame_id == pose.header.frame_id == ("panda_1_grasptarget", "panda_2_grasptarget")[k]
+        assert tf.header.stamp == pose.header.stamp
+        p, t = pose.pose.pose, tf.transform
+        np.testing.assert_allclose([t.translation.x, t.translation.z], [p.position.x, p.position.z], atol=1e-12)
+        q_tf = Rotation.from_quat([t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w])
+        q_pose = Rotation.from_quat([p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w])
+        assert (q_tf.inv() * q_pose).magnitude() < 1e-9
+        np.testing.assert_allclose(result.estimates[-1][k][:2], [p.position.x, p.position.z], atol=1e-12)
+        # PoseArray beside the weighted cloud: the same particles
+        cloud, poses = got[f"cloud_{obj}"][-1], got[f"pose_array_{obj}"][-1]
+        assert poses.header.frame_id == cloud.header.frame_id
+        assert [q.position.x for q in poses.poses] == [c.pose.position.x for c in cloud.particles]
+    # markers carry their geometry and follow TF; contacts as arrows
+    markers = got["pub_markers"][0].markers
+    meshes = [m for m in markers if m.type == Marker.TRIANGLE_LIST]
+    assert {m.header.frame_id for m in meshes} == {"multiscope_tool", "multiscope_probe"}
+    assert all(m.frame_locked and len(m.points) >= 3 and len(m.points) % 3 == 0 for m in meshes)
+    arrows = [m for m in markers if m.type == Marker.ARROW]
+    assert arrows and all(len(m.points) == 2 and m.frame_locked for m in arrows)
+    assert got["pub_markers"][-1].markers[0].action == Marker.DELETEALL  # the reset cleared them
+    # /diagnostics: one status with the counters
+    (status,) = got["pub_diagnostics"][-1].status
+    values = {kv.key: kv.value for kv in status.values}
+    assert values["pokes processed"] == "2"
+    assert int(values["received panda_1/joint_states"]) > 100
+    assert status.level == status.OK
+
+
+def test_cleanup_frees_and_namespace_applies(context: Any) -> None:
+    from rclpy.lifecycle import TransitionCallbackReturn  # noqa: PLC0415
+
+    node = new_node(context, {"tool": "hex_key"})
+    try:
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+        topics = {p.topic_name for p in node.publishers}
+        assert {"/multiscope/tool/pose", "/multiscope/tool/particle_poses", "/tf", "/diagnostics"} <= topics
+        assert node.trigger_cleanup() == TransitionCallbackReturn.SUCCESS
+        left = {p.topic_name for p in node.publishers}
+        assert not {t for t in left if "multiscope" in t or t in ("/tf", "/diagnostics")}, left
+        assert node.pipeline is None and node._remote is None
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+    finally:
+        node.destroy_node()
+    ns = _namespaced(context, "/cell_a")
+    try:
+        assert ns.trigger_configure() == TransitionCallbackReturn.SUCCESS
+        topics = {p.topic_name for p in ns.publishers}
+        assert "/cell_a/multiscope/tool/pose" in topics and "/tf" in topics
+        assert ns.spec.joint_state_topics == ("/cell_a/panda_1/joint_states", "/cell_a/panda_2/joint_states")
+    finally:
+        ns.destroy_node()
+
+
+def _namespaced(context: Any, namespace: str) -> Any:
+    import tempfile  # noqa: PLC0415
+
+    import rclpy  # noqa: PLC0415
+
+    from multiscope_estimator.node.estimator_node import EstimatorNode  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import urdf_parameters  # noqa: PLC0415
+
+    cell = urdf_parameters(Path(tempfile.mkdtemp(prefix="multiscope-urdf-")))
+    overrides = [rclpy.parameter.Parameter(k, value=v) for k, v in cell.items()]
+    return EstimatorNode(context=context, namespace=namespace, parameter_overrides=overrides)
