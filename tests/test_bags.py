@@ -10,6 +10,7 @@ import yaml
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
+from multiscope_bringup.bag_cell import BagCell
 from multiscope_bringup.offline import BagError, estimate_bag
 from multiscope_estimator.core.pipeline import PipelineConfig
 
@@ -79,7 +80,7 @@ def test_fixture_decodes_without_ros(name: str) -> None:
 
 def test_bag_missing_topic_is_a_clear_error(tmp_path: Path) -> None:
     with pytest.raises(BagError, match="lacks required topic"):
-        estimate_bag(BAGS / "wrench_5pokes", "wrench", "probe", arms=("left", "right"))
+        estimate_bag(BAGS / "wrench_5pokes", "wrench", "probe", BagCell(arms=("left", "right")))
 
 
 def test_report_renders_from_a_fixture(tmp_path: Path) -> None:
@@ -93,3 +94,83 @@ def test_report_renders_from_a_fixture(tmp_path: Path) -> None:
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     assert len(png) > 20_000
     assert cli.main(["report", str(tmp_path / "nothing")]) == 2
+
+
+def _as_real_driver_bag(out: Path) -> None:
+    """The wrench fixture as franka_ros2 would record it on a cell with arms ``left`` and ``right``.
+
+    Arm-only ``measured_joint_states`` (7 joints), the state broadcaster's wrench topic, the bases on ``/tf_static``
+    (the probe arm's through an intermediate ``table`` frame), and none of the simulator's or the estimator's topics.
+    """
+    from rosbags.highlevel import AnyReader  # noqa: PLC0415
+
+    from multiscope_bringup.bag import LATCHED_QOS, BagRecorder, Messages, typestore  # noqa: PLC0415
+    from multiscope_estimator.node.cell import WRENCH_TOPIC  # noqa: PLC0415
+
+    rename = {"panda_1": "left", "panda_2": "right"}
+    store = typestore()
+    with AnyReader([BAGS / "wrench_5pokes"], default_typestore=store) as reader, BagRecorder(out, store) as rec:
+        m = Messages(rec.store)
+        tf = rec.store.types["tf2_msgs/msg/TFMessage"]
+        ts = rec.store.types["geometry_msgs/msg/TransformStamped"]
+
+        def edge(parent: str, child: str, xyz: tuple[float, float, float], yaw: float) -> object:
+            pose = m.pose_stamped(0, parent, np.array([[np.cos(yaw), -np.sin(yaw), 0, xyz[0]],
+                                                       [np.sin(yaw), np.cos(yaw), 0, xyz[1]],
+                                                       [0, 0, 1, xyz[2]], [0, 0, 0, 1]]))  # fmt: skip
+            tr = rec.store.types["geometry_msgs/msg/Transform"](
+                translation=rec.store.types["geometry_msgs/msg/Vector3"](
+                    x=pose.pose.position.x, y=pose.pose.position.y, z=pose.pose.position.z
+                ),
+                rotation=pose.pose.orientation,
+            )
+            return ts(header=m.header(0, parent), child_frame_id=child, transform=tr)
+
+        statics = [
+            edge("world", "left_link0", (0.0, 0.0, 0.0), 0.0),
+            edge("world", "table", (0.5, 0.0, 0.0), 0.0),
+            edge("table", "right_link0", (0.5, 0.0, 0.0), np.pi),
+        ]
+        rec.write("/tf_static", tf(transforms=statics), 0, LATCHED_QOS)
+        wanted = {f"/{a}/joint_states" for a in rename} | {"/" + WRENCH_TOPIC.format(arm=a) for a in rename}
+        conns = [c for c in reader.connections if c.topic in wanted]
+        for conn, t_ns, raw in reader.messages(connections=conns):
+            msg = reader.deserialize(raw, conn.msgtype)
+            arm = conn.topic.split("/")[1]
+            new = rename[arm]
+            if conn.topic.endswith("joint_states"):
+                names = [n.replace(arm, new) for n in msg.name[:7]]
+                short = m.joint_state(0, names, msg.position[:7], msg.velocity[:7], msg.effort[:7])
+                short.header = msg.header
+                rec.write(f"/{new}/franka_robot_state_broadcaster/measured_joint_states", short, t_ns)
+            else:
+                msg.header.frame_id = msg.header.frame_id.replace(arm, new)
+                rec.write("/" + WRENCH_TOPIC.format(arm=new), msg, t_ns)
+
+
+def test_a_real_driver_bag_is_estimated_offline(tmp_path: Path) -> None:
+    """A real drivers' bag, the cell's parameter file and URDFs: the fixture's estimates, bases from /tf_static."""
+    from multiscope_bringup import cli  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import urdf_parameters  # noqa: PLC0415
+
+    _as_real_driver_bag(tmp_path / "real")
+    params = {
+        "tool_arm": "left",
+        "probe_arm": "right",
+        "joint_state_topic": "{arm}/franka_robot_state_broadcaster/measured_joint_states",
+        **urdf_parameters(tmp_path / "urdf", ("left", "right")),
+    }
+    (tmp_path / "cell.yaml").write_text(yaml.safe_dump({"/**": {"ros__parameters": params}}))
+    argv = ["estimate", str(tmp_path / "real"), "--params", str(tmp_path / "cell.yaml"), "--out", str(tmp_path / "e")]
+    assert cli.main(argv) == 0
+    import json  # noqa: PLC0415
+
+    real = json.loads((tmp_path / "e" / "results.json").read_text())
+    sim = estimate_bag(BAGS / "wrench_5pokes", "wrench", "probe", config=PipelineConfig(seed=0))
+    assert len(real["actions"]) == len(sim.results) == 5
+    for a, r in zip(real["actions"], sim.results, strict=True):
+        np.testing.assert_allclose(a["tool"], r.tool.mean, atol=1e-9)
+        np.testing.assert_allclose(a["probe"], r.probe.mean, atol=1e-9)
+    # without the bases on /tf_static (and none given) the bag is refused in one line
+    assert cli.main(["estimate", str(tmp_path / "real"), "--params", str(tmp_path / "cell.yaml"), "--world-frame",
+                     "map"]) == 2  # fmt: skip

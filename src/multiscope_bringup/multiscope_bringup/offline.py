@@ -1,8 +1,10 @@
 """Offline estimation straight from a bag, without DDS, through the live node's ``EstimationPipeline``.
 
-Reads, per arm, ``/<arm>/joint_states``, the external-wrench topic, ``/<arm>/robot_description`` and
-``/<arm>/base_pose`` in log-time order. Every message goes to the pipeline in that order; given the same bag and
-seed the estimates are bit-identical to a live run that received every message.
+A bag the estimator recorded carries its spec (``/multiscope/config``: topics, frames, URDFs, bases, settings) and is
+estimated with exactly that pipeline. Any other bag (real drivers, the simulator alone) is described by a
+``bag_cell.BagCell`` (the cell's parameter file and/or flags) completed from the bag: URDFs from
+``robot_description``, bases from ``/tf_static``. Per arm the joint states and wrenches go to the pipeline in
+log-time order; given the same bag and seed the estimates are bit-identical to a live run that received every message.
 """
 
 from __future__ import annotations
@@ -18,12 +20,12 @@ from numpy.typing import NDArray
 from rosbags.highlevel import AnyReader
 from scipy.spatial.transform import Rotation
 
-from multiscope_bringup.bag import pose_to_matrix, typestore
+from multiscope_bringup.bag import typestore
+from multiscope_bringup.bag_cell import BagCell, CellError, spec_from_bag
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import PipelineConfig
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, wrench_array
-from panda_sim_bridge.core.urdf import WRENCH_TOPIC
 
 Array = NDArray[np.float64]
 
@@ -117,11 +119,15 @@ def estimate_bag(
     bag: Path,
     tool: str,
     probe: str,
-    arms: tuple[str, str] = ("panda_1", "panda_2"),
+    cell: BagCell | None = None,
     config: PipelineConfig | None = None,
     on_result: Callable[[ActionResult], None] | None = None,
 ) -> OfflineResult:
-    """Run the pipeline over ``bag``; raises ``BagError`` (one line) when the bag is unusable."""
+    """Run the pipeline over ``bag``; raises ``BagError`` (one line) when the bag is unusable.
+
+    ``cell`` describes a bag without the estimator's spec (default: the simulated cell); ``config.seed`` overrides
+    the seed of a recorded spec.
+    """
     if not bag.exists():
         raise BagError(f"bag not found: {bag}")
     cfg = config or PipelineConfig()
@@ -131,40 +137,43 @@ def estimate_bag(
     try:
         check_definitions(reader, store)
         by_topic = {c.topic: c for c in reader.connections}
+        cell = cell or BagCell()
         if "/multiscope/config" in by_topic:
             # the estimator's own spec of the recorded run: the identical pipeline
             spec = EstimatorSpec.from_json(first_message(reader, by_topic["/multiscope/config"]).data)
             if config is not None:
                 spec = dataclasses.replace(spec, seed=config.seed)
-            arms = spec.arms
+            if not spec.joint_state_topics:  # recorded before specs named their topics: the simulator's names
+                js_topics, w_topics = BagCell(arms=spec.arms).topics()
+                spec = dataclasses.replace(spec, joint_state_topics=tuple(js_topics), wrench_topics=tuple(w_topics))
         else:
-            spec = None
-        needed = [f"/{a}/joint_states" for a in arms] + [WRENCH_TOPIC.format(arm=a) for a in arms]
-        if spec is None:
-            needed += [f"/{a}/{s}" for a in arms for s in ("robot_description", "base_pose")]
+            js_topics, w_topics = cell.topics()
+            missing = [t for t in (*js_topics, *w_topics) if t not in by_topic]
+            if missing:
+                raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
+            latched = {
+                t: first_message(reader, by_topic[t])
+                for a in cell.arms
+                for t in (f"/{a}/robot_description", f"/{a}/base_pose")
+                if t in by_topic
+            }
+            statics = []
+            if "/tf_static" in by_topic:  # (an empty connection list would read every topic)
+                conn = by_topic["/tf_static"]
+                statics = [reader.deserialize(raw, conn.msgtype) for _, _, raw in reader.messages(connections=[conn])]
+            try:
+                spec = spec_from_bag(cell, latched, statics, tool, probe, cfg.seed)
+            except CellError as err:
+                raise BagError(f"bag {bag}: {err}") from err
+        needed = [*spec.joint_state_topics, *spec.wrench_topics]
         missing = [t for t in needed if t not in by_topic]
         if missing:
             raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
-        if spec is None:
-            latched = {
-                t: first_message(reader, by_topic[t]) for t in needed if t.endswith(("robot_description", "base_pose"))
-            }
-            spec = EstimatorSpec(
-                arms=arms,
-                frames=(f"{arms[0]}_grasptarget", f"{arms[1]}_grasptarget"),
-                urdfs=(latched[f"/{arms[0]}/robot_description"].data, latched[f"/{arms[1]}/robot_description"].data),
-                bases=tuple(
-                    tuple(float(v) for v in pose_to_matrix(latched[f"/{a}/base_pose"].pose).reshape(16)) for a in arms
-                ),  # type: ignore[arg-type]
-                tool=tool,
-                probe=probe,
-                seed=cfg.seed,
-            )
         pipeline = spec.build()
         kin = pipeline.kinematics
         names = [kin[i].joint_names for i in range(2)]
-        streams = {f"/{a}/joint_states": ("js", i) for i, a in enumerate(arms)}
-        streams.update({WRENCH_TOPIC.format(arm=a): ("w", i) for i, a in enumerate(arms)})
+        streams = {t: ("js", i) for i, t in enumerate(spec.joint_state_topics)}
+        streams.update({t: ("w", i) for i, t in enumerate(spec.wrench_topics)})
         counts: dict[str, int] = {}
         conns = [by_topic[t] for t in streams]
         rejected: dict[str, int] = {}

@@ -1,4 +1,9 @@
-"""``multiscope estimate BAG``: offline estimation from a recorded bag (no DDS), the live node's code path."""
+"""``multiscope estimate BAG``: offline estimation from a recorded bag (no DDS), the live node's code path.
+
+A bag the estimator recorded names its own cell. A bag of real drivers needs the cell described: the cell's parameter
+file (``--params``, the file the live nodes were started with) and/or the flags below; URDFs then come from the files
+or the bag's ``robot_description``, base poses from the bag's ``/tf_static``.
+"""
 
 from __future__ import annotations
 
@@ -14,7 +19,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("bag", type=Path, help="rosbag2 directory (MCAP) or a single .mcap file")
     parser.add_argument("--tool", default="wrench", help="tool: built-in name or mesh path (default wrench)")
     parser.add_argument("--probe", default="probe", help="probe: built-in name or mesh path (default probe)")
-    parser.add_argument("--arms", default="panda_1,panda_2", help="tool arm and probe arm names")
+    parser.add_argument("--arms", default=None, help="tool arm and probe arm names (default panda_1,panda_2)")
+    cell = parser.add_argument_group("cell of a bag without the estimator's spec (flags override --params)")
+    cell.add_argument("--params", type=Path, default=None, help="the cell's ROS 2 parameter file")
+    for flag, what in (
+        ("joint-state-topic", "joint-state topic template, {arm} replaced (default {arm}/joint_states)"),
+        ("wrench-topic", "external-wrench topic template"),
+        ("ee-frame", "EE (stiffness) frame template of the wrenches"),
+        ("base-frame", "base frame template, looked up in /tf_static (default {arm}_link0)"),
+        ("world-frame", "frame of the base poses (default world)"),
+        ("namespace", "namespace relative topic templates resolve under (default /)"),
+        ("tool-arm-urdf", "URDF file of the tool arm (default: the bag's robot_description)"),
+        ("probe-arm-urdf", "URDF file of the probe arm"),
+    ):
+        cell.add_argument(f"--{flag}", default=None, help=what)
     parser.add_argument("--seed", type=int, default=0, help="filter seed (default 0)")
     parser.add_argument("--out", type=Path, default=None, help="write results.json into this new directory")
 
@@ -31,15 +49,12 @@ def _error(mean: Any, truth: Any) -> dict[str, float]:
 
 def run(args: argparse.Namespace) -> int:
     """Estimate, print one line per poke, optionally write ``results.json``."""
+    from multiscope_bringup.bag_cell import CellError  # noqa: PLC0415
     from multiscope_bringup.offline import BagError, estimate_bag  # noqa: PLC0415
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
     from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
     from multiscope_estimator.core.pipeline import PipelineConfig  # noqa: PLC0415
 
-    arms = tuple(args.arms.split(","))
-    if len(arms) != 2:
-        print("multiscope estimate: error: --arms needs TOOL_ARM,PROBE_ARM", file=sys.stderr)
-        return 2
     if args.out is not None and args.out.exists():
         print(f"multiscope estimate: error: output directory {args.out} exists", file=sys.stderr)
         return 2
@@ -48,14 +63,14 @@ def run(args: argparse.Namespace) -> int:
             args.bag,
             args.tool,
             args.probe,
-            (arms[0], arms[1]),
+            cell_from_args(args),
             PipelineConfig(seed=args.seed),
             lambda r: print(
                 f"poke {r.action_index}: tool {r.tool.mean.round(4).tolist()} "
                 f"probe {r.probe.mean.round(4).tolist()} ({r.duration_s:.2f} s)"
             ),
         )
-    except (BagError, EstimatorError, ValueError) as err:
+    except (BagError, CellError, EstimatorError, ValueError) as err:
         print(f"multiscope estimate: error: {err}", file=sys.stderr)
         return 2
     for warning in res.warnings:
@@ -93,3 +108,22 @@ def run(args: argparse.Namespace) -> int:
         (args.out / "results.json").write_text(json.dumps(out, indent=2) + "\n", encoding="utf-8")
         print(f"wrote {args.out / 'results.json'}")
     return 0
+
+
+def cell_from_args(args: argparse.Namespace) -> Any:
+    """The ``BagCell`` of ``--params`` and the cell flags (flags win); raises ``CellError``."""
+    import dataclasses  # noqa: PLC0415
+
+    from multiscope_bringup.bag_cell import BagCell, CellError, from_parameter_file  # noqa: PLC0415
+
+    params = getattr(args, "params", None)
+    cell = from_parameter_file(params) if params is not None else BagCell()
+    if getattr(args, "arms", None):
+        arms = tuple(args.arms.split(","))
+        if len(arms) != 2:
+            raise CellError("--arms needs TOOL_ARM,PROBE_ARM")
+        cell = dataclasses.replace(cell, arms=arms)
+    names = ("joint_state_topic", "wrench_topic", "ee_frame", "base_frame", "world_frame", "namespace")
+    cell = dataclasses.replace(cell, **{k: getattr(args, k) for k in names if getattr(args, k, None)})
+    urdfs = [getattr(args, f"{r}_arm_urdf", None) or u for r, u in zip(("tool", "probe"), cell.urdf_files, strict=True)]
+    return dataclasses.replace(cell, urdf_files=(urdfs[0], urdfs[1]))

@@ -1,0 +1,156 @@
+"""The cell of a bag that carries no estimator spec: a recording of real drivers, estimated offline.
+
+Where the estimator ran live, its bag holds ``/multiscope/config`` (the exact spec) and nothing here is needed.
+Otherwise the cell is described as the live node's parameters describe it (``multiscope_estimator.node.cell``): a
+parameter file (its ``/**`` section, then any ``/multiscope_estimator`` section) and/or flags give arm names, topic
+and frame templates and URDF files; what the bag itself holds completes it:
+
+- URDF: the ``*_arm_urdf`` file, else the bag's ``/<arm>/robot_description`` (robot_state_publisher latches it);
+- base pose: ``world_frame -> base_frame`` composed from the bag's ``/tf_static`` (any chain of static transforms),
+  else ``base_frame`` itself when it is the world frame, else the ``*_arm_base`` parameter, else the simulator's
+  ``/<arm>/base_pose``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from numpy.typing import NDArray
+
+from multiscope_estimator.core.se3 import base_matrix
+from multiscope_estimator.core.spec import EstimatorSpec
+from multiscope_estimator.node.cell import JOINT_STATE_TOPIC, WRENCH_TOPIC
+
+Array = NDArray[np.float64]
+ROLES = ("tool", "probe")
+MAX_PARAMS_BYTES = 1_000_000
+
+
+class CellError(ValueError):
+    """The bag and the given parameters do not describe a cell (one line)."""
+
+
+@dataclass(frozen=True)
+class BagCell:
+    """The cell parameters that offline estimation of a spec-less bag needs (defaults: the simulated cell)."""
+
+    arms: tuple[str, str] = ("panda_1", "panda_2")
+    joint_state_topic: str = JOINT_STATE_TOPIC
+    wrench_topic: str = WRENCH_TOPIC
+    ee_frame: str = "{arm}_grasptarget"
+    base_frame: str = "{arm}_link0"
+    world_frame: str = "world"
+    namespace: str = "/"
+    urdf_files: tuple[str, str] = ("", "")
+    bases: tuple[tuple[float, ...], ...] = field(default_factory=tuple)  # *_arm_base values, when given
+
+    def topic(self, template: str, arm: str) -> str:
+        """A template resolved as the live node resolves it under ``namespace``."""
+        name = template.format(arm=arm)
+        return name if name.startswith("/") else f"{self.namespace.rstrip('/')}/{name}"
+
+    def topics(self) -> tuple[list[str], list[str]]:
+        """Joint-state and wrench topics of both arms."""
+        return [self.topic(self.joint_state_topic, a) for a in self.arms], [
+            self.topic(self.wrench_topic, a) for a in self.arms
+        ]
+
+
+def from_parameter_file(path: Path, cell: BagCell | None = None) -> BagCell:
+    """``cell`` (default: the simulated one) updated from a ROS 2 parameter file; raises ``CellError``."""
+    if not path.is_file():
+        raise CellError(f"parameter file not found: {path}")
+    if path.stat().st_size > MAX_PARAMS_BYTES:
+        raise CellError(f"parameter file {path} is over {MAX_PARAMS_BYTES} bytes")
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except yaml.YAMLError as err:
+        raise CellError(f"parameter file {path} is not YAML: {str(err).splitlines()[0]}") from err
+    params: dict[str, Any] = {}
+    for key in ("/**", "/multiscope_estimator", "multiscope_estimator"):
+        section = doc.get(key, {}) if isinstance(doc, dict) else {}
+        params.update((section or {}).get("ros__parameters", {}) or {})
+    out = cell or BagCell()
+    arms = (str(params.get("tool_arm", out.arms[0])), str(params.get("probe_arm", out.arms[1])))
+    urdfs = tuple(str(params.get(f"{r}_arm_urdf", u)) for r, u in zip(ROLES, out.urdf_files, strict=True))
+    bases = tuple(tuple(float(v) for v in params[f"{r}_arm_base"]) for r in ROLES if f"{r}_arm_base" in params)
+    return replace(
+        out,
+        arms=arms,
+        joint_state_topic=str(params.get("joint_state_topic", out.joint_state_topic)),
+        wrench_topic=str(params.get("wrench_topic", out.wrench_topic)),
+        ee_frame=str(params.get("ee_frame", out.ee_frame)),
+        base_frame=str(params.get("base_frame", out.base_frame)),
+        world_frame=str(params.get("world_frame", out.world_frame)),
+        urdf_files=(urdfs[0], urdfs[1]),
+        bases=bases if len(bases) == 2 else out.bases,
+    )
+
+
+def static_transform(statics: list[Any], parent: str, child: str) -> Array | None:
+    """``parent_T_child`` composed from ``/tf_static`` messages (TFMessage), or None when they do not connect."""
+    from scipy.spatial.transform import Rotation  # noqa: PLC0415
+
+    up = {t.child_frame_id: t for m in statics for t in m.transforms}  # each frame's parent edge (a tree)
+    out, frame, seen = np.eye(4), child, set()
+    while frame != parent:
+        edge = up.get(frame)
+        if edge is None or frame in seen:
+            return None
+        seen.add(frame)
+        r, p = edge.transform.rotation, edge.transform.translation
+        step = np.eye(4)
+        step[:3, :3] = Rotation.from_quat([r.x, r.y, r.z, r.w]).as_matrix()
+        step[:3, 3] = [p.x, p.y, p.z]
+        out = step @ out
+        frame = edge.header.frame_id
+    return out
+
+
+def spec_from_bag(
+    cell: BagCell, latched: dict[str, Any], statics: list[Any], tool: str, probe: str, seed: int
+) -> EstimatorSpec:
+    """The estimator spec of a spec-less bag: ``latched`` maps topics to their first message."""
+    urdfs, bases = [], []
+    for i, (role, arm) in enumerate(zip(ROLES, cell.arms, strict=True)):
+        if cell.urdf_files[i]:
+            try:
+                urdfs.append(Path(cell.urdf_files[i]).read_text(encoding="utf-8"))
+            except OSError as err:
+                raise CellError(f"cannot read the {role} arm's URDF: {err}") from err
+        elif f"/{arm}/robot_description" in latched:
+            urdfs.append(str(latched[f"/{arm}/robot_description"].data))
+        else:
+            raise CellError(f"no URDF of {arm}: give --{role}-arm-urdf (the bag has no /{arm}/robot_description)")
+        base_frame = cell.base_frame.format(arm=arm)
+        found = static_transform(statics, cell.world_frame, base_frame)
+        if found is None and base_frame == cell.world_frame:
+            found = np.eye(4)
+        if found is None and cell.bases:
+            found = base_matrix(cell.bases[i])
+        if found is None and f"/{arm}/base_pose" in latched:
+            from multiscope_bringup.bag import pose_to_matrix  # noqa: PLC0415
+
+            found = pose_to_matrix(latched[f"/{arm}/base_pose"].pose)
+        if found is None:
+            raise CellError(
+                f"no base pose of {arm}: /tf_static has no {cell.world_frame} -> {base_frame}; give the cell's "
+                "parameter file with its *_arm_base"
+            )
+        bases.append(tuple(float(v) for v in found.reshape(16)))
+    js, w = cell.topics()
+    return EstimatorSpec(
+        arms=cell.arms,
+        frames=(cell.ee_frame.format(arm=cell.arms[0]), cell.ee_frame.format(arm=cell.arms[1])),
+        urdfs=(urdfs[0], urdfs[1]),
+        bases=(bases[0], bases[1]),
+        joint_state_topics=tuple(js),
+        wrench_topics=tuple(w),
+        tool=tool,
+        probe=probe,
+        seed=seed,
+    )
