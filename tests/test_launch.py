@@ -67,18 +67,23 @@ def test_launch_starts_installed_nodes_with_their_own_parameters(description: An
     declared = {e.args[0]: e.kwargs["default_value"] for e in entities if "package" not in e.kwargs}
     config: dict[str, Any] = dict(declared)
     nodes = [e for e in entities if "package" in e.kwargs]
-    assert {n.kwargs["executable"] for n in nodes} == {"estimator_node", "recorder_node"}
+    assert {n.kwargs["executable"] for n in nodes} == {"estimator_node", "calibration_node", "recorder_node"}
     for node in nodes:
         pkg, exe = node.kwargs["package"], node.kwargs["executable"]
         assert (ROOT / "install" / pkg / "lib" / pkg / exe).exists(), f"{pkg}/{exe} is not installed"
     estimator = next(n for n in nodes if n.kwargs["executable"] == "estimator_node")
     params_file = Path(_resolve(declared["params_file"], config))
     assert params_file.exists()  # installed into share/ by setup.py
-    params = yaml.safe_load(params_file.read_text())["/multiscope_estimator"]["ros__parameters"]
+    doc = yaml.safe_load(params_file.read_text())
+    params = {**doc["/**"]["ros__parameters"], **doc["/multiscope_estimator"]["ros__parameters"]}
     node_dir = ROOT / "src/multiscope_estimator/multiscope_estimator/node"
-    source = "".join((node_dir / f).read_text() for f in ("estimator_node.py", "cell.py"))  # cell: shared parameters
+    cell = (node_dir / "cell.py").read_text()  # the cell's parameters, declared by every node of the cell
+    source = (node_dir / "estimator_node.py").read_text() + cell
     for name in [*params, *estimator.kwargs["parameters"][1]]:
         assert f'd("{name}"' in source, f"estimator_node declares no parameter {name!r}"
+    calibration = cell + (ROOT / "src/calibration/multiscope_calibration/node.py").read_text()
+    for name in {**doc["/**"]["ros__parameters"], **doc["/multiscope_calibration"]["ros__parameters"]}:
+        assert f'd("{name}"' in calibration, f"calibration_node declares no parameter {name!r}"
     # with the default arguments every remap is the identity onto the file's own topic templates
     for arm_key, (src, dst) in zip(
         ["tool_arm", "tool_arm", "probe_arm", "probe_arm"], estimator.kwargs["remappings"], strict=True

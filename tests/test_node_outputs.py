@@ -169,3 +169,34 @@ def _namespaced(context: Any, namespace: str) -> Any:
     cell = urdf_parameters(Path(tempfile.mkdtemp(prefix="multiscope-urdf-")))
     overrides = [rclpy.parameter.Parameter(k, value=v) for k, v in cell.items()]
     return EstimatorNode(context=context, namespace=namespace, parameter_overrides=overrides)
+
+
+def test_urdfs_from_latched_robot_descriptions(context: Any) -> None:
+    """Empty ``*_arm_urdf``: the arms' robot_description (latched, as robot_state_publisher), or a one-line failure."""
+    import rclpy  # noqa: PLC0415
+    from rclpy.lifecycle import TransitionCallbackReturn  # noqa: PLC0415
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
+    from std_msgs.msg import String  # noqa: PLC0415
+
+    from multiscope_estimator.node.estimator_node import EstimatorNode  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import prefixed_urdf  # noqa: PLC0415
+
+    quick = [rclpy.parameter.Parameter("robot_description_timeout_s", value=1.0)]
+    missing = EstimatorNode(context=context, parameter_overrides=quick)
+    try:
+        assert missing.trigger_configure() == TransitionCallbackReturn.FAILURE
+        assert "no robot description on /panda_1/robot_description" in missing.last_error
+    finally:
+        missing.destroy_node()
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    driver = rclpy.create_node("robot_state_publishers", context=context)
+    pubs = [driver.create_publisher(String, f"/{a}/robot_description", latched) for a in ("panda_1", "panda_2")]
+    for pub, arm in zip(pubs, ("panda_1", "panda_2"), strict=True):
+        pub.publish(String(data=prefixed_urdf(arm)))
+    node = EstimatorNode(context=context, parameter_overrides=[rclpy.parameter.Parameter("n_opp", value=5)])
+    try:
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS, node.last_error
+        assert node.spec.urdfs == (prefixed_urdf("panda_1"), prefixed_urdf("panda_2"))
+    finally:
+        node.destroy_node()
+        driver.destroy_node()

@@ -14,6 +14,8 @@
   <exec_depend>multiscope_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>multiscope_estimator</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

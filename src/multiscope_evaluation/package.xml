@@ -18,6 +18,14 @@
   <exec_depend>python3-fcl</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>domain_coordinator</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>python3-rosbags</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-threadpoolctl</exec_depend>
+  <exec_depend>python3-trimesh</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

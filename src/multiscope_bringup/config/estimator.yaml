@@ -1,18 +1,27 @@
-# Parameters of the MultiSCOPE estimator node (ROS 2 parameter file format).
-# Load with: estimator_node --ros-args --params-file src/multiscope_bringup/config/estimator.yaml
-/multiscope_estimator:
+# Parameters of the simulated cell (sim_node's defaults), in the layout of franka_duo.yaml: the cell's section
+# (/**) and each node's own. Load with: estimator_node --ros-args --params-file estimator.yaml
+/**:
   ros__parameters:
     tool_arm: panda_1                      # arm holding the tool (topic and frame prefix)
     probe_arm: panda_2                     # arm holding the probe
-    joint_state_topic: "/{arm}/joint_states"
-    wrench_topic: "/{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
+    joint_state_topic: "{arm}/joint_states"   # relative: resolved under the node's namespace
+    wrench_topic: "{arm}/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"
     ee_frame: "{arm}_grasptarget"          # EE (stiffness) frame of each arm; the wrenches must be in it
-    tool_arm_urdf: ""                      # URDF path; empty: pybullet's Panda URDF prefixed with the arm name
+    base_frame: "{arm}_link0"
+    world_frame: world
+    tool_arm_urdf: ""                      # URDF file; empty: the arm's latched robot_description topic
     probe_arm_urdf: ""
-    tool_arm_base: [0.0, 0.0, 0.0, 0.0]    # base x, y, z (m), yaw (rad) in the world
-    probe_arm_base: [1.0, 0.0, 0.0, 3.141592653589793]
+    robot_description_topic: "{arm}/robot_description"
+    tool_arm_base: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]   # x, y, z (m), roll, pitch, yaw (rad) in world_frame
+    probe_arm_base: [1.0, 0.0, 0.0, 0.0, 0.0, 3.141592653589793]
+
+/multiscope_estimator:
+  ros__parameters:
     tool: wrench                           # built-in name (wrench, hex_key, pawl, gear) or a mesh path
     probe: probe
+    tool_frame: multiscope_tool            # TF child of the tool arm's EE frame
+    probe_frame: multiscope_probe
+    autostart: true
     seed: 0
     n_opp: 30                              # object pose particles per object
     n_scope_steps: 30                      # SCOPE steps per poke

@@ -1,10 +1,13 @@
-"""Start the MultiSCOPE estimator (and optionally the MCAP recorder) beside two real franka_ros2 drivers.
+"""Start the MultiSCOPE estimator (optionally the calibration node and the MCAP recorder) beside franka_ros2.
 
 Needs a full ROS 2 install with ``launch`` and ``launch_ros`` (the PyPI wheels of this workspace have neither; there,
 start the executables directly as README.md shows). Usage::
 
     ros2 launch multiscope_bringup franka_duo.launch.py \
-        params_file:=/path/to/my_cell.yaml record:=true bag:=/data/session_01
+        params_file:=/path/to/my_cell.yaml record:=true bag:=/data/session_01 calibrate:=false
+
+``params_file`` is the cell's one parameter file (``config/franka_duo.yaml`` is the template): its ``/**`` section
+configures every node, its ``/multiscope_estimator`` and ``/multiscope_calibration`` sections each node.
 
 Topics: the estimator subscribes to ``joint_state_topic`` and ``wrench_topic`` of ``params_file`` with ``{arm}``
 replaced by ``tool_arm`` / ``probe_arm``. If your drivers publish elsewhere, either edit those templates or remap
@@ -40,6 +43,7 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument("probe_joint_states", default_value=["/", cfg("probe_arm"), "/" + JOINTS]),
         DeclareLaunchArgument("probe_wrench", default_value=["/", cfg("probe_arm"), "/" + WRENCH]),
         DeclareLaunchArgument("record", default_value="false", description="record every topic to MCAP"),
+        DeclareLaunchArgument("calibrate", default_value="false", description="start the calibration node too"),
         DeclareLaunchArgument("bag", default_value="multiscope_session", description="new bag directory"),
     ]
     estimator = Node(
@@ -63,4 +67,12 @@ def generate_launch_description() -> LaunchDescription:
         parameters=[{"output": cfg("bag")}],
         condition=IfCondition(cfg("record")),
     )
-    return LaunchDescription([*args, estimator, recorder])
+    calibration = Node(
+        package="multiscope_calibration",
+        executable="calibration_node",
+        name="multiscope_calibration",
+        output="screen",
+        parameters=[cfg("params_file"), {"tool_arm": cfg("tool_arm"), "probe_arm": cfg("probe_arm")}],
+        condition=IfCondition(cfg("calibrate")),
+    )
+    return LaunchDescription([*args, estimator, calibration, recorder])

@@ -78,7 +78,7 @@ def read_cell(node: Any) -> Cell:
         if path:
             urdfs.append(Path(path).read_text(encoding="utf-8"))
         else:
-            topic = str(p("robot_description_topic").value).format(arm=arm)
+            topic = str(node.resolve_topic_name(str(p("robot_description_topic").value).format(arm=arm)))
             urdfs.append(_wait_for_description(node, topic, float(p("robot_description_timeout_s").value)))
     frames = tuple(str(p("ee_frame").value).format(arm=a) for a in arms)
     base_frames = tuple(str(p("base_frame").value).format(arm=a) for a in arms)
