@@ -1,10 +1,14 @@
 """Run ``./multiscope demo`` and paste its real output, with commit and machine, into README.md between markers.
 
+The run's ``report.png`` (the paper's Fig. 8 view per poke and the error per poke) is copied to
+``docs/demo_report.png`` and shown under the output, with the same commit and machine.
+
 Run: ``python3 scripts/update_readme_demo.py`` (after committing, so the stamped commit is the one described).
 """
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -27,6 +31,8 @@ def main() -> int:
             check=True,
             cwd=ROOT,
         )
+        (ROOT / "docs").mkdir(exist_ok=True)
+        shutil.copyfile(f"{tmp}/run/report.png", ROOT / "docs" / "demo_report.png")
     lines = [ln.replace(tmp, "runs") for ln in proc.stdout.splitlines() if not ln.startswith("argv[0]=")]
     prov = provenance()
     block = "\n".join(
@@ -38,6 +44,11 @@ def main() -> int:
             "```text",
             *lines,
             "```",
+            "",
+            "![report.png of this run](docs/demo_report.png)",
+            "",
+            f"*`report.png` of the run above (commit {prov['commit']}, {prov['machine']}): per poke, the paper's "
+            "Fig. 8 view of both objects at their estimates against the truth, and the error per poke.*",
             END,
         ]
     )

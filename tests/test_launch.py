@@ -94,3 +94,31 @@ def test_launch_starts_installed_nodes_with_their_own_parameters(description: An
             params["joint_state_topic"].format(arm=arm),
             params["wrench_topic"].format(arm=arm),
         }
+
+
+def test_foxglove_layout_shows_what_the_nodes_publish() -> None:
+    """The committed Foxglove layout parses and every topic it names is one the nodes publish (in the sim cell)."""
+    import json  # noqa: PLC0415
+    import re  # noqa: PLC0415
+
+    layout = json.loads((ROOT / "src/multiscope_bringup/config/foxglove_layout.json").read_text())
+    panel = layout["configById"]["3D!multiscope"]
+    assert panel["followTf"] == "world"
+    assert {"/multiscope/markers", "/multiscope/tool/particle_poses", "/multiscope/probe/particle_poses"} <= set(
+        panel["topics"]
+    )
+    text = json.dumps(layout)
+    named = set(re.findall(r'"(/[a-z_0-9/]+?)(?:\.[a-z_.]+)?"', text)) - {"/move_base_simple/goal", "/clicked_point",
+                                                                          "/initialpose"}  # fmt: skip
+    sources = "".join(
+        (ROOT / "src" / f).read_text()
+        for f in (
+            "multiscope_estimator/multiscope_estimator/node/estimator_node.py",
+            "multiscope_estimator/multiscope_estimator/node/cell.py",
+            "panda_sim_bridge/panda_sim_bridge/sim_node.py",
+        )
+    )
+    for topic in named:
+        generic = re.sub(r"^/panda_[12]/", "{arm}/", topic).replace("/multiscope/tool/", "multiscope/{o}/")
+        generic = generic.replace("/multiscope/probe/", "multiscope/{o}/").lstrip("/")
+        assert generic in sources or f'"{topic}"' in sources or f"/{{a}}/{topic.split('/', 2)[-1]}" in sources, topic

@@ -12,6 +12,7 @@ import numpy as np
 from multiscope_calibration.core.session import calibrate
 from multiscope_estimator.bench.provenance import provenance
 from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_evaluation.runner import progress
 from panda_sim_bridge.core.coupled import perturbed_urdf, simulate_coupled_motion
 from panda_sim_bridge.core.urdf import ee_frame, prefixed_urdf
 
@@ -122,7 +123,7 @@ def run_calibration_benchmark(out_dir: Path, trials: int = 5) -> dict[str, Any]:
         "trials": trials,
     }
     for name, (noise, link) in cases.items():
-        rows = [_trial(s, noise, link) for s in range(trials)]
+        rows = [_trial(s, noise, link) for s in progress(range(trials), f"calibration ({name})")]
         result[name] = {
             k: {"median": statistics.median(r[k] for r in rows), "max": max(r[k] for r in rows)} for k in rows[0]
         }

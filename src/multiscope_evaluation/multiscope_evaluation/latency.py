@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_estimator.bench.provenance import provenance
+from multiscope_evaluation.runner import progress
 
 TARGET_S = 1.5
 
@@ -29,7 +30,7 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
     updates: list[float] = []
     per_trial = []
     with tempfile.TemporaryDirectory() as tmp:
-        for seed in range(trials):
+        for seed in progress(range(trials), "latency (live runs)"):
             run_dir = Path(tmp) / f"seed{seed}"
             args = argparse.Namespace(
                 tool="wrench",

@@ -24,6 +24,11 @@ def _bar(total: int, desc: str) -> Any:
     return tqdm(total=total, desc=desc, unit="task", dynamic_ncols=True, mininterval=1.0)
 
 
+def progress(items: Sequence[T], desc: str, unit: str = "run") -> Any:
+    """``items`` with a tqdm bar on stderr (every benchmark longer than a minute shows one)."""
+    return tqdm(items, desc=desc, unit=unit, dynamic_ncols=True, mininterval=1.0)
+
+
 def run_two_stage(
     simulate: Callable[[R], Any],
     runs: Sequence[R],

@@ -24,6 +24,7 @@ from multiscope_estimator.core.se3 import rotate_vectors, se2_to_matrix, transfo
 from multiscope_estimator.core.sensor import weight_matrix
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points
+from multiscope_evaluation.runner import progress
 
 
 def _run(tool: ObjectModel, probe: ObjectModel, cfg: MultiScopeConfig, seed: int, n_actions: int) -> list[float]:
@@ -74,14 +75,13 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
     tool, probe = load_object("wrench"), load_object("probe")
     cfg = MultiScopeConfig()
     seeds = 2 if quick else 5
-    runs = [_run(tool, probe, cfg, s, 5) for s in range(seeds)]
+    runs = [_run(tool, probe, cfg, s, 5) for s in progress(range(seeds), "speed (default runs)")]
     per_action = [d for r in runs for d in r]
     scaling = []
-    for n_opp in (10, 20, 50, 100):
-        for n_clp in (20, 50):
-            c = MultiScopeConfig(n_opp=n_opp, n_clp_min=n_clp)
-            d = _run(tool, probe, c, 0, 1 if (quick or n_opp >= 50) else 2)
-            scaling.append({"n_opp": n_opp, "n_clp": n_clp, "per_action_s_median": statistics.median(d)})
+    for n_opp, n_clp in progress([(o, c) for o in (10, 20, 50, 100) for c in (20, 50)], "speed (scaling)"):
+        c = MultiScopeConfig(n_opp=n_opp, n_clp_min=n_clp)
+        d = _run(tool, probe, c, 0, 1 if (quick or n_opp >= 50) else 2)
+        scaling.append({"n_opp": n_opp, "n_clp": n_clp, "per_action_s_median": statistics.median(d)})
     result: dict[str, Any] = {
         **provenance(),
         "tool": "wrench",

@@ -128,8 +128,13 @@ class SimNode(Node):
 
     @staticmethod
     def _arm(name: str, base: list[float], home: list[float]) -> ArmConfig:
+        if len(base) == 6 and base[3] == base[4] == 0.0:  # [x, y, z, roll, pitch, yaw] of an upright arm
+            base = [*base[:3], base[5]]
         if len(base) != 4 or len(home) != 7:
-            raise ValueError(f"arm {name}: base needs [x, y, z, yaw] and home 7 joint positions")
+            raise ValueError(
+                f"arm {name}: base needs [x, y, z, yaw] (or [x, y, z, 0, 0, yaw]: the simulator mounts arms upright) "
+                "and home 7 joint positions"
+            )
         return ArmConfig(name, (float(base[0]), float(base[1]), float(base[2])), float(base[3]), tuple(home))
 
     def _pose_stamped(self, t_ns: int, frame: str, pose: Any) -> PoseStamped:

@@ -32,7 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="true error of arm 2's base, X,Y,Z (m), YAW (deg); default 0.008,-0.006,0.004,0.5",
     )
     parser.add_argument("--samples", type=int, default=60, help="coupled-motion samples (default 60)")
-    parser.add_argument("--encoder-noise", type=float, default=0.0, help="joint encoder noise sigma, rad")
+    parser.add_argument("--encoder-noise", type=float, default=0.0, help="joint encoder noise sigma, deg")
     parser.add_argument("--link-error", type=float, default=0.0, help="URDF joint-origin error bound, m")
     parser.add_argument("--seed", type=int, default=0, help="random seed")
     parser.add_argument("--out", type=Path, default=Path("runs/calibration"), help="new output directory")
@@ -62,7 +62,8 @@ def run(args: argparse.Namespace) -> int:
         return _from_bag(args)
     rng = np.random.default_rng(args.seed)
     x, y, z, yaw_deg = args.base_error
-    motion = simulate_coupled_motion(args.samples, (x, y, z, float(np.deg2rad(yaw_deg))), rng, args.encoder_noise)
+    noise_rad = float(np.deg2rad(args.encoder_noise))
+    motion = simulate_coupled_motion(args.samples, (x, y, z, float(np.deg2rad(yaw_deg))), rng, noise_rad)
     urdf2 = (
         perturbed_urdf(prefixed_urdf("panda_2"), args.link_error, rng)
         if args.link_error > 0
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     extra = {
         **provenance(),
         "seed": args.seed,
-        "encoder_noise_rad": args.encoder_noise,
+        "encoder_noise_rad": noise_rad,
         "link_error_m": args.link_error,
         "true_error": {
             "translation_m": [x, y, z],

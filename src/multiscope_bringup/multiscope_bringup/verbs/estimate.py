@@ -55,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
     from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
     from multiscope_estimator.core.pipeline import PipelineConfig  # noqa: PLC0415
 
+    quiet = bool(getattr(args, "quiet", False))  # a caller that prints its own per-poke lines (multiscope sim)
     if args.out is not None and args.out.exists():
         print(f"multiscope estimate: error: output directory {args.out} exists", file=sys.stderr)
         return 2
@@ -65,7 +66,9 @@ def run(args: argparse.Namespace) -> int:
             args.probe,
             cell_from_args(args),
             PipelineConfig(seed=args.seed),
-            lambda r: print(
+            None
+            if quiet
+            else lambda r: print(
                 f"poke {r.action_index}: tool {r.tool.mean.round(4).tolist()} "
                 f"probe {r.probe.mean.round(4).tolist()} ({r.duration_s:.2f} s)"
             ),
@@ -102,11 +105,13 @@ def run(args: argparse.Namespace) -> int:
                 action[f"{name}_error"] = _error(est.mean, res.ground_truth[name])
         actions.append(action)
     out["actions"] = actions
-    print(json.dumps({k: out[k] for k in ("tool", "probe", "rejected")}, indent=2))
+    if not quiet:
+        print(json.dumps({k: out[k] for k in ("tool", "probe", "rejected")}, indent=2))
     if args.out is not None:
         args.out.mkdir(parents=True)
         (args.out / "results.json").write_text(json.dumps(out, indent=2) + "\n", encoding="utf-8")
-        print(f"wrote {args.out / 'results.json'}")
+        if not quiet:
+            print(f"wrote {args.out / 'results.json'}")
     return 0
 
 

@@ -195,7 +195,7 @@ def run_system(
     from panda_sim_bridge.core.urdf import WRENCH_TOPIC  # noqa: PLC0415
 
     est_args = argparse.Namespace(
-        bag=out / "bag", tool=objects[0], probe=objects[1], arms="panda_1,panda_2", seed=seed, out=out / "offline"
+        bag=out / "bag", tool=objects[0], probe=objects[1], seed=seed, out=out / "offline", quiet=True
     )
     rc = estimate(est_args)
     if rc == 0:
@@ -226,6 +226,12 @@ def run_system(
         from multiscope_bringup.report import write_report  # noqa: PLC0415
 
         write_report(out)
+        if gt is not None and "error" in offline["tool"]:
+            te, pe = offline["tool"]["error"], offline["probe"]["error"]
+            print(
+                f"final: tool error {te['trans_m'] * 100:.2f} cm, {math.degrees(te['rot_rad']):+.2f} deg; "
+                f"probe error {pe['trans_m'] * 100:.2f} cm, {math.degrees(pe['rot_rad']):+.2f} deg"
+            )
         print(f"live estimates equal offline estimation of the bag: {same}")
         print(f"run directory: {out}")
     return rc

@@ -23,6 +23,7 @@ from typing import Any
 
 from multiscope_bringup.processes import estimator_counts, start_node, stop_all
 from multiscope_estimator.bench.provenance import provenance
+from multiscope_evaluation.runner import progress
 from panda_sim_bridge.core.urdf import urdf_parameters
 
 TICK = os.sysconf("SC_CLK_TCK")
@@ -119,9 +120,12 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
              "--rate-hz", str(rate_hz), "--counts", str(tmp / "sent.json")],
             env=env, stdout=(tmp / "pub.log").open("wb"), stderr=subprocess.STDOUT,
         )  # fmt: skip
-        while pub.poll() is None:
-            time.sleep(1.0)
-            rss.append(_rss_mb(est.pid) + sum(_rss_mb(k) for k in kids))
+        with progress(range(0), f"load ({duration_s:.0f} s at {rate_hz:.0f} Hz)", unit="s") as bar:
+            bar.total = int(duration_s)
+            while pub.poll() is None:
+                time.sleep(1.0)
+                rss.append(_rss_mb(est.pid) + sum(_rss_mb(k) for k in kids))
+                bar.update(1)
         cpu1, wall1 = _thread_cpu(est.pid), time.monotonic()
         kid1 = _process_cpu(kids)
         time.sleep(3.0)  # the last update
