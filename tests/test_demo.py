@@ -117,10 +117,13 @@ def _run_twice_if_lost(run: Any) -> dict[str, Any]:
 
 
 @pytest.mark.ros
-def test_live_demo_over_dds_equals_offline(tmp_path: Path) -> None:
+def test_live_demo_over_dds_equals_offline(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     def run(k: int) -> dict[str, Any]:
         out = tmp_path / f"live{k}"
+        capsys.readouterr()
         assert cli.main(["demo", "--actions", "1", "--out", str(out)]) == 0
+        printed = capsys.readouterr().out
+        assert sum(line.startswith("poke 0:") for line in printed.splitlines()) == 1, printed  # one line per poke
         return {**json.loads((out / "results.json").read_text()), "run_dir": str(out)}
 
     results = _run_twice_if_lost(run)

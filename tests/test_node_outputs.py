@@ -200,3 +200,49 @@ def test_urdfs_from_latched_robot_descriptions(context: Any) -> None:
     finally:
         node.destroy_node()
         driver.destroy_node()
+
+
+def test_autostart_false_waits_for_a_lifecycle_manager(tmp_path: Path) -> None:
+    """``autostart:=false``: the process stays unconfigured until a manager calls ``change_state``."""
+    import os  # noqa: PLC0415
+    import signal  # noqa: PLC0415
+    import subprocess  # noqa: PLC0415
+    import time  # noqa: PLC0415
+
+    import rclpy  # noqa: PLC0415
+    from domain_coordinator import domain_id  # noqa: PLC0415
+    from lifecycle_msgs.msg import Transition  # noqa: PLC0415
+    from lifecycle_msgs.srv import ChangeState  # noqa: PLC0415
+    from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
+
+    from panda_sim_bridge.core.urdf import urdf_parameters  # noqa: PLC0415
+
+    root = Path(__file__).resolve().parents[1]
+    exe = root / "install/multiscope_estimator/lib/multiscope_estimator/estimator_node"
+    params = [a for k, v in urdf_parameters(tmp_path).items() for a in ("-p", f"{k}:={v}")]
+    with domain_id() as did:
+        env = {**os.environ, "ROS_DOMAIN_ID": str(did)}
+        proc = subprocess.Popen([str(exe), "--ros-args", "-p", "autostart:=false", *params], env=env)
+        ctx = rclpy.context.Context()
+        rclpy.init(context=ctx, domain_id=int(did))
+        manager = rclpy.create_node("lifecycle_manager", context=ctx)
+        try:
+            client = manager.create_client(ChangeState, "/multiscope_estimator/change_state")
+            assert client.wait_for_service(timeout_sec=30.0)
+            time.sleep(1.0)
+            assert "/multiscope/config" not in dict(manager.get_topic_names_and_types())  # not configured
+            future = client.call_async(ChangeState.Request(transition=Transition(id=Transition.TRANSITION_CONFIGURE)))
+            executor = SingleThreadedExecutor(context=ctx)
+            executor.add_node(manager)
+            executor.spin_until_future_complete(future, timeout_sec=60.0)
+            assert future.result() is not None and future.result().success
+            deadline = time.monotonic() + 10.0
+            while "/multiscope/config" not in dict(manager.get_topic_names_and_types()):
+                assert time.monotonic() < deadline, "configured, but no /multiscope/config advertised"
+                time.sleep(0.2)
+            assert proc.poll() is None
+        finally:
+            proc.send_signal(signal.SIGINT)
+            assert proc.wait(timeout=30) == 0
+            manager.destroy_node()
+            ctx.try_shutdown()

@@ -87,3 +87,43 @@ def test_no_package_imports_one_above_it(root: Path) -> None:
     module_of = _owners()
     imported = {module_of.get(m, m) for m in _imports(root) - own}
     assert not imported & above, f"{name} imports {sorted(imported & above)} from above it"
+
+
+def test_tf2_msgs_fallback_has_the_standard_type_hash() -> None:
+    """The workspace's TFMessage is the standard type: the same RIHS01 hash as ROS 2 Jazzy's tf2_msgs."""
+    import json  # noqa: PLC0415
+
+    from rosbags.typesys import Stores, get_typestore  # noqa: PLC0415
+
+    built = SRC.parent / "install" / "tf2_msgs" / "share" / "tf2_msgs" / "msg" / "TFMessage.json"
+    if not built.exists():  # a system ROS install provides tf2_msgs and the fallback is not built
+        import tf2_msgs  # noqa: PLC0415, F401  (then it must be importable from there)
+
+        return
+    hashes = {h["type_name"]: h["hash_string"] for h in json.loads(built.read_text())["type_hashes"]}
+    standard = get_typestore(Stores.ROS2_JAZZY).hash_rihs01("tf2_msgs/msg/TFMessage")
+    assert hashes["tf2_msgs/msg/TFMessage"] == standard
+
+
+def test_bootstrap_skips_the_fallback_where_tf2_msgs_exists(tmp_path: Path) -> None:
+    """A prefix with tf2_msgs (a system ROS install) is found, the workspace's own install space is not."""
+    import subprocess  # noqa: PLC0415
+
+    bootstrap = (SRC.parent / "scripts" / "bootstrap.sh").read_text()
+    start = bootstrap.index("has_tf2_msgs() {")
+    function = bootstrap[start : bootstrap.index("\n}\n", start) + 3]
+    system = tmp_path / "opt_ros"
+    (system / "share" / "tf2_msgs").mkdir(parents=True)
+    (system / "share" / "tf2_msgs" / "package.xml").write_text("<package/>")
+    own = tmp_path / "ws" / "install" / "tf2_msgs"
+    (own / "share" / "tf2_msgs").mkdir(parents=True)
+    (own / "share" / "tf2_msgs" / "package.xml").write_text("<package/>")
+
+    def found(prefixes: str) -> bool:
+        script = (
+            f"ROOT={tmp_path / 'ws'}; VENV={tmp_path / 'venv'}; AMENT_PREFIX_PATH={prefixes}\n{function}\nhas_tf2_msgs"
+        )
+        return subprocess.run(["bash", "-c", script], check=False).returncode == 0
+
+    assert found(f"{own}:{system}")
+    assert not found(str(own))
