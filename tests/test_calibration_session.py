@@ -182,3 +182,45 @@ def test_calibration_node_start_stop_over_dds(ros_context: Any, tmp_path: Path) 
         executor.shutdown()
         node.destroy_node()
         peer.destroy_node()
+
+
+def test_a_real_driver_session_calibrates_the_same(tmp_path: Path) -> None:
+    """The fixture as franka_ros2 records it: arm-only measured_joint_states, bases on /tf_static, no base_pose."""
+    import yaml  # noqa: PLC0415
+    from rosbags.highlevel import AnyReader  # noqa: PLC0415
+
+    from multiscope_bringup.bag import LATCHED_QOS, BagRecorder, typestore  # noqa: PLC0415
+
+    store = typestore()
+    real = tmp_path / "real"
+    with AnyReader([BAG], default_typestore=store) as reader, BagRecorder(real, store) as rec:
+        t = rec.store.types
+        statics = []
+        for conn, t_ns, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)
+            topic = conn.topic
+            if topic.endswith("/base_pose") and not topic.startswith("/sim/"):
+                p, q = msg.pose.position, msg.pose.orientation
+                tr = t["geometry_msgs/msg/Transform"](
+                    translation=t["geometry_msgs/msg/Vector3"](x=p.x, y=p.y, z=p.z), rotation=q
+                )
+                child = topic.split("/")[1] + "_link0"
+                statics.append(
+                    t["geometry_msgs/msg/TransformStamped"](header=msg.header, child_frame_id=child, transform=tr)
+                )
+            elif topic.endswith("/joint_states"):
+                msg.name, msg.position = msg.name[:7], msg.position[:7]
+                msg.velocity, msg.effort = msg.velocity[:7], msg.effort[:7]
+                arm = topic.split("/")[1]
+                rec.write(f"/{arm}/franka_robot_state_broadcaster/measured_joint_states", msg, t_ns)
+            elif not topic.startswith("/sim/"):
+                rec.write(topic, msg, t_ns, LATCHED_QOS)
+        rec.write("/tf_static", t["tf2_msgs/msg/TFMessage"](transforms=statics), 0, LATCHED_QOS)
+    params = {"joint_state_topic": "/{arm}/franka_robot_state_broadcaster/measured_joint_states"}
+    (tmp_path / "cell.yaml").write_text(yaml.safe_dump({"/**": {"ros__parameters": params}}))
+    assert (
+        cli.main(["calibrate", str(real), "--params", str(tmp_path / "cell.yaml"), "--out", str(tmp_path / "c")]) == 0
+    )
+    got = json.loads((tmp_path / "c" / "calibration.json").read_text())
+    expected = calibrate_bag(BAG)
+    np.testing.assert_allclose(got["estimated_correction"]["matrix"], expected.fit.correction, atol=1e-9)

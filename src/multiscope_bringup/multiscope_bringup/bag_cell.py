@@ -111,10 +111,8 @@ def static_transform(statics: list[Any], parent: str, child: str) -> Array | Non
     return out
 
 
-def spec_from_bag(
-    cell: BagCell, latched: dict[str, Any], statics: list[Any], tool: str, probe: str, seed: int
-) -> EstimatorSpec:
-    """The estimator spec of a spec-less bag: ``latched`` maps topics to their first message."""
+def arm_models(cell: BagCell, latched: dict[str, Any], statics: list[Any]) -> tuple[list[str], list[Array]]:
+    """Each arm's URDF text and world_T_base (4, 4), resolved as the module docstring says; raises ``CellError``."""
     urdfs, bases = [], []
     for i, (role, arm) in enumerate(zip(ROLES, cell.arms, strict=True)):
         if cell.urdf_files[i]:
@@ -141,13 +139,38 @@ def spec_from_bag(
                 f"no base pose of {arm}: /tf_static has no {cell.world_frame} -> {base_frame}; give the cell's "
                 "parameter file with its *_arm_base"
             )
-        bases.append(tuple(float(v) for v in found.reshape(16)))
+        bases.append(found)
+    return urdfs, bases
+
+
+def read_cell_topics(reader: Any, by_topic: dict[str, Any], cell: BagCell) -> tuple[dict[str, Any], list[Any]]:
+    """The first message of each arm's latched description topics, and every ``/tf_static`` message, of a bag."""
+    from multiscope_bringup.offline import first_message  # noqa: PLC0415
+
+    latched = {
+        t: first_message(reader, by_topic[t])
+        for a in cell.arms
+        for t in (f"/{a}/robot_description", f"/{a}/base_pose")
+        if t in by_topic
+    }
+    statics = []
+    if "/tf_static" in by_topic:  # (an empty connection list would read every topic)
+        conn = by_topic["/tf_static"]
+        statics = [reader.deserialize(raw, conn.msgtype) for _, _, raw in reader.messages(connections=[conn])]
+    return latched, statics
+
+
+def spec_from_bag(
+    cell: BagCell, latched: dict[str, Any], statics: list[Any], tool: str, probe: str, seed: int
+) -> EstimatorSpec:
+    """The estimator spec of a spec-less bag: ``latched`` maps topics to their first message."""
+    urdfs, bases = arm_models(cell, latched, statics)
     js, w = cell.topics()
     return EstimatorSpec(
         arms=cell.arms,
         frames=(cell.ee_frame.format(arm=cell.arms[0]), cell.ee_frame.format(arm=cell.arms[1])),
         urdfs=(urdfs[0], urdfs[1]),
-        bases=(bases[0], bases[1]),
+        bases=(tuple(float(v) for v in bases[0].reshape(16)), tuple(float(v) for v in bases[1].reshape(16))),
         joint_state_topics=tuple(js),
         wrench_topics=tuple(w),
         tool=tool,

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from rosbags.highlevel import AnyReader
 
 from multiscope_bringup.bag import LATCHED_QOS, BagRecorder, Messages, pose_to_matrix, typestore
+from multiscope_bringup.bag_cell import BagCell, CellError, arm_models, read_cell_topics
 from multiscope_bringup.offline import BagError, first_message
 from multiscope_calibration.core.icp import CalibrationConfig, CalibrationFit
 from multiscope_calibration.core.samples import JointSampleLog
@@ -86,13 +87,19 @@ class BagCalibration:
 
 def calibrate_bag(
     bag: Path,
-    arms: tuple[str, str] = ("panda_1", "panda_2"),
+    cell: BagCell | None = None,
     attachment: Array | None = None,
     tolerance_ns: int = 2_000_000,
     max_pairs: int = 400,
     config: CalibrationConfig | None = None,
 ) -> BagCalibration:
-    """Calibrate arm 2's base from a session bag; ``attachment`` overrides ``/calibration/attachment``."""
+    """Calibrate arm 2's base from a session bag; ``attachment`` overrides ``/calibration/attachment``.
+
+    ``cell`` (default: the simulated one) names the joint-state topics, EE frames, URDFs and nominal bases, resolved
+    from the bag as offline estimation resolves them (``bag_cell``): a real drivers' recording works the same way.
+    """
+    cell = cell or BagCell()
+    arms = cell.arms
     if not bag.exists():
         raise BagError(f"bag not found: {bag}")
     try:
@@ -102,27 +109,24 @@ def calibrate_bag(
         raise BagError(f"cannot read bag {bag}: {err}") from err
     try:
         by_topic = {c.topic: c for c in reader.connections}
-        needed = [f"/{a}/{s}" for a in arms for s in ("joint_states", "robot_description", "base_pose")]
-        if attachment is None:
-            needed.append(ATTACHMENT_TOPIC)
+        js_topics, _ = cell.topics()
+        needed = [*js_topics] + ([ATTACHMENT_TOPIC] if attachment is None else [])
         missing = [t for t in needed if t not in by_topic]
         if missing:
             raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
-        kin = [
-            ArmKinematics(
-                first_message(reader, by_topic[f"/{a}/robot_description"]).data,
-                ee_frame(a),
-                pose_to_matrix(first_message(reader, by_topic[f"/{a}/base_pose"]).pose),
-            )
-            for a in arms
-        ]
+        latched, statics = read_cell_topics(reader, by_topic, cell)
+        try:
+            urdfs, bases = arm_models(cell, latched, statics)
+        except CellError as err:
+            raise BagError(f"bag {bag}: {err}") from err
+        kin = [ArmKinematics(u, cell.ee_frame.format(arm=a), b) for u, a, b in zip(urdfs, arms, bases, strict=True)]
         if attachment is None:
             attachment = pose_to_matrix(first_message(reader, by_topic[ATTACHMENT_TOPIC]).pose)
         truth_conn = by_topic.get(f"/sim/ground_truth/{arms[1]}/base_pose")
         true_base = pose_to_matrix(first_message(reader, truth_conn).pose) if truth_conn is not None else None
         log = JointSampleLog()
         rejected: dict[str, int] = {}
-        streams = {by_topic[f"/{a}/joint_states"].topic: i for i, a in enumerate(arms)}
+        streams = {t: i for i, t in enumerate(js_topics)}
         conns = [by_topic[t] for t in streams]
         for conn, _, raw in reader.messages(connections=conns):
             arm = streams[conn.topic]

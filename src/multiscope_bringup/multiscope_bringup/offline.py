@@ -21,7 +21,7 @@ from rosbags.highlevel import AnyReader
 from scipy.spatial.transform import Rotation
 
 from multiscope_bringup.bag import typestore
-from multiscope_bringup.bag_cell import BagCell, CellError, spec_from_bag
+from multiscope_bringup.bag_cell import BagCell, CellError, read_cell_topics, spec_from_bag
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import PipelineConfig
 from multiscope_estimator.core.spec import EstimatorSpec
@@ -151,16 +151,7 @@ def estimate_bag(
             missing = [t for t in (*js_topics, *w_topics) if t not in by_topic]
             if missing:
                 raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
-            latched = {
-                t: first_message(reader, by_topic[t])
-                for a in cell.arms
-                for t in (f"/{a}/robot_description", f"/{a}/base_pose")
-                if t in by_topic
-            }
-            statics = []
-            if "/tf_static" in by_topic:  # (an empty connection list would read every topic)
-                conn = by_topic["/tf_static"]
-                statics = [reader.deserialize(raw, conn.msgtype) for _, _, raw in reader.messages(connections=[conn])]
+            latched, statics = read_cell_topics(reader, by_topic, cell)
             try:
                 spec = spec_from_bag(cell, latched, statics, tool, probe, cfg.seed)
             except CellError as err:

@@ -18,7 +18,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the calibrate verb's arguments."""
     parser.add_argument("bag", nargs="?", type=Path, default=None, help="session bag (rosbag2 MCAP directory)")
     parser.add_argument("--sim", action="store_true", help="simulate the coupled motion instead of reading a bag")
-    parser.add_argument("--arms", default="panda_1,panda_2", help="reference arm and calibrated arm (bag input)")
+    parser.add_argument("--arms", default=None, help="reference (tool) arm and calibrated (probe) arm of a bag")
+    parser.add_argument("--params", type=Path, default=None, help="the cell's ROS 2 parameter file (bag input)")
     parser.add_argument(
         "--attachment",
         type=float_list(6, "X,Y,Z,ROLL_DEG,PITCH_DEG,YAW_DEG"),
@@ -112,21 +113,24 @@ def _from_bag(args: argparse.Namespace) -> int:
     import numpy as np  # noqa: PLC0415
     from scipy.spatial.transform import Rotation  # noqa: PLC0415
 
+    from multiscope_bringup.bag_cell import CellError  # noqa: PLC0415
     from multiscope_bringup.calibration_bag import calibrate_bag  # noqa: PLC0415
     from multiscope_bringup.offline import BagError  # noqa: PLC0415
+    from multiscope_bringup.verbs.estimate import cell_from_args  # noqa: PLC0415
     from multiscope_calibration.core.icp import CalibrationError  # noqa: PLC0415
     from multiscope_calibration.core.session import attachment_matrix, write_outputs  # noqa: PLC0415
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
 
-    arms = tuple(args.arms.split(","))
-    if len(arms) != 2:
-        print("multiscope calibrate: error: --arms needs REFERENCE_ARM,CALIBRATED_ARM", file=sys.stderr)
+    try:
+        cell = cell_from_args(args)
+    except CellError as err:
+        print(f"multiscope calibrate: error: {err}", file=sys.stderr)
         return 2
     attachment = None
     if args.attachment is not None:
         attachment = attachment_matrix([*args.attachment[:3], *np.deg2rad(args.attachment[3:])])
     try:
-        cal = calibrate_bag(args.bag, (arms[0], arms[1]), attachment)
+        cal = calibrate_bag(args.bag, cell, attachment)
     except (BagError, CalibrationError, ValueError) as err:
         print(f"multiscope calibrate: error: {err}", file=sys.stderr)
         return 2 if isinstance(err, BagError) else 1
