@@ -7,7 +7,6 @@ see ``multiscope_evaluation.reliability.harness``); every publisher's messages a
 from __future__ import annotations
 
 import copy
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -31,18 +30,9 @@ def stream() -> list[tuple[str, Any]]:
     return full[: ends[0]]
 
 
-@pytest.fixture(scope="module")
-def context() -> Iterator[Any]:
-    rclpy = pytest.importorskip("rclpy")
-    from domain_coordinator import domain_id  # noqa: PLC0415
-
-    with domain_id() as did:
-        ctx = rclpy.context.Context()
-        rclpy.init(context=ctx, domain_id=int(did))
-        try:
-            yield ctx
-        finally:
-            ctx.try_shutdown()
+@pytest.fixture
+def context(module_ros_context: Any) -> Any:
+    return module_ros_context
 
 
 def _capture(node: Any) -> dict[str, list[Any]]:

@@ -6,7 +6,7 @@ The cases live in ``multiscope_bringup/reliability/cases.py`` (RELIABILITY.md is
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from typing import Any
 
 import pytest
 
@@ -16,17 +16,8 @@ pytestmark = pytest.mark.ros
 
 
 @pytest.fixture(scope="module")
-def shared() -> Iterator[Setup]:
-    rclpy = pytest.importorskip("rclpy")
-    from domain_coordinator import domain_id  # noqa: PLC0415
-
-    with domain_id() as did:
-        ctx = rclpy.context.Context()
-        rclpy.init(context=ctx, domain_id=int(did))
-        try:
-            yield setup(ctx)
-        finally:
-            ctx.try_shutdown()
+def shared(module_ros_context: Any) -> Setup:
+    return setup(module_ros_context)
 
 
 @pytest.mark.parametrize("name", sorted(RUNTIME_CASES))
