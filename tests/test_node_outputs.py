@@ -236,3 +236,22 @@ def test_autostart_false_waits_for_a_lifecycle_manager(tmp_path: Path) -> None:
             assert proc.wait(timeout=30) == 0
             manager.destroy_node()
             ctx.try_shutdown()
+
+
+def test_raw_payloads_decode_and_a_malformed_one_is_counted(context: Any) -> None:
+    """Subscriptions take CDR bytes: a valid payload counts as received, a torn one as a 'malformed_message'."""
+    from rclpy.serialization import serialize_message  # noqa: PLC0415
+    from sensor_msgs.msg import JointState  # noqa: PLC0415
+
+    node = make_node(context)
+    try:
+        raw = node.raw_callbacks["/panda_1/joint_states"]
+        js = JointState(name=[f"panda_1_joint{i}" for i in range(1, 8)], position=[0.1] * 7)
+        js.header.stamp.sec = 1
+        payload = bytes(serialize_message(js))
+        raw(payload)
+        raw(payload[: len(payload) // 2])
+        assert node.received["panda_1/joint_states"] == 2
+        assert node.reasons == {"malformed_message": 1}
+    finally:
+        node.destroy_node()

@@ -23,6 +23,7 @@
   <exec_depend>python3-libigl</exec_depend>
   <exec_depend>python3-shapely</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
+  <exec_depend>python3-rosbags</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -22,7 +22,9 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point, PoseArray, PoseWithCovarianceStamped, Vector3, WrenchStamped
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from rclpy.utilities import try_shutdown
+from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -106,12 +108,14 @@ class EstimatorNode(LifecycleNode):
         self.reasons: dict[str, int] = {}
         self._warned: set[str] = set()
         self._subs: list[Any] = []
-        self.input_callbacks: dict[str, Any] = {}  # topic -> the subscription's callback (fault-injection tests)
+        self.input_callbacks: dict[str, Any] = {}  # topic -> the callback of decoded messages (fault injection)
+        self.raw_callbacks: dict[str, Any] = {}  # topic -> the subscription's callback of CDR bytes
         self.last_error = ""
         self._remote: RemoteFilter | None = None
         self.last_duration = 0.0
         self.state_code = EstimatorStatus.STATE_UNCONFIGURED
         self._made: list[tuple[str, Any]] = []  # (kind, entity) created by configure, destroyed by cleanup
+        self._typestore = get_typestore(Stores.ROS2_JAZZY)
 
     # ------------------------------------------------------------------------------------------ lifecycle
     def _param(self, name: str) -> Any:
@@ -218,11 +222,35 @@ class EstimatorNode(LifecycleNode):
             js_topic, w_topic = self.spec.joint_state_topics[i], self.spec.wrench_topics[i]
             self.input_callbacks[js_topic] = self._js_cb(i, f"{a}/joint_states")
             self.input_callbacks[w_topic] = self._w_cb(i, f"{a}/wrench")
-            self._subs.append(self.create_subscription(JointState, js_topic, self.input_callbacks[js_topic], INPUT_QOS))
-            self._subs.append(
-                self.create_subscription(WrenchStamped, w_topic, self.input_callbacks[w_topic], INPUT_QOS)
-            )
+            for topic, msg_type, key in ((js_topic, JointState, "joint_states"), (w_topic, WrenchStamped, "wrench")):
+                decode = self.raw_callbacks[topic] = self._decoded(self.input_callbacks[topic], msg_type, f"{a}/{key}")
+                self._subs.append(self.create_subscription(msg_type, topic, decode, INPUT_QOS, raw=True))
         return super().on_activate(state)
+
+    def _decoded(self, cb: Any, msg_type: Any, key: str) -> Any:
+        """A raw-subscription callback: CDR bytes -> message (rosbags' decoder) -> ``cb``.
+
+        Raw subscriptions with rosbags' deserializer instead of rclpy's typed messages: ``benchmark load`` measured
+        the typed path's floor (a callback that does nothing) at 91 us per message on this 2-core VM and the raw
+        one at 58 us, and rosbags decodes a JointState in 16 us, a WrenchStamped in 6 us; the messages it returns
+        are those offline estimation reads from a bag, so live and offline run the very same boundary code.
+        """
+        typename = msg_type.__module__.split(".")[0] + "/msg/" + msg_type.__name__
+        deserialize = self._typestore.deserialize_cdr
+
+        def raw_cb(data: bytes) -> None:
+            try:
+                msg = deserialize(data, typename)
+            except Exception:  # rosbags insists on the exact size: Fast-CDR pads empty sequences, rosbags does not
+                try:
+                    msg = deserialize_message(data, msg_type)  # rclpy's own decoder, the slow path
+                except Exception as err:  # a malformed payload must not kill the node: counted like any rejection
+                    self._count(key)
+                    self._count(key, "malformed_message", f"cannot decode {typename}: {err}")
+                    return
+            cb(msg)
+
+        return raw_cb
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Unsubscribe (outputs stop with the lifecycle publishers)."""
