@@ -30,6 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--workers", type=int, default=None, help="accuracy: LocalCluster processes (default: cores)")
     parser.add_argument("--in-process", action="store_true", help="accuracy: run every trial here, without Dask")
+    parser.add_argument("--runs", type=int, default=1, help="load: runs in a row, targets judged on the worst")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -51,10 +52,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"wrote {args.out / ('mesh_quick.json' if args.quick else 'mesh.json')}")
         return 0 if doc["all_targets_met"] else 1
     if args.which == "load":
-        from multiscope_evaluation.reliability.load import run_load_benchmark  # noqa: PLC0415
+        from multiscope_evaluation.reliability.load import run_load_benchmarks  # noqa: PLC0415
 
-        result = run_load_benchmark(args.out, duration_s=15.0 if args.quick else 60.0)
-        print(json.dumps(result, indent=2))
+        result = run_load_benchmarks(args.out, runs=args.runs, duration_s=15.0 if args.quick else 60.0)
         print(f"wrote {args.out / 'load.json'}")
         return 0
     if args.which == "accuracy":

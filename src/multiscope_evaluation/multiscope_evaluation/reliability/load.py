@@ -63,8 +63,11 @@ def _rss_mb(pid: int) -> float:
     return 0.0
 
 
-def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float = 1000.0) -> dict[str, Any]:
-    """Run the load test; write and return ``load.json``."""
+WRENCH_SUFFIX = "franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"  # received counts say "wrench"
+
+
+def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dict[str, Any]:
+    """One load run: its measures (``run_load_benchmarks`` judges and writes them)."""
     import rclpy  # noqa: PLC0415
     from domain_coordinator import domain_id  # noqa: PLC0415
     from geometry_msgs.msg import PoseWithCovarianceStamped  # noqa: PLC0415
@@ -150,7 +153,9 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
     main = per_thread.pop(est.pid, 0.0)
     n = min(len(arrivals["poke"]), len(arrivals["tool"]), len(arrivals["probe"]))
     lat = [max(arrivals["tool"][i], arrivals["probe"][i]) - arrivals["poke"][i] for i in range(n)]
+    missed = len(arrivals["poke"]) - n  # a poke without a pose update is a latency miss, not a missing sample
     lost_rec = {t: c - recorded.get(t, 0) for t, c in sent["sent"].items()}
+    lost_est = {t: c - received.get(t.lstrip("/").replace(WRENCH_SUFFIX, "wrench"), 0) for t, c in sent["sent"].items()}
     result = {
         **provenance(),
         "duration_s": duration_s,
@@ -167,10 +172,55 @@ def run_load_benchmark(out_dir: Path, duration_s: float = 60.0, rate_hz: float =
             "multiscope_worker_process": (kid1 - kid0) / wall,
         },
         "estimator_rss_mb": {"start": rss[0], "max": max(rss), "end": rss[-1]},
+        "estimator_lost": lost_est,
+        "pokes_detected": len(arrivals["poke"]),
         "pokes_estimated": n,
-        "latency_s": {"median": statistics.median(lat) if lat else None, "max": max(lat) if lat else None},
+        "pokes_without_update": missed,
+        "latency_s": {
+            "median": statistics.median(lat) if lat else None,
+            "max": (max(lat) if lat else None) if missed == 0 else float("inf"),
+        },
         "logs": str(tmp),
     }
-    out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "load.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
     return result
+
+
+TARGETS = {  # name: (what, value of a run, bound, unit)
+    "ingestion_cores": ("estimator CPU, ingestion (the node's process)", 0.35, "core"),
+    "estimator_lost": ("messages the estimator lost", 0, ""),
+    "recorder_lost": ("messages the recorder lost", 0, ""),
+    "latency_max_s": ("latency PokeEvent -> pose, max (a poke without an update: inf)", 1.5, "s"),
+    "rss_growth_mb": ("estimator RSS growth over the run", 100.0, "MB"),
+}
+
+
+def _measures(run: dict[str, Any]) -> dict[str, float]:
+    lat = run["latency_s"]["max"]
+    return {
+        "ingestion_cores": run["estimator_cpu_cores"]["ingestion"],
+        "estimator_lost": float(sum(run["estimator_lost"].values())),
+        "recorder_lost": float(sum(run["recorder_lost"].values())),
+        "latency_max_s": float("inf") if lat is None else float(lat),
+        "rss_growth_mb": run["estimator_rss_mb"]["max"] - run["estimator_rss_mb"]["start"],
+    }
+
+
+def judge(runs: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Each target judged on the worst of ``runs`` (every measure is "lower is better")."""
+    worst = {k: max(_measures(r)[k] for r in runs) for k in TARGETS}
+    return {
+        k: {"what": what, "worst": worst[k], "target": bound, "unit": unit, "met": worst[k] <= bound}
+        for k, (what, bound, unit) in TARGETS.items()
+    }
+
+
+def run_load_benchmarks(out_dir: Path, runs: int = 1, duration_s: float = 60.0) -> dict[str, Any]:
+    """``runs`` load runs in a row; ``load.json`` has the last run's fields, every run, and the targets on the worst."""
+    results = [run_load_benchmark(duration_s=duration_s) for _ in range(runs)]
+    doc = {**results[-1], "runs": results, "targets": judge(results)}
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "load.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    for t in doc["targets"].values():
+        print(f"{t['what']}: worst of {runs} {t['worst']:.3g} {t['unit']} (target <= {t['target']}): "
+              f"{'met' if t['met'] else 'MISSED'}")  # fmt: skip
+    return doc

@@ -64,27 +64,32 @@ def write_reliability_md(results_dir: Path, out: Path) -> tuple[Path, bool]:
         load: dict[str, Any] = json.loads(load_path.read_text())
         lost = sum(load["recorder_lost"].values())
         cpu = load["estimator_cpu_cores"]
+        runs = load.get("runs", [load])
         lines += [
             "## Load: two arms at 1 kHz through estimator_node and recorder_node",
             "",
-            f"`./multiscope benchmark load` at commit `{load['commit']}` on {load['machine']}, {load['date']}:",
-            f"{load['duration_s']:.0f} s at {load['rate_hz_per_topic']:.0f} Hz per topic, 4 topics.",
+            f"`./multiscope benchmark load --runs {len(runs)}` at commit `{load['commit']}` on {load['machine']}, "
+            f"{load['date']}: {len(runs)} run(s) of {load['duration_s']:.0f} s at {load['rate_hz_per_topic']:.0f} Hz "
+            "per topic, 4 topics; the targets are judged on the worst run.",
             "",
-            "| measure | value | target |",
-            "|---|---|---|",
-            f"| messages published | {sum(load['sent'].values())} | |",
-            f"| recorded | {sum(load['recorded'].values())} | all |",
-            f"| lost by the recorder | {lost} | 0 |",
-            f"| received by the estimator | {sum(load['estimator_received'].values())} | |",
-            f"| estimator CPU, ingestion (the node's process) | {cpu['ingestion']:.2f} core | < 0.5 |",
-            f"| of which the Python main thread | {cpu['ingestion_main_thread']:.2f} core | |",
-            f"| MultiSCOPE worker process (updates) | {cpu['multiscope_worker_process']:.2f} core | |",
-            f"| estimator RSS start / max / end | {load['estimator_rss_mb']['start']:.0f} / "
-            f"{load['estimator_rss_mb']['max']:.0f} / {load['estimator_rss_mb']['end']:.0f} MB | bounded |",
-            f"| pokes estimated | {load['pokes_estimated']} | |",
-            f"| latency PokeEvent -> pose, median / max | {load['latency_s']['median']:.2f} / "
-            f"{load['latency_s']['max']:.2f} s | <= 1.5 s |",
-            "",
+            "| run | published | recorder lost | estimator lost | ingestion cores (main thread) | worker cores "
+            "| pokes estimated / detected | latency median / max (s) |",
+            "|---|---|---|---|---|---|---|---|",
         ]
+        for i, r in enumerate(runs):
+            cpu = r["estimator_cpu_cores"]
+            lost_est = sum(r.get("estimator_lost", {}).values())
+            lines.append(
+                f"| {i + 1} | {sum(r['sent'].values())} | {sum(r['recorder_lost'].values())} | {lost_est} "
+                f"| {cpu['ingestion']:.2f} ({cpu['ingestion_main_thread']:.2f}) "
+                f"| {cpu['multiscope_worker_process']:.2f} "
+                f"| {r['pokes_estimated']} / {r.get('pokes_detected', r['pokes_estimated'])} "
+                f"| {r['latency_s']['median']:.2f} / {r['latency_s']['max']:.2f} |"
+            )
+        lines += ["", "| target | worst | bound | judged |", "|---|---|---|---|"]
+        for t in load.get("targets", {}).values():
+            lines.append(f"| {t['what']} | {t['worst']:.3g} {t['unit']} | <= {t['target']} | "
+                         f"{'met' if t['met'] else '**missed**'} |")  # fmt: skip
+        lines.append("")
     out.write_text("\n".join(lines), encoding="utf-8")
     return out, passed
