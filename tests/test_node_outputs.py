@@ -87,10 +87,14 @@ def test_tf_pose_arrays_markers_and_diagnostics(context: Any, stream: list[tuple
         feed(node, stream)
         result = outcome(node)
         node._publish_status()
-        node._on_reset(Trigger.Request(), Trigger.Response())
+        reply = node._on_reset(Trigger.Request(), Trigger.Response())
+        assert reply.success and node.pipeline.results == []  # ~/reset: a new estimation...
+        feed(node, stream)
+        again = outcome(node)
     finally:
         node.destroy_node()
     assert len(result.estimates) == 2
+    assert again.same_estimates(result)  # ... with the same seed: the same estimates from the same data
     # TF: EE frame -> object frame, the mean pose, with the pose's stamp
     for k, obj in enumerate(("tool", "probe")):
         pose = got[f"pose_{obj}"][-1]
@@ -114,7 +118,7 @@ def test_tf_pose_arrays_markers_and_diagnostics(context: Any, stream: list[tuple
     assert all(m.frame_locked and len(m.points) >= 3 and len(m.points) % 3 == 0 for m in meshes)
     arrows = [m for m in markers if m.type == Marker.ARROW]
     assert arrows and all(len(m.points) == 2 and m.frame_locked for m in arrows)
-    assert got["pub_markers"][-1].markers[0].action == Marker.DELETEALL  # the reset cleared them
+    assert got["pub_markers"][2].markers[0].action == Marker.DELETEALL  # after two updates the reset cleared them
     # /diagnostics: one status with the counters
     (status,) = got["pub_diagnostics"][-1].status
     values = {kv.key: kv.value for kv in status.values}
@@ -255,3 +259,22 @@ def test_raw_payloads_decode_and_a_malformed_one_is_counted(context: Any) -> Non
         assert node.reasons == {"malformed_message": 1}
     finally:
         node.destroy_node()
+
+
+def test_a_killed_worker_is_restarted_and_the_estimates_stay_exact(context: Any, stream: list[tuple[str, Any]]) -> None:
+    """The MultiSCOPE worker process dies between two pokes: the node counts it, starts a new worker, replays the
+    earlier pokes into it, and its estimates equal those of an undisturbed run."""
+    clean = run_stream(context, stream)
+    first_poke_done = next(i for i, (_, m) in enumerate(stream) if m.header.stamp.sec >= 4)  # the first ends at 2.5 s
+    node = make_node(context)
+    try:
+        feed(node, stream[:first_poke_done])
+        assert node.wait_idle(120.0) and len(node.pipeline.results) == 1
+        node._remote._proc.kill()
+        node._remote._proc.join(timeout=10)
+        feed(node, stream[first_poke_done:])
+        got = outcome(node)
+    finally:
+        node.destroy_node()
+    assert got.reasons == {"worker_restarted": 1}, got.reasons
+    assert got.same_estimates(clean)

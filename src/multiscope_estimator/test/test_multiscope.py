@@ -122,3 +122,23 @@ def test_score_pose_pairs_prefers_the_truth_and_leaves_the_filter_alone(
     assert est.rng.bit_generator.state == state  # the filter's own stream is untouched
     assert all(np.array_equal(a, b) for a, b in zip(before, est.poses, strict=True))
     assert results[-1].tool.poses.shape[0] == est.config.n_opp
+
+
+@pytest.mark.slow
+def test_memory_kept_when_consistent_and_dropped_after_a_slip(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Delta_C dropout (paper Sec. IV-D): a second poke of the same grasp keeps the first poke's contact memory; a
+    second poke after the tool slipped in the hand (1.5 cm, 1 cm, 14 deg) drops it. Four seeds each; measured at
+    introduction: kept 3 of 4 and dropped 3 of 4 (a do-nothing dropout fails one side or the other)."""
+    slip = np.array([0.015, 0.01, 0.25])
+    dropped = {"consistent": 0, "slipped": 0}
+    for case, second_truth in (("consistent", np.zeros(3)), ("slipped", slip)):
+        for seed in range(4):
+            rng = np.random.default_rng(seed)
+            pts, nrm = poke_points(wrench, 2, rng)
+            est = MultiScope(wrench, probe, MultiScopeConfig(), rng)
+            first = est.update(make_poke(pts[0], nrm[0], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
+            second = est.update(make_poke(pts[1], nrm[1], second_truth, np.zeros(3), PROBE_TIP_OBJ, rng))
+            assert not first.memory_dropped  # nothing to drop yet
+            assert len(est.memory.clouds) == 1  # the first poke's contacts, weighed at the second
+            dropped[case] += int(second.memory_dropped)
+    assert dropped["consistent"] <= 1 and dropped["slipped"] >= 3, dropped

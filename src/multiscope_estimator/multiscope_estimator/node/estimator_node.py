@@ -211,6 +211,23 @@ class EstimatorNode(LifecycleNode):
             self.on_cleanup(state)
         return TransitionCallbackReturn.SUCCESS
 
+    def _restart_worker(self, poke: DetectedPoke, why: str) -> ActionResult:
+        """A new worker process, brought to the state before ``poke`` by replaying the earlier pokes, then ``poke``.
+
+        The filter is deterministic for its seed and inputs, so the replayed state and every later estimate are the
+        ones the dead worker would have given (``tests/test_node_outputs.py``).
+        """
+        assert self.pipeline is not None
+        assert self._remote is not None
+        done = self.pipeline.pokes[: len(self.pipeline.results)]
+        self._count("update", "worker_restarted", f"{why}; restarting it and replaying {len(done)} poke(s)")
+        self._remote.close()
+        self._remote = None
+        self.pipeline.filter = self._remote_filter()
+        for earlier in done:
+            self.pipeline.filter.update(earlier.poke)
+        return self.pipeline.update(poke)
+
     def _remote_filter(self) -> RemoteFilter:
         if self._remote is None:
             self._remote = RemoteFilter(self.spec.to_json())
@@ -325,7 +342,12 @@ class EstimatorNode(LifecycleNode):
         self.state_code = EstimatorStatus.STATE_UPDATING
         t0 = time.perf_counter()
         try:
-            result = self.pipeline.update(poke)
+            try:
+                result = self.pipeline.update(poke)
+            except RuntimeError as err:
+                if self._remote is None or self._remote.alive:
+                    raise
+                result = self._restart_worker(poke, str(err))
         except Exception as err:  # a failed update must not kill the node; it is reported and counted
             self._count("update", "update_failed", str(err))
             self.last_error = f"update failed: {err}"

@@ -76,11 +76,11 @@ class RemoteFilter:
         self._started = False
 
     def _call(self, request: tuple[Any, ...] | None) -> Any:
-        if request is not None:
-            self._conn.send(request)
         try:
+            if request is not None:
+                self._conn.send(request)
             kind, value = self._conn.recv()
-        except EOFError as err:
+        except (EOFError, OSError) as err:  # the pipe broke: the process is gone
             raise RuntimeError("the MultiSCOPE worker process died") from err
         if kind == "error":
             raise RuntimeError(value)
@@ -97,6 +97,11 @@ class RemoteFilter:
         """One MultiSCOPE update in the worker; raises ``RuntimeError`` if it failed there."""
         result: ActionResult = self._call(("update", poke))
         return result
+
+    @property
+    def alive(self) -> bool:
+        """Whether the worker process is running."""
+        return bool(self._proc.is_alive())
 
     def close(self) -> None:
         """Stop the worker process."""
