@@ -53,8 +53,9 @@ def wrench_array(msg: Any, expected_frame: str, max_force: float) -> Array:
         )
     f, t = msg.wrench.force, msg.wrench.torque
     w = np.array([f.x, f.y, f.z, t.x, t.y, t.z], dtype=np.float64)
-    if not np.isfinite(w).all():
-        raise InputRejectedError("wrench_not_finite", "NaN or Inf in wrench")
+    for part, values in (("force", w[:3]), ("torque", w[3:])):
+        if not np.isfinite(values).all():
+            raise InputRejectedError(f"wrench_{part}_not_finite", f"NaN or Inf in the wrench's {part}")
     if np.linalg.norm(w[:3]) > max_force:
         raise InputRejectedError("wrench_spike", f"|F| = {np.linalg.norm(w[:3]):.1f} N above {max_force} N")
     return w

@@ -53,6 +53,8 @@ def corrupted_copies(s: Setup) -> list[CaseResult]:
     out = run_stream(s.context, dirty)
     same = out.same_estimates(s.clean)
     rows = []
+    reasons = [reason for _, _, reason in st.COPY_FAULTS.values()]
+    assert len(set(reasons)) == len(reasons), "each fault kind needs its own counter, or one row passes on another's"
     for kind, (_, _, reason) in st.COPY_FAULTS.items():
         got = out.reasons.get(reason, 0)
         rows.append(
@@ -60,7 +62,7 @@ def corrupted_copies(s: Setup) -> list[CaseResult]:
                 kind,
                 f"rejected and counted as `{reason}`; estimates unchanged",
                 f"{inserted[kind]} injected, `{reason}` = {got}; estimates bit-identical: {same}",
-                got >= inserted[kind] > 0 and same and out.warnings <= len(st.COPY_FAULTS),
+                got == inserted[kind] > 0 and same and out.warnings <= len(st.COPY_FAULTS),
                 _lost(dirty, out),
             )
         )

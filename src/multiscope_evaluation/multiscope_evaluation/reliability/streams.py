@@ -90,8 +90,8 @@ def _backwards(msg: Any) -> Any:
 
 # kind -> (topic, corruption, the rejection reason the node must count)
 COPY_FAULTS: dict[str, tuple[str, Callable[[Any], Any], str]] = {
-    "NaN force in a wrench": (W["panda_1"], _wrench_value("force", "x", float("nan")), "wrench_not_finite"),
-    "Inf torque in a wrench": (W["panda_2"], _wrench_value("torque", "y", float("inf")), "wrench_not_finite"),
+    "NaN force in a wrench": (W["panda_1"], _wrench_value("force", "x", float("nan")), "wrench_force_not_finite"),
+    "Inf torque in a wrench": (W["panda_2"], _wrench_value("torque", "y", float("inf")), "wrench_torque_not_finite"),
     "1,000 N spike": (W["panda_1"], _wrench_value("force", "z", 1000.0), "wrench_spike"),
     "wrench in an unexpected frame_id": (W["panda_2"], _frame, "wrench_frame_mismatch"),
     "NaN joint position": (JS["panda_1"], _nan_joint, "joint_state_not_finite"),
