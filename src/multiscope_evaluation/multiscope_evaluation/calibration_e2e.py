@@ -107,10 +107,13 @@ def end_to_end(sim_seeds: int, filter_seeds: int) -> dict[str, Any]:
             "probe_trans_cm_sem": statistics.stdev(probe) / len(probe) ** 0.5,
             "task_success_rate": statistics.fmean(float(r["task_success"]) for r in rows),
         }
-    base = out["no_error"]["tool_trans_cm_mean"] + out["no_error"]["probe_trans_cm_mean"]
-    cal = out["calibrated"]["tool_trans_cm_mean"] + out["calibrated"]["probe_trans_cm_mean"]
-    out["calibrated_over_baseline"] = cal / base
-    out["target_within_20_percent"] = cal <= 1.2 * base
+    # judged per object: a sum would let a good probe hide a tool that misses (1.22 x at 725d00c)
+    out["calibrated_over_baseline"] = {
+        obj: out["calibrated"][f"{obj}_trans_cm_mean"] / out["no_error"][f"{obj}_trans_cm_mean"]
+        for obj in ("tool", "probe")
+    }
+    out["target_within_20_percent"] = {obj: r <= 1.2 for obj, r in out["calibrated_over_baseline"].items()}
+    out["target_met"] = all(out["target_within_20_percent"].values())
     return out
 
 

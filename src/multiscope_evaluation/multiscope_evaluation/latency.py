@@ -50,6 +50,8 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
                 raise RuntimeError(f"multiscope sim failed for seed {seed} (rc {rc})")
             res = json.loads((run_dir / "results.json").read_text())
             lat = [float(a["latency_s"]) for a in res["actions"] if "latency_s" in a]
+            lat += [float("inf")] * (len(res["actions"]) - len(lat))  # a poke without its update is a miss
+            lat += [float("inf")] * max(0, 5 - len(res["actions"]))  # ... as is a poke never estimated
             latencies += lat
             updates += [float(a["update_s"]) for a in res["actions"]]
             per_trial.append({"seed": seed, "latency_s": lat, "pokes": len(res["actions"])})
@@ -61,9 +63,25 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
         "latency_median_s": statistics.median(latencies),
         "latency_max_s": max(latencies),
         "update_median_s": statistics.median(updates),
-        "met": max(latencies) <= TARGET_S,
+        "met_at_demo_rate": max(latencies) <= TARGET_S,
         "trials": per_trial,
     }
+    # the hardest condition is the 1 kHz load run (``benchmark load``): the target holds only if it holds there too
+    load_path = out_dir / "load.json"
+    if load_path.exists():
+        load = json.loads(load_path.read_text())
+        worst = load.get("targets", {}).get("latency_max_s", {}).get("worst", load["latency_s"]["max"])
+        result["at_1khz_load"] = {"commit": load["commit"], "latency_max_s": worst, "met": worst <= TARGET_S}
+    result["met"] = result["met_at_demo_rate"] and result.get("at_1khz_load", {}).get("met", False)
+    print(
+        f"latency max {max(latencies):.2f} s at the demo's 100 Hz (target {TARGET_S} s): "
+        f"{'met' if result['met_at_demo_rate'] else 'MISSED'}; at 1 kHz load: "
+        + (
+            f"{result['at_1khz_load']['latency_max_s']:.2f} s ({'met' if result['at_1khz_load']['met'] else 'MISSED'})"
+            if "at_1khz_load" in result
+            else "not measured (run benchmark load): not judged met"
+        )
+    )
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "latency.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
     return result

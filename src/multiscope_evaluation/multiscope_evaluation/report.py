@@ -17,6 +17,7 @@ RANDOM_HEAD = (
     "| tool | action sets | planned | tool trans (cm) | median | no data | tool rot (deg) | mean abs | no data "
     "| probe trans (cm) | median | no data | task success | no data | converged | search failure | ambiguity |"
 )
+OBJ = ("tool", "probe")
 
 
 def _fmt(m: float, s: float) -> str:
@@ -135,14 +136,16 @@ def _calibration(doc: dict[str, Any]) -> list[str]:
                 f"| {name} | {r['tool_trans_cm_mean']:.2f} ± {r['tool_trans_cm_sem']:.2f} | "
                 f"{r['probe_trans_cm_mean']:.2f} ± {r['probe_trans_cm_sem']:.2f} | {r['task_success_rate']:.0%} |"
             )
-        tool_ratio = e2e["calibrated"]["tool_trans_cm_mean"] / e2e["no_error"]["tool_trans_cm_mean"]
-        uncal_ratio = e2e["uncalibrated"]["tool_trans_cm_mean"] / e2e["no_error"]["tool_trans_cm_mean"]
+        ratios = {o: e2e["calibrated"][f"{o}_trans_cm_mean"] / e2e["no_error"][f"{o}_trans_cm_mean"] for o in OBJ}
+        uncal = {o: e2e["uncalibrated"][f"{o}_trans_cm_mean"] / e2e["no_error"][f"{o}_trans_cm_mean"] for o in OBJ}
         lines += [
             "",
-            f"Calibrated over no-error baseline, tool + probe: {e2e['calibrated_over_baseline']:.2f} "
-            f"(target <= 1.20: {'met' if e2e['target_within_20_percent'] else 'missed'}); tool alone: "
-            f"{tool_ratio:.2f} ({'met' if tool_ratio <= 1.2 else 'missed'}), "
-            f"uncalibrated tool alone: {uncal_ratio:.2f}.",
+            "Calibrated over the no-error baseline, each object judged alone (target <= 1.20): "
+            + "; ".join(
+                f"{o} {ratios[o]:.2f} ({'met' if ratios[o] <= 1.2 else 'missed'}; uncalibrated {uncal[o]:.2f})"
+                for o in OBJ
+            )
+            + ".",
         ]
     return [*lines, ""]
 
