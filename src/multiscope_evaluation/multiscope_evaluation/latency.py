@@ -55,7 +55,7 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
             latencies += lat
             updates += [float(a["update_s"]) for a in res["actions"]]
             per_trial.append({"seed": seed, "latency_s": lat, "pokes": len(res["actions"])})
-    result = {
+    result: dict[str, Any] = {
         **provenance(),
         "what": "wall time from the PokeEvent (release detected) to both pose updates received, live DDS demo",
         "target_s": TARGET_S,
