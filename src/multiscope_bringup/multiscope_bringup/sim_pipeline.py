@@ -24,7 +24,7 @@ from multiscope_estimator.core.objects import load_object
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.se3 import wrap_angle
-from panda_sim_bridge.core.actions import plan_actions
+from panda_sim_bridge.core.actions import ActionError, PokeAction, plan_action, plan_actions, plan_line_action
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.coupled import base_matrix, error_transform
 from panda_sim_bridge.core.sim import PandaSim
@@ -49,6 +49,10 @@ class DemoSettings:
     probe_base_error: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
     # what the estimator believes the probe arm's base is (row-major 4x4); None: the nominal base
     estimator_probe_base: tuple[float, ...] | None = None
+    # how each poke is chosen: "spread" (the planner, all planned up front), "random" (any reachable poke), "active"
+    # (the estimator's ranking, core/policy.py, after each update); auto_stop: "active" ends at its stopping rule
+    policy: str = "spread"
+    auto_stop: bool = False
 
 
 @dataclass
@@ -64,6 +68,7 @@ class DemoRow:
     memory_dropped: bool
     tool_mean: list[float]
     probe_mean: list[float]
+    stop: bool = False  # the active policy's stopping rule after this poke
 
 
 def random_ground_truth(
@@ -97,6 +102,47 @@ def pose_errors_cm_deg(tool: Array, probe: Array, truth: list[Array]) -> tuple[f
         float(np.linalg.norm(p[:2]) * 100),
         float(np.rad2deg(wrap_angle(p[2]))),
     )
+
+
+class _Chooser:
+    """The next poke of a run under ``settings.policy`` (see ``DemoSettings``)."""
+
+    def __init__(self, sim: PandaSim, pipeline: EstimationPipeline, settings: DemoSettings, rng: Any) -> None:
+        if settings.policy not in ("spread", "random", "active"):
+            raise ValueError(f"unknown policy {settings.policy!r} (spread, random or active)")
+        self.sim, self.pipeline, self.settings, self.rng = sim, pipeline, settings, rng
+        self.planned = plan_actions(sim, settings.actions, rng) if settings.policy == "spread" else []
+        self.normals: list[Array] = []
+
+    def next(self, k: int, rows: list[DemoRow]) -> PokeAction | None:
+        if self.settings.policy == "spread":
+            return self.planned[k]
+        if self.settings.policy == "random":
+            return plan_action(self.sim, self.rng)
+        from multiscope_estimator.core.policy import PolicyConfig, rank  # noqa: PLC0415
+
+        results = self.pipeline.results
+        if results:
+            poses, weights = results[-1].tool.poses, results[-1].tool.weights
+            cov = self.pipeline.pokes[len(results) - 1].poke.wrench_cov[0]
+        else:  # the first poke: the prior's particles
+            poses = self.pipeline.filter.poses[0]  # type: ignore[attr-defined]
+            weights = np.full(len(poses), 1.0 / len(poses))
+            cov = np.diag([4e-4] * 3 + [2.5e-5] * 3)
+        w_t_ee = self.sim.ee_pose(0)
+        towards = np.asarray(self.sim.config.arms[1].base_xyz) - self.sim.object_pose(0)[:3, 3]
+        towards[2] = 0.0
+        ranking = rank(self.pipeline.models[0], poses, weights, cov, PolicyConfig(), w_t_ee[:3, :3].T @ towards)
+        if rows:
+            rows[-1].stop = ranking.stop
+            if ranking.stop and self.settings.auto_stop:
+                return None
+        for point, approach in zip(ranking.points_ee, ranking.approaches_ee, strict=True):
+            try:
+                return plan_line_action(self.sim, point, approach)
+            except ActionError:
+                continue
+        return plan_action(self.sim, self.rng, self.normals)  # nothing recommended is reachable: the planner's
 
 
 def simulate_pokes(settings: DemoSettings) -> list[DetectedPoke]:
@@ -238,8 +284,11 @@ def run_sim_demo(
                 record(f"/{a}/robot_description", msgs.string(prefixed_urdf(a)), 0, LATCHED_QOS)
                 record(f"/{a}/base_pose", msgs.pose_stamped(0, "world", sim.world_T_base(i)), 0, LATCHED_QOS)
         sim.settle(0.5)
-        actions = plan_actions(sim, settings.actions, plan_rng)
-        for action in actions:
+        chooser = _Chooser(sim, pipeline, settings, plan_rng)
+        for k in range(settings.actions):
+            action = chooser.next(k, rows)
+            if action is None:
+                break
             sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m)
             while sim.busy:
                 sim.step_control()

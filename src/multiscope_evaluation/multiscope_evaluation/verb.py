@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
 
 DEFAULT_OUT = Path("benchmarks/results")
@@ -19,7 +20,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the benchmark verb's arguments."""
     parser.add_argument(
         "which",
-        choices=["speed", "mesh", "calibration", "latency", "accuracy", "load", "reliability"],
+        choices=["speed", "mesh", "calibration", "latency", "accuracy", "policies", "load", "reliability"],
         help="which benchmark to run",
     )
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory")
@@ -74,6 +75,9 @@ def run(args: argparse.Namespace) -> int:
         )
         name = "accuracy_quick.json" if args.quick else "accuracy.json"
         args.out.mkdir(parents=True, exist_ok=True)
+        if (args.out / name).exists():  # the policy comparison is its own benchmark: keep it
+            old = json.loads((args.out / name).read_text())
+            doc.update({k: old[k] for k in ("policies", "policies_meta") if k in old})
         (args.out / name).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
         from multiscope_evaluation.report import accuracy_summary  # noqa: PLC0415
 
@@ -83,6 +87,8 @@ def run(args: argparse.Namespace) -> int:
             md = write_benchmarks_md(args.out, Path("BENCHMARKS.md"))
             print(f"wrote {md}")
         return 0
+    if args.which == "policies":
+        return _policies(args)
     if args.which == "latency":
         from multiscope_evaluation.latency import run_latency_benchmark  # noqa: PLC0415
 
@@ -100,5 +106,53 @@ def run(args: argparse.Namespace) -> int:
     if not args.quick and args.out == DEFAULT_OUT:
         from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
 
+        print(f"wrote {write_benchmarks_md(args.out, Path('BENCHMARKS.md'))}")
+    return 0
+
+
+def _policies(args: argparse.Namespace) -> int:
+    """``benchmark policies``: the comparison into ``accuracy.json`` (``policies``), its figure and judged targets."""
+    import statistics  # noqa: PLC0415
+
+    import numpy as np  # noqa: PLC0415
+
+    from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
+    from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
+    from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
+    from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
+    from multiscope_evaluation.policies import judge, plot_policies, run_policy_comparison  # noqa: PLC0415
+    from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
+    from multiscope_evaluation.trials import random_truth_run  # noqa: PLC0415
+
+    trials = 2 if args.quick else args.trials
+    t0 = time.monotonic()
+    pol = run_policy_comparison(
+        "wrench", range(trials), scheduler=args.scheduler, workers=args.workers, in_process=args.in_process
+    )
+    tool, probe = load_object("wrench"), load_object("probe")
+    baseline = []
+    for s in range(trials):  # the no-data baseline: the estimator's initial particle mean (filter seed = sim seed)
+        est = MultiScope(tool, probe, MultiScopeConfig(), np.random.default_rng(s))
+        baseline.append(
+            float(np.linalg.norm(est.prior_means[0][:2] - np.asarray(random_truth_run("wrench", s).truth)[:2]) * 100)
+        )
+    targets = judge(pol)
+    meta = {**provenance(), "tool": "wrench", "trials": trials, "wall_s": time.monotonic() - t0,
+            "baseline_cm": statistics.fmean(baseline), "targets": targets}  # fmt: skip
+    name = "accuracy_quick.json" if args.quick else "accuracy.json"
+    path = args.out / name
+    doc = json.loads(path.read_text()) if path.exists() else {}
+    doc.update({"policies": pol, "policies_meta": meta})
+    args.out.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    plot_policies(pol, statistics.fmean(baseline), args.out / f"policies_wrench{'_quick' if args.quick else ''}.png")
+    for policy, entry in pol.items():
+        e = entry["wrench"]
+        print(f"{policy:7s} tool cm by pokes: {' '.join(f'{v:.2f}' for v in e['tool_trans_cm_mean_by_pokes'])}  "
+              f"success: {' '.join(f'{v:.0%}' for v in e['task_success_rate_by_pokes'])}")  # fmt: skip
+    for name_, t in targets.items():
+        print(f"{name_}: {'met' if t['met'] else 'MISSED'} {t}")
+    print(f"wrote {path}")
+    if not args.quick and args.out == DEFAULT_OUT:
         print(f"wrote {write_benchmarks_md(args.out, Path('BENCHMARKS.md'))}")
     return 0

@@ -126,6 +126,45 @@ def plan_named_action(sim: PandaSim, point_obj: Array, normal_out_obj: Array, ma
     raise ActionError(f"named poke at {np.round(point_obj, 4).tolist()} unreachable (best residual {best:.4f} m)")
 
 
+def plan_line_action(
+    sim: PandaSim,
+    point_ee: Array,
+    approach_ee: Array,
+    standoff: float = 0.03,
+    max_ik_error: float = 1e-3,
+    min_incidence_cos: float = 0.7,
+) -> PokeAction:
+    """The poke a real cell makes of a recommended line: through ``point_ee`` along ``approach_ee`` (tool EE frame).
+
+    The probe moves along the line until it touches, so the contact is where the line meets the true tool, not
+    where the estimate believed it; raises ``ActionError`` if the line misses the tool or is unreachable.
+    """
+    w_t_ee = sim.ee_pose(0)
+    obj_t_w = np.linalg.inv(sim.object_pose(0))
+    start_w = w_t_ee[:3, :3] @ (np.asarray(point_ee) - standoff * np.asarray(approach_ee)) + w_t_ee[:3, 3]
+    direction_w = w_t_ee[:3, :3] @ np.asarray(approach_ee)
+    origin = obj_t_w[:3, :3] @ start_w + obj_t_w[:3, 3]
+    direction = obj_t_w[:3, :3] @ direction_w
+    mesh = sim.meshes[0]
+    locations, _, faces = mesh.ray.intersects_location(origin[None], direction[None], multiple_hits=True)
+    if len(locations) == 0:
+        raise ActionError("the recommended line misses the tool")
+    first = int(np.argmin((locations - origin) @ direction))
+    point, normal = np.asarray(locations[first]), np.asarray(mesh.face_normals[faces[first]])
+    if normal @ direction > 0:  # the line enters the tool through this face: its outward normal opposes the motion
+        normal = -normal
+    if -(normal @ direction) < min_incidence_cos:
+        raise ActionError("the recommended line meets the tool obliquely (the probe would slide off an edge)")
+    best = np.inf
+    for roll in (0.0, np.pi / 2, -np.pi / 2, np.pi):
+        target = sim.probe_target(point, normal, roll)
+        q, err = sim.solve_ik(target)
+        best = min(best, err)
+        if err <= max_ik_error and sim.probe_penetration(target, point) <= MAX_PENETRATION_M:
+            return PokeAction(point, normal, q, err, np.asarray(sim.probe_tip_obj))
+    raise ActionError(f"the recommended poke is unreachable or passes through the tool (best residual {best:.4f} m)")
+
+
 def plan_actions(sim: PandaSim, n: int, rng: np.random.Generator, flank_every: int = 0) -> list[PokeAction]:
     """``n`` reachable pokes with spread normals (see ``plan_action``).
 

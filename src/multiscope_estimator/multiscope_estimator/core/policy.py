@@ -1,0 +1,192 @@
+"""Active next-poke selection: rank candidate pokes by how much their outcome differs across the particle set.
+
+A candidate is a line in the tool arm's EE frame: the probe moves along ``approach_ee`` through ``point_ee`` (where
+the current mean estimate puts the tool's surface) until it touches, as a real cell would execute it. For each tool
+particle the line is sphere-traced against the tool's SDF in that particle's pose (``SdfGrid``, vectorised over all
+candidates and particles); the first hit predicts the outcome the estimator would measure:
+
+- the tool arm's wrench (core convention, environment on tool): a frictionless push of ``force`` N along the inward
+  normal at the hit, and its torque about the EE origin;
+- the depth along the line at which the probe stops (the probe arm's kinematics measure it).
+
+A contact more oblique than ``min_incidence_cos`` counts as a miss: the probe would slide off an edge, and such
+outcomes jump between particles (a Gaussian measure of their spread would overrate them).
+
+The expected information of a candidate is the Gaussian mutual information between the particle (drawn with its
+weight) and the noisy outcome, ``0.5 log det(I + R^-1 Sigma_y)``, with ``Sigma_y`` the weighted covariance of the
+predicted outcomes and ``R`` the measurement noise (Sigma_m of the last poke plus the filter's floor, and
+``depth_sigma_m``), times the weighted fraction of particles for which the line meets the tool at all (a poke that
+may miss costs a poke). Candidates where the particles disagree most (the modes the diagnosis calls ambiguous)
+score highest; a direction every particle predicts alike scores zero. Deterministic: no randomness at all.
+
+Written by hand rather than taken from a library: the ray casts are sphere tracing on the estimator's own SDF grid
+(the one home of the tool geometry here), and the information is one log-determinant per candidate.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.se3 import cross, se2_to_matrix, weighted_se2_mean
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class PolicyConfig:
+    """Candidate generation, tracing and scoring settings (SI units)."""
+
+    n_candidates: int = 60
+    standoff_m: float = 0.03  # the line starts this far before the believed surface
+    min_z_m: float = 0.01  # clear of the gripper, as the simulator's planner (object frame z)
+    max_normal_y: float = 0.3  # rims, not flat sides, as the simulator's planner
+    force_n: float = 3.0
+    depth_sigma_m: float = 0.002  # where along the line the probe stops: the probe's in-hand uncertainty, detection
+    wrench_sigma_floor: tuple[float, float] = (0.01, 0.001)  # N, N m per axis, added to Sigma_m
+    min_hit_fraction: float = 0.8  # candidates that miss the tool for more of the particles are not proposed
+    hit_tolerance_m: float = 2e-4
+    min_incidence_cos: float = 0.7  # a contact more oblique than 45 deg is a slide along an edge, not a poke
+    max_steps: int = 96
+    stop_information: float = 0.25  # nats: below it, another poke is not expected to help
+    stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
+    stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
+
+    def __post_init__(self) -> None:
+        if self.n_candidates < 1 or self.standoff_m <= 0 or self.force_n <= 0 or self.depth_sigma_m <= 0:
+            raise ValueError("n_candidates >= 1, standoff_m, force_n and depth_sigma_m > 0 required")
+        if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
+            raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
+
+
+@dataclass(frozen=True)
+class Ranking:
+    """Candidates (K) best first, and whether to stop.
+
+    Points and approach directions in the tool arm's EE frame (m, unit), expected information (nats), the weighted
+    fraction of particles the line meets, and the stopping decision with its one-line reason.
+    """
+
+    points_ee: Array
+    approaches_ee: Array
+    information: Array
+    hit_fraction: Array
+    stop: bool
+    reason: str
+
+
+def candidate_lines(
+    tool: ObjectModel, mean_pose: Array, config: PolicyConfig, facing_ee: Array | None = None
+) -> tuple[Array, Array]:
+    """Candidate lines (points, unit approach directions), EE frame: surface samples of the tool at its mean pose.
+
+    The samples are spread over the usable surface (every k-th of the model's even-ish samples); ``facing_ee``
+    (the direction from the tool towards the probe arm, EE frame) keeps only faces the probe arm can reach.
+    """
+    rot, t = se2_to_matrix(mean_pose)[:3, :3], se2_to_matrix(mean_pose)[:3, 3]
+    pts, inward = tool.surface_points, tool.surface_normals
+    ok = (pts[:, 2] > config.min_z_m) & (np.abs(inward[:, 1]) <= config.max_normal_y)
+    if facing_ee is not None:
+        ok &= (inward @ rot.T) @ np.asarray(facing_ee, dtype=np.float64) < 0.0  # outward normal towards the arm
+    idx = np.flatnonzero(ok)
+    if len(idx) == 0:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    idx = idx[np.linspace(0, len(idx) - 1, min(config.n_candidates, len(idx))).round().astype(int)]
+    return pts[idx] @ rot.T + t, inward[idx] @ rot.T
+
+
+def trace(tool: ObjectModel, origins: Array, directions: Array, max_dist: float, config: PolicyConfig) -> Array:
+    """Distance along each ray (object frame, (R, 3)) to the tool's surface; ``inf`` where it misses."""
+    t = np.zeros(len(origins))
+    hit = np.zeros(len(origins), dtype=bool)
+    live = np.ones(len(origins), dtype=bool)
+    for _ in range(config.max_steps):
+        if not live.any():
+            break
+        d = tool.sdf(origins[live] + t[live, None] * directions[live])
+        now = d < config.hit_tolerance_m
+        ids = np.flatnonzero(live)
+        hit[ids[now]] = True
+        t[ids[~now]] += np.maximum(d[~now], config.hit_tolerance_m / 2)
+        live[ids[now]] = False
+        live[ids[t[ids] > max_dist]] = False
+    return np.where(hit, t, np.inf)
+
+
+def predicted_outcomes(
+    tool: ObjectModel, poses: Array, points_ee: Array, approaches_ee: Array, config: PolicyConfig
+) -> tuple[Array, Array]:
+    """Outcomes (K, N, 7): tool wrench (6, EE frame) and stop depth along the line (m); and hits (K, N)."""
+    k, n = len(points_ee), len(poses)
+    ee_t_obj = np.stack([se2_to_matrix(p) for p in poses])  # (N, 4, 4)
+    rot, trans = ee_t_obj[:, :3, :3], ee_t_obj[:, :3, 3]
+    starts_ee = points_ee - config.standoff_m * approaches_ee  # (K, 3)
+    # into each particle's object frame: x_obj = R^T (x_ee - t)
+    o = np.einsum("nji,knj->kni", rot, starts_ee[:, None, :] - trans[None])
+    d = np.einsum("nji,kj->kni", rot, approaches_ee)
+    depth = trace(tool, o.reshape(-1, 3), d.reshape(-1, 3), 2 * config.standoff_m, config).reshape(k, n)
+    hits = np.isfinite(depth)
+    contact_obj = o + np.where(hits, depth, 0.0)[..., None] * d
+    outward = tool.sdf.gradient(contact_obj.reshape(-1, 3)).reshape(k, n, 3)
+    # an oblique contact (an edge, a grazing face) is no poke: the probe slides; counted with the misses
+    hits &= -np.sum(outward * d, axis=-1) >= config.min_incidence_cos
+    force_ee = -config.force_n * np.einsum("nij,knj->kni", rot, outward)  # pushed along the inward normal
+    contact_ee = np.einsum("nij,knj->kni", rot, contact_obj) + trans[None]
+    outcomes = np.concatenate([force_ee, cross(contact_ee, force_ee), np.where(hits, depth, 0.0)[..., None]], -1)
+    return outcomes, hits
+
+
+def rank(
+    tool: ObjectModel,
+    poses: Array,
+    weights: Array,
+    wrench_cov: Array,
+    config: PolicyConfig,
+    facing_ee: Array | None = None,
+) -> Ranking:
+    """Rank candidate pokes for the current tool particles (``poses`` (N, 3), ``weights`` (N,)); see the docstring.
+
+    ``wrench_cov`` is the tool arm's Sigma_m (6, 6) of the last poke (the noise the next one will likely see).
+    """
+    w = np.asarray(weights, dtype=np.float64)
+    w = w / w.sum()
+    mean, pose_cov = weighted_se2_mean(poses, w)
+    points, approaches = candidate_lines(tool, mean, config, facing_ee)
+    if len(points) == 0:
+        return Ranking(points, approaches, np.zeros(0), np.zeros(0), True, "no candidate poke faces the probe arm")
+    outcomes, hits = predicted_outcomes(tool, poses, points, approaches, config)
+    floor = np.repeat(np.square(np.asarray(config.wrench_sigma_floor)), 3)
+    noise = np.zeros((7, 7))
+    noise[:6, :6] = np.asarray(wrench_cov) + np.diag(floor)
+    noise[6, 6] = config.depth_sigma_m**2
+    noise_inv = np.linalg.inv(noise)
+    hit_fraction = hits.astype(np.float64) @ w
+    info = np.zeros(len(points))
+    for c in range(len(points)):
+        if hit_fraction[c] < config.min_hit_fraction:
+            continue
+        wc = np.where(hits[c], w, 0.0)
+        wc = wc / wc.sum()
+        y = outcomes[c] - wc @ outcomes[c]
+        spread = (y * wc[:, None]).T @ y
+        sign, logdet = np.linalg.slogdet(np.eye(7) + noise_inv @ spread)
+        info[c] = 0.5 * logdet * hit_fraction[c] if sign > 0 else 0.0
+    order = np.argsort(-info, kind="stable")
+    stop, reason = _stop(np.sqrt(np.diag(pose_cov)), info, config)
+    return Ranking(points[order], approaches[order], info[order], hit_fraction[order], stop, reason)
+
+
+def _stop(std: Array, info: Array, config: PolicyConfig) -> tuple[bool, str]:
+    """The stopping rule: no candidate is expected to help, or the tool pose (standard deviations) is tight."""
+    best = float(info.max()) if len(info) else 0.0
+    if best < config.stop_information:
+        return True, f"the best candidate's expected information {best:.2f} nats is below {config.stop_information}"
+    if std[0] < config.stop_std_m and std[1] < config.stop_std_m and std[2] < config.stop_std_rad:
+        return True, (
+            f"the tool pose is within {std[0] * 1e3:.2f} / {std[1] * 1e3:.2f} mm and {np.rad2deg(std[2]):.2f} deg"
+            " (one standard deviation)"
+        )
+    return False, f"the best candidate is expected to give {best:.2f} nats"

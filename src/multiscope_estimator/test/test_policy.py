@@ -1,0 +1,55 @@
+"""Active next-poke ranking: predicted outcomes against the geometry, information where the particles disagree."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.policy import PolicyConfig, candidate_lines, predicted_outcomes, rank
+
+COV = np.diag([4e-4] * 3 + [2.5e-5] * 3)
+
+
+def test_a_line_from_the_mean_pose_touches_where_the_mean_says(wrench: ObjectModel) -> None:
+    """At the pose the candidates were built from, each line stops after its standoff, pushed along its approach."""
+    cfg = PolicyConfig(n_candidates=20)
+    pose = np.array([0.002, -0.003, 0.1])
+    points, approaches = candidate_lines(wrench, pose, cfg)
+    outcomes, hits = predicted_outcomes(wrench, pose[None], points, approaches, cfg)
+    depth = np.where(hits[:, 0], outcomes[:, 0, 6], 0.0)
+    # the line stops at its target point, or earlier where another part of the tool is in the way (never later)
+    assert np.all(depth <= cfg.standoff_m + 1e-3)
+    clear = hits[:, 0] & (np.abs(depth - cfg.standoff_m) < 1e-3)
+    assert clear.mean() >= 0.6
+    force = outcomes[clear, 0, :3] / cfg.force_n
+    assert np.median(np.sum(force * approaches[clear], axis=1)) > 0.9  # pushed along the approach (into the tool)
+    torque = outcomes[clear, 0, 3:6]  # about the EE origin: r x f at the contact, the target point
+    np.testing.assert_allclose(torque, np.cross(points[clear], outcomes[clear, 0, :3]), atol=3 * cfg.force_n * 1e-3)
+
+
+def test_information_is_where_the_particles_disagree(wrench: ObjectModel) -> None:
+    cfg = PolicyConfig()
+    same = np.zeros((30, 3))
+    one = rank(wrench, same, np.ones(30), COV, cfg)
+    assert one.information.max() < 1e-6  # every particle predicts the same outcome: nothing to learn
+    assert one.stop and "information" in one.reason
+    two = same.copy()
+    two[15:, 0] += 0.005  # two modes 5 mm apart along x
+    both = rank(wrench, two, np.ones(30), COV, cfg)
+    assert both.information[0] > 1.0 and not both.stop
+    assert np.all(np.diff(both.information) <= 0)  # best first
+    # the further apart the modes, the more a poke is expected to tell (a do-nothing score fails this)
+    near = same.copy()
+    near[15:, 0] += 0.001
+    assert rank(wrench, near, np.ones(30), COV, cfg).information[0] < both.information[0]
+
+
+def test_ranking_is_deterministic_and_faces_the_probe_arm(wrench: ObjectModel) -> None:
+    rng = np.random.default_rng(0)
+    poses = rng.normal(0.0, [0.005, 0.005, 0.05], (30, 3))
+    weights = rng.random(30)
+    a = rank(wrench, poses, weights, COV, PolicyConfig(), facing_ee=np.array([1.0, 0.0, 0.0]))
+    b = rank(wrench, poses, weights, COV, PolicyConfig(), facing_ee=np.array([1.0, 0.0, 0.0]))
+    np.testing.assert_array_equal(a.information, b.information)
+    np.testing.assert_array_equal(a.points_ee, b.points_ee)
+    assert np.all(a.approaches_ee[:, 0] < 0.0)  # the probe arm is along +x: it pushes towards -x

@@ -1,0 +1,188 @@
+"""Policy comparison on the random-truth protocol: ``active``, ``spread`` and ``random`` next-poke selection.
+
+``active``: the estimator chooses (``core/policy.py``); ``spread``: the simulator's planner of novel directions;
+``random``: any reachable poke.
+
+Each trial is one simulated run of up to ``MAX_POKES`` pokes whose truths are the random-truth protocol's draw for
+its seed (``trials.random_truth_run``); the estimator runs inside the loop, so an ``active`` poke is chosen from the
+estimate after the previous one and executed on the true geometry (``sim_pipeline.run_sim_demo``). Errors and task
+success are recorded after every poke; ``auto`` is ``active`` with the stopping rule.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import statistics
+from typing import Any
+
+import numpy as np
+
+from multiscope_bringup.sim_pipeline import DemoRow, run_sim_demo
+from multiscope_evaluation.runner import run_two_stage
+from multiscope_evaluation.task import task_success
+from multiscope_evaluation.trials import random_truth_run
+
+POLICIES = ("active", "spread", "random")
+MAX_POKES = 8
+
+
+def policy_run(job: tuple[str, str, int]) -> list[dict[str, Any]]:
+    """One trial ``(tool, policy, seed)``: a row per poke (errors, estimate, stop decision)."""
+    tool, policy, seed = job
+    run = random_truth_run(tool, seed)
+    auto = policy == "auto"
+    settings = dataclasses.replace(
+        run.settings(), actions=MAX_POKES, policy="active" if auto else policy, auto_stop=auto
+    )
+    rows: list[DemoRow] = []
+    run_sim_demo(settings, None, rows.append)
+    out = []
+    for r in rows:
+        success = bool(task_success(np.asarray(r.tool_mean), np.asarray(run.truth))) if tool == "wrench" else None
+        out.append(
+            {
+                "tool_trans_cm": r.tool_trans_err_cm,
+                "tool_rot_deg": r.tool_rot_err_deg,
+                "probe_trans_cm": r.probe_trans_err_cm,
+                "task_success": success,
+                "stop": r.stop,
+            }
+        )
+    return out
+
+
+def _record(job: tuple[str, str, int], rows: Any) -> dict[str, Any]:
+    return {"tool": job[0], "policy": job[1], "seed": job[2], "rows": rows}
+
+
+def run_policy_comparison(
+    tool: str = "wrench",
+    seeds: range = range(10),
+    policies: tuple[str, ...] = (*POLICIES, "auto"),
+    **runner: Any,
+) -> dict[str, Any]:
+    """``policies.<policy>.<tool>`` of ``accuracy.json``: means and task success after each of 1..MAX_POKES pokes."""
+    jobs = [(tool, p, s) for p in policies for s in seeds]
+    _, records = run_two_stage(
+        policy_run, jobs, _record, [(job, i) for i, job in enumerate(jobs)], desc=f"policies ({tool})", **runner
+    )
+    out: dict[str, Any] = {}
+    for policy in policies:
+        recs = [r["rows"] for r in records if r["policy"] == policy]
+        by_pokes: dict[str, list[Any]] = {"trans": [], "success": [], "median": []}
+        for k in range(MAX_POKES):
+            # a trial that stopped (auto) or ran out of reachable pokes keeps its last estimate
+            at_k = [rows[min(k, len(rows) - 1)] for rows in recs if rows]
+            by_pokes["trans"].append(statistics.fmean(r["tool_trans_cm"] for r in at_k))
+            by_pokes["median"].append(statistics.median(r["tool_trans_cm"] for r in at_k))
+            if tool == "wrench":
+                by_pokes["success"].append(statistics.fmean(float(r["task_success"]) for r in at_k))
+        entry: dict[str, Any] = {
+            "trials": len(recs),
+            "tool_trans_cm_mean_by_pokes": by_pokes["trans"],
+            "tool_trans_cm_median_by_pokes": by_pokes["median"],
+            "task_success_rate_by_pokes": by_pokes["success"],
+            "tool_trans_cm_by_trial_by_pokes": [[r["tool_trans_cm"] for r in rows] for rows in recs],
+        }
+        if policy == "auto":
+            used = [len(rows) for rows in recs]
+            entry["pokes_used_mean"] = statistics.fmean(used)
+            entry["final_tool_trans_cm_mean"] = statistics.fmean(rows[-1]["tool_trans_cm"] for rows in recs)
+            if tool == "wrench":
+                entry["final_task_success_rate"] = statistics.fmean(float(rows[-1]["task_success"]) for rows in recs)
+        out[policy] = {tool: entry}
+    return out
+
+
+def judge(policies: dict[str, Any], tool: str = "wrench") -> dict[str, dict[str, Any]]:
+    """The issue's targets on the comparison: active@3 vs spread@5, active >= 0.9 success within 5, auto < 5 pokes."""
+    a, s = policies["active"][tool], policies["spread"][tool]
+    out = {
+        "active_at_3_as_accurate_as_spread_at_5": {
+            "active_at_3_cm": a["tool_trans_cm_mean_by_pokes"][2],
+            "spread_at_5_cm": s["tool_trans_cm_mean_by_pokes"][4],
+            "active_at_3_success": a["task_success_rate_by_pokes"][2],
+            "spread_at_5_success": s["task_success_rate_by_pokes"][4],
+        },
+        "active_9_of_10_within_5": {"best_success_within_5": max(a["task_success_rate_by_pokes"][:5])},
+    }
+    t1 = out["active_at_3_as_accurate_as_spread_at_5"]
+    t1["met"] = t1["active_at_3_cm"] <= t1["spread_at_5_cm"] and t1["active_at_3_success"] >= t1["spread_at_5_success"]
+    out["active_9_of_10_within_5"]["met"] = out["active_9_of_10_within_5"]["best_success_within_5"] >= 0.9
+    if "auto" in policies:
+        auto = policies["auto"][tool]
+        out["auto_fewer_than_5_pokes_keeping_success"] = {
+            "pokes_used_mean": auto["pokes_used_mean"],
+            "final_task_success_rate": auto.get("final_task_success_rate"),
+            "met": auto["pokes_used_mean"] < 5 and (auto.get("final_task_success_rate") or 0.0) >= 0.9,
+        }
+    return out
+
+
+def plot_policies(policies: dict[str, Any], baseline_cm: float, path: Any, tool: str = "wrench") -> None:
+    """Tool error against pokes, one line per policy (mean), the trials' interquartile range shaded."""
+    import matplotlib  # noqa: PLC0415
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+    import numpy as np  # noqa: PLC0415
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    x = np.arange(1, MAX_POKES + 1)
+    for policy, doc in policies.items():
+        entry = doc[tool]
+        per_trial = np.array(
+            [
+                [rows[min(k, len(rows) - 1)] for k in range(MAX_POKES)]
+                for rows in entry["tool_trans_cm_by_trial_by_pokes"]
+            ]
+        )
+        (line,) = ax.plot(x, entry["tool_trans_cm_mean_by_pokes"], marker="o", label=f"{policy} (mean)")
+        lo, hi = np.percentile(per_trial, [25, 75], axis=0)
+        ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.15)
+    ax.axhline(baseline_cm, color="grey", linestyle="--", label="no-data baseline")
+    ax.set_xlabel("pokes")
+    ax.set_ylabel(f"{tool} translation error (cm)")
+    ax.set_title("next-poke policies, random truth (shaded: interquartile range of the trials)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def policies_section(doc: dict[str, Any]) -> list[str]:
+    """The BENCHMARKS.md section of ``accuracy.json``'s ``policies`` (written by ``benchmark policies``)."""
+    pol = doc.get("policies")
+    if not pol:
+        return []
+    meta = doc.get("policies_meta", {})
+    tool = meta.get("tool", "wrench")
+    lines = [
+        "### Next-poke policies (random truth, issue 15)",
+        "",
+        f"`./multiscope benchmark policies` at commit `{meta.get('commit')}` on {meta.get('machine')}, "
+        f"{meta.get('date')}; {meta.get('trials')} random-truth action sets (sim seeds 0-{meta.get('trials', 1) - 1},"
+        " the accuracy headline's truths) per policy, the estimator in the loop; no-data baseline "
+        f"{meta.get('baseline_cm', float('nan')):.2f} cm. Figure: `benchmarks/results/policies_{tool}.png`.",
+        "",
+        "| policy | " + " | ".join(f"{k} poke{'s' if k > 1 else ''}" for k in range(1, MAX_POKES + 1)) + " |",
+        "|---|" + "---|" * MAX_POKES,
+    ]
+    for name, entry in pol.items():
+        e = entry[tool]
+        cells = [
+            f"{m:.2f} ({med:.2f})" + (f", {s:.0%}" if e["task_success_rate_by_pokes"] else "")
+            for m, med, s in zip(
+                e["tool_trans_cm_mean_by_pokes"],
+                e["tool_trans_cm_median_by_pokes"],
+                e["task_success_rate_by_pokes"] or [0.0] * MAX_POKES,
+                strict=True,
+            )
+        ]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines += ["", "Cells: tool translation mean (median) cm, task success. `auto`: `active` with the stopping rule,"]
+    lines += ["holding its last estimate after it stopped.", ""]
+    for name, t in meta.get("targets", {}).items():
+        values = ", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}" for k, v in t.items() if k != "met")
+        lines.append(f"- {name}: {'met' if t['met'] else '**missed**'} ({values})")
+    return [*lines, ""]
