@@ -208,3 +208,28 @@ def _check_recorded_tf(bag: Path) -> None:
     state = next(s for s in states if s.header.stamp == stamp)
     kin = ArmKinematics(prefixed_urdf("panda_1"), "panda_1_grasptarget", matrix(edges["panda_1_link0"].transform))
     np.testing.assert_allclose(composed, kin.fk(np.asarray(state.position)[:7]), atol=1e-9)
+
+
+@pytest.mark.ros
+def test_active_policy_over_dds_follows_the_estimator(tmp_path: Path) -> None:
+    """``--policy active``: the estimator publishes its ranking after each update and the simulator follows it
+    (no fallback to its own planner); the recording carries the recommendations and re-estimates identically."""
+    from rosbags.highlevel import AnyReader  # noqa: PLC0415
+
+    from multiscope_bringup.bag import typestore  # noqa: PLC0415
+
+    out = tmp_path / "active"
+    assert cli.main(["sim", "--policy", "active", "--actions", "2", "--rate", "2", "--out", str(out)]) == 0
+    results = json.loads((out / "results.json").read_text())
+    assert len(results["actions"]) == 2
+    assert results["live_equals_offline"] is True
+    log = (out / "sim.log").read_text()
+    assert "the planner's" not in log, log[-2000:]
+    with AnyReader([out / "bag"], default_typestore=typestore()) as reader:
+        conn = next(c for c in reader.connections if c.topic == "/multiscope/next_poke")
+        recs = [reader.deserialize(raw, conn.msgtype) for _, _, raw in reader.messages(connections=[conn])]
+    assert recs and all(r.header.frame_id == "panda_1_grasptarget" for r in recs)
+    first = recs[0]
+    assert len(first.ranked_points) == len(first.ranked_approaches) == len(first.ranked_information) > 1
+    assert first.expected_information == first.ranked_information[0] == max(first.ranked_information)
+    assert abs(sum(v**2 for v in (first.approach.x, first.approach.y, first.approach.z)) - 1.0) < 1e-9

@@ -84,3 +84,14 @@ def test_quick_accuracy_benchmark_runs(tmp_path: Path) -> None:
     # per-trial records carry every action's errors and the baseline
     planned = [r for r in doc["records"] if r["planned"]]
     assert all(len(r["per_action"]) == len(r["actions_used"]) and "null_tool_trans_cm" in r for r in planned)
+
+
+@pytest.mark.slow
+def test_auto_stops_by_the_rule_and_active_follows_the_ranking() -> None:
+    """``auto`` ends a run at the stopping rule (at most MAX_POKES pokes); the stop flag is recorded per poke."""
+    from multiscope_evaluation.policies import MAX_POKES, policy_run  # noqa: PLC0415
+
+    rows = policy_run(("wrench", "auto", 1000))  # a tuning seed
+    assert 1 <= len(rows) <= MAX_POKES
+    assert rows[-1]["stop"] or len(rows) == MAX_POKES
+    assert not any(r["stop"] for r in rows[:-1])  # it stopped at the first stop

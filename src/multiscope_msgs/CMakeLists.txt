@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PokeEvent.msg"
   "msg/EstimatorStatus.msg"
   "msg/CalibrationResult.msg"
+  "msg/NextPoke.msg"
   "srv/Poke.srv"
   DEPENDENCIES builtin_interfaces geometry_msgs std_msgs
 )

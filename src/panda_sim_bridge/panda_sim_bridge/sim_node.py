@@ -8,7 +8,13 @@ Per arm ``<arm>``: ``/<arm>/joint_states`` (sensor_msgs/JointState) and
 (multiscope_msgs/PokeEvent per executed poke). TF as robot_state_publisher and a static mounting publish it: each
 arm's movable joints on ``/tf`` at ``tf_rate`` (Hz, sim time), its fixed joints and ``world -> <arm>_link0`` on
 ``/tf_static``. Service ``~/poke`` (multiscope_msgs/srv/Poke) runs pokes on request; ``actions`` > 0 runs that many
-at start.
+at start (``-1``: until the estimator's stopping rule, at most ``MAX_AUTO_POKES``).
+
+``policy``: how the pokes after the first are chosen. ``spread`` (default) and ``random``: the simulator's own planner
+(novel directions / any reachable poke). ``active``: the estimator's recommendation on ``multiscope/next_poke``
+(``multiscope_msgs/NextPoke``, tool EE frame), executed as a real cell would: the probe moves along the recommended
+line until it touches the true tool (``actions.plan_line_action``); the next recommendation in the ranking when one
+is unreachable, the planner's poke when none arrives within ``recommendation_timeout_s``.
 """
 
 from __future__ import annotations
@@ -33,9 +39,9 @@ from std_msgs.msg import String
 from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.node.boundary import to_time
 from multiscope_estimator.node.tf import create_tf_publishers, tf_message, transform_msg
-from multiscope_msgs.msg import PokeEvent
+from multiscope_msgs.msg import NextPoke, PokeEvent
 from multiscope_msgs.srv import Poke
-from panda_sim_bridge.core.actions import ActionError, plan_action, plan_named_action
+from panda_sim_bridge.core.actions import ActionError, PokeAction, plan_action, plan_line_action, plan_named_action
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.tf_tree import ArmTree
@@ -44,6 +50,8 @@ from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, pref
 SENSOR_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+MAX_AUTO_POKES = 8
+POLICIES = ("spread", "random", "active")
 
 
 class SimNode(Node):
@@ -68,6 +76,16 @@ class SimNode(Node):
         self.real_time_factor = float(p("real_time_factor", 1.0).value)
         self.seed = int(p("seed", 0).value)
         self.initial_actions = int(p("actions", 5).value)
+        self.policy = str(p("policy", "spread").value)
+        if self.policy not in POLICIES:
+            raise ValueError(f"policy must be one of {', '.join(POLICIES)}, got {self.policy!r}")
+        self.recommendation_timeout = float(p("recommendation_timeout_s", 30.0).value)
+        self.auto = self.initial_actions < 0
+        if self.auto:
+            self.initial_actions = MAX_AUTO_POKES
+        self.recommendations: list[Any] = []
+        self.create_subscription(NextPoke, str(p("next_poke_topic", "/multiscope/next_poke").value),
+                                 self.recommendations.append, LATCHED_QOS)  # fmt: skip
         self.shutdown_when_done = bool(p("shutdown_when_done", False).value)
         self.tf_period_ns = int(1e9 / float(p("tf_rate", 50.0).value))
         self.start_delay = float(p("start_delay_s", 0.0).value)  # let recorders discover the topics first
@@ -248,15 +266,19 @@ class SimNode(Node):
             if self.requests:
                 request = self.requests.popleft()
                 for item in range(request) if isinstance(request, int) else request:
+                    action: PokeAction | None
                     try:
                         if isinstance(item, str):
                             v = self.named[item]
                             action = plan_named_action(self.sim, np.array(v[:3]), np.array(v[3:]))
                         else:
-                            action = plan_action(self.sim, self.plan_rng, self._previous_normals)
+                            action = self._choose(paced_step)
                     except ActionError as err:
                         self.get_logger().error(f"poke skipped: {err}")
                         continue
+                    if action is None:
+                        self.get_logger().info("the estimator's stopping rule: no further pokes")
+                        break
                     self._previous_normals.append(action.normal_obj)
                     self.sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m)
                     while self.sim.busy and not self._stop.is_set():
@@ -274,6 +296,29 @@ class SimNode(Node):
                     self.done.set()
             else:
                 paced_step()  # keep time and topics flowing while idle
+
+    def _choose(self, step: Any) -> PokeAction | None:
+        """The next poke under ``policy``; None when the estimator says stop (``actions: -1``)."""
+        if self.policy == "random":
+            return plan_action(self.sim, self.plan_rng)
+        if self.policy == "active" and self._previous_normals:
+            wanted = len(self._previous_normals)  # one recommendation per estimated poke
+            deadline = time.monotonic() + self.recommendation_timeout
+            while len(self.recommendations) < wanted and time.monotonic() < deadline and not self._stop.is_set():
+                step()  # time and topics keep flowing while the estimator updates
+            if len(self.recommendations) >= wanted:
+                rec = self.recommendations[-1]
+                if rec.stop and self.auto:
+                    return None
+                for pt, ap in zip(rec.ranked_points, rec.ranked_approaches, strict=True):
+                    try:
+                        return plan_line_action(self.sim, np.array([pt.x, pt.y, pt.z]), np.array([ap.x, ap.y, ap.z]))
+                    except ActionError:
+                        continue
+                self.get_logger().warning("no recommended poke is reachable: the planner's")
+            else:
+                self.get_logger().warning(f"no recommendation within {self.recommendation_timeout} s: the planner's")
+        return plan_action(self.sim, self.plan_rng, self._previous_normals)
 
     def destroy_node(self) -> None:
         """Stop the simulation thread, then destroy the node."""

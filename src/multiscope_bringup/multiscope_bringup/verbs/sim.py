@@ -27,11 +27,30 @@ OBJECTS = ("tool", "probe")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the sim verb's arguments."""
     add_object_arguments(parser)
-    parser.add_argument("--actions", type=int, default=5, help="pokes (default 5)")
+    parser.add_argument(
+        "--actions", type=_actions, default=5, help="pokes (default 5); auto: until the estimator says stop (at most 8)"
+    )
+    parser.add_argument(
+        "--policy",
+        choices=("active", "spread", "random"),
+        default="spread",
+        help="how pokes after the first are chosen: the estimator's recommendation (active), the simulator's planner "
+        "of novel directions (spread, default) or any reachable poke (random)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulator and the estimator")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent")
     parser.add_argument("--rate", type=float, default=1.0, help="simulation speed, x real time (default 1)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/sim-<time>)")
+
+
+def _actions(text: str) -> int:
+    """``--actions``: a count >= 1, or ``auto`` (-1: the estimator's stopping rule decides)."""
+    if text == "auto":
+        return -1
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of pokes or 'auto', got {text!r}") from None
 
 
 def _latency(arrivals: dict[str, list[float]], i: int) -> float:
@@ -41,8 +60,8 @@ def _latency(arrivals: dict[str, list[float]], i: int) -> float:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, then run sim_node with the estimator and the recorder."""
-    if args.actions < 1 or args.rate <= 0:
-        print("multiscope sim: error: --actions must be >= 1 and --rate > 0", file=sys.stderr)
+    if (args.actions < 1 and args.actions != -1) or args.rate <= 0:
+        print("multiscope sim: error: --actions must be >= 1 (or auto) and --rate > 0", file=sys.stderr)
         return 2
     out: Path = args.out or Path("runs") / time.strftime("sim-%Y%m%d-%H%M%S")
     if out.exists():
@@ -57,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
         "tool": args.tool,
         "probe": args.probe,
         "actions": args.actions,
+        "policy": getattr(args, "policy", "spread"),
         "seed": args.seed,
         "noise_percent": float(args.noise),
         "tool_pose": list(gt[0]),
@@ -177,7 +197,8 @@ def run_system(
                     continue
                 if procs["source"].poll() is not None:
                     exited = exited or time.monotonic()
-                    if shown >= expected or time.monotonic() - exited > 30.0:
+                    target = len(arrivals["poke"]) if expected < 0 else expected  # auto: every detected poke
+                    if shown >= target or time.monotonic() - exited > 30.0:
                         break
                 time.sleep(0.1)
         finally:

@@ -35,6 +35,7 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
+from multiscope_estimator.core.policy import PolicyConfig, rank
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
@@ -59,7 +60,7 @@ from multiscope_estimator.node.visual import (
     mesh_marker,
     pose_array,
 )
-from multiscope_msgs.msg import ContactParticles, EstimatorStatus, Particle, ParticleCloud, PokeEvent
+from multiscope_msgs.msg import ContactParticles, EstimatorStatus, NextPoke, Particle, ParticleCloud, PokeEvent
 from tf2_msgs.msg import TFMessage
 
 INPUT_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
@@ -87,6 +88,7 @@ class EstimatorNode(LifecycleNode):
         d("autostart", True)  # configure and activate at start; false: leave it to a lifecycle manager
         d("tool_frame", "multiscope_tool")  # TF child of the tool arm's EE frame: the tool's mean pose
         d("probe_frame", "multiscope_probe")  # TF child of the probe arm's EE frame
+        d("next_poke", True)  # rank candidate pokes after every update and publish the best (core/policy.py)
         d("tool", "wrench")
         d("probe", "probe")
         d("seed", 0)
@@ -166,6 +168,7 @@ class EstimatorNode(LifecycleNode):
         self.pub_markers = pub(MarkerArray, "multiscope/markers", EVENT_QOS)
         self.pub_status = pub(EstimatorStatus, "multiscope/status", EVENT_QOS)
         self.pub_poke = pub(PokeEvent, "multiscope/poke", EVENT_QOS)
+        self.pub_next = pub(NextPoke, "multiscope/next_poke", POSE_QOS)
         self.pub_tf = pub(TFMessage, "/tf", TF_QOS)
         self.pub_diagnostics = pub(DiagnosticArray, "/diagnostics", EVENT_QOS)
         self.marker_meshes = [marker_geometry(m.mesh) for m in self.models]
@@ -355,6 +358,11 @@ class EstimatorNode(LifecycleNode):
             return
         self.last_duration = time.perf_counter() - t0
         self._publish_result(result)
+        if bool(self._param("next_poke")):
+            try:
+                self._publish_next_poke(result, poke)
+            except Exception as err:  # a failed ranking must not stop the estimation
+                self._count("update", "next_poke_failed", str(err))
         self.state_code = EstimatorStatus.STATE_WAITING
         self._publish_status()
 
@@ -399,6 +407,32 @@ class EstimatorNode(LifecycleNode):
                 markers.markers += arrows
         self.pub_tf.publish(tf_message(transforms))
         self.pub_markers.publish(markers)
+
+    def _publish_next_poke(self, res: ActionResult, poke: DetectedPoke) -> None:
+        """Rank candidate pokes for the tool's particles after ``res`` and publish the recommendation."""
+        w_t_ee = poke.poke.w_T_ee[0]
+        towards = self.pipeline.kinematics[1].world_T_base[:3, 3] - w_t_ee[:3, 3]  # type: ignore[union-attr]
+        towards[2] = 0.0  # the probe arm's side, horizontally
+        ranking = rank(
+            self.models[0],
+            res.tool.poses,
+            res.tool.weights,
+            poke.poke.wrench_cov[0],
+            PolicyConfig(),
+            w_t_ee[:3, :3].T @ towards,
+        )
+        msg = NextPoke()
+        msg.header.stamp, msg.header.frame_id = to_time(res.stamp_ns), self.frames[0]
+        points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in ranking.points_ee]
+        approaches = [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in ranking.approaches_ee]
+        if points:
+            msg.point, msg.approach = points[0], approaches[0]
+            msg.expected_information = float(ranking.information[0])
+            msg.hit_fraction = float(ranking.hit_fraction[0])
+        msg.stop, msg.stop_reason = bool(ranking.stop), ranking.reason
+        msg.ranked_points, msg.ranked_approaches = points, approaches
+        msg.ranked_information = [float(v) for v in ranking.information]
+        self.pub_next.publish(msg)
 
     def _publish_status(self) -> None:
         if self.pipeline is None:
