@@ -43,10 +43,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/sim-<time>)")
 
 
-def _actions(text: str) -> int:
-    """``--actions``: a count >= 1, or ``auto`` (-1: the estimator's stopping rule decides)."""
+def _actions(text: str) -> int | str:
+    """``--actions``: a count (checked by ``run``), or ``auto`` (the estimator's stopping rule decides)."""
     if text == "auto":
-        return -1
+        return text
     try:
         return int(text)
     except ValueError:
@@ -60,7 +60,8 @@ def _latency(arrivals: dict[str, list[float]], i: int) -> float:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, then run sim_node with the estimator and the recorder."""
-    if (args.actions < 1 and args.actions != -1) or args.rate <= 0:
+    auto = args.actions == "auto"
+    if (not auto and args.actions < 1) or args.rate <= 0:
         print("multiscope sim: error: --actions must be >= 1 (or auto) and --rate > 0", file=sys.stderr)
         return 2
     out: Path = args.out or Path("runs") / time.strftime("sim-%Y%m%d-%H%M%S")
@@ -75,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     sim_params = {
         "tool": args.tool,
         "probe": args.probe,
-        "actions": args.actions,
+        "actions": -1 if auto else args.actions,  # sim_node: -1 runs until the estimator's stopping rule
         "policy": getattr(args, "policy", "spread"),
         "seed": args.seed,
         "noise_percent": float(args.noise),
@@ -91,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
         (args.tool, args.probe),
         args.seed,
         ("panda_sim_bridge/lib/panda_sim_bridge/sim_node", sim_params),
-        args.actions,
+        -1 if auto else args.actions,  # -1: as many estimates as pokes detected
         gt,
         "sim",
     )
