@@ -53,6 +53,7 @@ class DemoSettings:
     # (the estimator's ranking, core/policy.py, after each update); auto_stop: "active" ends at its stopping rule
     policy: str = "spread"
     auto_stop: bool = False
+    policy_objective: str = "information"  # active: core/policy.py's PolicyConfig.objective
 
 
 @dataclass
@@ -132,7 +133,8 @@ class _Chooser:
         w_t_ee = self.sim.ee_pose(0)
         towards = np.asarray(self.sim.config.arms[1].base_xyz) - self.sim.object_pose(0)[:3, 3]
         towards[2] = 0.0
-        ranking = rank(self.pipeline.models[0], poses, weights, cov, PolicyConfig(), w_t_ee[:3, :3].T @ towards)
+        cfg = PolicyConfig(objective=self.settings.policy_objective)
+        ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, w_t_ee[:3, :3].T @ towards)
         if rows:
             rows[-1].stop = ranking.stop
             if ranking.stop and self.settings.auto_stop:

@@ -76,3 +76,14 @@ def resolve_objects(args: argparse.Namespace) -> tuple[tuple[float, float, float
         (tool[0], tool[1], math.radians(tool[2])),
         (probe[0], probe[1], math.radians(probe[2])),
     )
+
+
+def add_policy_argument(parser: argparse.ArgumentParser) -> None:
+    """``--policy``: how the simulator chooses the pokes after the first (``sim_node``'s ``policy``)."""
+    parser.add_argument(
+        "--policy",
+        choices=("active", "spread", "random"),
+        default="spread",
+        help="the estimator's recommendation (active), the planner's novel directions (spread, default: the better "
+        "measured, BENCHMARKS.md) or any reachable poke (random)",
+    )

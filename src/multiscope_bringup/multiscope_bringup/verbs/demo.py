@@ -19,20 +19,14 @@ import time
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.verbs.args import add_object_arguments, resolve_objects
+from multiscope_bringup.verbs.args import add_object_arguments, add_policy_argument, resolve_objects
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the demo verb's arguments."""
     add_object_arguments(parser)
     parser.add_argument("--actions", type=int, default=5, help="number of pokes (default: 5)")
-    parser.add_argument(
-        "--policy",
-        choices=("active", "spread", "random"),
-        default="spread",
-        help="how pokes are chosen: the estimator's recommendation (active), the planner's novel directions "
-        "(spread, default: the better one measured, BENCHMARKS.md) or any reachable poke (random)",
-    )
+    add_policy_argument(parser)
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent (paper Sec. V-C)")
     parser.add_argument("--analytic", action="store_true", help="analytic statics instead of the pybullet sim")

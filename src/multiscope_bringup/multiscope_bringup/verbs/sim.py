@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_bringup.processes import estimator_counts, start_node, stop_all
-from multiscope_bringup.verbs.args import add_object_arguments, resolve_objects
+from multiscope_bringup.verbs.args import add_object_arguments, add_policy_argument, resolve_objects
 
 Pose = tuple[float, float, float]
 OBJECTS = ("tool", "probe")
@@ -30,13 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--actions", type=_actions, default=5, help="pokes (default 5); auto: until the estimator says stop (at most 8)"
     )
-    parser.add_argument(
-        "--policy",
-        choices=("active", "spread", "random"),
-        default="spread",
-        help="how pokes after the first are chosen: the estimator's recommendation (active), the simulator's planner "
-        "of novel directions (spread, default) or any reachable poke (random)",
-    )
+    add_policy_argument(parser)
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulator and the estimator")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent")
     parser.add_argument("--rate", type=float, default=1.0, help="simulation speed, x real time (default 1)")

@@ -51,6 +51,8 @@ class PolicyConfig:
     hit_tolerance_m: float = 2e-4
     min_incidence_cos: float = 0.7  # a contact more oblique than 45 deg is a slide along an edge, not a poke
     max_steps: int = 96
+    objective: str = "information"  # or "pose": the expected reduction of the lever-weighted pose variance
+    lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
@@ -58,6 +60,8 @@ class PolicyConfig:
     def __post_init__(self) -> None:
         if self.n_candidates < 1 or self.standoff_m <= 0 or self.force_n <= 0 or self.depth_sigma_m <= 0:
             raise ValueError("n_candidates >= 1, standoff_m, force_n and depth_sigma_m > 0 required")
+        if self.objective not in ("information", "pose") or self.lever_m <= 0:
+            raise ValueError("objective is 'information' or 'pose', lever_m > 0")
         if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
             raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
 
@@ -165,6 +169,7 @@ def rank(
     noise_inv = np.linalg.inv(noise)
     hit_fraction = hits.astype(np.float64) @ w
     info = np.zeros(len(points))
+    gain = np.zeros(len(points))
     for c in range(len(points)):
         if hit_fraction[c] < config.min_hit_fraction:
             continue
@@ -174,9 +179,25 @@ def rank(
         spread = (y * wc[:, None]).T @ y
         sign, logdet = np.linalg.slogdet(np.eye(7) + noise_inv @ spread)
         info[c] = 0.5 * logdet * hit_fraction[c] if sign > 0 else 0.0
-    order = np.argsort(-info, kind="stable")
+        if config.objective == "pose":
+            gain[c] = hit_fraction[c] * _pose_variance_reduction(poses, wc, y, spread, noise, config.lever_m)
+    order = np.argsort(-(gain if config.objective == "pose" else info), kind="stable")
     stop, reason = _stop(np.sqrt(np.diag(pose_cov)), info, config)
     return Ranking(points[order], approaches[order], info[order], hit_fraction[order], stop, reason)
+
+
+def _pose_variance_reduction(poses: Array, w: Array, y: Array, spread: Array, noise: Array, lever_m: float) -> float:
+    """Linear-Gaussian expected reduction of tr(S Sigma_pose S) with S = diag(1, 1, lever), m^2.
+
+    What the poke tells of the tool pose in displacement units, from the particles' joint spread of pose and
+    predicted (centred) outcome ``y``: a rotation counts as the displacement it makes ``lever`` from the grasp.
+    """
+    mean = w @ poses
+    dp = poses - mean
+    dp[:, 2] = np.arctan2(np.sin(dp[:, 2]), np.cos(dp[:, 2]))
+    dp[:, 2] *= lever_m
+    cross_cov = (dp * w[:, None]).T @ y  # (3, 7)
+    return float(np.trace(cross_cov @ np.linalg.solve(spread + noise, cross_cov.T)))
 
 
 def _stop(std: Array, info: Array, config: PolicyConfig) -> tuple[bool, str]:
