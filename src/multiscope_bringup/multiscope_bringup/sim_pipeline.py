@@ -23,6 +23,7 @@ from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import load_object
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
 from multiscope_estimator.core.poke_detector import DetectedPoke
+from multiscope_estimator.core.policy import PolicyConfig
 from multiscope_estimator.core.se3 import wrap_angle
 from panda_sim_bridge.core.actions import ActionError, PokeAction, plan_action, plan_actions, plan_line_action
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
@@ -53,7 +54,7 @@ class DemoSettings:
     # (the estimator's ranking, core/policy.py, after each update); auto_stop: "active" ends at its stopping rule
     policy: str = "spread"
     auto_stop: bool = False
-    policy_objective: str = "information"  # active: core/policy.py's PolicyConfig.objective
+    policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
 
 
 @dataclass
@@ -120,7 +121,7 @@ class _Chooser:
             return self.planned[k]
         if self.settings.policy == "random":
             return plan_action(self.sim, self.rng)
-        from multiscope_estimator.core.policy import PolicyConfig, rank  # noqa: PLC0415
+        from multiscope_estimator.core.policy import rank  # noqa: PLC0415
 
         results = self.pipeline.results
         if results:

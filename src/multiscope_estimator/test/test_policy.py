@@ -53,3 +53,16 @@ def test_ranking_is_deterministic_and_faces_the_probe_arm(wrench: ObjectModel) -
     np.testing.assert_array_equal(a.information, b.information)
     np.testing.assert_array_equal(a.points_ee, b.points_ee)
     assert np.all(a.approaches_ee[:, 0] < 0.0)  # the probe arm is along +x: it pushes towards -x
+
+
+def test_the_pose_objective_ranks_what_a_poke_tells_of_the_pose(wrench: ObjectModel) -> None:
+    """Two modes 3 deg apart: the pose objective prefers a line whose outcome differs between them."""
+    poses = np.zeros((30, 3))
+    poses[15:, 2] = np.deg2rad(3.0)
+    pose = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="pose"))
+    info = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="information"))
+    assert pose.information[0] > 0.5 and not pose.stop
+    # the two objectives see the same candidates: the pose objective's first is among the informative ones
+    assert pose.information[0] >= 0.5 * info.information[0]
+    same = rank(wrench, np.zeros((30, 3)), np.ones(30), COV, PolicyConfig(objective="pose"))
+    assert same.stop  # nothing to tell apart

@@ -12,7 +12,10 @@ candidates and particles); the first hit predicts the outcome the estimator woul
 A contact more oblique than ``min_incidence_cos`` counts as a miss: the probe would slide off an edge, and such
 outcomes jump between particles (a Gaussian measure of their spread would overrate them).
 
-The expected information of a candidate is the Gaussian mutual information between the particle (drawn with its
+Candidates are ranked by the expected reduction of the tool pose's variance (linear-Gaussian, rotation weighted by
+``lever_m``: what the task needs; ``objective = "pose"``) or by the expected information of the whole outcome.
+The expected information of a candidate (reported either way, and what the stopping rule reads) is the Gaussian
+mutual information between the particle (drawn with its
 weight) and the noisy outcome, ``0.5 log det(I + R^-1 Sigma_y)``, with ``Sigma_y`` the weighted covariance of the
 predicted outcomes and ``R`` the measurement noise (Sigma_m of the last poke plus the filter's floor, and
 ``depth_sigma_m``), times the weighted fraction of particles for which the line meets the tool at all (a poke that
@@ -51,7 +54,10 @@ class PolicyConfig:
     hit_tolerance_m: float = 2e-4
     min_incidence_cos: float = 0.7  # a contact more oblique than 45 deg is a slide along an edge, not a poke
     max_steps: int = 96
-    objective: str = "information"  # or "pose": the expected reduction of the lever-weighted pose variance
+    # "pose" (default): rank by the expected reduction of the lever-weighted pose variance, the task-relevant
+    # measure; "information": by the information of the whole outcome. On tuning seeds 1000-1009 (wrench, random
+    # truth, 5 pokes) "pose" gave 3/10 task successes and 0.75 cm, "information" 1/10 and 0.54 cm.
+    objective: str = "pose"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
