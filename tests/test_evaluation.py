@@ -91,7 +91,7 @@ def test_auto_stops_by_the_rule_and_active_follows_the_ranking() -> None:
     """``auto`` ends a run at the stopping rule (at most MAX_POKES pokes); the stop flag is recorded per poke."""
     from multiscope_evaluation.policies import MAX_POKES, policy_run  # noqa: PLC0415
 
-    rows = policy_run(("wrench", "auto", 1000))  # a tuning seed
+    rows = policy_run(("wrench", "auto", 1000, 0))  # a tuning seed
     assert 1 <= len(rows) <= MAX_POKES
     assert rows[-1]["stop"] or len(rows) == MAX_POKES
     assert not any(r["stop"] for r in rows[:-1])  # it stopped at the first stop

@@ -55,6 +55,7 @@ class DemoSettings:
     policy: str = "spread"
     auto_stop: bool = False
     policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
+    filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
 
 
 @dataclass
@@ -205,7 +206,9 @@ def run_sim_demo(
         load_object(settings.tool),
         load_object(settings.probe),
         (kin[0], kin[1]),
-        PipelineConfig(filter=settings.estimator, seed=settings.seed),
+        PipelineConfig(
+            filter=settings.estimator, seed=settings.seed if settings.filter_seed is None else settings.filter_seed
+        ),
     )
     truth = [np.array(settings.tool_pose), np.array(settings.probe_pose)]
     rows: list[DemoRow] = []

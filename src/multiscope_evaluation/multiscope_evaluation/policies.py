@@ -26,13 +26,17 @@ POLICIES = ("active", "spread", "random")
 MAX_POKES = 8
 
 
-def policy_run(job: tuple[str, str, int]) -> list[dict[str, Any]]:
-    """One trial ``(tool, policy, seed)``: a row per poke (errors, estimate, stop decision)."""
-    tool, policy, seed = job
+def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
+    """One trial ``(tool, policy, sim seed, filter seed)``: a row per poke (errors, estimate, stop decision)."""
+    tool, policy, seed, filter_seed = job
     run = random_truth_run(tool, seed)
     auto = policy == "auto"
     settings = dataclasses.replace(
-        run.settings(), actions=MAX_POKES, policy="active" if auto else policy, auto_stop=auto
+        run.settings(),
+        actions=MAX_POKES,
+        policy="active" if auto else policy,
+        auto_stop=auto,
+        filter_seed=filter_seed,
     )
     rows: list[DemoRow] = []
     run_sim_demo(settings, None, rows.append)
@@ -51,18 +55,23 @@ def policy_run(job: tuple[str, str, int]) -> list[dict[str, Any]]:
     return out
 
 
-def _record(job: tuple[str, str, int], rows: Any) -> dict[str, Any]:
-    return {"tool": job[0], "policy": job[1], "seed": job[2], "rows": rows}
+def _record(job: tuple[str, str, int, int], rows: Any) -> dict[str, Any]:
+    return {"tool": job[0], "policy": job[1], "seed": job[2], "filter_seed": job[3], "rows": rows}
 
 
 def run_policy_comparison(
     tool: str = "wrench",
     seeds: range = range(10),
     policies: tuple[str, ...] = (*POLICIES, "auto"),
+    filter_seeds: range = range(3),
     **runner: Any,
 ) -> dict[str, Any]:
-    """``policies.<policy>.<tool>`` of ``accuracy.json``: means and task success after each of 1..MAX_POKES pokes."""
-    jobs = [(tool, p, s) for p in policies for s in seeds]
+    """``policies.<policy>.<tool>`` of ``accuracy.json``: means and task success after each of 1..MAX_POKES pokes.
+
+    Each action set (sim seed) runs with each filter seed, as the accuracy headline's trials (3 by default): the
+    filter seed changes the estimate, and with it every later active poke.
+    """
+    jobs = [(tool, p, s, f) for p in policies for s in seeds for f in filter_seeds]
     _, records = run_two_stage(
         policy_run, jobs, _record, [(job, i) for i, job in enumerate(jobs)], desc=f"policies ({tool})", **runner
     )
@@ -162,7 +171,8 @@ def policies_section(doc: dict[str, Any]) -> list[str]:
         "",
         f"`./multiscope benchmark policies` at commit `{meta.get('commit')}` on {meta.get('machine')}, "
         f"{meta.get('date')}; {meta.get('trials')} random-truth action sets (sim seeds 0-{meta.get('trials', 1) - 1},"
-        " the accuracy headline's truths) per policy, the estimator in the loop; no-data baseline "
+        f" the accuracy headline's truths) x {meta.get('filter_seeds', 1)} filter seeds per policy, the estimator in "
+        "the loop; no-data baseline "
         f"{meta.get('baseline_cm', float('nan')):.2f} cm. Figure: `benchmarks/results/policies_{tool}.png`.",
         "",
         "| policy | " + " | ".join(f"{k} poke{'s' if k > 1 else ''}" for k in range(1, MAX_POKES + 1)) + " |",

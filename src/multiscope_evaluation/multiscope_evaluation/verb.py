@@ -125,19 +125,26 @@ def _policies(args: argparse.Namespace) -> int:
     from multiscope_evaluation.trials import random_truth_run  # noqa: PLC0415
 
     trials = 2 if args.quick else args.trials
+    filter_seeds = 1 if args.quick else 3
     t0 = time.monotonic()
     pol = run_policy_comparison(
-        "wrench", range(trials), scheduler=args.scheduler, workers=args.workers, in_process=args.in_process
+        "wrench",
+        range(trials),
+        filter_seeds=range(filter_seeds),
+        scheduler=args.scheduler,
+        workers=args.workers,
+        in_process=args.in_process,
     )
     tool, probe = load_object("wrench"), load_object("probe")
     baseline = []
-    for s in range(trials):  # the no-data baseline: the estimator's initial particle mean (filter seed = sim seed)
-        est = MultiScope(tool, probe, MultiScopeConfig(), np.random.default_rng(s))
-        baseline.append(
-            float(np.linalg.norm(est.prior_means[0][:2] - np.asarray(random_truth_run("wrench", s).truth)[:2]) * 100)
-        )
+    for s in range(trials):  # the no-data baseline: the estimator's initial particle mean, each filter seed
+        truth = np.asarray(random_truth_run("wrench", s).truth)
+        for f in range(filter_seeds):
+            est = MultiScope(tool, probe, MultiScopeConfig(), np.random.default_rng(f))
+            baseline.append(float(np.linalg.norm(est.prior_means[0][:2] - truth[:2]) * 100))
     targets = judge(pol)
-    meta = {**provenance(), "tool": "wrench", "trials": trials, "wall_s": time.monotonic() - t0,
+    meta = {**provenance(), "tool": "wrench", "trials": trials, "filter_seeds": filter_seeds,
+            "wall_s": time.monotonic() - t0,
             "baseline_cm": statistics.fmean(baseline), "targets": targets}  # fmt: skip
     name = "accuracy_quick.json" if args.quick else "accuracy.json"
     path = args.out / name
