@@ -93,7 +93,7 @@ def from_parameter_file(path: Path, cell: BagCell | None = None) -> BagCell:
 
 def static_transform(statics: list[Any], parent: str, child: str) -> Array | None:
     """``parent_T_child`` composed from ``/tf_static`` messages (TFMessage), or None when they do not connect."""
-    from scipy.spatial.transform import Rotation  # noqa: PLC0415
+    from panda_sim_bridge.core.kinematics import pose_matrix  # noqa: PLC0415  (the one quaternion -> matrix)
 
     up = {t.child_frame_id: t for m in statics for t in m.transforms}  # each frame's parent edge (a tree)
     out, frame, seen = np.eye(4), child, set()
@@ -103,10 +103,7 @@ def static_transform(statics: list[Any], parent: str, child: str) -> Array | Non
             return None
         seen.add(frame)
         r, p = edge.transform.rotation, edge.transform.translation
-        step = np.eye(4)
-        step[:3, :3] = Rotation.from_quat([r.x, r.y, r.z, r.w]).as_matrix()
-        step[:3, 3] = [p.x, p.y, p.z]
-        out = step @ out
+        out = pose_matrix([p.x, p.y, p.z], [r.x, r.y, r.z, r.w]) @ out
         frame = edge.header.frame_id
     return out
 

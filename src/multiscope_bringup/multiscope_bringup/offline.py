@@ -138,6 +138,7 @@ def estimate_bag(
         check_definitions(reader, store)
         by_topic = {c.topic: c for c in reader.connections}
         cell = cell or BagCell()
+        spec: EstimatorSpec | None = None
         if "/multiscope/config" in by_topic:
             # the estimator's own spec of the recorded run: the identical pipeline
             spec = EstimatorSpec.from_json(first_message(reader, by_topic["/multiscope/config"]).data)
@@ -146,20 +147,19 @@ def estimate_bag(
             if not spec.joint_state_topics:  # recorded before specs named their topics: the simulator's names
                 js_topics, w_topics = BagCell(arms=spec.arms).topics()
                 spec = dataclasses.replace(spec, joint_state_topics=tuple(js_topics), wrench_topics=tuple(w_topics))
+            needed = [*spec.joint_state_topics, *spec.wrench_topics]
         else:
             js_topics, w_topics = cell.topics()
-            missing = [t for t in (*js_topics, *w_topics) if t not in by_topic]
-            if missing:
-                raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
+            needed = [*js_topics, *w_topics]
+        missing = [t for t in needed if t not in by_topic]
+        if missing:  # checked before the cell is resolved: a wrong topic is the likelier mistake than a URDF
+            raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
+        if spec is None:
             latched, statics = read_cell_topics(reader, by_topic, cell)
             try:
                 spec = spec_from_bag(cell, latched, statics, tool, probe, cfg.seed)
             except CellError as err:
                 raise BagError(f"bag {bag}: {err}") from err
-        needed = [*spec.joint_state_topics, *spec.wrench_topics]
-        missing = [t for t in needed if t not in by_topic]
-        if missing:
-            raise BagError(f"bag {bag} lacks required topic(s): {', '.join(missing)}")
         pipeline = spec.build()
         kin = pipeline.kinematics
         names = [kin[i].joint_names for i in range(2)]

@@ -25,7 +25,7 @@ from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfi
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.policy import PolicyConfig
 from multiscope_estimator.core.se3 import wrap_angle
-from panda_sim_bridge.core.actions import ActionError, PokeAction, plan_action, plan_actions, plan_line_action
+from panda_sim_bridge.core.actions import PokeAction, plan_action, plan_actions, plan_first_line_action
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.coupled import base_matrix, error_transform
 from panda_sim_bridge.core.sim import PandaSim
@@ -115,14 +115,13 @@ class _Chooser:
             raise ValueError(f"unknown policy {settings.policy!r} (spread, random or active)")
         self.sim, self.pipeline, self.settings, self.rng = sim, pipeline, settings, rng
         self.planned = plan_actions(sim, settings.actions, rng) if settings.policy == "spread" else []
-        self.normals: list[Array] = []
 
     def next(self, k: int, rows: list[DemoRow]) -> PokeAction | None:
         if self.settings.policy == "spread":
             return self.planned[k]
         if self.settings.policy == "random":
             return plan_action(self.sim, self.rng)
-        from multiscope_estimator.core.policy import rank  # noqa: PLC0415
+        from multiscope_estimator.core.policy import facing_ee, rank  # noqa: PLC0415
 
         results = self.pipeline.results
         if results:
@@ -132,21 +131,16 @@ class _Chooser:
             poses = self.pipeline.filter.poses[0]  # type: ignore[attr-defined]
             weights = np.full(len(poses), 1.0 / len(poses))
             cov = np.diag([4e-4] * 3 + [2.5e-5] * 3)
-        w_t_ee = self.sim.ee_pose(0)
-        towards = np.asarray(self.sim.config.arms[1].base_xyz) - self.sim.object_pose(0)[:3, 3]
-        towards[2] = 0.0
+        probe_base = np.asarray(self.sim.config.arms[1].base_xyz)
+        facing = facing_ee(self.sim.ee_pose(0), self.sim.object_pose(0)[:3, 3], probe_base)
         cfg = PolicyConfig(objective=self.settings.policy_objective)
-        ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, w_t_ee[:3, :3].T @ towards)
+        ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, facing)
         if rows:
             rows[-1].stop = ranking.stop
             if ranking.stop and self.settings.auto_stop:
                 return None
-        for point, approach in zip(ranking.points_ee, ranking.approaches_ee, strict=True):
-            try:
-                return plan_line_action(self.sim, point, approach)
-            except ActionError:
-                continue
-        return plan_action(self.sim, self.rng, self.normals)  # nothing recommended is reachable: the planner's
+        action = plan_first_line_action(self.sim, ranking.points_ee, ranking.approaches_ee)
+        return action or plan_action(self.sim, self.rng)  # nothing recommended is reachable: the planner's
 
 
 def simulate_pokes(settings: DemoSettings) -> list[DetectedPoke]:

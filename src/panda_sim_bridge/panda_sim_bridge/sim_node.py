@@ -41,7 +41,13 @@ from multiscope_estimator.node.boundary import to_time
 from multiscope_estimator.node.tf import create_tf_publishers, tf_message, transform_msg
 from multiscope_msgs.msg import NextPoke, PokeEvent
 from multiscope_msgs.srv import Poke
-from panda_sim_bridge.core.actions import ActionError, PokeAction, plan_action, plan_line_action, plan_named_action
+from panda_sim_bridge.core.actions import (
+    ActionError,
+    PokeAction,
+    plan_action,
+    plan_first_line_action,
+    plan_named_action,
+)
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.tf_tree import ArmTree
@@ -310,11 +316,11 @@ class SimNode(Node):
                 rec = self.recommendations[-1]
                 if rec.stop and self.auto:
                     return None
-                for pt, ap in zip(rec.ranked_points, rec.ranked_approaches, strict=True):
-                    try:
-                        return plan_line_action(self.sim, np.array([pt.x, pt.y, pt.z]), np.array([ap.x, ap.y, ap.z]))
-                    except ActionError:
-                        continue
+                points = np.array([[p.x, p.y, p.z] for p in rec.ranked_points]).reshape(-1, 3)
+                approaches = np.array([[a.x, a.y, a.z] for a in rec.ranked_approaches]).reshape(-1, 3)
+                action = plan_first_line_action(self.sim, points, approaches)
+                if action is not None:
+                    return action
                 self.get_logger().warning("no recommended poke is reachable: the planner's")
             else:
                 self.get_logger().warning(f"no recommendation within {self.recommendation_timeout} s: the planner's")

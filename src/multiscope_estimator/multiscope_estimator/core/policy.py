@@ -88,6 +88,16 @@ class Ranking:
     reason: str
 
 
+def facing_ee(w_t_ee: Array, from_w: Array, to_w: Array) -> Array:
+    """The horizontal world direction ``from_w -> to_w`` in the EE frame of ``w_t_ee`` (``rank``'s ``facing_ee``).
+
+    For example from the tool to the probe arm's base: the side the probe arm can reach.
+    """
+    towards = np.asarray(to_w, dtype=np.float64) - np.asarray(from_w, dtype=np.float64)
+    towards[2] = 0.0
+    return np.asarray(np.asarray(w_t_ee)[:3, :3].T @ towards, dtype=np.float64)
+
+
 def candidate_lines(
     tool: ObjectModel, mean_pose: Array, config: PolicyConfig, facing_ee: Array | None = None
 ) -> tuple[Array, Array]:

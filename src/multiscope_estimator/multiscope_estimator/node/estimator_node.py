@@ -26,7 +26,7 @@ from rclpy.serialization import deserialize_message
 from rclpy.utilities import try_shutdown
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
+from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
@@ -35,7 +35,7 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import PolicyConfig, rank
+from multiscope_estimator.core.policy import PolicyConfig, facing_ee, rank
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
@@ -133,10 +133,8 @@ class EstimatorNode(LifecycleNode):
                 frames=cell.frames,
                 urdfs=cell.urdfs,
                 bases=(bases[0], bases[1]),
-                joint_state_topics=tuple(
-                    self.resolve_topic_name(cell.joint_state_topic.format(arm=a)) for a in cell.arms
-                ),
-                wrench_topics=tuple(self.resolve_topic_name(cell.wrench_topic.format(arm=a)) for a in cell.arms),
+                joint_state_topics=tuple(self._resolve(cell.joint_state_topic, a) for a in cell.arms),
+                wrench_topics=tuple(self._resolve(cell.wrench_topic, a) for a in cell.arms),
                 tool=str(self._param("tool")),
                 probe=str(self._param("probe")),
                 seed=int(self._param("seed")),
@@ -393,8 +391,7 @@ class EstimatorNode(LifecycleNode):
             contacts.forces = [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.forces_ee]
             contacts.weights = [float(w) for w in est.contacts.weights]
             self.pub_contacts[obj].publish(contacts)
-            body = ParticleCloud().header
-            body.stamp, body.frame_id = stamp, self.child_frames[k]
+            body = Header(stamp=stamp, frame_id=self.child_frames[k])  # the object's own TF frame
             markers.markers.append(mesh_marker(body, obj, 0, *self.marker_meshes[k], COLOURS[obj]))
             if len(est.contacts.weights):
                 arrows = contact_arrows(
@@ -411,15 +408,10 @@ class EstimatorNode(LifecycleNode):
     def _publish_next_poke(self, res: ActionResult, poke: DetectedPoke) -> None:
         """Rank candidate pokes for the tool's particles after ``res`` and publish the recommendation."""
         w_t_ee = poke.poke.w_T_ee[0]
-        towards = self.pipeline.kinematics[1].world_T_base[:3, 3] - w_t_ee[:3, 3]  # type: ignore[union-attr]
-        towards[2] = 0.0  # the probe arm's side, horizontally
+        probe_base = self.pipeline.kinematics[1].world_T_base[:3, 3]  # type: ignore[union-attr]
+        facing = facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)  # towards the probe arm's side
         ranking = rank(
-            self.models[0],
-            res.tool.poses,
-            res.tool.weights,
-            poke.poke.wrench_cov[0],
-            PolicyConfig(),
-            w_t_ee[:3, :3].T @ towards,
+            self.models[0], res.tool.poses, res.tool.weights, poke.poke.wrench_cov[0], PolicyConfig(), facing
         )
         msg = NextPoke()
         msg.header.stamp, msg.header.frame_id = to_time(res.stamp_ns), self.frames[0]

@@ -36,10 +36,11 @@ def transform_msg(matrix: Array, stamp: Any, frame: str, child: str) -> Transfor
     return msg
 
 
-def create_tf_publishers(node: Any, lifecycle: bool = False) -> tuple[Any, Any]:
+def create_tf_publishers(node: Any) -> tuple[Any, Any]:
     """Publishers of ``/tf`` and ``/tf_static`` (absolute: TF is one tree per ROS graph, as tf2_ros names it)."""
-    create = node.create_lifecycle_publisher if lifecycle else node.create_publisher
-    return create(TFMessage, "/tf", TF_QOS), create(TFMessage, "/tf_static", TF_STATIC_QOS)
+    return node.create_publisher(TFMessage, "/tf", TF_QOS), node.create_publisher(
+        TFMessage, "/tf_static", TF_STATIC_QOS
+    )
 
 
 def tf_message(transforms: list[TransformStamped]) -> TFMessage:

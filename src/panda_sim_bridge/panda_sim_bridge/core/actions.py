@@ -165,6 +165,16 @@ def plan_line_action(
     raise ActionError(f"the recommended poke is unreachable or passes through the tool (best residual {best:.4f} m)")
 
 
+def plan_first_line_action(sim: PandaSim, points_ee: Array, approaches_ee: Array) -> PokeAction | None:
+    """``plan_line_action`` of the first reachable line of a ranking (best first); None when none is."""
+    for point, approach in zip(points_ee, approaches_ee, strict=True):
+        try:
+            return plan_line_action(sim, np.asarray(point), np.asarray(approach))
+        except ActionError:
+            continue
+    return None
+
+
 def plan_actions(sim: PandaSim, n: int, rng: np.random.Generator, flank_every: int = 0) -> list[PokeAction]:
     """``n`` reachable pokes with spread normals (see ``plan_action``).
 
