@@ -63,13 +63,16 @@ def main() -> int:
     parser.add_argument("--sets", type=int, default=4, help="action sets per tool (sim seeds 1000..)")
     parser.add_argument("--seeds", type=int, default=2, help="filter seeds per set (1000..)")
     parser.add_argument("--tools", default="wrench,hex_key,pawl,gear")
+    parser.add_argument("--no-turn-tool", action="store_true", help="the planner never turns the tool (as before)")
     args = parser.parse_args()
     unknown = [n for n in args.names if n not in CANDIDATES]
     if unknown:
         parser.error(f"unknown candidates {unknown}")
-    result = run_tuning({n: CANDIDATES[n] for n in args.names}, args.tools.split(","), args.sets, args.seeds)
+    turn_tool = not args.no_turn_tool
+    chosen = {n: CANDIDATES[n] for n in args.names}
+    result = run_tuning(chosen, args.tools.split(","), args.sets, args.seeds, turn_tool=turn_tool)
     print("\n".join(tuning_table(result)))
-    doc = {**provenance(), "sets": args.sets, "seeds": args.seeds, "result": result}
+    doc = {**provenance(), "sets": args.sets, "seeds": args.seeds, "turn_tool": turn_tool, "result": result}
     out = Path("benchmarks/results/tuning.jsonl")
     with out.open("a", encoding="utf-8") as f:
         f.write(json.dumps(doc) + "\n")

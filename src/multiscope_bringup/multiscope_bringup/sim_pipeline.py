@@ -25,7 +25,7 @@ from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfi
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.policy import PolicyConfig
 from multiscope_estimator.core.se3 import wrap_angle
-from panda_sim_bridge.core.actions import PokeAction, plan_action, plan_actions, plan_first_line_action
+from panda_sim_bridge.core.actions import TURN_TOOL, PokeAction, plan_action, plan_actions, plan_first_line_action
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.coupled import base_matrix, error_transform
 from panda_sim_bridge.core.sim import PandaSim
@@ -56,6 +56,7 @@ class DemoSettings:
     auto_stop: bool = False
     policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
     filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
+    turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
 
 
 @dataclass
@@ -114,13 +115,14 @@ class _Chooser:
         if settings.policy not in ("spread", "random", "active"):
             raise ValueError(f"unknown policy {settings.policy!r} (spread, random or active)")
         self.sim, self.pipeline, self.settings, self.rng = sim, pipeline, settings, rng
-        self.planned = plan_actions(sim, settings.actions, rng) if settings.policy == "spread" else []
+        spread = settings.policy == "spread"
+        self.planned = plan_actions(sim, settings.actions, rng, turn_tool=settings.turn_tool) if spread else []
 
     def next(self, k: int, rows: list[DemoRow]) -> PokeAction | None:
         if self.settings.policy == "spread":
             return self.planned[k]
         if self.settings.policy == "random":
-            return plan_action(self.sim, self.rng)
+            return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
         from multiscope_estimator.core.policy import facing_ee, rank  # noqa: PLC0415
 
         results = self.pipeline.results
@@ -140,7 +142,8 @@ class _Chooser:
             if ranking.stop and self.settings.auto_stop:
                 return None
         action = plan_first_line_action(self.sim, ranking.points_ee, ranking.approaches_ee)
-        return action or plan_action(self.sim, self.rng)  # nothing recommended is reachable: the planner's
+        # nothing recommended is reachable: the planner's
+        return action or plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
 
 
 def simulate_pokes(settings: DemoSettings) -> list[DetectedPoke]:
@@ -289,7 +292,7 @@ def run_sim_demo(
             action = chooser.next(k, rows)
             if action is None:
                 break
-            sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m)
+            sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool)
             while sim.busy:
                 sim.step_control()
                 on_step(sim)

@@ -227,8 +227,10 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
         for raw in tuning_path.read_text(encoding="utf-8").splitlines():
             run = json.loads(raw)
             head, *rows = tuning_table(run["result"])
+            planner = {True: "; the planner turns the tool", False: "; the planner never turns the tool"}
             lines += [
-                f"{_provenance(run)}; {run['sets']} action sets x {run['seeds']} filter seeds per tool:",
+                f"{_provenance(run)}; {run['sets']} action sets x {run['seeds']} filter seeds per tool"
+                f"{planner.get(run.get('turn_tool'), '')}:",
                 "",
                 f"| {head} |",
                 "|---" * (head.count("|") + 1) + "|",

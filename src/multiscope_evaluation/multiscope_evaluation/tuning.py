@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from multiscope_bringup.sim_pipeline import DemoSettings
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_evaluation.accuracy import summarise
 from multiscope_evaluation.runner import run_two_stage
@@ -23,11 +24,12 @@ def run_tuning(
     action_sets: int = 4,
     filter_seeds: int = 2,
     workers: int | None = None,
+    turn_tool: bool = DemoSettings.turn_tool,
 ) -> dict[str, dict[str, Any]]:
-    """Summaries per candidate and tool (``summarise``) over the same simulated runs."""
+    """Summaries per candidate and tool (``summarise``) over the same simulated runs (``turn_tool``: the planner's)."""
     if min(action_sets, filter_seeds) < 1:
         raise ValueError("action_sets and filter_seeds must be >= 1")
-    runs = [random_truth_run(tool, TUNING_SEED_BASE + s) for tool in tools for s in range(action_sets)]
+    runs = [random_truth_run(tool, TUNING_SEED_BASE + s, turn_tool) for tool in tools for s in range(action_sets)]
     trials = [
         (Trial(run, seed, group=name, config=cfg), i)
         for name, cfg in candidates.items()

@@ -42,6 +42,7 @@ from multiscope_estimator.node.tf import create_tf_publishers, tf_message, trans
 from multiscope_msgs.msg import NextPoke, PokeEvent
 from multiscope_msgs.srv import Poke
 from panda_sim_bridge.core.actions import (
+    TURN_TOOL,
     ActionError,
     PokeAction,
     plan_action,
@@ -86,6 +87,7 @@ class SimNode(Node):
         if self.policy not in POLICIES:
             raise ValueError(f"policy must be one of {', '.join(POLICIES)}, got {self.policy!r}")
         self.recommendation_timeout = float(p("recommendation_timeout_s", 30.0).value)
+        self.turn_tool = bool(p("turn_tool", TURN_TOOL).value)  # the planner may turn the tool between pokes
         self.auto = self.initial_actions < 0
         if self.auto:
             self.initial_actions = MAX_AUTO_POKES
@@ -286,7 +288,9 @@ class SimNode(Node):
                         self.get_logger().info("the estimator's stopping rule: no further pokes")
                         break
                     self._previous_normals.append(action.normal_obj)
-                    self.sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m)
+                    self.sim.start_poke(
+                        action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool
+                    )
                     while self.sim.busy and not self._stop.is_set():
                         paced_step()
                     for rec in self.sim.pokes[n_pokes:]:
@@ -306,7 +310,7 @@ class SimNode(Node):
     def _choose(self, step: Any) -> PokeAction | None:
         """The next poke under ``policy``; None when the estimator says stop (``actions: -1``)."""
         if self.policy == "random":
-            return plan_action(self.sim, self.plan_rng)
+            return plan_action(self.sim, self.plan_rng, turn_tool=self.turn_tool)
         if self.policy == "active" and self._previous_normals:
             wanted = len(self._previous_normals)  # one recommendation per estimated poke
             deadline = time.monotonic() + self.recommendation_timeout
@@ -324,7 +328,7 @@ class SimNode(Node):
                 self.get_logger().warning("no recommended poke is reachable: the planner's")
             else:
                 self.get_logger().warning(f"no recommendation within {self.recommendation_timeout} s: the planner's")
-        return plan_action(self.sim, self.plan_rng, self._previous_normals)
+        return plan_action(self.sim, self.plan_rng, self._previous_normals, turn_tool=self.turn_tool)
 
     def destroy_node(self) -> None:
         """Stop the simulation thread, then destroy the node."""

@@ -1,6 +1,9 @@
 """Poking actions (paper Sec. V-A): sample a reachable tool surface point and normal, plan the probe arm by IK.
 
-A point qualifies when its outward normal faces the probe arm's base (``min_facing``), it lies on the object's rim
+The tool arm may present the tool turned (``PandaSim.tool_presentations``: the wrist turned by pi), so that the
+probe reaches the tool's other side: pokes from opposite directions are what make the tool's x and rotation
+observable (issue 13; the paper's remedy is pokes "on a different face"). A point qualifies, in a presentation,
+when its outward normal faces the probe arm's base (``min_facing``), it lies on the object's rim
 rather than its flat sides (|normal y| at most ``max_normal_y``: a push along the finger axis can sit anywhere on a
 flat side and says little), clear of the gripper (object z above ``min_z``), and the probe arm reaches the target
 pose within ``max_ik_error``; every draw is capped.
@@ -34,9 +37,11 @@ class PokeAction:
     q_target: Array
     ik_error_m: float
     probe_point: Array | None = None
+    q_tool: Array | None = None  # the tool arm's joint target for this poke (a presentation); None: where it is
 
 
 MAX_PENETRATION_M = 5e-4  # deepest the probe may pass into the tool away from the contact (the estimator's L_P)
+TURN_TOOL = False  # the planner may turn the tool between pokes (``plan_action``)
 
 
 def plan_action(
@@ -50,6 +55,7 @@ def plan_action(
     max_tries: int = 1000,
     tries_per_bin: int = 40,
     flank: bool = False,
+    turn_tool: bool = TURN_TOOL,
 ) -> PokeAction:
     """Sample tool points until one is reachable; raises ``ActionError`` after ``max_tries`` IK attempts.
 
@@ -59,53 +65,65 @@ def plan_action(
     bin before the next is tried: the most novel directions are often the ones the probe arm cannot reach, and a
     plain budget spent on them alone gave up on about 1 in 13 random grasps.
 
+    ``turn_tool``: candidates come from every tool presentation (``PandaSim.tool_presentations``), a point with the
+    presentation that turns it towards the probe arm; the action carries that presentation (``q_tool``). Off: the
+    tool stays as it is and only its side facing the probe arm is poked.
     ``flank``: the probe touches with a point of its flank instead of its tip (``PandaSim.probe_flank``), so the
     wrench on the probe is not always along its own axis (a tip poke never sees a probe shift along that axis).
     Every plan is checked for the probe passing through the tool away from the contact (``MAX_PENETRATION_M``).
     """
-    w_T_tool = sim.object_pose(0)
-    towards_probe = np.asarray(sim.config.arms[1].base_xyz) - w_T_tool[:3, 3]
+    presentations = sim.tool_presentations() if turn_tool else [sim.tool_target]
+    poses = [sim.tool_pose_at(q) for q in presentations]
+    towards_probe = np.asarray(sim.config.arms[1].base_xyz) - poses[0][:3, 3]
     towards_probe[2] = 0.0
     towards_probe /= np.linalg.norm(towards_probe)
     pts, nrm = sim.tool_surface(2000)
-    facing = (w_T_tool[:3, :3] @ nrm.T).T @ towards_probe
-    ok = np.flatnonzero((facing > min_facing) & (pts[:, 2] > min_z) & (np.abs(nrm[:, 1]) <= max_normal_y))
-    if len(ok) == 0:
+    rim = (pts[:, 2] > min_z) & (np.abs(nrm[:, 1]) <= max_normal_y)
+    # candidates: (surface sample, presentation) pairs whose normal faces the probe arm in that presentation
+    cand = np.concatenate(
+        [
+            np.stack([ok, np.full(len(ok), k)], axis=1)
+            for k, w_T_tool in enumerate(poses)
+            for ok in [np.flatnonzero(rim & ((w_T_tool[:3, :3] @ nrm.T).T @ towards_probe > min_facing))]
+        ]
+    )
+    if len(cand) == 0:
         raise ActionError("no tool surface point faces the probe arm")
-    order = rng.permutation(ok)
-    bins = np.zeros(len(order))
+    cand = cand[rng.permutation(len(cand))]
+    bins = np.zeros(len(cand))
     if previous_normals:
-        bins = np.round((nrm[order] @ np.asarray(previous_normals).T).max(axis=1), 1)
-        order, bins = order[np.argsort(bins, kind="stable")], np.sort(bins, kind="stable")
+        bins = np.round((nrm[cand[:, 0]] @ np.asarray(previous_normals).T).max(axis=1), 1)
+        cand, bins = cand[np.argsort(bins, kind="stable")], np.sort(bins, kind="stable")
     # try sequence: up to tries_per_bin / 4 points of each bin in bin order, then every remaining point in bin order
     per_bin = max(1, tries_per_bin // 4)
-    rank_in_bin = np.zeros(len(order), dtype=np.int64)
+    rank_in_bin = np.zeros(len(cand), dtype=np.int64)
     for b in np.unique(bins):
         members = np.flatnonzero(bins == b)
         rank_in_bin[members] = np.arange(len(members))
-    sequence = np.concatenate([order[rank_in_bin < per_bin], order[rank_in_bin >= per_bin]])
+    sequence = np.concatenate([cand[rank_in_bin < per_bin], cand[rank_in_bin >= per_bin]])
     contacts: list[tuple[Array, Array] | None] = [None]
     if flank:
         fp, fn = sim.probe_flank(3 * len(sequence))
         contacts = [(fp[i], fn[i]) for i in range(len(fp))] or [None]
     tries, best, pierced = 0, np.inf, 0
-    for k, idx in enumerate(sequence):
+    for k, (idx, pres) in enumerate(sequence):
         contact = contacts[k % len(contacts)]
         for roll in (0.0, np.pi / 2, -np.pi / 2, np.pi):
-            target = sim.probe_target(pts[idx], nrm[idx], roll, contact)
+            target = sim.probe_target(pts[idx], nrm[idx], roll, contact, poses[pres])
             q, err = sim.solve_ik(target)
             tries += 1
             best = min(best, err)
             if err <= max_ik_error:
-                if sim.probe_penetration(target, pts[idx]) > MAX_PENETRATION_M:
+                if sim.probe_penetration(target, pts[idx], poses[pres]) > MAX_PENETRATION_M:
                     pierced += 1
                     continue
                 probe_point = sim.probe_tip_obj if contact is None else contact[0]
-                return PokeAction(pts[idx], nrm[idx], q, err, np.asarray(probe_point))
+                q_tool = presentations[pres] if turn_tool else None
+                return PokeAction(pts[idx], nrm[idx], q, err, np.asarray(probe_point), q_tool)
         if tries >= max_tries:
             break
     msg = (
-        f"no reachable poke among {len(ok)} candidate points ({tries} IK attempts, best residual {best:.4f} m, "
+        f"no reachable poke among {len(cand)} candidate points ({tries} IK attempts, best residual {best:.4f} m, "
         f"{pierced} reachable but through the tool)"
     )
     if not np.isfinite(best):
@@ -175,8 +193,10 @@ def plan_first_line_action(sim: PandaSim, points_ee: Array, approaches_ee: Array
     return None
 
 
-def plan_actions(sim: PandaSim, n: int, rng: np.random.Generator, flank_every: int = 0) -> list[PokeAction]:
-    """``n`` reachable pokes with spread normals (see ``plan_action``).
+def plan_actions(
+    sim: PandaSim, n: int, rng: np.random.Generator, flank_every: int = 0, turn_tool: bool = TURN_TOOL
+) -> list[PokeAction]:
+    """``n`` reachable pokes with spread normals (see ``plan_action``), planned against the presentations they use.
 
     Every ``flank_every``-th one (the 2nd, 4th, ...) touches with the probe's flank when it can (else its tip);
     ``flank_every = 0``: tip pokes only.
@@ -186,18 +206,18 @@ def plan_actions(sim: PandaSim, n: int, rng: np.random.Generator, flank_every: i
         previous = [a.normal_obj for a in actions]
         flank = flank_every > 0 and k % flank_every == flank_every - 1
         try:
-            actions.append(plan_action(sim, rng, previous, flank=flank))
+            actions.append(plan_action(sim, rng, previous, flank=flank, turn_tool=turn_tool))
         except ActionError:
             if not flank:
                 raise
-            actions.append(plan_action(sim, rng, previous))
+            actions.append(plan_action(sim, rng, previous, turn_tool=turn_tool))
     return actions
 
 
 def run_pokes(sim: PandaSim, actions: list[PokeAction], on_sample: object = None) -> None:
     """Execute ``actions`` one after another at the control rate (``on_sample(sim)`` after every control step)."""
     for action in actions:
-        sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m)
+        sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool)
         while sim.busy:
             sim.step_control()
             if callable(on_sample):

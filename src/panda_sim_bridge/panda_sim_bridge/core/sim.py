@@ -25,7 +25,7 @@ from multiscope_estimator.core.objects import load_mesh, tip_point
 from multiscope_estimator.core.sdf import signed_distance
 from multiscope_estimator.core.se3 import se2_to_matrix
 from panda_sim_bridge.core.config import PokeTiming, SimConfig
-from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, solve_ik
+from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, joint_limits, solve_ik
 from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
 from panda_sim_bridge.core.urdf import PANDA_URDF
 
@@ -87,6 +87,7 @@ class PandaSim:
         c.setTimeStep(1.0 / config.physics_rate)
         self.arms = [self._load_arm(c, a.base_xyz, a.base_yaw) for a in config.arms]
         self._shadow_arm = self._load_arm(self._shadow, config.arms[1].base_xyz, config.arms[1].base_yaw)
+        self._shadow_tool = self._load_arm(self._shadow, config.arms[0].base_xyz, config.arms[0].base_yaw)  # FK
         # built-in names or mesh files in the object convention (core.shapes): same loader as the estimator
         self.meshes = [load_mesh(config.tool), load_mesh(config.probe)]
         self.probe_tip_obj = tip_point(self.meshes[1])
@@ -251,9 +252,12 @@ class PandaSim:
         s = self._steps
         if s < p["approach_end"]:
             a = (s - p["start"]) / max(1, p["approach_end"] - p["start"])
-            self._targets[1] = p["q_from"] + (0.5 - 0.5 * np.cos(np.pi * a)) * (p["q_to"] - p["q_from"])
+            ease = 0.5 - 0.5 * np.cos(np.pi * a)
+            self._targets[1] = p["q_from"] + ease * (p["q_to"] - p["q_from"])
+            self._targets[0] = p["qt_from"] + ease * (p["qt_to"] - p["qt_from"])
         elif s < p["contact_start"]:
             self._targets[1] = p["q_to"]
+            self._targets[0] = p["qt_to"]
         elif s < p["contact_end"]:
             if self._force is None:
                 self._start_contact(p)
@@ -281,6 +285,9 @@ class PandaSim:
             self._pending = None
 
     def _start_contact(self, p: dict[str, Any]) -> None:
+        w_T_tool = self.object_pose(0)
+        p["point_w"] = w_T_tool[:3, :3] @ p["point_obj"] + w_T_tool[:3, 3]
+        p["normal_w"] = w_T_tool[:3, :3] @ p["normal_obj"]
         f_tool = -self.config.force * p["normal_w"]  # the probe pushes into the tool
         self._force = (p["point_w"], f_tool)
         p["contact_start_ns"] = self.time_ns
@@ -301,17 +308,24 @@ class PandaSim:
         """True while a poke is being executed."""
         return self._pending is not None
 
-    def start_poke(self, point_obj: Array, normal_out_obj: Array, q_target: Array, ik_error: float) -> None:
-        """Begin a poke at tool point ``point_obj`` (outward normal) with the probe arm going to ``q_target``."""
+    def start_poke(
+        self, point_obj: Array, normal_out_obj: Array, q_target: Array, ik_error: float, q_tool: Array | None = None
+    ) -> None:
+        """Begin a poke at tool point ``point_obj`` (outward normal) with the probe arm going to ``q_target``.
+
+        ``q_tool``: the tool arm's joint target for this poke (a ``tool_presentations`` entry); it moves there during
+        the approach, together with the probe arm, and stays. None: the tool arm holds where it is. The contact point
+        in the world is taken when contact starts, from the tool where it then is.
+        """
         if self.busy:
             raise RuntimeError("a poke is already running")
-        w_T_tool = self.object_pose(0)
         t: PokeTiming = self.config.timing
         rate = self.config.physics_rate
         s0 = self._steps
         approach_end = s0 + round(t.approach * rate)
         contact_start = approach_end + round(t.settle * rate)
         contact_end = contact_start + round(t.contact * rate)
+        qt_from = self._targets[0].copy()
         self._pending = {
             "start": s0,
             "start_ns": self.time_ns,
@@ -322,23 +336,63 @@ class PandaSim:
             "q_from": self._targets[1].copy(),
             "q_to": np.asarray(q_target, dtype=np.float64),
             "q_home": np.array(self.config.arms[1].home, dtype=np.float64),
-            "point_w": w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3],
-            "normal_w": w_T_tool[:3, :3] @ normal_out_obj,
+            "qt_from": qt_from,
+            "qt_to": qt_from if q_tool is None else np.asarray(q_tool, dtype=np.float64),
+            "point_obj": np.asarray(point_obj, dtype=np.float64),
+            "normal_obj": np.asarray(normal_out_obj, dtype=np.float64),
             "ik_error": ik_error,
             "contact_start_ns": 0,
             "contact_end_ns": 0,
         }
 
+    def tool_presentations(self) -> list[Array]:
+        """Tool arm joint targets the planner may present the tool in: home, and home with the wrist turned by pi.
+
+        Joint 7 turns the EE about its own z axis, which is vertical at home: the tool's other side then faces the
+        probe arm (pokes from opposite directions, issue 13), and the held object's weight stays along EE z, so the
+        static window before a contact sees the same load. The turn goes whichever way stays inside the joint limit.
+        """
+        home = np.array(self.config.arms[0].home, dtype=np.float64)
+        lower, upper = joint_limits(self._shadow, self._shadow_tool)
+        turned = home.copy()
+        turned[6] += -np.pi if home[6] - np.pi >= lower[6] else np.pi
+        return [home, turned] if lower[6] <= turned[6] <= upper[6] else [home]
+
+    @property
+    def tool_target(self) -> Array:
+        """The tool arm's current joint target (7,), rad."""
+        return self._targets[0].copy()
+
+    def tool_pose_at(self, q_tool: Array) -> Array:
+        """(4, 4) world pose of the tool object with the tool arm at ``q_tool`` (the grasp as it is now).
+
+        At the current target it is the tool's pose now; elsewhere forward kinematics of the shadow tool arm (the
+        arms sag by about 0.2 um under position control, SIM_FACTS, so the prediction is as good as a measurement).
+        """
+        if np.array_equal(np.asarray(q_tool), self._targets[0]):
+            return self.object_pose(0)
+        ee_T_obj = np.linalg.solve(self.ee_pose(0), self.object_pose(0))
+        for j, q in zip(ARM_INDICES, q_tool, strict=True):
+            self._shadow.resetJointState(self._shadow_tool, j, float(q))
+        st = self._shadow.getLinkState(self._shadow_tool, EE_LINK_INDEX, computeForwardKinematics=True)
+        return pose_matrix(st[4], st[5]) @ ee_T_obj
+
     def probe_target(
-        self, point_obj: Array, normal_out_obj: Array, roll: float, probe_contact: tuple[Array, Array] | None = None
+        self,
+        point_obj: Array,
+        normal_out_obj: Array,
+        roll: float,
+        probe_contact: tuple[Array, Array] | None = None,
+        w_T_tool: Array | None = None,
     ) -> Array:
         """World pose (4, 4) of the probe arm's EE that puts the probe on the tool point ``point_obj`` (tool frame).
 
         Without ``probe_contact`` the probe touches with its tip, its axis along the tool's inward normal. With
         ``probe_contact = (point, outward normal)`` on the probe (probe frame, e.g. a point on its flank) the probe is
         turned so that its outward normal there opposes the tool's; ``roll`` turns it about the contact normal.
+        ``w_T_tool``: the tool's world pose to plan against (``tool_pose_at`` of a presentation); default: now.
         """
-        w_T_tool = self.object_pose(0)
+        w_T_tool = self.object_pose(0) if w_T_tool is None else w_T_tool
         point_w = w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3]
         into_tool = -(w_T_tool[:3, :3] @ normal_out_obj)
         into_tool /= np.linalg.norm(into_tool)
@@ -354,14 +408,14 @@ class PandaSim:
         w_T_probe[:3, 3] = point_w - rot @ local_point
         return w_T_probe @ np.linalg.inv(se2_to_matrix(self.in_hand[1]))
 
-    def probe_penetration(self, w_T_probe_ee: Array, point_obj: Array) -> float:
+    def probe_penetration(self, w_T_probe_ee: Array, point_obj: Array, w_T_tool: Array | None = None) -> float:
         """Deepest penetration (m) of the probe into the tool at a probe EE pose, ignoring 3 mm around the contact.
 
         Collisions between the objects are disabled (pokes are applied forces), so a poke whose probe body would pass
         through the tool elsewhere must be rejected by the planner: its data would contradict the geometry.
         """
         w_T_probe = w_T_probe_ee @ se2_to_matrix(self.in_hand[1])
-        tool_T_probe = np.linalg.solve(self.object_pose(0), w_T_probe)
+        tool_T_probe = np.linalg.solve(self.object_pose(0) if w_T_tool is None else w_T_tool, w_T_probe)
         pts = self._probe_samples @ tool_T_probe[:3, :3].T + tool_T_probe[:3, 3]
         far = np.linalg.norm(pts - point_obj, axis=1) > 3e-3
         if not far.any():
