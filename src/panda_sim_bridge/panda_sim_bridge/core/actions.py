@@ -41,7 +41,7 @@ class PokeAction:
 
 
 MAX_PENETRATION_M = 5e-4  # deepest the probe may pass into the tool away from the contact (the estimator's L_P)
-TURN_TOOL = False  # the planner may turn the tool between pokes (``plan_action``)
+TURN_TOOL = True  # the planner may turn the tool between pokes (``plan_action``)
 
 
 def plan_action(
