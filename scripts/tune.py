@@ -53,6 +53,11 @@ CANDIDATES = {
         memory_summed=True,
         losses=dataclasses.replace(BASE.losses, eta_c=20.0, eta_m=20.0, eta_p=0.005),
     ),
+    # with the turned tool (issue 13's observable pokes) at the 30-OPP reference-scale defaults
+    "memory_summed": dataclasses.replace(BASE, memory_summed=True),
+    "mahalanobis_0.1": dataclasses.replace(
+        BASE, wrench_loss_mahalanobis=True, losses=dataclasses.replace(BASE.losses, eta_gamma=0.1)
+    ),
 }
 
 
