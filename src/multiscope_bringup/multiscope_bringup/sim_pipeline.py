@@ -25,9 +25,17 @@ from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfi
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.policy import PolicyConfig
 from multiscope_estimator.core.se3 import wrap_angle
-from panda_sim_bridge.core.actions import TURN_TOOL, PokeAction, plan_action, plan_actions, plan_first_line_action
+from panda_sim_bridge.core.actions import (
+    TURN_TOOL,
+    PokeAction,
+    plan_action,
+    plan_first_line_action,
+    plan_sequence,
+    poke_geometry,
+)
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.coupled import base_matrix, error_transform
+from panda_sim_bridge.core.observability import observability
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
 
@@ -115,8 +123,11 @@ class _Chooser:
         if settings.policy not in ("spread", "random", "active"):
             raise ValueError(f"unknown policy {settings.policy!r} (spread, random or active)")
         self.sim, self.pipeline, self.settings, self.rng = sim, pipeline, settings, rng
-        spread = settings.policy == "spread"
-        self.planned = plan_actions(sim, settings.actions, rng, turn_tool=settings.turn_tool) if spread else []
+        self.planned: list[PokeAction] = []
+        self.attempts = 0  # sequences planned for "spread" (degenerate ones are re-planned, see plan_sequence)
+        if settings.policy == "spread":
+            seq = plan_sequence(sim, settings.actions, rng, turn_tool=settings.turn_tool)
+            self.planned, self.attempts = seq.actions, seq.attempts
 
     def next(self, k: int, rows: list[DemoRow]) -> PokeAction | None:
         if self.settings.policy == "spread":
@@ -146,13 +157,13 @@ class _Chooser:
         return action or plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
 
 
-def simulate_pokes(settings: DemoSettings) -> list[DetectedPoke]:
+def simulate_pokes(settings: DemoSettings, report: dict[str, Any] | None = None) -> list[DetectedPoke]:
     """The pokes the estimator's detector finds in a simulated run, without running the filter.
 
-    For benchmarks that estimate one simulated run many times (seeds, ablations).
+    For benchmarks that estimate one simulated run many times (seeds, ablations); ``report`` as ``run_sim_demo``.
     """
     detected: list[DetectedPoke] = []
-    run_sim_demo(settings, None, lambda r: None, detected)
+    run_sim_demo(settings, None, lambda r: None, detected, report)
     return detected
 
 
@@ -161,10 +172,13 @@ def run_sim_demo(
     bag_path: Path | None,
     on_row: Callable[[DemoRow], None],
     detect_only: list[DetectedPoke] | None = None,
+    report: dict[str, Any] | None = None,
 ) -> list[DemoRow]:
     """Run the simulated pokes through the estimator; record every topic to ``bag_path`` (rosbag2 MCAP) if given.
 
     With ``detect_only`` (a list), detected pokes are appended to it and the filter is not run (no rows).
+    ``report`` (a dict) gets the run's ``observability`` (``panda_sim_bridge.core.observability``, of the pokes
+    executed, at the true grasps) and ``sequence_attempts`` (sequences the planner made to avoid a degenerate one).
     """
     rng = np.random.default_rng(settings.seed)
     sim_rng, plan_rng = (np.random.default_rng(s) for s in rng.integers(2**31, size=2))
@@ -288,10 +302,12 @@ def run_sim_demo(
                 record(f"/{a}/base_pose", msgs.pose_stamped(0, "world", sim.world_T_base(i)), 0, LATCHED_QOS)
         sim.settle(0.5)
         chooser = _Chooser(sim, pipeline, settings, plan_rng)
+        executed = []
         for k in range(settings.actions):
             action = chooser.next(k, rows)
             if action is None:
                 break
+            executed.append(poke_geometry(sim, action))
             sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool)
             while sim.busy:
                 sim.step_control()
@@ -312,6 +328,9 @@ def run_sim_demo(
                         p.end_ns,
                         RELIABLE_QOS,
                     )
+        if report is not None:
+            obs = observability(sim.meshes[0], (sim.in_hand[0], sim.in_hand[1]), executed)
+            report.update(observability=obs.summary(), sequence_attempts=chooser.attempts)
     finally:
         if recorder is not None:
             recorder.__exit__(None, None, None)

@@ -90,6 +90,15 @@ def summarise(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     out["ambiguity_truth_better_without_memory"] = sum(
         r["diagnosis"] == "ambiguity" and r["score_truth_no_memory"] < r["score_estimate_no_memory"] for r in planned
     )
+    # the simulator's linearised observability of each run's pokes (panda_sim_bridge.core.observability)
+    obs = [r["observability"]["tool_worst_std_mm"] for r in planned if "observability" in r]
+    if obs:
+        finite = [v for v in obs if v is not None]
+        out["observability"] = {
+            "tool_worst_std_mm_median": statistics.median(finite) if finite else None,
+            "unobservable": len(obs) - len(finite),
+            "sequence_attempts_mean": statistics.fmean(r.get("sequence_attempts", 1) for r in planned),
+        }
     per_action: list[dict[str, float]] = []
     for k in range(min(len(r["per_action"]) for r in planned)):
         errs = sorted(r["per_action"][k]["tool_trans_cm"] for r in planned)
@@ -167,7 +176,7 @@ def run_accuracy(
 
     wrench_run = pokes[index[Run("wrench")]]
     assert not isinstance(wrench_run, str)
-    study = {**provenance(), **run_clp_study(wrench_run[3].poke, seeds=3 if quick else 20)}
+    study = {**provenance(), **run_clp_study(wrench_run.pokes[3].poke, seeds=3 if quick else 20)}
     doc["clp_init"] = study
     figure = write_clp_figure(study, out_dir / "clp_init.png", doc["commit"])
     if not quick:

@@ -15,7 +15,8 @@ HEAD = (
 COLUMNS = 13
 RANDOM_HEAD = (
     "| tool | action sets | planned | tool trans (cm) | median | no data | tool rot (deg) | mean abs | no data "
-    "| probe trans (cm) | median | no data | task success | no data | converged | search failure | ambiguity |"
+    "| probe trans (cm) | median | no data | task success | no data | converged | search failure | ambiguity "
+    "| tool observability (mm) |"
 )
 OBJ = ("tool", "probe")
 
@@ -70,16 +71,26 @@ def _table(title: str, key: str, ours: dict[str, Any], theirs: dict[str, paper.R
 def random_truth_table(doc: dict[str, Any]) -> list[str]:
     """The headline table: random truth for both objects, every tool, with baselines and diagnosis counts."""
     proto = doc.get("protocols", {}).get("random_truth", {}).get("tools", {})
-    lines = [RANDOM_HEAD, "|---" * 17 + "|"]
+    lines = [RANDOM_HEAD, "|---" * 18 + "|"]
     for tool, st in proto.items():
         planned = f"{st['planning_success_rate']:.0%}"
         if st["trials"] == 0:
-            lines.append(f"| {tool} | {st['action_sets']} | {planned} |" + " - |" * 14)
+            lines.append(f"| {tool} | {st['action_sets']} | {planned} |" + " - |" * 15)
             continue
         d = st["diagnosis"]
         cells = [str(st["action_sets"]), planned, *_cells(st), str(d["converged"]), str(d["search_failure"])]
-        lines.append(f"| {tool} | {' | '.join([*cells, str(d['ambiguity'])])} |")
+        lines.append(f"| {tool} | {' | '.join([*cells, str(d['ambiguity']), _observability(st)])} |")
     return lines
+
+
+def _observability(stats: dict[str, Any]) -> str:
+    """Median linearised tool std of the runs' pokes (mm), with the count of runs where the tool is unobservable."""
+    obs = stats.get("observability")
+    if not obs:
+        return "-"
+    median = obs["tool_worst_std_mm_median"]
+    text = "-" if median is None else f"{median:.2f}"
+    return text + (f" ({obs['unobservable']} unobservable)" if obs["unobservable"] else "")
 
 
 def accuracy_summary(doc: dict[str, Any]) -> list[str]:
@@ -181,7 +192,10 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
             "same trials (what a do-nothing estimator reports). Diagnosis: `converged` both objects under 0.3 cm and",
             "1.5 deg; `search_failure` the true pose pair scores better (S_OPP, last poke) than the estimate: the",
             "filter did not find it; `ambiguity` the estimate scores as well or better: the data cannot tell them",
-            "apart.",
+            "apart. *Tool observability*: the median over runs of the tool's linearised standard deviation in its",
+            "least observable direction (the probe marginalised; `panda_sim_bridge/core/observability.py`, the pokes",
+            "at the true grasps, 0.01 N / 0.001 N m wrench noise, rotations at 0.1 m); sequences worse than 1 mm are",
+            "re-planned. Far below the errors: what is left is global (other poses explain the data), not local.",
             "",
             *random_truth_table(acc),
             "",

@@ -91,12 +91,24 @@ class Trial:
     config: MultiScopeConfig | None = None  # None: the defaults (tuning passes candidates here)
 
 
-def simulate(run: Run) -> list[DetectedPoke] | str:
+@dataclass(frozen=True)
+class SimulatedRun:
+    """A simulated run's detected pokes and the simulator's report (observability, sequence attempts)."""
+
+    pokes: list[DetectedPoke]
+    report: dict[str, Any]
+
+    def __len__(self) -> int:
+        return len(self.pokes)
+
+
+def simulate(run: Run) -> SimulatedRun | str:
     """The pokes detected in a simulated run, or the planner's one-line reason when it could not plan them."""
     from panda_sim_bridge.core.actions import ActionError  # noqa: PLC0415
 
+    report: dict[str, Any] = {}
     try:
-        return simulate_pokes(run.settings())
+        return SimulatedRun(simulate_pokes(run.settings(), report), report)
     except ActionError as err:
         return str(err)
 
@@ -134,11 +146,12 @@ def diagnose(errors: dict[str, Any], truth_score: float, estimate_score: float) 
     return "search_failure" if truth_score < estimate_score else "ambiguity"
 
 
-def estimate(trial: Trial, pokes: list[DetectedPoke] | str) -> dict[str, Any]:
+def estimate(trial: Trial, simulated: SimulatedRun | list[DetectedPoke] | str) -> dict[str, Any]:
     """Estimate ``trial`` on its run's pokes; returns the trial's record.
 
     Per action the errors (cm, deg) and update time; the no-data baseline (the estimator's initial particle mean),
-    task success, the diagnosis; ``planned`` False when the run could not be planned (``pokes`` is its reason).
+    task success, the diagnosis, the run's observability (a ``SimulatedRun``'s report); ``planned`` False when the
+    run could not be planned (``simulated`` is its reason).
     """
     base: dict[str, Any] = {
         "group": trial.group,
@@ -150,8 +163,11 @@ def estimate(trial: Trial, pokes: list[DetectedPoke] | str) -> dict[str, Any]:
         "probe_truth": list(trial.run.probe_truth),
         "noise_percent": trial.run.noise_percent,
     }
-    if isinstance(pokes, str):
-        return {**base, "planned": False, "planning_error": pokes}
+    if isinstance(simulated, str):
+        return {**base, "planned": False, "planning_error": simulated}
+    pokes = simulated.pokes if isinstance(simulated, SimulatedRun) else simulated
+    if isinstance(simulated, SimulatedRun):
+        base.update(simulated.report)
     cfg = _config(trial.losses, trial.config)
     filt = MultiScope(_model(trial.run.tool), _model("probe"), cfg, np.random.default_rng(trial.seed))
     truth = (np.array(trial.run.truth), np.array(trial.run.probe_truth))

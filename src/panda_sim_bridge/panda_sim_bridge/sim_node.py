@@ -48,8 +48,11 @@ from panda_sim_bridge.core.actions import (
     plan_action,
     plan_first_line_action,
     plan_named_action,
+    plan_sequence,
+    poke_geometry,
 )
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
+from panda_sim_bridge.core.observability import PokeGeometry, observability
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.tf_tree import ArmTree
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
@@ -146,6 +149,8 @@ class SimNode(Node):
         elif self.initial_actions > 0:
             self.requests.append(self.initial_actions)
         self._previous_normals: list[Any] = []
+        self._executed: list[PokeAction] = []  # planned sequences so far (what a new one is planned beside)
+        self._geometry: list[PokeGeometry] = []  # every poke made, as planned (for the observability log)
         self.create_service(Poke, "~/poke", self._on_poke)
         self.done = threading.Event()
         self._stop = threading.Event()
@@ -273,10 +278,12 @@ class SimNode(Node):
         while not self._stop.is_set():
             if self.requests:
                 request = self.requests.popleft()
-                for item in range(request) if isinstance(request, int) else request:
+                for item in self._items(request):
                     action: PokeAction | None
                     try:
-                        if isinstance(item, str):
+                        if isinstance(item, PokeAction):
+                            action = item
+                        elif isinstance(item, str):
                             v = self.named[item]
                             action = plan_named_action(self.sim, np.array(v[:3]), np.array(v[3:]))
                         else:
@@ -288,6 +295,7 @@ class SimNode(Node):
                         self.get_logger().info("the estimator's stopping rule: no further pokes")
                         break
                     self._previous_normals.append(action.normal_obj)
+                    self._geometry.append(poke_geometry(self.sim, action))
                     self.sim.start_poke(
                         action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool
                     )
@@ -302,10 +310,39 @@ class SimNode(Node):
                         ev.tool_frame_id, ev.probe_frame_id = self.frames
                         self.pub_poke.publish(ev)
                     n_pokes = len(self.sim.pokes)
+                self._log_observability()
                 if not self.requests:
                     self.done.set()
             else:
                 paced_step()  # keep time and topics flowing while idle
+
+    def _items(self, request: Any) -> list[Any]:
+        """What a request runs: its names, or for a count a planned sequence or turns to choose (None).
+
+        Under ``spread`` a count is planned as one sequence, re-planned while degenerate (``plan_sequence``).
+        """
+        if not isinstance(request, int):
+            return list(request)
+        if self.policy != "spread" or request <= 0:
+            return [None] * max(0, request)
+        try:
+            seq = plan_sequence(self.sim, request, self.plan_rng, self.turn_tool, previous=self._executed)
+        except ActionError as err:
+            self.get_logger().error(f"pokes skipped: {err}")
+            return []
+        self._executed += seq.actions
+        self.get_logger().info(
+            f"planned {request} pokes ({seq.attempts} sequence(s) planned): tool observability "
+            f"{seq.observability.tool_worst_std_m * 1000:.2f} mm (linearised std, least observable direction)"
+        )
+        return list(seq.actions)
+
+    def _log_observability(self) -> None:
+        """The observability of every poke made so far (``core.observability``, at the true grasps)."""
+        if not self._geometry:
+            return
+        obs = observability(self.sim.meshes[0], (self.sim.in_hand[0], self.sim.in_hand[1]), self._geometry)
+        self.get_logger().info(f"observability of the {len(self._geometry)} pokes so far: {json.dumps(obs.summary())}")
 
     def _choose(self, step: Any) -> PokeAction | None:
         """The next poke under ``policy``; None when the estimator says stop (``actions: -1``)."""

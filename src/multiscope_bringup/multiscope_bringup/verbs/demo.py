@@ -34,6 +34,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, default=None, help="run directory (default: runs/demo-<time>)")
 
 
+PROBE_KEYS = ("probe_x", "probe_z", "probe_theta")
+
+
 def _fail(msg: str) -> int:
     print(f"multiscope demo: error: {msg}", file=sys.stderr)
     return 2
@@ -76,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
         )
 
     out.mkdir(parents=True)
+    report: dict[str, Any] = {}  # the simulator's: observability of the pokes, sequences planned
     try:
         if args.analytic:
             from multiscope_bringup.analytic_demo import run_analytic_demo  # noqa: PLC0415
@@ -94,7 +98,13 @@ def run(args: argparse.Namespace) -> int:
                 noise_percent=args.noise,
                 seed=args.seed,
             )
-            rows = run_sim_demo(settings, out / "bag", show)
+            rows = run_sim_demo(settings, out / "bag", show, report=report)
+            obs = report["observability"]
+            print(
+                f"observability of the pokes (linearised std, least observable direction): tool "
+                f"{obs['tool_worst_std_mm']} mm, probe x/z/theta {[obs['std_mm'][k] for k in PROBE_KEYS]} mm "
+                f"(None: not observable; a probe touching with its tip cannot show its rotation about the tip)"
+            )
     except EstimatorError as err:
         return _fail(str(err))
     if len(rows) < args.actions:
@@ -105,6 +115,7 @@ def run(args: argparse.Namespace) -> int:
         "settings": {k: v for k, v in vars(args).items() if k != "out"},
         "ground_truth": {"tool": list(tool_pose), "probe": list(probe_pose)},
         "actions": [vars(r) for r in rows],
+        "simulator": report,
     }
     (out / "result.json").write_text(json.dumps(result, indent=2, default=str) + "\n", encoding="utf-8")
     print(f"wrote {out / 'result.json'}" + ("" if args.analytic else f" and the bag {out / 'bag'}"))

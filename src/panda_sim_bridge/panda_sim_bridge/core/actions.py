@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from multiscope_estimator.core.se3 import se2_to_matrix
+from panda_sim_bridge.core.observability import Observability, PokeGeometry, observability
 from panda_sim_bridge.core.sim import PandaSim
 
 Array = NDArray[np.float64]
@@ -42,6 +44,8 @@ class PokeAction:
 
 MAX_PENETRATION_M = 5e-4  # deepest the probe may pass into the tool away from the contact (the estimator's L_P)
 TURN_TOOL = True  # the planner may turn the tool between pokes (``plan_action``)
+MAX_WORST_STD_M = 1e-3  # a sequence whose tool is less observable than this (linearised std, m) is re-planned
+MAX_SEQUENCE_ATTEMPTS = 4
 
 
 def plan_action(
@@ -194,16 +198,21 @@ def plan_first_line_action(sim: PandaSim, points_ee: Array, approaches_ee: Array
 
 
 def plan_actions(
-    sim: PandaSim, n: int, rng: np.random.Generator, flank_every: int = 0, turn_tool: bool = TURN_TOOL
+    sim: PandaSim,
+    n: int,
+    rng: np.random.Generator,
+    flank_every: int = 0,
+    turn_tool: bool = TURN_TOOL,
+    previous_normals: list[Array] | None = None,
 ) -> list[PokeAction]:
     """``n`` reachable pokes with spread normals (see ``plan_action``), planned against the presentations they use.
 
     Every ``flank_every``-th one (the 2nd, 4th, ...) touches with the probe's flank when it can (else its tip);
-    ``flank_every = 0``: tip pokes only.
+    ``flank_every = 0``: tip pokes only. ``previous_normals``: of pokes already made (novelty counts them too).
     """
     actions: list[PokeAction] = []
     for k in range(n):
-        previous = [a.normal_obj for a in actions]
+        previous = [*(previous_normals or []), *(a.normal_obj for a in actions)]
         flank = flank_every > 0 and k % flank_every == flank_every - 1
         try:
             actions.append(plan_action(sim, rng, previous, flank=flank, turn_tool=turn_tool))
@@ -212,6 +221,61 @@ def plan_actions(
                 raise
             actions.append(plan_action(sim, rng, previous, turn_tool=turn_tool))
     return actions
+
+
+@dataclass(frozen=True)
+class PlannedSequence:
+    """Planned pokes, the observability of the whole sequence and how many sequences were planned to get it."""
+
+    actions: list[PokeAction]
+    observability: Observability
+    attempts: int
+
+
+def plan_sequence(
+    sim: PandaSim,
+    n: int,
+    rng: np.random.Generator,
+    turn_tool: bool = TURN_TOOL,
+    max_worst_std_m: float = MAX_WORST_STD_M,
+    max_attempts: int = MAX_SEQUENCE_ATTEMPTS,
+    previous: list[PokeAction] | None = None,
+) -> PlannedSequence:
+    """``plan_actions``, re-planned while the sequence is degenerate (issue 13).
+
+    A sequence is degenerate when the tool's least observable direction (``core.observability``, the probe
+    marginalised, with the pokes already made, ``previous``) has a standard deviation above ``max_worst_std_m``
+    (the hex key's pokes on one flat flank leave its slide along it free); up to ``max_attempts`` sequences are
+    planned and the best kept. ``attempts`` says how many were planned.
+    """
+    done = list(previous or [])
+    normals = [a.normal_obj for a in done]
+    best: PlannedSequence | None = None
+    for attempt in range(1, max_attempts + 1):
+        actions = plan_actions(sim, n, rng, turn_tool=turn_tool, previous_normals=normals)
+        obs = sequence_observability(sim, [*done, *actions])
+        if best is None or obs.tool_worst_std_m < best.observability.tool_worst_std_m:
+            best = PlannedSequence(actions, obs, attempt)
+        if obs.tool_worst_std_m <= max_worst_std_m:
+            break
+    assert best is not None
+    return PlannedSequence(best.actions, best.observability, attempt)
+
+
+def poke_geometry(sim: PandaSim, action: PokeAction) -> PokeGeometry:
+    """The planned geometry of ``action``: both EE poses at contact, the approach along the inward normal."""
+    q_tool = sim.tool_target if action.q_tool is None else action.q_tool
+    w_T_tool = sim.tool_pose_at(q_tool)
+    w_T_tool_ee = w_T_tool @ np.linalg.inv(se2_to_matrix(sim.in_hand[0]))
+    approach = -(w_T_tool[:3, :3] @ action.normal_obj)
+    probe_point = sim.probe_tip_obj if action.probe_point is None else action.probe_point
+    return PokeGeometry(w_T_tool_ee, sim.probe_ee_at(action.q_target), approach / np.linalg.norm(approach), probe_point)
+
+
+def sequence_observability(sim: PandaSim, actions: list[PokeAction]) -> Observability:
+    """``observability`` of a planned sequence at the simulation's true grasps (``core.observability``)."""
+    pokes = [poke_geometry(sim, a) for a in actions]
+    return observability(sim.meshes[0], (sim.in_hand[0], sim.in_hand[1]), pokes)
 
 
 def run_pokes(sim: PandaSim, actions: list[PokeAction], on_sample: object = None) -> None:

@@ -372,10 +372,17 @@ class PandaSim:
         if np.array_equal(np.asarray(q_tool), self._targets[0]):
             return self.object_pose(0)
         ee_T_obj = np.linalg.solve(self.ee_pose(0), self.object_pose(0))
-        for j, q in zip(ARM_INDICES, q_tool, strict=True):
-            self._shadow.resetJointState(self._shadow_tool, j, float(q))
-        st = self._shadow.getLinkState(self._shadow_tool, EE_LINK_INDEX, computeForwardKinematics=True)
-        return pose_matrix(st[4], st[5]) @ ee_T_obj
+        return self._shadow_fk(self._shadow_tool, q_tool) @ ee_T_obj
+
+    def probe_ee_at(self, q_probe: Array) -> Array:
+        """(4, 4) world pose of the probe arm's EE at joint positions ``q_probe`` (forward kinematics, shadow arm)."""
+        return self._shadow_fk(self._shadow_arm, q_probe)
+
+    def _shadow_fk(self, body: int, q: Array) -> Array:
+        for j, qj in zip(ARM_INDICES, q, strict=True):
+            self._shadow.resetJointState(body, j, float(qj))
+        st = self._shadow.getLinkState(body, EE_LINK_INDEX, computeForwardKinematics=True)
+        return pose_matrix(st[4], st[5])
 
     def probe_target(
         self,
