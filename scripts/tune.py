@@ -69,15 +69,17 @@ def main() -> int:
     parser.add_argument("--seeds", type=int, default=2, help="filter seeds per set (1000..)")
     parser.add_argument("--tools", default="wrench,hex_key,pawl,gear")
     parser.add_argument("--no-turn-tool", action="store_true", help="the planner never turns the tool (as before)")
+    parser.add_argument("--flank-every", type=int, default=0, help="every n-th poke with the probe's flank (0: none)")
     args = parser.parse_args()
     unknown = [n for n in args.names if n not in CANDIDATES]
     if unknown:
         parser.error(f"unknown candidates {unknown}")
     turn_tool = not args.no_turn_tool
     chosen = {n: CANDIDATES[n] for n in args.names}
-    result = run_tuning(chosen, args.tools.split(","), args.sets, args.seeds, turn_tool=turn_tool)
+    result = run_tuning(chosen, args.tools.split(","), args.sets, args.seeds, None, turn_tool, args.flank_every)
     print("\n".join(tuning_table(result)))
-    doc = {**provenance(), "sets": args.sets, "seeds": args.seeds, "turn_tool": turn_tool, "result": result}
+    planner = {"turn_tool": turn_tool, "flank_every": args.flank_every}
+    doc = {**provenance(), "sets": args.sets, "seeds": args.seeds, **planner, "result": result}
     out = Path("benchmarks/results/tuning.jsonl")
     with out.open("a", encoding="utf-8") as f:
         f.write(json.dumps(doc) + "\n")

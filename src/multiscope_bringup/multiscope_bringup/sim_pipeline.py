@@ -26,6 +26,7 @@ from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.policy import PolicyConfig
 from multiscope_estimator.core.se3 import wrap_angle
 from panda_sim_bridge.core.actions import (
+    FLANK_EVERY,
     TURN_TOOL,
     PokeAction,
     plan_action,
@@ -65,6 +66,7 @@ class DemoSettings:
     policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
     filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
     turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
+    flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)
 
 
 @dataclass
@@ -126,7 +128,7 @@ class _Chooser:
         self.planned: list[PokeAction] = []
         self.attempts = 0  # sequences planned for "spread" (degenerate ones are re-planned, see plan_sequence)
         if settings.policy == "spread":
-            seq = plan_sequence(sim, settings.actions, rng, turn_tool=settings.turn_tool)
+            seq = plan_sequence(sim, settings.actions, rng, settings.turn_tool, flank_every=settings.flank_every)
             self.planned, self.attempts = seq.actions, seq.attempts
 
     def next(self, k: int, rows: list[DemoRow]) -> PokeAction | None:

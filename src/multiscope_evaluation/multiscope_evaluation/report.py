@@ -83,6 +83,14 @@ def random_truth_table(doc: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _planner_extras(run: dict[str, Any]) -> str:
+    """The planner settings a tuning run recorded beyond ``turn_tool`` (runs from before have none)."""
+    if "flank_every" not in run:
+        return ""
+    flank = f"; every {run['flank_every']}th poke with the probe's flank" if run["flank_every"] else ""
+    return flank + "; degenerate sequences re-planned"
+
+
 def _observability(stats: dict[str, Any]) -> str:
     """Median linearised tool std of the runs' pokes (mm), with the count of runs where the tool is unobservable."""
     obs = stats.get("observability")
@@ -244,7 +252,7 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
             planner = {True: "; the planner turns the tool", False: "; the planner never turns the tool"}
             lines += [
                 f"{_provenance(run)}; {run['sets']} action sets x {run['seeds']} filter seeds per tool"
-                f"{planner.get(run.get('turn_tool'), '')}:",
+                f"{planner.get(run.get('turn_tool'), '')}{_planner_extras(run)}:",
                 "",
                 f"| {head} |",
                 "|---" * (head.count("|") + 1) + "|",

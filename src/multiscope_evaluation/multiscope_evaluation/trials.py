@@ -56,6 +56,7 @@ class Run:
     sim_seed: int = 0
     probe_truth: tuple[float, float, float] = (0.0, 0.0, 0.0)
     turn_tool: bool = DemoSettings.turn_tool  # the planner may turn the tool between pokes
+    flank_every: int = DemoSettings.flank_every  # every n-th planned poke touches with the probe's flank
 
     def settings(self) -> DemoSettings:
         """The simulator settings of this run."""
@@ -67,16 +68,19 @@ class Run:
             seed=self.sim_seed,
             actions=5,
             turn_tool=self.turn_tool,
+            flank_every=self.flank_every,
         )
 
 
-def random_truth_run(tool: str, sim_seed: int, turn_tool: bool = DemoSettings.turn_tool) -> Run:
+def random_truth_run(
+    tool: str, sim_seed: int, turn_tool: bool = DemoSettings.turn_tool, flank_every: int = DemoSettings.flank_every
+) -> Run:
     """The random-truth protocol's run ``sim_seed``: both truths drawn in the prior (``random_ground_truth``).
 
     The same draw as ``multiscope sim --tool TOOL --random-gt --seed SIM_SEED``.
     """
     tool_pose, probe_pose = random_ground_truth(tool, "probe", sim_seed)
-    return Run(tool, tool_pose, sim_seed=sim_seed, probe_truth=probe_pose, turn_tool=turn_tool)
+    return Run(tool, tool_pose, sim_seed=sim_seed, probe_truth=probe_pose, turn_tool=turn_tool, flank_every=flank_every)
 
 
 @dataclass(frozen=True)

@@ -25,11 +25,17 @@ def run_tuning(
     filter_seeds: int = 2,
     workers: int | None = None,
     turn_tool: bool = DemoSettings.turn_tool,
+    flank_every: int = DemoSettings.flank_every,
 ) -> dict[str, dict[str, Any]]:
-    """Summaries per candidate and tool (``summarise``) over the same simulated runs (``turn_tool``: the planner's)."""
+    """Summaries per candidate and tool (``summarise``) over the same simulated runs (``turn_tool``, ``flank_every``:
+    the planner's)."""
     if min(action_sets, filter_seeds) < 1:
         raise ValueError("action_sets and filter_seeds must be >= 1")
-    runs = [random_truth_run(tool, TUNING_SEED_BASE + s, turn_tool) for tool in tools for s in range(action_sets)]
+    runs = [
+        random_truth_run(tool, TUNING_SEED_BASE + s, turn_tool, flank_every)
+        for tool in tools
+        for s in range(action_sets)
+    ]
     trials = [
         (Trial(run, seed, group=name, config=cfg), i)
         for name, cfg in candidates.items()

@@ -46,6 +46,7 @@ MAX_PENETRATION_M = 5e-4  # deepest the probe may pass into the tool away from t
 TURN_TOOL = True  # the planner may turn the tool between pokes (``plan_action``)
 MAX_WORST_STD_M = 1e-3  # a sequence whose tool is less observable than this (linearised std, m) is re-planned
 MAX_SEQUENCE_ATTEMPTS = 4
+FLANK_EVERY = 0  # every FLANK_EVERY-th poke of a planned sequence touches with the probe's flank (0: tip only)
 
 
 def plan_action(
@@ -240,6 +241,7 @@ def plan_sequence(
     max_worst_std_m: float = MAX_WORST_STD_M,
     max_attempts: int = MAX_SEQUENCE_ATTEMPTS,
     previous: list[PokeAction] | None = None,
+    flank_every: int = FLANK_EVERY,
 ) -> PlannedSequence:
     """``plan_actions``, re-planned while the sequence is degenerate (issue 13).
 
@@ -252,7 +254,7 @@ def plan_sequence(
     normals = [a.normal_obj for a in done]
     best: PlannedSequence | None = None
     for attempt in range(1, max_attempts + 1):
-        actions = plan_actions(sim, n, rng, turn_tool=turn_tool, previous_normals=normals)
+        actions = plan_actions(sim, n, rng, flank_every, turn_tool, normals)
         obs = sequence_observability(sim, [*done, *actions])
         if best is None or obs.tool_worst_std_m < best.observability.tool_worst_std_m:
             best = PlannedSequence(actions, obs, attempt)
