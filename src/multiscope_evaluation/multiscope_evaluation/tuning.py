@@ -27,15 +27,14 @@ def run_tuning(
     turn_tool: bool = DemoSettings.turn_tool,
     flank_every: int = DemoSettings.flank_every,
 ) -> dict[str, dict[str, Any]]:
-    """Summaries per candidate and tool (``summarise``) over the same simulated runs (``turn_tool``, ``flank_every``:
-    the planner's)."""
+    """Summaries per candidate and tool (``summarise``) over the same simulated runs.
+
+    ``turn_tool`` and ``flank_every``: the planner's settings for those runs.
+    """
     if min(action_sets, filter_seeds) < 1:
         raise ValueError("action_sets and filter_seeds must be >= 1")
-    runs = [
-        random_truth_run(tool, TUNING_SEED_BASE + s, turn_tool, flank_every)
-        for tool in tools
-        for s in range(action_sets)
-    ]
+    seeds = [TUNING_SEED_BASE + s for s in range(action_sets)]
+    runs = [random_truth_run(tool, seed, turn_tool, flank_every) for tool in tools for seed in seeds]
     trials = [
         (Trial(run, seed, group=name, config=cfg), i)
         for name, cfg in candidates.items()
