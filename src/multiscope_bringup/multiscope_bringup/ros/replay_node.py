@@ -51,6 +51,9 @@ class ReplayNode(Node):
         self.rate = float(self.declare_parameter("rate", 1.0).value)
         self.clock = bool(self.declare_parameter("clock", True).value)
         self.start_delay = float(self.declare_parameter("start_delay_s", 1.0).value)
+        # wait (60 s at most) until every joint-state and wrench topic has this many subscribers (the estimator and
+        # a recorder: 2), so that no sensor message is published before they listen; then start_delay_s more
+        self.wait_for_subscribers = int(self.declare_parameter("wait_for_subscribers", 0).value)
         self.shutdown_when_done = bool(self.declare_parameter("shutdown_when_done", False).value)
         skip = [s for s in self.declare_parameter("skip_topics", DEFAULT_SKIP).value if s]
         if not bag.exists():
@@ -75,6 +78,13 @@ class ReplayNode(Node):
         self._thread.start()
 
     def _run(self) -> None:
+        sensors = [self.pubs[c.id] for c in self.conns if "joint_states" in c.topic or "wrench" in c.topic]
+        deadline = time.monotonic() + 60.0
+        while self.wait_for_subscribers > 0 and time.monotonic() < deadline:
+            if all(pub.get_subscription_count() >= self.wait_for_subscribers for pub in sensors):
+                break
+            if self._stop.wait(0.1):
+                return
         if self._stop.wait(self.start_delay):
             return
         t_first: int | None = None

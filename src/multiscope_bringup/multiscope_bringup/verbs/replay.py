@@ -45,6 +45,7 @@ def run(args: argparse.Namespace) -> int:
         "rate": float(args.rate),
         "shutdown_when_done": "true",
         "start_delay_s": 2.0,
+        "wait_for_subscribers": 2,  # the estimator and the recorder
     }
     return run_system(
         out,
