@@ -147,14 +147,19 @@ class _Chooser:
             weights = np.full(len(poses), 1.0 / len(poses))
             cov = np.diag([4e-4] * 3 + [2.5e-5] * 3)
         probe_base = np.asarray(self.sim.config.arms[1].base_xyz)
-        facing = facing_ee(self.sim.ee_pose(0), self.sim.object_pose(0)[:3, 3], probe_base)
+        # a tool arm that turns the tool reaches every side: candidates all round (else those facing the probe arm)
+        facing = (
+            None
+            if self.settings.turn_tool
+            else facing_ee(self.sim.ee_pose(0), self.sim.object_pose(0)[:3, 3], probe_base)
+        )
         cfg = PolicyConfig(objective=self.settings.policy_objective)
         ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, facing)
         if rows:
             rows[-1].stop = ranking.stop
             if ranking.stop and self.settings.auto_stop:
                 return None
-        action = plan_first_line_action(self.sim, ranking.points_ee, ranking.approaches_ee)
+        action = plan_first_line_action(self.sim, ranking.points_ee, ranking.approaches_ee, self.settings.turn_tool)
         # nothing recommended is reachable: the planner's
         return action or plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
 

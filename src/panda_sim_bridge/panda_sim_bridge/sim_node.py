@@ -359,7 +359,7 @@ class SimNode(Node):
                     return None
                 points = np.array([[p.x, p.y, p.z] for p in rec.ranked_points]).reshape(-1, 3)
                 approaches = np.array([[a.x, a.y, a.z] for a in rec.ranked_approaches]).reshape(-1, 3)
-                action = plan_first_line_action(self.sim, points, approaches)
+                action = plan_first_line_action(self.sim, points, approaches, self.turn_tool)
                 if action is not None:
                     return action
                 self.get_logger().warning("no recommended poke is reachable: the planner's")

@@ -89,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
         -1 if auto else args.actions,  # -1: as many estimates as pokes detected
         gt,
         "sim",
+        {"recommend_every_side": True},  # sim_node turns the tool for a recommendation on its far side
     )
 
 
@@ -100,6 +101,7 @@ def run_system(
     expected: int,
     gt: tuple[Pose, Pose] | None,
     label: str,
+    estimator_params: dict[str, Any] | None = None,
 ) -> int:
     """Run estimator_node and recorder_node, then the ``source`` node (sim_node or replay_node), over DDS.
 
@@ -158,7 +160,13 @@ def run_system(
             ),
             "estimator": start_node(
                 "multiscope_estimator/lib/multiscope_estimator/estimator_node",
-                {"tool": objects[0], "probe": objects[1], "seed": seed, **urdf_parameters(out / "urdf")},
+                {
+                    "tool": objects[0],
+                    "probe": objects[1],
+                    "seed": seed,
+                    **urdf_parameters(out / "urdf"),
+                    **(estimator_params or {}),
+                },
                 env,
                 out / "estimator.log",
             ),

@@ -89,6 +89,9 @@ class EstimatorNode(LifecycleNode):
         d("tool_frame", "multiscope_tool")  # TF child of the tool arm's EE frame: the tool's mean pose
         d("probe_frame", "multiscope_probe")  # TF child of the probe arm's EE frame
         d("next_poke", True)  # rank candidate pokes after every update and publish the best (core/policy.py)
+        # recommend pokes on every side of the tool (the tool arm turns it for the probe to reach, as the simulator
+        # does); false: only sides facing the probe arm
+        d("recommend_every_side", False)
         d("tool", "wrench")
         d("probe", "probe")
         d("seed", 0)
@@ -409,7 +412,9 @@ class EstimatorNode(LifecycleNode):
         """Rank candidate pokes for the tool's particles after ``res`` and publish the recommendation."""
         w_t_ee = poke.poke.w_T_ee[0]
         probe_base = self.pipeline.kinematics[1].world_T_base[:3, 3]  # type: ignore[union-attr]
-        facing = facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)  # towards the probe arm's side
+        # towards the probe arm's side, or all round where the tool arm turns the tool for the probe to reach
+        every_side = bool(self._param("recommend_every_side"))
+        facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
         ranking = rank(
             self.models[0], res.tool.poses, res.tool.weights, poke.poke.wrench_cov[0], PolicyConfig(), facing
         )

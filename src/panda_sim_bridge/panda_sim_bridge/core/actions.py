@@ -156,14 +156,17 @@ def plan_line_action(
     standoff: float = 0.03,
     max_ik_error: float = 1e-3,
     min_incidence_cos: float = 0.7,
+    q_tool: Array | None = None,
 ) -> PokeAction:
     """The poke a real cell makes of a recommended line: through ``point_ee`` along ``approach_ee`` (tool EE frame).
 
     The probe moves along the line until it touches, so the contact is where the line meets the true tool, not
     where the estimate believed it; raises ``ActionError`` if the line misses the tool or is unreachable.
+    ``q_tool``: the tool presentation to poke it in (``PandaSim.tool_presentations``); None: the tool as it is.
     """
-    w_t_ee = sim.ee_pose(0)
-    obj_t_w = np.linalg.inv(sim.object_pose(0))
+    w_T_tool = sim.object_pose(0) if q_tool is None else sim.tool_pose_at(q_tool)
+    w_t_ee = w_T_tool @ np.linalg.inv(sim.object_pose(0)) @ sim.ee_pose(0)  # the EE moves with the tool
+    obj_t_w = np.linalg.inv(w_T_tool)
     start_w = w_t_ee[:3, :3] @ (np.asarray(point_ee) - standoff * np.asarray(approach_ee)) + w_t_ee[:3, 3]
     direction_w = w_t_ee[:3, :3] @ np.asarray(approach_ee)
     origin = obj_t_w[:3, :3] @ start_w + obj_t_w[:3, 3]
@@ -180,21 +183,30 @@ def plan_line_action(
         raise ActionError("the recommended line meets the tool obliquely (the probe would slide off an edge)")
     best = np.inf
     for roll in (0.0, np.pi / 2, -np.pi / 2, np.pi):
-        target = sim.probe_target(point, normal, roll)
+        target = sim.probe_target(point, normal, roll, None, w_T_tool)
         q, err = sim.solve_ik(target)
         best = min(best, err)
-        if err <= max_ik_error and sim.probe_penetration(target, point) <= MAX_PENETRATION_M:
-            return PokeAction(point, normal, q, err, np.asarray(sim.probe_tip_obj))
+        if err <= max_ik_error and sim.probe_penetration(target, point, w_T_tool) <= MAX_PENETRATION_M:
+            return PokeAction(point, normal, q, err, np.asarray(sim.probe_tip_obj), q_tool)
     raise ActionError(f"the recommended poke is unreachable or passes through the tool (best residual {best:.4f} m)")
 
 
-def plan_first_line_action(sim: PandaSim, points_ee: Array, approaches_ee: Array) -> PokeAction | None:
-    """``plan_line_action`` of the first reachable line of a ranking (best first); None when none is."""
+def plan_first_line_action(
+    sim: PandaSim, points_ee: Array, approaches_ee: Array, turn_tool: bool = False
+) -> PokeAction | None:
+    """``plan_line_action`` of the first reachable line of a ranking (best first); None when none is.
+
+    ``turn_tool``: a line the probe cannot reach with the tool as it is may be poked with the tool turned
+    (``PandaSim.tool_presentations``), so a recommendation on the tool's far side is executed, not skipped.
+    """
+    current = sim.tool_target
+    others = [q for q in sim.tool_presentations() if not np.allclose(q, current)] if turn_tool else []
     for point, approach in zip(points_ee, approaches_ee, strict=True):
-        try:
-            return plan_line_action(sim, np.asarray(point), np.asarray(approach))
-        except ActionError:
-            continue
+        for q_tool in [None, *others]:
+            try:
+                return plan_line_action(sim, np.asarray(point), np.asarray(approach), q_tool=q_tool)
+            except ActionError:
+                continue
     return None
 
 

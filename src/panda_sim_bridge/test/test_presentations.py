@@ -1,0 +1,53 @@
+"""Tool presentations: the tool arm turns the tool so the probe reaches its far side (issue 13)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+
+from panda_sim_bridge.core.actions import plan_action, plan_first_line_action, run_pokes
+from panda_sim_bridge.core.config import SimConfig
+from panda_sim_bridge.core.sim import PandaSim
+
+# a line on the wrench's far side from the probe arm: onto the -x side of its head, pushing along +x (tool EE frame)
+FAR_POINT = np.array([-0.007, 0.0, 0.08])
+FAR_APPROACH = np.array([1.0, 0.0, 0.0])
+
+
+@pytest.fixture
+def sim() -> Iterator[PandaSim]:
+    s = PandaSim(SimConfig(tool_pose=(0.003, -0.004, 0.1)), np.random.default_rng(2))
+    s.settle(0.3)
+    yield s
+    s.close()
+
+
+def test_the_turned_presentation_predicts_where_the_tool_goes(sim: PandaSim) -> None:
+    home, turned = sim.tool_presentations()
+    np.testing.assert_allclose(home, sim.config.arms[0].home)
+    assert abs(abs(turned[6] - home[6]) - np.pi) < 1e-12 and np.array_equal(turned[:6], home[:6])
+    predicted = sim.tool_pose_at(turned)
+    action = plan_first_line_action(sim, FAR_POINT[None], FAR_APPROACH[None], turn_tool=True)
+    assert action is not None and action.q_tool is not None and np.allclose(action.q_tool, turned)
+    run_pokes(sim, [action])
+    np.testing.assert_allclose(sim.tool_target, turned)
+    np.testing.assert_allclose(sim.object_pose(0)[:3, 3], predicted[:3, 3], atol=2e-4)  # position control sags
+    np.testing.assert_allclose(sim.object_pose(0)[:3, :3], predicted[:3, :3], atol=2e-3)
+    # the contact is where the line meets the turned tool, on its far-side flank (outward normal along -x of the EE)
+    poke = sim.pokes[-1]
+    normal_ee = sim.ee_pose(0)[:3, :3].T @ poke.normal_w
+    assert normal_ee[0] < -0.7
+
+
+def test_a_far_side_line_is_unreachable_unless_the_tool_turns(sim: PandaSim) -> None:
+    assert plan_first_line_action(sim, FAR_POINT[None], FAR_APPROACH[None], turn_tool=False) is None
+
+
+def test_the_planner_pokes_both_sides_when_it_may_turn_the_tool(sim: PandaSim) -> None:
+    rng = np.random.default_rng(3)
+    turned = [plan_action(sim, rng).q_tool for _ in range(8)]
+    kinds = {round(float(q[6]), 3) for q in turned if q is not None}
+    assert len(kinds) == 2  # both presentations are used
+    assert all(plan_action(sim, rng, turn_tool=False).q_tool is None for _ in range(3))
