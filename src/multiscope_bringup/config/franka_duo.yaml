@@ -32,6 +32,7 @@
     tool_frame: multiscope_tool      # TF: <ee_frame of the tool arm> -> tool_frame is the tool's estimated pose
     probe_frame: multiscope_probe
     autostart: true                  # false: a lifecycle manager configures and activates it
+    recommend_every_side: false      # true: multiscope/next_poke may name the tool's far side (your cell turns it)
 
 /multiscope_calibration:
   ros__parameters:

@@ -34,9 +34,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, default=None, help="run directory (default: runs/demo-<time>)")
 
 
-PROBE_KEYS = ("probe_x", "probe_z", "probe_theta")
-
-
 def _fail(msg: str) -> int:
     print(f"multiscope demo: error: {msg}", file=sys.stderr)
     return 2
@@ -99,12 +96,9 @@ def run(args: argparse.Namespace) -> int:
                 seed=args.seed,
             )
             rows = run_sim_demo(settings, out / "bag", show, report=report)
-            obs = report["observability"]
-            print(
-                f"observability of the pokes (linearised std, least observable direction): tool "
-                f"{obs['tool_worst_std_mm']} mm, probe x/z/theta {[obs['std_mm'][k] for k in PROBE_KEYS]} mm "
-                f"(None: not observable; a probe touching with its tip cannot show its rotation about the tip)"
-            )
+            from multiscope_bringup.verbs.sim import observability_line  # noqa: PLC0415
+
+            print(observability_line(report["observability"]))
     except EstimatorError as err:
         return _fail(str(err))
     if len(rows) < args.actions:

@@ -93,6 +93,33 @@ def run(args: argparse.Namespace) -> int:
     )
 
 
+OBSERVABILITY_LOG = "observability of the "  # sim_node's log line after each request (then the JSON summary)
+
+
+def _observability_from_log(log: Path) -> dict[str, Any] | None:
+    """The last observability summary sim_node logged (``panda_sim_bridge.core.observability``), if any."""
+    if not log.exists():
+        return None
+    lines = [ln for ln in log.read_text(encoding="utf-8", errors="replace").splitlines() if OBSERVABILITY_LOG in ln]
+    if not lines:
+        return None
+    try:
+        summary: dict[str, Any] = json.loads(lines[-1][lines[-1].index("{") :])  # the JSON ends the line
+    except (ValueError, IndexError):
+        return None
+    return summary
+
+
+def observability_line(obs: dict[str, Any]) -> str:
+    """One line for the user: the tool's and the probe's linearised standard deviations (mm)."""
+    probe = [obs["std_mm"][k] for k in ("probe_x", "probe_z", "probe_theta")]
+    return (
+        f"observability of the pokes (linearised std, least observable direction): tool {obs['tool_worst_std_mm']} "
+        f"mm, probe x/z/theta {probe} mm (None: not observable; a probe touching with its tip cannot show its "
+        "rotation about the tip)"
+    )
+
+
 def run_system(
     out: Path,
     objects: tuple[str, str],
@@ -246,6 +273,9 @@ def run_system(
             for a in ("panda_1", "panda_2")
             for k, topic in (("joint_states", f"/{a}/joint_states"), ("wrench", WRENCH_TOPIC.format(arm=a)))
         )
+        observed = _observability_from_log(out / f"{label}.log")
+        if observed is not None:
+            offline["simulator"] = {"observability": observed}
         (out / "results.json").write_text(json.dumps(offline, indent=2) + "\n", encoding="utf-8")
         from multiscope_bringup.report import write_report  # noqa: PLC0415
 
@@ -256,6 +286,8 @@ def run_system(
                 f"final: tool error {te['trans_m'] * 100:.2f} cm, {math.degrees(te['rot_rad']):+.2f} deg; "
                 f"probe error {pe['trans_m'] * 100:.2f} cm, {math.degrees(pe['rot_rad']):+.2f} deg"
             )
+        if observed is not None:
+            print(observability_line(observed))
         print(f"live estimates equal offline estimation of the bag: {same}")
         print(f"run directory: {out}")
     return rc
