@@ -23,6 +23,7 @@ def main() -> int:
     sys.path.insert(0, str(ROOT / "src" / "multiscope_estimator"))
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
 
+    prov = provenance()  # before this script writes the figure: the commit that ran the demo
     with tempfile.TemporaryDirectory() as tmp:
         proc = subprocess.run(
             [str(ROOT / "multiscope"), "demo", "--out", f"{tmp}/run"],
@@ -34,7 +35,6 @@ def main() -> int:
         (ROOT / "docs").mkdir(exist_ok=True)
         shutil.copyfile(f"{tmp}/run/report.png", ROOT / "docs" / "demo_report.png")
     lines = [ln.replace(tmp, "runs") for ln in proc.stdout.splitlines() if not ln.startswith("argv[0]=")]
-    prov = provenance()
     block = "\n".join(
         [
             START,
