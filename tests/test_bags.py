@@ -38,9 +38,9 @@ def _errors_and_baseline(name: str) -> tuple[dict[str, float], dict[str, float]]
 KNOWN_BAD = pytest.mark.xfail(
     strict=True,
     reason="issue 13 (open): at the prior centre the probe ends worse than its no-data baseline (it only touches "
-    "with its tip, so its rotation about the tip is unobservable: core/observability.py), and the noisy hex key's "
-    "fixture pokes (recorded before the planner turned the tool) leave a null space; strict: the day this passes it "
-    "fails, and the mark goes",
+    "with its tip, so its rotation about the tip is unobservable: panda_sim_bridge's observability), and the noisy "
+    "hex key's fixture pokes (recorded before the planner turned the tool) leave a null space; strict: the day this "
+    "passes it fails, and the mark goes",
 )
 
 
