@@ -58,6 +58,9 @@ CANDIDATES = {
     "mahalanobis_0.1": dataclasses.replace(
         BASE, wrench_loss_mahalanobis=True, losses=dataclasses.replace(BASE.losses, eta_gamma=0.1)
     ),
+    # the pair selection's temperature (diversity kept between steps), turned tool and re-planned sequences
+    "temperature_2": dataclasses.replace(BASE, score_temperature=2.0),
+    "temperature_0.5": dataclasses.replace(BASE, score_temperature=0.5),
 }
 
 
