@@ -233,7 +233,7 @@ class PandaSim:
             )
 
     def step_control(self) -> None:
-        """Advance one control period: update the probe arm's joint target, then run the physics substeps."""
+        """Advance one control period: update the arms' joint targets (the poke plan), then run the physics substeps."""
         self._update_plan()
         self._apply_targets()
         c = self._client
