@@ -60,7 +60,7 @@ def test_trials_on_a_dask_cluster_equal_trials_in_process() -> None:
     def strip(rec: dict) -> dict:  # update times are wall clock
         return {**rec, "per_action": [{k: v for k, v in a.items() if k != "update_s"} for a in rec["per_action"]]}
 
-    assert len(dask_pokes[0]) == len(local_pokes[0]) == 5
+    assert len(dask_pokes[0].pokes) == len(local_pokes[0].pokes) == 5
     assert [strip(r) for r in dask_records] == [strip(r) for r in local_records]
     assert dask_records[0]["tool_trans_cm"] != dask_records[1]["tool_trans_cm"]  # the seeds differ, the ways do not
 

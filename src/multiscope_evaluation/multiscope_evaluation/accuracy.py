@@ -138,7 +138,7 @@ def run_accuracy(
         desc="accuracy",
     )
     log(f"accuracy: simulated and estimated in {time.monotonic() - t0:.0f} s")
-    short = sorted(repr(r) for r, p in zip(runs, pokes, strict=True) if not isinstance(p, str) and len(p) < 5)
+    short = sorted(repr(r) for r, p in zip(runs, pokes, strict=True) if not isinstance(p, str) and len(p.pokes) < 5)
     if short:
         raise RuntimeError(f"runs with fewer than 5 detected pokes: {short}")
     failed = {repr(r): p for r, p in zip(runs, pokes, strict=True) if isinstance(p, str)}

@@ -102,9 +102,6 @@ class SimulatedRun:
     pokes: list[DetectedPoke]
     report: dict[str, Any]
 
-    def __len__(self) -> int:
-        return len(self.pokes)
-
 
 def simulate(run: Run) -> SimulatedRun | str:
     """The pokes detected in a simulated run, or the planner's one-line reason when it could not plan them."""

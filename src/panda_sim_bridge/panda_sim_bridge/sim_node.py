@@ -19,6 +19,7 @@ is unreachable, the planner's poke when none arrives within ``recommendation_tim
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import threading
 import time
@@ -49,10 +50,9 @@ from panda_sim_bridge.core.actions import (
     plan_first_line_action,
     plan_named_action,
     plan_sequence,
-    poke_geometry,
+    sequence_observability,
 )
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
-from panda_sim_bridge.core.observability import PokeGeometry, observability
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.tf_tree import ArmTree
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
@@ -148,9 +148,8 @@ class SimNode(Node):
             self.requests.append(sequence)
         elif self.initial_actions > 0:
             self.requests.append(self.initial_actions)
-        self._previous_normals: list[Any] = []
-        self._executed: list[PokeAction] = []  # planned sequences so far (what a new one is planned beside)
-        self._geometry: list[PokeGeometry] = []  # every poke made, as planned (for the observability log)
+        # every poke made, with the tool presentation it was made in (novelty, observability, recommendations)
+        self._done: list[PokeAction] = []
         self.create_service(Poke, "~/poke", self._on_poke)
         self.done = threading.Event()
         self._stop = threading.Event()
@@ -294,8 +293,9 @@ class SimNode(Node):
                     if action is None:
                         self.get_logger().info("the estimator's stopping rule: no further pokes")
                         break
-                    self._previous_normals.append(action.normal_obj)
-                    self._geometry.append(poke_geometry(self.sim, action))
+                    if action.q_tool is None:  # made with the tool as it is
+                        action = dataclasses.replace(action, q_tool=self.sim.tool_target)
+                    self._done.append(action)
                     self.sim.start_poke(
                         action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool
                     )
@@ -326,11 +326,10 @@ class SimNode(Node):
         if self.policy != "spread" or request <= 0:
             return [None] * max(0, request)
         try:
-            seq = plan_sequence(self.sim, request, self.plan_rng, self.turn_tool, previous=self._executed)
+            seq = plan_sequence(self.sim, request, self.plan_rng, self.turn_tool, previous=self._done)
         except ActionError as err:
             self.get_logger().error(f"pokes skipped: {err}")
             return []
-        self._executed += seq.actions
         self.get_logger().info(
             f"planned {request} pokes ({seq.attempts} sequence(s) planned): tool observability "
             f"{seq.observability.tool_worst_std_m * 1000:.2f} mm (linearised std, least observable direction)"
@@ -339,17 +338,17 @@ class SimNode(Node):
 
     def _log_observability(self) -> None:
         """The observability of every poke made so far (``core.observability``, at the true grasps)."""
-        if not self._geometry:
+        if not self._done:
             return
-        obs = observability(self.sim.meshes[0], (self.sim.in_hand[0], self.sim.in_hand[1]), self._geometry)
-        self.get_logger().info(f"observability of the {len(self._geometry)} pokes so far: {json.dumps(obs.summary())}")
+        obs = sequence_observability(self.sim, self._done)
+        self.get_logger().info(f"observability of the {len(self._done)} pokes so far: {json.dumps(obs.summary())}")
 
     def _choose(self, step: Any) -> PokeAction | None:
         """The next poke under ``policy``; None when the estimator says stop (``actions: -1``)."""
         if self.policy == "random":
             return plan_action(self.sim, self.plan_rng, turn_tool=self.turn_tool)
-        if self.policy == "active" and self._previous_normals:
-            wanted = len(self._previous_normals)  # one recommendation per estimated poke
+        if self.policy == "active" and self._done:
+            wanted = len(self._done)  # one recommendation per estimated poke
             deadline = time.monotonic() + self.recommendation_timeout
             while len(self.recommendations) < wanted and time.monotonic() < deadline and not self._stop.is_set():
                 step()  # time and topics keep flowing while the estimator updates
@@ -365,7 +364,8 @@ class SimNode(Node):
                 self.get_logger().warning("no recommended poke is reachable: the planner's")
             else:
                 self.get_logger().warning(f"no recommendation within {self.recommendation_timeout} s: the planner's")
-        return plan_action(self.sim, self.plan_rng, self._previous_normals, turn_tool=self.turn_tool)
+        normals = [a.normal_obj for a in self._done]
+        return plan_action(self.sim, self.plan_rng, normals, turn_tool=self.turn_tool)
 
     def destroy_node(self) -> None:
         """Stop the simulation thread, then destroy the node."""

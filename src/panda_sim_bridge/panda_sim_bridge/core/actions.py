@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.se3 import se2_to_matrix
 from panda_sim_bridge.core.observability import Observability, PokeGeometry, observability
+from panda_sim_bridge.core.raycast import facing_against, first_hit
 from panda_sim_bridge.core.sim import PandaSim
 
 Array = NDArray[np.float64]
@@ -164,21 +164,18 @@ def plan_line_action(
     where the estimate believed it; raises ``ActionError`` if the line misses the tool or is unreachable.
     ``q_tool``: the tool presentation to poke it in (``PandaSim.tool_presentations``); None: the tool as it is.
     """
-    w_T_tool = sim.object_pose(0) if q_tool is None else sim.tool_pose_at(q_tool)
-    w_t_ee = w_T_tool @ np.linalg.inv(sim.object_pose(0)) @ sim.ee_pose(0)  # the EE moves with the tool
+    q = sim.tool_target if q_tool is None else q_tool
+    w_T_tool, w_t_ee = sim.tool_pose_at(q), sim.tool_ee_at(q)
     obj_t_w = np.linalg.inv(w_T_tool)
     start_w = w_t_ee[:3, :3] @ (np.asarray(point_ee) - standoff * np.asarray(approach_ee)) + w_t_ee[:3, 3]
     direction_w = w_t_ee[:3, :3] @ np.asarray(approach_ee)
     origin = obj_t_w[:3, :3] @ start_w + obj_t_w[:3, 3]
     direction = obj_t_w[:3, :3] @ direction_w
-    mesh = sim.meshes[0]
-    locations, _, faces = mesh.ray.intersects_location(origin[None], direction[None], multiple_hits=True)
-    if len(locations) == 0:
+    hit = first_hit(sim.meshes[0], origin, direction)
+    if hit is None:
         raise ActionError("the recommended line misses the tool")
-    first = int(np.argmin((locations - origin) @ direction))
-    point, normal = np.asarray(locations[first]), np.asarray(mesh.face_normals[faces[first]])
-    if normal @ direction > 0:  # the line enters the tool through this face: its outward normal opposes the motion
-        normal = -normal
+    point = hit[0]
+    normal = facing_against(np.asarray(sim.meshes[0].face_normals[hit[1]], dtype=np.float64), direction)
     if -(normal @ direction) < min_incidence_cos:
         raise ActionError("the recommended line meets the tool obliquely (the probe would slide off an edge)")
     best = np.inf
@@ -279,11 +276,11 @@ def plan_sequence(
 def poke_geometry(sim: PandaSim, action: PokeAction) -> PokeGeometry:
     """The planned geometry of ``action``: both EE poses at contact, the approach along the inward normal."""
     q_tool = sim.tool_target if action.q_tool is None else action.q_tool
-    w_T_tool = sim.tool_pose_at(q_tool)
-    w_T_tool_ee = w_T_tool @ np.linalg.inv(se2_to_matrix(sim.in_hand[0]))
-    approach = -(w_T_tool[:3, :3] @ action.normal_obj)
+    approach = -(sim.tool_pose_at(q_tool)[:3, :3] @ action.normal_obj)
     probe_point = sim.probe_tip_obj if action.probe_point is None else action.probe_point
-    return PokeGeometry(w_T_tool_ee, sim.probe_ee_at(action.q_target), approach / np.linalg.norm(approach), probe_point)
+    return PokeGeometry(
+        sim.tool_ee_at(q_tool), sim.probe_ee_at(action.q_target), approach / np.linalg.norm(approach), probe_point
+    )
 
 
 def sequence_observability(sim: PandaSim, actions: list[PokeAction]) -> Observability:

@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from multiscope_estimator.core.se3 import se2_to_matrix
+from panda_sim_bridge.core.raycast import facing_against, first_hit
 
 Array = NDArray[np.float64]
 PARAMETERS = ("tool_x", "tool_z", "tool_theta", "probe_x", "probe_z", "probe_theta")
@@ -103,11 +104,11 @@ class _SmoothNormals:
         self.normals = normals[rim] * np.asarray(mesh.area_faces, dtype=np.float64)[rim, None]
         self.tree = cKDTree(np.asarray(mesh.triangles_center, dtype=np.float64)[rim])
         self.radius = radius
-        self.faces = normals
+        self.face_normals = normals
 
     def at(self, point: Array, face: int) -> Array:
         idx = self.tree.query_ball_point(point, self.radius)
-        fallback: Array = self.faces[face]
+        fallback: Array = self.face_normals[face]
         if not idx:
             return fallback
         d = np.linalg.norm(self.tree.data[idx] - point, axis=1)
@@ -138,14 +139,11 @@ def _outcome(
     tool_T_w = np.linalg.inv(w_T_tool)
     origin = tool_T_w[:3, :3] @ (tip_w - standoff * a) + tool_T_w[:3, 3]
     direction = tool_T_w[:3, :3] @ a
-    locations, _, faces = tool.ray.intersects_location(origin[None], direction[None], multiple_hits=True)
-    if len(locations) == 0:
+    hit = first_hit(tool, origin, direction)
+    if hit is None:
         return None
-    first = int(np.argmin((locations - origin) @ direction))
-    normal = smooth.at(np.asarray(locations[first]), int(faces[first]))
-    if normal @ direction > 0:  # the line enters through this side: the outward normal opposes the motion
-        normal = -normal
-    hit_w = w_T_tool[:3, :3] @ locations[first] + w_T_tool[:3, 3]
+    normal = facing_against(smooth.at(*hit), direction)
+    hit_w = w_T_tool[:3, :3] @ hit[0] + w_T_tool[:3, 3]
     depth = float((hit_w - tip_w) @ a)  # how much further than planned the probe travels before it touches
     f_tool_w = -noise.force_n * (w_T_tool[:3, :3] @ normal)
     r_tool = poke.w_T_tool_ee[:3, :3].T @ (hit_w - poke.w_T_tool_ee[:3, 3])

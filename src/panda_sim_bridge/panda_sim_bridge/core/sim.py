@@ -372,7 +372,13 @@ class PandaSim:
         if np.array_equal(np.asarray(q_tool), self._targets[0]):
             return self.object_pose(0)
         ee_T_obj = np.linalg.solve(self.ee_pose(0), self.object_pose(0))
-        return self._shadow_fk(self._shadow_tool, q_tool) @ ee_T_obj
+        return self.tool_ee_at(q_tool) @ ee_T_obj
+
+    def tool_ee_at(self, q_tool: Array) -> Array:
+        """(4, 4) world pose of the tool arm's EE at ``q_tool``: now at the current target, else shadow-arm FK."""
+        if np.array_equal(np.asarray(q_tool), self._targets[0]):
+            return self.ee_pose(0)
+        return self._shadow_fk(self._shadow_tool, q_tool)
 
     def probe_ee_at(self, q_probe: Array) -> Array:
         """(4, 4) world pose of the probe arm's EE at joint positions ``q_probe`` (forward kinematics, shadow arm)."""
