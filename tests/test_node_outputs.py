@@ -261,6 +261,54 @@ def test_raw_payloads_decode_and_a_malformed_one_is_counted(context: Any) -> Non
         node.destroy_node()
 
 
+def test_inputs_taken_in_batches_through_dds_give_the_same_estimates(
+    context: Any, stream: list[tuple[str, Any]]
+) -> None:
+    """The stream published over DDS in chunks of 0.5 s whose messages are grouped topic by topic (not interleaved),
+    the node's queues taken by hand between chunks: every message is received, and the estimates equal those of the
+    stream fed one message at a time in order. (Broken once: fed topic by topic instead of merged by stamp, the
+    pairer took the later topics for silent streams and the estimates differed.)"""
+    import time  # noqa: PLC0415
+
+    from geometry_msgs.msg import WrenchStamped  # noqa: PLC0415
+    from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: PLC0415
+    from rosbags.typesys import Stores, get_typestore  # noqa: PLC0415
+    from sensor_msgs.msg import JointState  # noqa: PLC0415
+
+    clean = run_stream(context, stream)
+    store = get_typestore(Stores.ROS2_JAZZY)
+    node = make_node(context)
+    try:
+        assert node._drain_timer is not None
+        node.destroy_timer(node._drain_timer)  # no executor spins here: the test drains by hand
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        pubs = {}
+        for topic, _ in stream:
+            if topic not in pubs:
+                msg_type = JointState if topic in node.spec.joint_state_topics else WrenchStamped
+                pubs[topic] = node.create_publisher(msg_type, topic, qos)
+        time.sleep(1.0)  # discovery
+        chunk = 200  # 0.5 s of the 100 Hz stream per topic: longer than the pairer waits for a silent stream
+        for start in range(0, len(stream), chunk):
+            part = stream[start : start + chunk]
+            for topic in reversed(list(pubs)):  # the chunk's messages grouped by topic
+                for t, msg in part:
+                    if t == topic:
+                        pubs[t].publish(bytes(store.serialize_cdr(msg, msg.__msgtype__)))
+            time.sleep(0.002)
+            node._drain()
+        deadline = time.monotonic() + 10.0
+        while sum(node.received.values()) < len(stream) and time.monotonic() < deadline:
+            time.sleep(0.05)
+            node._drain()
+        got = outcome(node)
+    finally:
+        node.destroy_node()
+    assert sum(got.received.values()) == len(stream)
+    assert len(clean.estimates) == 2
+    assert got.same_estimates(clean)
+
+
 def test_a_killed_worker_is_restarted_and_the_estimates_stay_exact(context: Any, stream: list[tuple[str, Any]]) -> None:
     """The MultiSCOPE worker process dies between two pokes: the node counts it, starts a new worker, replays the
     earlier pokes into it, and its estimates equal those of an undisturbed run."""

@@ -1,7 +1,10 @@
 """``recorder_node``: record topics to a rosbag2 directory (MCAP, metadata.yaml version 9) through rosbags.
 
 Raw serialized subscriptions (no re-serialisation), one per topic, with a QoS compatible with every publisher (best
-effort if any publisher is, transient local if all are) and KEEP_LAST 100; each topic's offered QoS is recorded.
+effort if any publisher is, transient local if all are) and KEEP_LAST ``queue_depth``; each topic's offered QoS is
+recorded. The queues are taken every ``drain_period_s`` (``multiscope_estimator/node/inbox.py``: one executor
+dispatch per tick, not per message, which is what kept the recorder from keeping up with 4 topics at 1 kHz) and
+written merged in the order the middleware received them, with that receive time as log time.
 Topics are discovered every ``discovery_period_s`` (all of them, or those in ``topics``). The pending chunk is
 closed and flushed to disk every ``flush_period_s``, so a killed recorder loses at most that much: recover such a
 bag with ``./multiscope recover BAG OUT``. SIGINT and SIGTERM finalise the bag (summary and metadata.yaml).
@@ -9,6 +12,7 @@ bag with ``./multiscope recover BAG OUT``. SIGINT and SIGTERM finalise the bag (
 
 from __future__ import annotations
 
+import heapq
 import time
 from pathlib import Path
 from typing import Any
@@ -21,6 +25,7 @@ from rosbags.interfaces import Qos
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from multiscope_bringup.bag import qos, typestore
+from multiscope_estimator.node.inbox import RawInbox, RawMessage
 from multiscope_estimator.node.spin import spin_until_shutdown
 
 
@@ -43,6 +48,10 @@ class RecorderNode(Node):
         self.wanted = [t for t in self.declare_parameter("topics", [""]).value if t]
         discovery = float(self.declare_parameter("discovery_period_s", 0.5).value)
         self.flush_period = float(self.declare_parameter("flush_period_s", 1.0).value)
+        drain = float(self.declare_parameter("drain_period_s", 0.01).value)
+        self.depth = int(self.declare_parameter("queue_depth", 1000).value)  # >= the input rate x the longest pause
+        if not drain > 0 or self.depth < 1:
+            raise ValueError("drain_period_s must be > 0 and queue_depth >= 1")
         if not output:
             raise ValueError("parameter 'output' (the new bag directory) is required")
         if Path(output).exists():
@@ -51,11 +60,12 @@ class RecorderNode(Node):
         self.writer = Writer(Path(output), version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
         self.connections: dict[str, Any] = {}
-        self.subs: list[Any] = []
+        self.inbox = RawInbox(self)
         self.counts: dict[str, int] = {}
         self.skipped: set[str] = set()
         self._last_flush = time.monotonic()
         self.create_timer(discovery, self._discover)
+        self.create_timer(drain, self.drain)
         self.create_timer(min(self.flush_period, 0.5), self._maybe_flush)
         self._discover()
 
@@ -75,7 +85,7 @@ class RecorderNode(Node):
             best_effort = any(p.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for p in pubs)
             latched = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
             qos = QoSProfile(
-                depth=100,
+                depth=self.depth,
                 reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
                 durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
             )
@@ -85,18 +95,19 @@ class RecorderNode(Node):
             module, _, name = msgtype.rpartition("/")
             pkg = module.split("/")[0]
             cls = getattr(__import__(f"{pkg}.msg", fromlist=[name]), name)
-            self.subs.append(self.create_subscription(cls, topic, self._writer_cb(topic), qos, raw=True))
+            self.inbox.add(topic, cls, qos)
             self.counts[topic] = 0
             self.get_logger().info(f"recording {topic} ({msgtype})")
 
-    def _writer_cb(self, topic: str) -> Any:
-        conn = self.connections[topic]
+    def drain(self) -> None:
+        """Write what every topic received since the last tick."""
+        self.inbox.drain(self._write)
 
-        def cb(data: bytes) -> None:
-            self.writer.write(conn, time.time_ns(), data)  # log time = receive time
+    def _write(self, batch: dict[str, list[RawMessage]]) -> None:
+        streams = [[(t, topic, data) for data, t in msgs] for topic, msgs in batch.items()]
+        for t, topic, data in heapq.merge(*streams):  # receive order across topics, as one callback each would be
+            self.writer.write(self.connections[topic], t, data)  # log time = receive time
             self.counts[topic] += 1
-
-        return cb
 
     def _maybe_flush(self) -> None:
         if time.monotonic() - self._last_flush < self.flush_period:
@@ -108,7 +119,11 @@ class RecorderNode(Node):
         self._last_flush = time.monotonic()
 
     def close(self) -> None:
-        """Finalise the bag (summary, metadata.yaml)."""
+        """Write what is still queued, then finalise the bag (summary, metadata.yaml)."""
+        try:
+            self.drain()
+        except Exception as err:  # the context may be gone already (a signal shut it down): keep what was written
+            self.get_logger().warning(f"messages still queued at shutdown not written: {err}")
         self.writer.close()
 
 

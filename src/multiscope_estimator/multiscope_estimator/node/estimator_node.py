@@ -1,16 +1,17 @@
 """``estimator_node``: the live MultiSCOPE estimator, a lifecycle node over ``core.pipeline.EstimationPipeline``.
 
-configure: parameters -> object models, kinematics, pipeline, publishers. activate: subscriptions (best effort,
-KEEP_LAST 100, for 1 kHz inputs with the EventsExecutor). cleanup: everything configure made is destroyed. Each
-detected poke is published as a PokeEvent at once and its MultiSCOPE update runs on a worker thread while the
-executor keeps receiving; the outputs carry the poke's measurement stamp. Topics are relative (they resolve under the
-node's namespace: ``multiscope/...`` is ``/multiscope/...`` by default); TF goes to ``/tf`` and health to
-``/diagnostics``, the standard absolute names. With ``autostart`` false the node waits for a lifecycle manager.
-See the package README for topics, QoS and parameters.
+configure: parameters -> object models, kinematics, pipeline, publishers. activate: subscriptions (sensor data: best
+effort, KEEP_LAST ``input_queue_depth``), taken in batches by a timer (``node/inbox.py``). cleanup: everything
+configure made is destroyed. Each detected poke is published as a PokeEvent at once and its MultiSCOPE update runs
+on a worker thread while the executor keeps receiving; the outputs carry the poke's measurement stamp. Topics are
+relative (they resolve under the node's namespace: ``multiscope/...`` is ``/multiscope/...`` by default); TF goes to
+``/tf`` and health to ``/diagnostics``, the standard absolute names. With ``autostart`` false the node waits for a
+lifecycle manager. See the package README for topics, QoS and parameters.
 """
 
 from __future__ import annotations
 
+import heapq
 import json
 import threading
 import time
@@ -48,6 +49,7 @@ from multiscope_estimator.node.boundary import (
     wrench_array,
 )
 from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
+from multiscope_estimator.node.inbox import RawInbox, RawMessage
 from multiscope_estimator.node.remote_filter import RemoteFilter
 from multiscope_estimator.node.spin import spin_until_shutdown
 from multiscope_estimator.node.tf import TF_QOS, tf_message, transform_msg
@@ -63,7 +65,6 @@ from multiscope_estimator.node.visual import (
 from multiscope_msgs.msg import ContactParticles, EstimatorStatus, NextPoke, Particle, ParticleCloud, PokeEvent
 from tf2_msgs.msg import TFMessage
 
-INPUT_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 CLOUD_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
 POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
@@ -103,6 +104,10 @@ class EstimatorNode(LifecycleNode):
         d("onset_force", 0.6)
         d("release_force", 0.3)
         d("max_force", 200.0)
+        # inputs are taken from their queues every this many seconds (node/inbox.py); the queues hold
+        # input_queue_depth messages each, which must cover the longest pause of the node at the input rate
+        d("input_drain_period_s", 0.005)
+        d("input_queue_depth", 1000)
         d("update_in_process", True)  # run MultiSCOPE in a worker process (no GIL contention with ingestion)
         self.pipeline: EstimationPipeline | None = None
         self._worker = ThreadPoolExecutor(max_workers=1)
@@ -112,9 +117,11 @@ class EstimatorNode(LifecycleNode):
         self.rejected_inputs: dict[str, int] = {}
         self.reasons: dict[str, int] = {}
         self._warned: set[str] = set()
-        self._subs: list[Any] = []
+        self._inbox: RawInbox | None = None
+        self._drain_timer: Any = None
+        self._decoders: dict[str, Any] = {}  # topic -> CDR bytes -> message (None: malformed, counted)
         self.input_callbacks: dict[str, Any] = {}  # topic -> the callback of decoded messages (fault injection)
-        self.raw_callbacks: dict[str, Any] = {}  # topic -> the subscription's callback of CDR bytes
+        self.raw_callbacks: dict[str, Any] = {}  # topic -> one message's CDR bytes handled at once (fault injection)
         self.last_error = ""
         self._remote: RemoteFilter | None = None
         self.last_duration = 0.0
@@ -208,9 +215,7 @@ class EstimatorNode(LifecycleNode):
 
     def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Shut down from any state: unsubscribe and free as cleanup does."""
-        for s in self._subs:
-            self.destroy_subscription(s)
-        self._subs.clear()
+        self._unsubscribe()
         if self._made:
             self.on_cleanup(state)
         return TransitionCallbackReturn.SUCCESS
@@ -238,47 +243,94 @@ class EstimatorNode(LifecycleNode):
         return self._remote.fresh()
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
-        """Subscribe to both arms' joint states and wrenches."""
+        """Subscribe to both arms' joint states and wrenches (drained every ``input_drain_period_s``)."""
+        inbox = self._inbox = RawInbox(self)
         for i, a in enumerate(self.arms):
             js_topic, w_topic = self.spec.joint_state_topics[i], self.spec.wrench_topics[i]
             self.input_callbacks[js_topic] = self._js_cb(i, f"{a}/joint_states")
             self.input_callbacks[w_topic] = self._w_cb(i, f"{a}/wrench")
             for topic, msg_type, key in ((js_topic, JointState, "joint_states"), (w_topic, WrenchStamped, "wrench")):
-                decode = self.raw_callbacks[topic] = self._decoded(self.input_callbacks[topic], msg_type, f"{a}/{key}")
-                self._subs.append(self.create_subscription(msg_type, topic, decode, INPUT_QOS, raw=True))
+                self._decoders[topic] = self._decoder(msg_type, f"{a}/{key}")
+                self.raw_callbacks[topic] = self._raw_callback(topic)
+                inbox.add(topic, msg_type, self._input_qos)
+        self._drain_timer = self.create_timer(float(self._param("input_drain_period_s")), self._drain)
         return super().on_activate(state)
 
-    def _decoded(self, cb: Any, msg_type: Any, key: str) -> Any:
-        """A raw-subscription callback: CDR bytes -> message (rosbags' decoder) -> ``cb``.
+    @property
+    def _input_qos(self) -> QoSProfile:
+        depth = int(self._param("input_queue_depth"))
+        if depth < 1 or not float(self._param("input_drain_period_s")) > 0:
+            raise ValueError("input_queue_depth must be >= 1 and input_drain_period_s > 0")
+        return QoSProfile(depth=depth, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 
-        Raw subscriptions with rosbags' deserializer instead of rclpy's typed messages: ``benchmark load`` measured
-        the typed path's floor (a callback that does nothing) at 91 us per message on this 2-core VM and the raw
-        one at 58 us, and rosbags decodes a JointState in 16 us, a WrenchStamped in 6 us; the messages it returns
-        are those offline estimation reads from a bag, so live and offline run the very same boundary code.
+    def _decoder(self, msg_type: Any, key: str) -> Any:
+        """CDR bytes -> message (rosbags' decoder), or None for a malformed payload (counted).
+
+        rosbags' deserializer instead of rclpy's typed messages: it decodes a JointState in 16 us, a WrenchStamped
+        in 6 us, and the messages it returns are those offline estimation reads from a bag, so live and offline run
+        the very same boundary code.
         """
         typename = msg_type.__module__.split(".")[0] + "/msg/" + msg_type.__name__
         deserialize = self._typestore.deserialize_cdr
 
-        def raw_cb(data: bytes) -> None:
+        def decode(data: bytes) -> Any:
             try:
-                msg = deserialize(data, typename)
+                return deserialize(data, typename)
             except Exception:  # rosbags insists on the exact size: Fast-CDR pads empty sequences, rosbags does not
                 try:
-                    msg = deserialize_message(data, msg_type)  # rclpy's own decoder, the slow path
+                    return deserialize_message(data, msg_type)  # rclpy's own decoder, the slow path
                 except Exception as err:  # a malformed payload must not kill the node: counted like any rejection
                     self._count(key)
                     self._count(key, "malformed_message", f"cannot decode {typename}: {err}")
-                    return
-            cb(msg)
+                    return None
+
+        return decode
+
+    def _raw_callback(self, topic: str) -> Any:
+        """One message of ``topic`` as CDR bytes, handled at once (what a drain does for each message)."""
+        decode, handle = self._decoders[topic], self.input_callbacks[topic]
+
+        def raw_cb(data: bytes) -> None:
+            msg = decode(data)
+            if msg is not None:
+                handle(msg)
 
         return raw_cb
 
+    def _drain(self) -> None:
+        """Take what every input queued since the last tick and feed it in stamp order (see ``node/inbox.py``)."""
+        if self._inbox is not None:
+            self._inbox.drain(self._ingest)
+
+    def _ingest(self, batch: dict[str, list[RawMessage]]) -> None:
+        """Decode a batch and feed it merged by stamp, each topic in its own arrival order.
+
+        Merged, as one callback per message would have interleaved them: after a pause of the node longer than the
+        pairer's patience (20 pairing tolerances), one topic's backlog fed whole before the others' would read as a
+        silent stream and its wrenches be rejected as unpaired. ``heapq.merge`` keeps each topic's order, so a stamp
+        that goes backwards is still rejected as such.
+        """
+        streams = []
+        for topic, messages in batch.items():
+            decode, handle = self._decoders[topic], self.input_callbacks[topic]
+            decoded = (decode(data) for data, _ in messages)
+            streams.append([(stamp_ns(m), handle, m) for m in decoded if m is not None])
+        for _, handle, msg in heapq.merge(*streams, key=lambda e: e[0]):
+            handle(msg)
+
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Unsubscribe (outputs stop with the lifecycle publishers)."""
-        for s in self._subs:
-            self.destroy_subscription(s)
-        self._subs.clear()
+        self._unsubscribe()
         return super().on_deactivate(state)
+
+    def _unsubscribe(self) -> None:
+        if self._drain_timer is not None:
+            self.destroy_timer(self._drain_timer)
+            self._drain_timer = None
+        if self._inbox is not None:
+            self._drain()  # what already arrived is counted and fed, not dropped
+            self._inbox.destroy()
+            self._inbox = None
 
     # ------------------------------------------------------------------------------------------ inputs
     def _count(self, key: str, reason: str | None = None, detail: str = "") -> None:
@@ -519,6 +571,10 @@ def main(args: list[str] | None = None) -> None:
     try:
         spin_until_shutdown(node)
     finally:
+        try:
+            node._drain()  # what is still queued counts as received
+        except Exception as err:  # the context may be gone already (a signal shut it down)
+            node.get_logger().warning(f"inputs still queued at shutdown not read: {err}")
         # the final per-input receive counts, one JSON line: what a supervisor compares with a recording (the last
         # 1 Hz status can be up to a second stale)
         print(FINAL_COUNTS_PREFIX + json.dumps(dict(sorted(node.received.items()))), flush=True)
