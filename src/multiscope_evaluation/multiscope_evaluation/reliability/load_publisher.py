@@ -55,6 +55,9 @@ def main() -> None:
     parser.add_argument("--rate-hz", type=float, default=1000.0)
     parser.add_argument("--counts", type=Path, required=True)
     parser.add_argument("--start-delay", type=float, default=2.0, help="discovery time before the first sample")
+    parser.add_argument(
+        "--subscribers", type=int, default=2, help="start once every topic has this many (the estimator, the recorder)"
+    )
     args = parser.parse_args()
     import rclpy  # noqa: PLC0415
     from geometry_msgs.msg import WrenchStamped  # noqa: PLC0415
@@ -69,6 +72,12 @@ def main() -> None:
     pubs_js = [node.create_publisher(JointState, JS[a], qos) for a in ARMS]
     pubs_w = [node.create_publisher(WrenchStamped, W[a], qos) for a in ARMS]
     time.sleep(args.start_delay)
+    # a fixed delay alone was not enough: on a cold first run the recorder discovered the topics 0.7 s after the
+    # first sample (a loss at the start, counted against the recorder); wait for every subscriber (at most 30 s)
+    deadline = time.monotonic() + 30.0
+    pubs = (*pubs_js, *pubs_w)
+    while time.monotonic() < deadline and min(p.get_subscription_count() for p in pubs) < args.subscribers:
+        time.sleep(0.05)
     period = 1.0 / args.rate_hz
     n = int(args.duration * args.rate_hz)
     counts = {t: 0 for t in (*JS.values(), *W.values())}
