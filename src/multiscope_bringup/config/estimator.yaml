@@ -31,6 +31,6 @@
     onset_force: 0.6                       # N, zeroed force that starts a poke
     release_force: 0.3                     # N, below which it ends
     max_force: 200.0                       # N, wrenches above are rejected as spikes
-    input_drain_period_s: 0.005            # s, inputs taken from their queues in batches this often
+    input_drain_period_s: 0.01             # s, inputs taken from their queues in batches this often
     input_queue_depth: 1000                # messages per input queue (>= rate x the longest pause)
     update_in_process: true                # MultiSCOPE updates in a worker process (no GIL contention at 1 kHz)

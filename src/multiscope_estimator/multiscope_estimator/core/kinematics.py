@@ -1,7 +1,7 @@
 """Forward kinematics of an arm from its URDF, with Pinocchio.
 
 Pinocchio (``pin``) because it builds a model from URDF text without meshes in about a millisecond, is exact
-against pybullet (6e-8 m over random configurations, ``shared/SIM_FACTS.md``) and costs about 1.4 us per FK, so the
+against pybullet (6e-8 m over random configurations, ``shared/SIM_FACTS.md``) and costs about 2 us per FK, so the
 estimator can run FK on every 1 kHz joint-state sample.
 """
 
@@ -55,9 +55,7 @@ class ArmKinematics:
         qv = np.asarray(q, dtype=np.float64)
         if qv.shape != (self.model.nq,):
             raise ValueError(f"expected {self.model.nq} joint positions, got shape {qv.shape}")
-        pin.framesForwardKinematics(self.model, self.data, qv)
-        placement = self.data.oMf[self.frame_id]
-        base_T_ee = np.eye(4)
-        base_T_ee[:3, :3] = placement.rotation
-        base_T_ee[:3, 3] = placement.translation
+        # the joints, then the EE frame alone (framesForwardKinematics places every frame: 5.6 us against 1.8 us)
+        pin.forwardKinematics(self.model, self.data, qv)
+        base_T_ee = pin.updateFramePlacement(self.model, self.data, self.frame_id).homogeneous
         return np.asarray(self.world_T_base @ base_T_ee, dtype=np.float64)

@@ -106,7 +106,7 @@ class EstimatorNode(LifecycleNode):
         d("max_force", 200.0)
         # inputs are taken from their queues every this many seconds (node/inbox.py); the queues hold
         # input_queue_depth messages each, which must cover the longest pause of the node at the input rate
-        d("input_drain_period_s", 0.005)
+        d("input_drain_period_s", 0.01)
         d("input_queue_depth", 1000)
         d("update_in_process", True)  # run MultiSCOPE in a worker process (no GIL contention with ingestion)
         self.pipeline: EstimationPipeline | None = None
