@@ -168,6 +168,10 @@ class EstimatorNode(LifecycleNode):
             self.get_logger().error(self.last_error)
             return TransitionCallbackReturn.FAILURE
         self.child_frames = (str(self._param("tool_frame")), str(self._param("probe_frame")))
+        self.mesh_markers = [  # each object in its own TF frame, at identity
+            mesh_marker(Header(frame_id=child), obj, 0, *marker_geometry(m.mesh), COLOURS[obj])
+            for child, obj, m in zip(self.child_frames, OBJECTS, self.models, strict=True)
+        ]
         pub = self._lifecycle_publisher
         self.pub_cloud = {o: pub(ParticleCloud, f"multiscope/{o}/particles", CLOUD_QOS) for o in OBJECTS}
         self.pub_pose_array = {o: pub(PoseArray, f"multiscope/{o}/particle_poses", CLOUD_QOS) for o in OBJECTS}
@@ -179,7 +183,7 @@ class EstimatorNode(LifecycleNode):
         self.pub_next = pub(NextPoke, "multiscope/next_poke", POSE_QOS)
         self.pub_tf = pub(TFMessage, "/tf", TF_QOS)
         self.pub_diagnostics = pub(DiagnosticArray, "/diagnostics", EVENT_QOS)
-        self.marker_meshes = [marker_geometry(m.mesh) for m in self.models]
+
         # the spec of this run, latched, so that a recording of it can be estimated offline bit for bit
         self.pub_config = self.create_publisher(String, "multiscope/config", POSE_QOS)
         self.pub_config.publish(String(data=self.spec.to_json()))
@@ -420,10 +424,20 @@ class EstimatorNode(LifecycleNode):
         self._publish_status()
 
     def _publish_result(self, res: ActionResult) -> None:
+        """Poses and TF first (what an operator or a planner waits for), then particles, contacts and markers."""
         stamp = to_time(res.stamp_ns)
-        markers = MarkerArray()
+        estimates = (("tool", res.tool), ("probe", res.probe))
         transforms = []
-        for k, (obj, est) in enumerate((("tool", res.tool), ("probe", res.probe))):
+        for k, (obj, est) in enumerate(estimates):
+            pwc = PoseWithCovarianceStamped()
+            pwc.header.stamp, pwc.header.frame_id = stamp, self.frames[k]
+            se2_pose(pwc.pose.pose, est.mean)
+            pwc.pose.covariance = pose_covariance(est.covariance)
+            self.pub_pose[obj].publish(pwc)
+            transforms.append(transform_msg(se2_to_matrix(est.mean), stamp, self.frames[k], self.child_frames[k]))
+        self.pub_tf.publish(tf_message(transforms))
+        markers = MarkerArray()
+        for k, (obj, est) in enumerate(estimates):
             frame = self.frames[k]
             cloud = ParticleCloud()
             cloud.header.stamp, cloud.header.frame_id, cloud.object_id = stamp, frame, obj
@@ -434,20 +448,15 @@ class EstimatorNode(LifecycleNode):
                 cloud.particles.append(p)
             self.pub_cloud[obj].publish(cloud)
             self.pub_pose_array[obj].publish(pose_array(cloud.header, est.poses))
-            pwc = PoseWithCovarianceStamped()
-            pwc.header.stamp, pwc.header.frame_id = stamp, frame
-            se2_pose(pwc.pose.pose, est.mean)
-            pwc.pose.covariance = pose_covariance(est.covariance)
-            self.pub_pose[obj].publish(pwc)
-            transforms.append(transform_msg(se2_to_matrix(est.mean), stamp, frame, self.child_frames[k]))
             contacts = ContactParticles()
             contacts.header.stamp, contacts.header.frame_id, contacts.object_id = stamp, frame, obj
             contacts.points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.points_ee]
             contacts.forces = [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.forces_ee]
             contacts.weights = [float(w) for w in est.contacts.weights]
             self.pub_contacts[obj].publish(contacts)
-            body = Header(stamp=stamp, frame_id=self.child_frames[k])  # the object's own TF frame
-            markers.markers.append(mesh_marker(body, obj, 0, *self.marker_meshes[k], COLOURS[obj]))
+            mesh = self.mesh_markers[k]  # built once at configure (thousands of points): only its stamp changes
+            mesh.header.stamp = stamp
+            markers.markers.append(mesh)
             if len(est.contacts.weights):
                 arrows = contact_arrows(
                     contacts.header,
@@ -457,7 +466,6 @@ class EstimatorNode(LifecycleNode):
                     est.contacts.weights,
                 )
                 markers.markers += arrows
-        self.pub_tf.publish(tf_message(transforms))
         self.pub_markers.publish(markers)
 
     def _publish_next_poke(self, res: ActionResult, poke: DetectedPoke) -> None:
