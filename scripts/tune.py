@@ -61,6 +61,9 @@ CANDIDATES = {
     # the pair selection's temperature (diversity kept between steps), turned tool and re-planned sequences
     "temperature_2": dataclasses.replace(BASE, score_temperature=2.0),
     "temperature_0.5": dataclasses.replace(BASE, score_temperature=0.5),
+    # the memory loss's weight (a poke that pulls a good estimate away: the earlier contacts held too weakly?)
+    "memory_x3": dataclasses.replace(BASE, losses=dataclasses.replace(BASE.losses, eta_m=60.0)),
+    "memory_x0.3": dataclasses.replace(BASE, losses=dataclasses.replace(BASE.losses, eta_m=6.0)),
 }
 
 
