@@ -52,6 +52,22 @@ def test_one_scope_action_beats_the_prior(wrench: ObjectModel, probe: ObjectMode
     assert np.mean(errs) < np.mean(priors)
 
 
+def test_selection_diversity_is_reported_per_step(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Per SCOPE step the ESS of the selected pairs' weights and the parents kept by resampling; the last step's ESS
+    is that of the result's own weights, computed here by hand (Kish: (sum w)^2 / sum w^2)."""
+    cfg = MultiScopeConfig(n_scope_steps=6)
+    rng = np.random.default_rng(0)
+    pts, nrm = poke_points(wrench, 1, rng)
+    res = MultiScope(wrench, probe, cfg, rng).update(
+        make_poke(pts[0], nrm[0], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng)
+    )
+    ess, parents = res.selection["ess"], res.selection["parents"]
+    assert ess.shape == (6,) and parents.shape == (5,)
+    assert np.all((ess >= 1.0) & (ess <= cfg.n_opp + 1e-9)) and np.all((parents >= 1) & (parents <= cfg.n_opp))
+    w = res.tool.weights
+    assert ess[-1] == pytest.approx(w.sum() ** 2 / np.sum(w**2))
+
+
 @pytest.mark.slow
 def test_five_actions_beat_the_prior_at_random_truths(wrench: ObjectModel, probe: ObjectModel) -> None:
     """Analytic pokes at truths drawn in the prior for both objects, against the no-data baseline of each seed.

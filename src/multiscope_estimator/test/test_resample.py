@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from multiscope_estimator.core.resample import low_variance_resample
+from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
 
 
 def test_uniform_weights_keep_every_index_exactly_once() -> None:
@@ -39,3 +40,13 @@ def test_rows_are_independent_and_all_zero_row_is_uniform() -> None:
     idx = low_variance_resample(w, rng)
     assert idx[0].tolist() == [0, 0, 0]
     assert sorted(idx[1].tolist()) == [0, 1, 2]
+
+
+def test_effective_sample_size_against_hand_values() -> None:
+    """Uniform weights count fully, one weight counts once, and two equal of four unequal: (1)^2 / (2 * 0.25) = 2."""
+    assert effective_sample_size(np.full(30, 1 / 30)) == pytest.approx(30.0)
+    assert effective_sample_size(np.array([0.0, 3.0, 0.0])) == pytest.approx(1.0)
+    assert effective_sample_size(np.array([0.5, 0.5, 0.0, 0.0])) == pytest.approx(2.0)
+    assert effective_sample_size(np.array([2.0, 1.0, 1.0])) == pytest.approx(16 / 6)  # (4)^2 / (4 + 1 + 1)
+    with pytest.raises(ValueError, match="positive sum"):
+        effective_sample_size(np.zeros(3))

@@ -99,6 +99,16 @@ def summarise(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
             "unobservable": len(obs) - len(finite),
             "sequence_attempts_mean": statistics.fmean(r.get("sequence_attempts", 1) for r in planned),
         }
+    # the selection's diversity after the last poke (trials.estimate's per-action spread), medians over trials
+    finals = [r["per_action"][-1] for r in planned if "ess_min" in r["per_action"][-1]]
+    if finals:
+        out["selection"] = {
+            k: statistics.median(f[k] for f in finals) for k in ("ess_min", "ess_final", "parents_min", "tool_std_cm")
+        }
+        # error over spread: about 1 for a calibrated particle set, far above when it is confidently wrong
+        out["selection"]["tool_error_over_std"] = statistics.median(
+            f["tool_trans_cm"] / max(f["tool_std_cm"], 1e-6) for f in finals
+        )
     per_action: list[dict[str, float]] = []
     for k in range(min(len(r["per_action"]) for r in planned)):
         errs = sorted(r["per_action"][k]["tool_trans_cm"] for r in planned)

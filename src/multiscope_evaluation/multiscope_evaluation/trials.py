@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from multiscope_bringup.sim_pipeline import DemoSettings, pose_errors_cm_deg, random_ground_truth, simulate_pokes
 from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.multiscope import OBJECTS, MultiScope
+from multiscope_estimator.core.multiscope import OBJECTS, ActionResult, MultiScope
 from multiscope_estimator.core.objects import ObjectModel, load_object
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_evaluation.task import task_success
@@ -136,6 +136,24 @@ def _errors(tool_mean: Array, probe_mean: Array, truth: tuple[Array, Array]) -> 
     return row
 
 
+def _spread(res: ActionResult) -> dict[str, float]:
+    """How diverse the selection was and how wide the tool's particle set ends, beside its error.
+
+    ``ess_min`` / ``ess_final``: the smallest and the last step's effective sample size of the pair weights;
+    ``parents_min``: the fewest distinct pairs a resampling kept; ``tool_std_cm``: the tool particles' weighted
+    translation spread (the root of the x and z variances), to compare with ``tool_trans_cm`` (a set far narrower
+    than its error is confidently wrong).
+    """
+    ess, parents = res.selection["ess"], res.selection["parents"]
+    cov = res.tool.covariance
+    return {
+        "ess_min": float(ess.min()),
+        "ess_final": float(ess[-1]),
+        "parents_min": int(parents.min()) if len(parents) else len(res.tool.weights),
+        "tool_std_cm": float(np.sqrt(max(cov[0, 0] + cov[1, 1], 0.0)) * 100),
+    }
+
+
 def diagnose(errors: dict[str, Any], truth_score: float, estimate_score: float) -> str:
     """The trial's class: ``converged``, ``search_failure`` or ``ambiguity``.
 
@@ -178,7 +196,9 @@ def estimate(trial: Trial, simulated: SimulatedRun | list[DetectedPoke] | str) -
     per_action = []
     for k in order:
         res = filt.update(pokes[k].poke)
-        per_action.append({"action": k, "update_s": res.duration_s, **_errors(res.tool.mean, res.probe.mean, truth)})
+        per_action.append(
+            {"action": k, "update_s": res.duration_s, **_errors(res.tool.mean, res.probe.mean, truth), **_spread(res)}
+        )
         final = res
     last = per_action[-1]
     scores, scores_c = filt.score_pose_pairs(

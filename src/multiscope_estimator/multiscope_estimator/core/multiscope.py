@@ -21,7 +21,7 @@ from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
 from multiscope_estimator.core.grasp import sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.resample import low_variance_resample
+from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
 from multiscope_estimator.core.se3 import se2_to_matrix, weighted_se2_mean, wrap_angle
 from multiscope_estimator.core.segmentation import Segmentation, init_clps_by_face, init_clps_uniform, segment_tool
 from multiscope_estimator.core.sensor import weight_matrix
@@ -85,6 +85,9 @@ class ActionResult:
     pair_losses: dict[str, Array]
     memory_dropped: bool
     duration_s: float
+    # diversity of the selection per SCOPE step: "ess" (n_scope_steps,) the effective sample size 1 / sum w^2 of the
+    # selected pairs' weights, "parents" (n_scope_steps - 1,) the distinct pairs the resampling kept
+    selection: dict[str, Array] = field(default_factory=dict)
 
 
 @dataclass
@@ -410,6 +413,7 @@ class MultiScope:
         dropped = False
         final: _Candidates | None = None
         final_scores = np.zeros(n)
+        ess, parents = [], []
         for step in range(cfg.n_scope_steps):
             n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
             cand = self._measure_pairs(self.poses, clps, poke, weights_w, n_cpf, self.rng)
@@ -425,10 +429,13 @@ class MultiScope:
                     cand = _Candidates.concat(cand, prev)
                 top, sel_s = self._top(cand, eps_min, True, n)  # S_OPP
             sel = cand.take(top)
+            weights = self._pair_weights(sel_s)
+            ess.append(effective_sample_size(weights))
             if step + 1 == cfg.n_scope_steps:
                 final, final_scores = sel, sel_s
                 break
-            idx = low_variance_resample(self._pair_weights(sel_s), self.rng)
+            idx = low_variance_resample(weights, self.rng)
+            parents.append(len(np.unique(idx)))
             nxt = sel.take(idx)
             scale = noise_factor * max(cfg.noise_min_scale, cfg.noise_decay**step)
             self.poses = [self._perturb(o, nxt.poses[o], scale) for o in range(2)]
@@ -456,6 +463,7 @@ class MultiScope:
             },
             memory_dropped=dropped,
             duration_s=time.perf_counter() - t0,
+            selection={"ess": np.array(ess), "parents": np.array(parents, dtype=np.int64)},
         )
         self.n_actions += 1
         return result

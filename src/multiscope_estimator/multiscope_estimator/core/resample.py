@@ -1,4 +1,4 @@
-"""The one resampler: low-variance (systematic) resampling, a pure function from weights to indices.
+"""The one resampler (low-variance, systematic: weights to indices) and the effective sample size of weights.
 
 Thrun, Burgard and Fox, Probabilistic Robotics (2005), Table 4.4, written 0-based: ``u_m = (r + m) / M`` for
 ``m = 0 .. M-1`` with ``r ~ U[0, 1)``. (The SCOPE reference used the 1-based ``r + (m - 1) / M`` with 0-based m, which
@@ -38,3 +38,12 @@ def low_variance_resample(
     flat_u = u.reshape(-1, n)
     idx = np.stack([np.searchsorted(c, uu, side="right") for c, uu in zip(flat_cdf, flat_u, strict=True)])
     return np.asarray(np.minimum(idx, m - 1).reshape((*w.shape[:-1], n)), dtype=np.intp)
+
+
+def effective_sample_size(weights: NDArray[np.float64]) -> float:
+    """Kish's effective sample size ``(sum w)^2 / sum w^2`` of non-negative weights: M when uniform, 1 when one."""
+    w = np.asarray(weights, dtype=np.float64)
+    total = float(w.sum())
+    if total <= 0:
+        raise ValueError("effective_sample_size needs weights with a positive sum")
+    return total * total / float(np.sum(w * w))
