@@ -64,6 +64,8 @@ CANDIDATES = {
     # the memory loss's weight (a poke that pulls a good estimate away: the earlier contacts held too weakly?)
     "memory_x3": dataclasses.replace(BASE, losses=dataclasses.replace(BASE.losses, eta_m=60.0)),
     "memory_x0.3": dataclasses.replace(BASE, losses=dataclasses.replace(BASE.losses, eta_m=6.0)),
+    # the particle sets end 0.6-0.8 mm wide with errors 3-5 times that: a higher noise floor keeps them searching
+    "noise_floor_0.5": dataclasses.replace(BASE, noise_min_scale=0.5),
 }
 
 
