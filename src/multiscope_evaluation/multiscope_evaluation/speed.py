@@ -80,8 +80,10 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
     scaling = []
     for n_opp, n_clp in progress([(o, c) for o in (10, 20, 50, 100) for c in (20, 50)], "speed (scaling)"):
         c = MultiScopeConfig(n_opp=n_opp, n_clp_min=n_clp)
-        judged = (n_opp, n_clp) == (50, 20)  # the 50-OPP target: a median of 3 actions, not one noisy sample
-        d = _run(tool, probe, c, 0, 1 if quick else 3 if judged else 1 if n_opp >= 50 else 2)
+        actions = 1 if n_opp >= 50 else 2
+        if (n_opp, n_clp) == (50, 20):  # the 50-OPP target: a median of 3 actions, not one noisy sample
+            actions = 3
+        d = _run(tool, probe, c, 0, 1 if quick else actions)
         scaling.append({"n_opp": n_opp, "n_clp": n_clp, "per_action_s_median": statistics.median(d)})
     result: dict[str, Any] = {
         **provenance(),

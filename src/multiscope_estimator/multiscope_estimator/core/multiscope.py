@@ -412,7 +412,7 @@ class MultiScope:
         noise_factor = 1.0
         dropped = False
         final: _Candidates | None = None
-        final_scores = np.zeros(n)
+        final_scores, final_weights = np.zeros(n), np.full(n, 1.0 / n)
         ess, parents = [], []
         for step in range(cfg.n_scope_steps):
             n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
@@ -432,7 +432,7 @@ class MultiScope:
             weights = self._pair_weights(sel_s)
             ess.append(effective_sample_size(weights))
             if step + 1 == cfg.n_scope_steps:
-                final, final_scores = sel, sel_s
+                final, final_scores, final_weights = sel, sel_s, weights
                 break
             idx = low_variance_resample(weights, self.rng)
             parents.append(len(np.unique(idx)))
@@ -443,7 +443,7 @@ class MultiScope:
             prev = sel
         assert final is not None
         self.poses = [final.poses[0].copy(), final.poses[1].copy()]
-        self.weights = self._pair_weights(final_scores)
+        self.weights = final_weights
         self._last = final
         self._last_sc = float(self._score(final, eps_min, with_memory=False).mean())
         self._last_scoring = (poke, [float(e) for e in eps_min])

@@ -158,6 +158,13 @@ class EstimatorNode(LifecycleNode):
                 max_force=float(self._param("max_force")),
             )
             self.arms, self.frames = self.spec.arms, self.spec.frames
+            depth = int(self._param("input_queue_depth"))
+            self._drain_period = float(self._param("input_drain_period_s"))
+            if depth < 1 or not self._drain_period > 0:
+                raise ValueError("input_queue_depth must be >= 1 and input_drain_period_s > 0")
+            self._input_qos = QoSProfile(
+                depth=depth, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST
+            )
             # the worker process is started by the first reset, after the spec's models and settings validated
             factory = self._remote_filter if bool(self._param("update_in_process")) else None
             self.pipeline = self.spec.build(factory)
@@ -183,7 +190,6 @@ class EstimatorNode(LifecycleNode):
         self.pub_next = pub(NextPoke, "multiscope/next_poke", POSE_QOS)
         self.pub_tf = pub(TFMessage, "/tf", TF_QOS)
         self.pub_diagnostics = pub(DiagnosticArray, "/diagnostics", EVENT_QOS)
-
         # the spec of this run, latched, so that a recording of it can be estimated offline bit for bit
         self.pub_config = self.create_publisher(String, "multiscope/config", POSE_QOS)
         self.pub_config.publish(String(data=self.spec.to_json()))
@@ -257,15 +263,8 @@ class EstimatorNode(LifecycleNode):
                 self._decoders[topic] = self._decoder(msg_type, f"{a}/{key}")
                 self.raw_callbacks[topic] = self._raw_callback(topic)
                 inbox.add(topic, msg_type, self._input_qos)
-        self._drain_timer = self.create_timer(float(self._param("input_drain_period_s")), self._drain)
+        self._drain_timer = self.create_timer(self._drain_period, self._drain)
         return super().on_activate(state)
-
-    @property
-    def _input_qos(self) -> QoSProfile:
-        depth = int(self._param("input_queue_depth"))
-        if depth < 1 or not float(self._param("input_drain_period_s")) > 0:
-            raise ValueError("input_queue_depth must be >= 1 and input_drain_period_s > 0")
-        return QoSProfile(depth=depth, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 
     def _decoder(self, msg_type: Any, key: str) -> Any:
         """CDR bytes -> message (rosbags' decoder), or None for a malformed payload (counted).
