@@ -66,6 +66,11 @@ CANDIDATES = {
     "memory_x0.3": dataclasses.replace(BASE, losses=dataclasses.replace(BASE.losses, eta_m=6.0)),
     # the particle sets end 0.6-0.8 mm wide with errors 3-5 times that: a higher noise floor keeps them searching
     "noise_floor_0.5": dataclasses.replace(BASE, noise_min_scale=0.5),
+    # the paper-protocol loss ablation at b11f769 (5 trials): L_P,L_C,L_F 0.16 cm, adding L_M 0.45, adding L_Gamma 0.34
+    "no_memory": dataclasses.replace(BASE, losses=dataclasses.replace(BASE.losses, use_m=False)),
+    "no_memory_no_gamma": dataclasses.replace(
+        BASE, losses=dataclasses.replace(BASE.losses, use_m=False, use_gamma=False)
+    ),
 }
 
 
