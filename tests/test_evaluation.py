@@ -95,3 +95,21 @@ def test_auto_stops_by_the_rule_and_active_follows_the_ranking() -> None:
     assert 1 <= len(rows) <= MAX_POKES
     assert rows[-1]["stop"] or len(rows) == MAX_POKES
     assert not any(r["stop"] for r in rows[:-1])  # it stopped at the first stop
+
+
+def test_a_tuning_candidates_loss_switches_survive_the_trials_loss_row() -> None:
+    """A candidate that turns a loss off keeps it off under the default "full" row, and an ablation row still
+    turns losses off on top of it (the row once overrode the candidate: such candidates ran with every loss)."""
+    import dataclasses  # noqa: PLC0415
+
+    from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
+    from multiscope_evaluation.trials import _config  # noqa: PLC0415
+
+    base = MultiScopeConfig()
+    no_m = dataclasses.replace(base, losses=dataclasses.replace(base.losses, use_m=False))
+    assert not _config("full", no_m).losses.use_m
+    assert _config("full", no_m).losses.use_gamma
+    assert _config("full", base).losses.use_m
+    only_c = _config("L_C", no_m).losses
+    switches = (only_c.use_c, only_c.use_p, only_c.use_f, only_c.use_gamma, only_c.use_m)
+    assert switches == (True, False, False, False, False)

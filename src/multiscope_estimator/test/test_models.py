@@ -8,7 +8,7 @@ import trimesh
 
 from multiscope_estimator.core.errors import GraspError, ModelError
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, sample_valid_grasps, valid_grasps
-from multiscope_estimator.core.objects import ObjectModel, build_object, load_mesh, load_object
+from multiscope_estimator.core.objects import SNAP_SPACING, ObjectModel, build_object, load_mesh, load_object
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, weighted_se2_mean
 from multiscope_estimator.core.segmentation import SegmentationConfig, segment_tool
 from multiscope_estimator.core.shapes import BUILTIN_OBJECTS
@@ -175,3 +175,20 @@ def test_oversized_meshes_are_refused_before_building(tmp_path, monkeypatch) -> 
     monkeypatch.setattr(objects, "MAX_MESH_FILE_BYTES", 100)
     with pytest.raises(ModelError, match="MB"):
         load_mesh(str(path))
+
+
+def test_snap_table_snaps_to_within_half_a_voxel_of_the_exact_nearest_sample(box: ObjectModel) -> None:
+    """The CPF's snapping table against the exact k-d tree: a snapped point is no farther from the query than the
+    exact nearest sample plus the voxel's half-diagonal; far outside the table the exact answer is used."""
+    rng = np.random.default_rng(3)
+    base = box.surface_points[rng.integers(len(box.surface_points), size=2000)]
+    query = base + rng.uniform(-5e-3, 5e-3, size=base.shape)
+    exact, _ = box.nearest_surface(query)
+    snapped, normals = box.snap_surface(query)
+    extra = np.linalg.norm(snapped - query, axis=1) - np.linalg.norm(exact - query, axis=1)
+    assert extra.max() <= np.sqrt(3) * SNAP_SPACING + 1e-12  # triangle inequality through the voxel centre
+    assert np.mean(extra < 1e-12) > 0.5  # and mostly the same sample
+    on_surface = np.isin(snapped, box.surface_points).all(axis=1)
+    assert on_surface.all() and np.allclose(np.linalg.norm(normals, axis=1), 1.0)
+    far = np.array([[1.0, 0.0, 0.0], [0.0, -2.0, 0.5]])
+    np.testing.assert_array_equal(box.snap_surface(far)[0], box.nearest_surface(far)[0])

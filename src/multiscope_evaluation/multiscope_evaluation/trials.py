@@ -120,9 +120,21 @@ def _model(name: str) -> ObjectModel:
 
 
 def _config(losses: str, base: MultiScopeConfig | None = None) -> MultiScopeConfig:
+    """``base`` with the ablation row ``losses`` applied: a loss is scored where both the row and ``base`` score it.
+
+    (Assigning the row's switches instead overrode a tuning candidate's own: every candidate that turned a loss
+    off ran with all five.)
+    """
     cfg = base or MultiScopeConfig()
+    lw = cfg.losses
     p, c, f, g, m = LOSS_ROWS[losses]
-    switches = {"use_p": p, "use_c": c, "use_f": f, "use_gamma": g, "use_m": m}
+    switches = {
+        "use_p": p and lw.use_p,
+        "use_c": c and lw.use_c,
+        "use_f": f and lw.use_f,
+        "use_gamma": g and lw.use_gamma,
+        "use_m": m and lw.use_m,
+    }
     return dataclasses.replace(cfg, losses=dataclasses.replace(cfg.losses, **switches))
 
 

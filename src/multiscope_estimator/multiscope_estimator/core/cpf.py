@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.contact import contact_jacobian, fit_contact
+from multiscope_estimator.core.contact import ContactFit, contact_jacobian, fit_contact
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.resample import low_variance_resample
 from multiscope_estimator.core.se3 import rotate_vectors, transform_points
@@ -65,8 +65,10 @@ class ClpMeasurement:
     wrenches_ee: Array
 
 
-def measure(clps: ClpSet, ee_T_obj: Array, wrench_ee: Array, weight: Array, config: CpfConfig) -> ClpMeasurement:
-    """Fit every CLP of every OPP (``ee_T_obj`` (n_opp, 4, 4)) to ``wrench_ee`` (6,) under ``weight`` W (6, 6)."""
+def _fit(
+    clps: ClpSet, ee_T_obj: Array, wrench_ee: Array, weight: Array, config: CpfConfig
+) -> tuple[Array, Array, ContactFit]:
+    """EE-frame CLP points, their weights (n_opp, n_clp) and the contact fits."""
     points_ee = transform_points(ee_T_obj, clps.points_obj)
     normals_ee = rotate_vectors(ee_T_obj, clps.normals_obj)
     fit = fit_contact(points_ee, normals_ee, wrench_ee, weight, config.mu, config.n_edges)
@@ -74,14 +76,24 @@ def measure(clps: ClpSet, ee_T_obj: Array, wrench_ee: Array, weight: Array, conf
     log_w -= log_w.max(axis=-1, keepdims=True)
     w = np.exp(log_w)
     w /= w.sum(axis=-1, keepdims=True)
+    return points_ee, w, fit
+
+
+def measure(clps: ClpSet, ee_T_obj: Array, wrench_ee: Array, weight: Array, config: CpfConfig) -> ClpMeasurement:
+    """Fit every CLP of every OPP (``ee_T_obj`` (n_opp, 4, 4)) to ``wrench_ee`` (6,) under ``weight`` W (6, 6)."""
+    points_ee, w, fit = _fit(clps, ee_T_obj, wrench_ee, weight, config)
     wrenches = np.einsum("...ij,...j->...i", contact_jacobian(points_ee), fit.force)
     return ClpMeasurement(weights=w, loss=fit.loss, points_ee=points_ee, forces_ee=fit.force, wrenches_ee=wrenches)
 
 
 def move(clps: ClpSet, model: ObjectModel, step: float, rng: np.random.Generator) -> ClpSet:
-    """Motion model: uniform step of at most ``step`` (m) per axis, then snap to the nearest surface sample."""
+    """Motion model: uniform step of at most ``step`` (m) per axis, then snap to the nearest surface sample.
+
+    The snap is ``ObjectModel.snap_surface`` (to within half a 0.5 mm voxel: a random walk on the samples does not
+    need the exact nearest one, and the exact query was a fifth of an update).
+    """
     moved = clps.points_obj + rng.uniform(-step, step, size=clps.points_obj.shape)
-    points, normals = model.nearest_surface(moved)
+    points, normals = model.snap_surface(moved)
     return ClpSet(points, normals)
 
 
@@ -98,12 +110,10 @@ def run_cpf(
     """``n_steps`` >= 1 CPF steps (measure, resample, move ...) ending with a measurement of the final CLPs."""
     if n_steps < 1:
         raise ValueError("run_cpf needs n_steps >= 1")
-    meas = measure(clps, ee_T_obj, wrench_ee, weight, config)
-    for k in range(n_steps - 1):
-        idx = low_variance_resample(meas.weights, rng)
-        rows = np.arange(idx.shape[0])[:, None]
+    rows = np.arange(len(clps.points_obj))[:, None]
+    for k in range(n_steps - 1):  # the steps before the last need only the CLP weights
+        idx = low_variance_resample(_fit(clps, ee_T_obj, wrench_ee, weight, config)[1], rng)
         clps = ClpSet(clps.points_obj[rows, idx], clps.normals_obj[rows, idx])
         step = config.step * max(config.step_min_scale, config.step_decay**k)
         clps = move(clps, model, step, rng)
-        meas = measure(clps, ee_T_obj, wrench_ee, weight, config)
-    return clps, meas
+    return clps, measure(clps, ee_T_obj, wrench_ee, weight, config)

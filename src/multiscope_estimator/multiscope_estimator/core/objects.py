@@ -11,6 +11,7 @@ import hashlib
 import logging
 import os
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +22,7 @@ from scipy.spatial import cKDTree
 from multiscope_estimator.core.errors import ModelError
 from multiscope_estimator.core.sdf import SdfGrid, build_sdf_grid
 from multiscope_estimator.core.shapes import BUILTIN_OBJECTS
+from multiscope_estimator.core.snap import SnapTable, build_snap_table
 
 Array = NDArray[np.float64]
 LOG = logging.getLogger(__name__)
@@ -30,6 +32,9 @@ MESH_SUFFIXES = (".stl", ".obj", ".ply")
 # 2 x 10^5-triangle mesh takes a few seconds and well under 1 GB (``multiscope benchmark mesh``).
 MAX_MESH_FILE_BYTES = 300_000_000
 MAX_TRIANGLES = 1_000_000
+# The CPF's snapping table (``snap.py``): voxel edge about the samples' spacing, margin past the largest CLP step.
+SNAP_SPACING = 0.5e-3
+SNAP_PADDING = 6e-3
 
 
 @dataclass(frozen=True)
@@ -58,14 +63,50 @@ class ObjectModel:
         """Snap ``points`` (..., 3) to the nearest surface sample; returns (points, inward normals) of that shape."""
         pts = np.asarray(points, dtype=np.float64)
         _, idx = self._tree.query(pts.reshape(-1, 3))
-        return (
-            self.surface_points[idx].reshape(pts.shape),
-            self.surface_normals[idx].reshape(pts.shape),
-        )
+        return self._samples(idx, pts.shape)
+
+    def snap_surface(self, points: Array) -> tuple[Array, Array]:
+        """``nearest_surface`` to within half a voxel diagonal (``snap.SnapTable``, about 100x faster); same shapes."""
+        pts = np.asarray(points, dtype=np.float64)
+        table = self._snap_table
+        flat = pts.reshape(-1, 3)
+        idx = self._tree.query(flat)[1] if table is None else table.lookup(flat, self._tree)
+        return self._samples(idx, pts.shape)
+
+    def _samples(self, idx: NDArray[np.intp], shape: tuple[int, ...]) -> tuple[Array, Array]:
+        return self.surface_points[idx].reshape(shape), self.surface_normals[idx].reshape(shape)
+
+    @cached_property
+    def _snap_table(self) -> SnapTable | None:
+        """Built on first use (a second or two), cached on disk keyed by the samples (``_cache_dir``)."""
+        h = hashlib.sha256(np.ascontiguousarray(self.surface_points).tobytes())
+        h.update(np.array([SNAP_SPACING, SNAP_PADDING]).tobytes())
+        cache_file = _cache_dir() / f"snap-{h.hexdigest()[:32]}.npz"
+        if cache_file.is_file():
+            try:
+                with np.load(cache_file, allow_pickle=False) as data:
+                    return SnapTable(data["origin"], float(data["spacing"]), data["index"])
+            except (OSError, ValueError, KeyError):
+                LOG.warning("ignoring unreadable snap cache %s", cache_file)
+        table = build_snap_table(self.surface_points, self._tree, SNAP_SPACING, SNAP_PADDING)
+        if table is not None:
+            _write_npz(cache_file, origin=table.origin, spacing=table.spacing, index=table.index)
+        return table
 
 
 def _cache_dir() -> Path:
     return Path(os.environ.get("MULTISCOPE_CACHE", Path.home() / ".cache" / "multiscope"))
+
+
+def _write_npz(path: Path, **arrays: object) -> None:
+    """Write a cache file atomically (a temporary beside it, then a rename); a failure is logged, not raised."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(".tmp.npz")
+        np.savez(tmp, **arrays)  # type: ignore[arg-type]
+        tmp.replace(path)
+    except OSError:
+        LOG.warning("cannot write cache %s", path)
 
 
 def _mesh_key(mesh: trimesh.Trimesh, resolution: float, padding: float) -> str:
@@ -155,13 +196,7 @@ def build_object(
     if sdf is None:
         sdf = build_sdf_grid(mesh, resolution, padding)
         if use_cache:
-            try:
-                cache_file.parent.mkdir(parents=True, exist_ok=True)
-                tmp = cache_file.with_suffix(".tmp.npz")
-                np.savez(tmp, origin=sdf.origin, resolution=sdf.resolution, values=sdf.values)
-                tmp.replace(cache_file)
-            except OSError:
-                LOG.warning("cannot write SDF cache %s", cache_file)
+            _write_npz(cache_file, origin=sdf.origin, resolution=sdf.resolution, values=sdf.values)
     n_surface = int(min(400_000, max(2_000, mesh.area / surface_spacing**2)))
     points, face_idx = trimesh.sample.sample_surface_even(mesh, n_surface, seed=int(rng.integers(2**31)))
     normals = -np.asarray(mesh.face_normals[face_idx], dtype=np.float64)
