@@ -17,8 +17,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_estimator.core import losses
+from multiscope_estimator.core.candidates import Candidates, OppRows
 from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
+from multiscope_estimator.core.cpf import ClpSet, run_cpf
 from multiscope_estimator.core.grasp import sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
@@ -91,74 +92,6 @@ class ActionResult:
 
 
 @dataclass
-class _Candidates:
-    """Scored tool/probe OPP pairs with what is needed to carry them to the next step."""
-
-    poses: list[Array]  # per object (K, 3)
-    clps: list[ClpSet]  # per object, K rows
-    meas: list[ClpMeasurement]  # per object, K rows
-    l_c: Array  # L_C, L_F, L_P per pair: NaN until computed (``MultiScope._top`` computes them where they matter)
-    l_f: Array
-    l_p: Array
-    lb_c: Array  # lower bounds of L_C and L_F per pair (``losses.contact_and_alignment_bounds``)
-    lb_f: Array
-    eps: list[Array]  # per object (K,)
-    w_T_obj: list[Array]  # per object (K, 4, 4): world from object frame at this poke
-    w_T_ee: Array  # (2, 4, 4) the poke's EE poses (every pair of one update shares them)
-
-    def take(self, idx: NDArray[np.intp]) -> _Candidates:
-        return _Candidates(
-            poses=[p[idx] for p in self.poses],
-            clps=[c.take(idx) for c in self.clps],
-            meas=[_take_meas(m, idx) for m in self.meas],
-            l_c=self.l_c[idx],
-            l_f=self.l_f[idx],
-            l_p=self.l_p[idx],
-            lb_c=self.lb_c[idx],
-            lb_f=self.lb_f[idx],
-            eps=[e[idx] for e in self.eps],
-            w_T_obj=[w[idx] for w in self.w_T_obj],
-            w_T_ee=self.w_T_ee,
-        )
-
-    @staticmethod
-    def concat(a: _Candidates, b: _Candidates) -> _Candidates:
-        return _Candidates(
-            poses=[np.concatenate([x, y]) for x, y in zip(a.poses, b.poses, strict=True)],
-            clps=[
-                ClpSet(np.concatenate([x.points_obj, y.points_obj]), np.concatenate([x.normals_obj, y.normals_obj]))
-                for x, y in zip(a.clps, b.clps, strict=True)
-            ],
-            meas=[_concat_meas(x, y) for x, y in zip(a.meas, b.meas, strict=True)],
-            l_c=np.concatenate([a.l_c, b.l_c]),
-            l_f=np.concatenate([a.l_f, b.l_f]),
-            l_p=np.concatenate([a.l_p, b.l_p]),
-            lb_c=np.concatenate([a.lb_c, b.lb_c]),
-            lb_f=np.concatenate([a.lb_f, b.lb_f]),
-            eps=[np.concatenate([x, y]) for x, y in zip(a.eps, b.eps, strict=True)],
-            w_T_obj=[np.concatenate([x, y]) for x, y in zip(a.w_T_obj, b.w_T_obj, strict=True)],
-            w_T_ee=a.w_T_ee,
-        )
-
-
-def _take_meas(m: ClpMeasurement, idx: NDArray[np.intp]) -> ClpMeasurement:
-    return ClpMeasurement(m.weights[idx], m.loss[idx], m.points_ee[idx], m.forces_ee[idx], m.wrenches_ee[idx])
-
-
-def _concat_meas(a: ClpMeasurement, b: ClpMeasurement) -> ClpMeasurement:
-    return ClpMeasurement(
-        *(
-            np.concatenate([x, y])
-            for x, y in zip(
-                (a.weights, a.loss, a.points_ee, a.forces_ee, a.wrenches_ee),
-                (b.weights, b.loss, b.points_ee, b.forces_ee, b.wrenches_ee),
-                strict=True,
-            )
-        )
-    )
-
-
-@dataclass
 class _Memory:
     """Contact clouds per object (EE frame) per past action, and which actions were dropped."""
 
@@ -200,7 +133,7 @@ class MultiScope:
         self.prior_means = tuple(weighted_se2_mean(p, self.weights)[0] for p in self.poses)
         self.memory = _Memory()
         self.n_actions = 0
-        self._last: _Candidates | None = None
+        self._last: Candidates | None = None
         self._last_sc: float | None = None
         self._last_scoring: tuple[Poke, list[float]] | None = None  # last poke and its eps_min (for score_pose_pairs)
 
@@ -218,12 +151,12 @@ class MultiScope:
             nrm.append(n)
         return ClpSet(np.stack(pts), np.stack(nrm))
 
-    def _score(self, cand: _Candidates, eps_min: list[float], with_memory: bool) -> Array:
+    def _score(self, cand: Candidates, eps_min: list[float], with_memory: bool) -> Array:
         """S_C or S_OPP (Eqs. 6-7) of every pair; computes the pair losses where they are still unknown."""
         self._fill_pair_losses(cand, np.arange(len(cand.l_c)))
         return self._score_per_object(cand, eps_min, with_memory) + self._pair_terms(cand, exact=True)
 
-    def _pair_terms(self, cand: _Candidates, exact: bool) -> Array:
+    def _pair_terms(self, cand: Candidates, exact: bool) -> Array:
         """eta_C L_C + eta_F L_F + eta_P L_P per pair; ``exact=False``: a lower bound where a loss is unknown."""
         lw = self.config.losses
         s = np.zeros(len(cand.l_c))
@@ -236,15 +169,17 @@ class MultiScope:
                 s += eta * (value if exact else np.where(np.isnan(value), bound, value))
         return s
 
-    def _fill_pair_losses(self, cand: _Candidates, idx: NDArray[np.intp]) -> None:
+    def _fill_pair_losses(self, cand: Candidates, idx: NDArray[np.intp]) -> None:
         """L_C, L_F and L_P of the pairs ``idx`` where they are not known yet (in place)."""
         todo = idx[np.isnan(cand.l_c[idx])]
         if len(todo):
+            rows = [cand.rows[o][todo] for o in range(2)]
+            meas = [cand.objects[o].meas for o in range(2)]
             world = [
-                losses.to_world(cand.w_T_ee[o], cand.meas[o].points_ee[todo], cand.meas[o].forces_ee[todo])
+                losses.to_world(cand.w_T_ee[o], meas[o].points_ee[rows[o]], meas[o].forces_ee[rows[o]])
                 for o in range(2)
             ]
-            w = [cand.meas[o].weights[todo] for o in range(2)]
+            w = [meas[o].weights[rows[o]] for o in range(2)]
             cand.l_c[todo], cand.l_f[todo] = losses.contact_and_alignment(
                 w[0], world[0][0], world[0][1], w[1], world[1][0], world[1][1]
             )
@@ -253,16 +188,14 @@ class MultiScope:
             cfg = self.config
             cand.l_p[todo] = losses.penetration_pairs(
                 self.models[0],
-                cand.w_T_obj[0][todo],
+                cand.objects[0].w_T_obj[cand.rows[0][todo]],
                 self.probe_points_obj,
-                cand.w_T_obj[1][todo],
+                cand.objects[1].w_T_obj[cand.rows[1][todo]],
                 cfg.pen_depth_tolerance,
                 cfg.pen_threshold,
             )
 
-    def _top(
-        self, cand: _Candidates, eps_min: list[float], with_memory: bool, n: int
-    ) -> tuple[NDArray[np.intp], Array]:
+    def _top(self, cand: Candidates, eps_min: list[float], with_memory: bool, n: int) -> tuple[NDArray[np.intp], Array]:
         """The ``n`` best pairs by score and their scores, computing the costly pair losses only where needed.
 
         Exact, by bounds (pruning, not an approximation): L_P >= 0, and L_C, L_F are at least the distances of the
@@ -285,29 +218,29 @@ class MultiScope:
                 return head[best], full[best]
             m = min(len(order), 2 * m)
 
-    def _score_per_object(self, cand: _Candidates, eps_min: list[float], with_memory: bool) -> Array:
+    def _score_per_object(self, cand: Candidates, eps_min: list[float], with_memory: bool) -> Array:
         """The score terms that depend on each object's OPP alone: eta_Gamma L_Gamma and L_M (S_OPP only)."""
         lw = self.config.losses
         s = np.zeros(len(cand.l_c))
         if lw.use_gamma:
-            s += lw.eta_gamma * (cand.eps[0] - eps_min[0] + cand.eps[1] - eps_min[1])
+            s += lw.eta_gamma * (cand.eps(0) - eps_min[0] + cand.eps(1) - eps_min[1])
         if with_memory and lw.use_m:
             s += lw.eta_m * self._memory_loss(cand)
         return s
 
-    def _memory_loss(self, cand: _Candidates) -> Array:
+    def _memory_loss(self, cand: Candidates) -> Array:
         """L_M (Eq. 8) per pair: both objects' weighted contact-cloud distances to their surfaces, m.
 
-        Each object's term depends on its own pose only, so it is evaluated once per distinct OPP (n of them among
-        the n x n pairs) and spread over the pairs.
+        Each object's term depends on its own pose only, so it is evaluated once per OPP row (n of them for the
+        n x n pairs) and spread over the pairs.
         """
         total = np.zeros(len(cand.l_c))
         for obj in range(2):
             pts, w = self.memory.cloud(obj, self.config.memory_summed)
             if len(pts) == 0:
                 continue
-            unique, inverse = np.unique(cand.poses[obj], axis=0, return_inverse=True)
-            total += losses.memory(self.models[obj], se2_to_matrix(unique), pts, w)[inverse.reshape(-1)]
+            side = cand.objects[obj]
+            total += losses.memory(self.models[obj], se2_to_matrix(side.poses), pts, w)[cand.rows[obj]]
         return total
 
     def _pair_weights(self, scores: Array) -> Array:
@@ -337,7 +270,7 @@ class MultiScope:
         weights_w: Array,
         n_cpf: int,
         rng: np.random.Generator,
-    ) -> _Candidates:
+    ) -> Candidates:
         """CPFGrasp for every OPP of ``poses`` (per object (n, 3)) and the losses of all n x n cross pairs."""
         cfg = self.config
         meas, new_clps = [], []
@@ -366,19 +299,18 @@ class MultiScope:
         lb_c, lb_f = losses.contact_and_alignment_bounds(
             meas[0].weights, world[0][0], world[0][1], meas[1].weights, world[1][0], world[1][1]
         )
-        w_T_obj = [poke.w_T_ee[o] @ se2_to_matrix(poses[o]) for o in range(2)]
+        sides = [
+            OppRows(poses[o], new_clps[o], meas[o], eps[o], poke.w_T_ee[o] @ se2_to_matrix(poses[o])) for o in range(2)
+        ]
         ti, pj = np.divmod(np.arange(n * n), n)  # pair k = (tool ti[k], probe pj[k])
-        return _Candidates(
-            poses=[poses[0][ti], poses[1][pj]],
-            clps=[new_clps[0].take(ti), new_clps[1].take(pj)],
-            meas=[_take_meas(meas[0], ti), _take_meas(meas[1], pj)],
+        return Candidates(
+            objects=(sides[0], sides[1]),
+            rows=(ti, pj),
             l_c=np.full(n * n, np.nan),  # the pair losses are computed on demand (_top)
             l_f=np.full(n * n, np.nan),
             l_p=np.full(n * n, np.nan),
             lb_c=lb_c.reshape(-1),
             lb_f=lb_f.reshape(-1),
-            eps=[eps[0][ti], eps[1][pj]],
-            w_T_obj=[w_T_obj[0][ti], w_T_obj[1][pj]],
             w_T_ee=poke.w_T_ee,
         )
 
@@ -392,7 +324,11 @@ class MultiScope:
         w = self._pair_weights(top_s)
         ti, pj = np.divmod(top, n)
         # the un-noised pairs of the last action are this step's OPPs in order: tool i is last pair i's tool
-        means = [np.einsum("kc,kci->ki", m.weights, m.points_ee) for m in self._last.meas]
+        last = self._last
+        means = [
+            np.einsum("kc,kci->ki", side.meas.weights, side.meas.points_ee)[rows]
+            for side, rows in zip(last.objects, last.rows, strict=True)
+        ]
         entry = (means[0][ti], w, means[1][pj], w)
         dropped = bool(self._last_sc is not None and float(top_s.mean()) > self.config.delta_c * self._last_sc)
         self.memory.clouds.append(entry)
@@ -408,16 +344,16 @@ class MultiScope:
         weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
         clps = [self._init_clps(o, n) for o in range(2)]
         eps_min = [np.inf, np.inf]
-        prev: _Candidates | None = None
+        prev: Candidates | None = None
         noise_factor = 1.0
         dropped = False
-        final: _Candidates | None = None
+        final: Candidates | None = None
         final_scores, final_weights = np.zeros(n), np.full(n, 1.0 / n)
         ess, parents = [], []
         for step in range(cfg.n_scope_steps):
             n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
             cand = self._measure_pairs(self.poses, clps, poke, weights_w, n_cpf, self.rng)
-            eps_min = [min(eps_min[o], float(cand.eps[o].min())) for o in range(2)]
+            eps_min = [min(eps_min[o], float(cand.objects[o].eps.min())) for o in range(2)]
             if step == 0:
                 top, sel_s = self._top(cand, eps_min, False, n)  # S_C
                 if self.n_actions > 0 and self._last is not None:
@@ -426,7 +362,7 @@ class MultiScope:
                         noise_factor = cfg.dropout_noise_scale
             else:
                 if prev is not None:
-                    cand = _Candidates.concat(cand, prev)
+                    cand = Candidates.concat(cand, prev)
                 top, sel_s = self._top(cand, eps_min, True, n)  # S_OPP
             sel = cand.take(top)
             weights = self._pair_weights(sel_s)
@@ -438,11 +374,11 @@ class MultiScope:
             parents.append(len(np.unique(idx)))
             nxt = sel.take(idx)
             scale = noise_factor * max(cfg.noise_min_scale, cfg.noise_decay**step)
-            self.poses = [self._perturb(o, nxt.poses[o], scale) for o in range(2)]
-            clps = nxt.clps
+            self.poses = [self._perturb(o, nxt.poses(o), scale) for o in range(2)]
+            clps = [nxt.clps(o) for o in range(2)]
             prev = sel
         assert final is not None
-        self.poses = [final.poses[0].copy(), final.poses[1].copy()]
+        self.poses = [final.poses(0), final.poses(1)]
         self.weights = final_weights
         self._last = final
         self._last_sc = float(self._score(final, eps_min, with_memory=False).mean())
@@ -456,8 +392,8 @@ class MultiScope:
                 "L_P": final.l_p,
                 "L_C": final.l_c,
                 "L_F": final.l_f,
-                "eps_gamma_tool": final.eps[0],
-                "eps_gamma_probe": final.eps[1],
+                "eps_gamma_tool": final.eps(0),
+                "eps_gamma_probe": final.eps(1),
                 "L_M": self._memory_loss(final),
                 "S": final_scores,
             },
@@ -495,14 +431,15 @@ class MultiScope:
             for step in range(cfg.n_scope_steps):
                 n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
                 cand = self._measure_pairs(poses, clps, poke, weights_w, n_cpf, rng).take(diagonal)
-                clps = cand.clps
+                clps = [cand.clps(o) for o in range(2)]
             best = np.minimum(best, self._score(cand, eps_min, with_memory=True))
             best_c = np.minimum(best_c, self._score(cand, eps_min, with_memory=False))
         return best, best_c
 
-    def _estimate(self, obj: int, final: _Candidates) -> ObjectEstimate:
-        mean, cov = weighted_se2_mean(final.poses[obj], self.weights)
-        best = int(np.argmax(self.weights))
-        m = final.meas[obj]
+    def _estimate(self, obj: int, final: Candidates) -> ObjectEstimate:
+        poses = final.poses(obj)
+        mean, cov = weighted_se2_mean(poses, self.weights)
+        best = int(final.rows[obj][int(np.argmax(self.weights))])
+        m = final.objects[obj].meas
         contacts = ContactEstimate(m.points_ee[best], m.forces_ee[best], m.weights[best])
-        return ObjectEstimate(final.poses[obj].copy(), self.weights.copy(), mean, cov, contacts)
+        return ObjectEstimate(poses, self.weights.copy(), mean, cov, contacts)
