@@ -71,6 +71,9 @@ CANDIDATES = {
     "no_memory_no_gamma": dataclasses.replace(
         BASE, losses=dataclasses.replace(BASE.losses, use_m=False, use_gamma=False)
     ),
+    # memory by re-scoring the earlier pokes (summed over all pokes the truth scored better than the estimate in
+    # 6 of 6 wrench runs while L_M let the estimate win)
+    "past_pokes": dataclasses.replace(BASE, past_pokes=True),
 }
 
 

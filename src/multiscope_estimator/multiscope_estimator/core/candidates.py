@@ -21,19 +21,24 @@ Index = NDArray[np.intp]
 
 @dataclass(frozen=True)
 class OppRows:
-    """One object's OPPs: poses (m, 3), CLPs and their measurement (m rows), eps_Gamma (m,), w_T_obj (m, 4, 4)."""
+    """One object's OPPs: poses (m, 3), CLPs and their measurement (m rows), eps_Gamma (m,), w_T_obj (m, 4, 4).
+
+    ``past_clps``: the OPPs' CLPs at each earlier poke (``MultiScopeConfig.past_pokes``; empty otherwise).
+    """
 
     poses: Array
     clps: ClpSet
     meas: ClpMeasurement
     eps: Array
     w_T_obj: Array
+    past_clps: tuple[ClpSet, ...] = ()
 
     def take(self, idx: Index) -> OppRows:
         """The rows ``idx``."""
         m = self.meas
         meas = ClpMeasurement(m.weights[idx], m.loss[idx], m.points_ee[idx], m.forces_ee[idx], m.wrenches_ee[idx])
-        return OppRows(self.poses[idx], self.clps.take(idx), meas, self.eps[idx], self.w_T_obj[idx])
+        past = tuple(c.take(idx) for c in self.past_clps)
+        return OppRows(self.poses[idx], self.clps.take(idx), meas, self.eps[idx], self.w_T_obj[idx], past)
 
     @staticmethod
     def concat(a: OppRows, b: OppRows) -> OppRows:
@@ -55,6 +60,10 @@ class OppRows:
             ),
             eps=cat(a.eps, b.eps),
             w_T_obj=cat(a.w_T_obj, b.w_T_obj),
+            past_clps=tuple(
+                ClpSet(cat(x.points_obj, y.points_obj), cat(x.normals_obj, y.normals_obj))
+                for x, y in zip(a.past_clps, b.past_clps, strict=True)
+            ),
         )
 
 
@@ -63,7 +72,8 @@ class Candidates:
     """K pairs: pair k is (tool row ``rows[0][k]``, probe row ``rows[1][k]``) of ``objects``.
 
     ``l_c``, ``l_f``, ``l_p`` (K,) are NaN until computed (``MultiScope._top`` computes them where they matter);
-    ``lb_c``, ``lb_f`` (K,) are their lower bounds (``losses.contact_and_alignment_bounds``); ``w_T_ee`` (2, 4, 4)
+    ``lb_c``, ``lb_f`` (K,) are their lower bounds (``losses.contact_and_alignment_bounds``); ``l_past`` (K,) the
+    weighted terms of the earlier pokes (``MultiScopeConfig.past_pokes``, zero otherwise); ``w_T_ee`` (2, 4, 4)
     the poke's EE poses (every pair of one update shares them).
     """
 
@@ -74,6 +84,7 @@ class Candidates:
     l_p: Array
     lb_c: Array
     lb_f: Array
+    l_past: Array
     w_T_ee: Array
 
     def __len__(self) -> int:
@@ -91,6 +102,10 @@ class Candidates:
         """The pairs' CLP sets of object ``obj`` (K rows)."""
         return self.objects[obj].clps.take(self.rows[obj])
 
+    def past_clps(self, obj: int) -> list[ClpSet]:
+        """The pairs' CLP sets of object ``obj`` at every earlier poke (K rows each)."""
+        return [c.take(self.rows[obj]) for c in self.objects[obj].past_clps]
+
     def take(self, idx: Index) -> Candidates:
         """The pairs ``idx``, keeping only the OPP rows they use."""
         objects, rows = [], []
@@ -106,6 +121,7 @@ class Candidates:
             l_p=self.l_p[idx],
             lb_c=self.lb_c[idx],
             lb_f=self.lb_f[idx],
+            l_past=self.l_past[idx],
             w_T_ee=self.w_T_ee,
         )
 
@@ -128,5 +144,6 @@ class Candidates:
             l_p=cat(a.l_p, b.l_p),
             lb_c=cat(a.lb_c, b.lb_c),
             lb_f=cat(a.lb_f, b.lb_f),
+            l_past=cat(a.l_past, b.l_past),
             w_T_ee=a.w_T_ee,
         )

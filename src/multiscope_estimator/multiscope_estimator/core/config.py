@@ -62,6 +62,12 @@ class MultiScopeConfig:
         max_noise_tries: capped re-draws of a perturbed OPP that is not a valid grasp.
         memory_summed: L_M sums every kept action's contact cloud (Eq. 8) instead of averaging them.
         wrench_loss_mahalanobis: epsilon_Gamma in units of the measured noise (Sigma_m) instead of N and N m mixed.
+        past_pokes: the memory term re-scores every kept earlier poke instead of L_M's contact clouds: per pair and
+            past poke, eta_C |rbar_t - rbar_p| + eta_F |fbar_t + fbar_p| + eta_Gamma (eps_t + eps_p) from one CPF
+            measurement of CLPs that follow their OPP (``losses.mean_contact_consistency``). L_M remembers where the
+            contacts were *believed* to be under the pose estimate of their time, so it holds on to that estimate's
+            error; the earlier pokes' own data do not (tuning seeds 1000-1005, wrench: the truth scored better than
+            the final estimate on the summed S_C of all pokes in 6 of 6 runs, on L_C alone in 6 of 6).
 
     """
 
@@ -86,6 +92,7 @@ class MultiScopeConfig:
     max_noise_tries: int = 20
     memory_summed: bool = False
     wrench_loss_mahalanobis: bool = False
+    past_pokes: bool = False
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)

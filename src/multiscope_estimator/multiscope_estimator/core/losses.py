@@ -51,6 +51,23 @@ def contact_and_alignment(
     return l_c, l_f
 
 
+def mean_contact_consistency(
+    w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: Array
+) -> tuple[Array, Array]:
+    """``|rbar_t - rbar_p|`` (m) and ``|fbar_t + fbar_p|`` (N) for every (tool, probe) OPP pair, (T, P) each.
+
+    ``rbar`` and ``fbar`` are an OPP's weighted-mean CLP point and force (world): the distance between the two
+    objects' contact estimates and the imbalance of their forces, at O(T P) cost (the terms of a past poke in
+    ``MultiScopeConfig.past_pokes``). Arguments as ``contact_and_alignment_bounds``.
+    """
+    wt, wp = w_t.sum(axis=1)[:, None], w_p.sum(axis=1)[:, None]
+    r_mt, f_mt = (np.einsum("ka,kai->ki", w_t, x) / wt for x in (r_t, f_t))
+    r_mp, f_mp = (np.einsum("kb,kbi->ki", w_p, x) / wp for x in (r_p, f_p))
+    d_c = np.linalg.norm(r_mt[:, None, :] - r_mp[None, :, :], axis=-1)
+    d_f = np.linalg.norm(f_mt[:, None, :] + f_mp[None, :, :], axis=-1)
+    return np.asarray(d_c, dtype=np.float64), np.asarray(d_f, dtype=np.float64)
+
+
 def contact_and_alignment_bounds(
     w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: Array
 ) -> tuple[Array, Array]:

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from multiscope_estimator.core import losses
 from multiscope_estimator.core.candidates import Candidates, OppRows
 from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.cpf import ClpSet, run_cpf
+from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
 from multiscope_estimator.core.grasp import sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
@@ -91,6 +91,11 @@ class ActionResult:
     selection: dict[str, Array] = field(default_factory=dict)
 
 
+def _transpose(tool: list[ClpSet], probe: list[ClpSet]) -> list[list[ClpSet]]:
+    """Per-object lists of CLP sets per earlier poke to one [tool, probe] list per poke."""
+    return [[t, p] for t, p in zip(tool, probe, strict=True)]
+
+
 @dataclass
 class _Memory:
     """Contact clouds per object (EE frame) per past action, and which actions were dropped."""
@@ -132,6 +137,9 @@ class MultiScope:
         # the no-data baseline: what the filter would answer without a poke (the mean of its initial particles)
         self.prior_means = tuple(weighted_se2_mean(p, self.weights)[0] for p in self.poses)
         self.memory = _Memory()
+        # past_pokes: every earlier poke with its weight matrix, and the CLPs of the current OPPs at each of them
+        self._past: list[tuple[Poke, Array]] = []
+        self._past_clps: list[list[ClpSet]] = []
         self.n_actions = 0
         self._last: Candidates | None = None
         self._last_sc: float | None = None
@@ -225,7 +233,7 @@ class MultiScope:
         if lw.use_gamma:
             s += lw.eta_gamma * (cand.eps(0) - eps_min[0] + cand.eps(1) - eps_min[1])
         if with_memory and lw.use_m:
-            s += lw.eta_m * self._memory_loss(cand)
+            s += cand.l_past if self.config.past_pokes else lw.eta_m * self._memory_loss(cand)
         return s
 
     def _memory_loss(self, cand: Candidates) -> Array:
@@ -262,7 +270,7 @@ class MultiScope:
                 break
         return out  # OPPs that found no valid perturbation within the cap stay where they were
 
-    def _measure_pairs(
+    def _cpf(
         self,
         poses: list[Array],
         clps: list[ClpSet],
@@ -270,8 +278,8 @@ class MultiScope:
         weights_w: Array,
         n_cpf: int,
         rng: np.random.Generator,
-    ) -> Candidates:
-        """CPFGrasp for every OPP of ``poses`` (per object (n, 3)) and the losses of all n x n cross pairs."""
+    ) -> tuple[list[ClpSet], list[ClpMeasurement], list[Array]]:
+        """CPFGrasp of both objects' OPPs at one poke: new CLPs, their measurement and eps_Gamma per object."""
         cfg = self.config
         meas, new_clps = [], []
         for obj in range(2):
@@ -287,7 +295,6 @@ class MultiScope:
             )
             new_clps.append(c)
             meas.append(m)
-        n = len(poses[0])
         mahalanobis = cfg.wrench_loss_mahalanobis
         eps = [
             losses.wrench_error(
@@ -295,12 +302,69 @@ class MultiScope:
             )
             for o in range(2)
         ]
+        return new_clps, meas, eps
+
+    def _past_terms(
+        self, poses: list[Array], past_clps: list[list[ClpSet]], n_cpf: int, rng: np.random.Generator
+    ) -> tuple[Array, list[list[ClpSet]]]:
+        """The earlier pokes' weighted terms (n, n) of every cross pair and the CLPs carried on (``past_pokes``).
+
+        ``past_clps[j][obj]`` are the OPPs' CLPs at the poke of action j (the first ``len(past_clps)`` of them); a
+        dropped action's poke is carried, not scored.
+        """
+        lw = self.config.losses
+        n = len(poses[0])
+        total = np.zeros((n, n))
+        carried = []
+        for j, (poke, weights_w) in enumerate(self._past[: len(past_clps)]):
+            if j < len(self.memory.dropped) and self.memory.dropped[j]:
+                carried.append(past_clps[j])
+                continue
+            new_clps, meas, eps = self._cpf(poses, past_clps[j], poke, weights_w, n_cpf, rng)
+            carried.append(new_clps)
+            world = [losses.to_world(poke.w_T_ee[o], meas[o].points_ee, meas[o].forces_ee) for o in range(2)]
+            d_c, d_f = losses.mean_contact_consistency(
+                meas[0].weights, world[0][0], world[0][1], meas[1].weights, world[1][0], world[1][1]
+            )
+            if lw.use_c:
+                total += lw.eta_c * d_c
+            if lw.use_f:
+                total += lw.eta_f * d_f
+            if lw.use_gamma:
+                total += lw.eta_gamma * (eps[0][:, None] + eps[1][None, :])
+        return total, carried
+
+    def _measure_pairs(
+        self,
+        poses: list[Array],
+        clps: list[ClpSet],
+        past_clps: list[list[ClpSet]],
+        poke: Poke,
+        weights_w: Array,
+        n_cpf: tuple[int, int],
+        rng: np.random.Generator,
+    ) -> Candidates:
+        """CPFGrasp for every OPP of ``poses`` (per object (n, 3)) and the losses of all n x n cross pairs.
+
+        ``n_cpf``: CPF steps at this poke and at the earlier ones (``past_clps``, ``past_pokes`` only).
+        """
+        new_clps, meas, eps = self._cpf(poses, clps, poke, weights_w, n_cpf[0], rng)
+        n = len(poses[0])
         world = [losses.to_world(poke.w_T_ee[o], meas[o].points_ee, meas[o].forces_ee) for o in range(2)]
         lb_c, lb_f = losses.contact_and_alignment_bounds(
             meas[0].weights, world[0][0], world[0][1], meas[1].weights, world[1][0], world[1][1]
         )
+        l_past, carried = self._past_terms(poses, past_clps, n_cpf[1], rng) if past_clps else (np.zeros((n, n)), [])
         sides = [
-            OppRows(poses[o], new_clps[o], meas[o], eps[o], poke.w_T_ee[o] @ se2_to_matrix(poses[o])) for o in range(2)
+            OppRows(
+                poses[o],
+                new_clps[o],
+                meas[o],
+                eps[o],
+                poke.w_T_ee[o] @ se2_to_matrix(poses[o]),
+                tuple(c[o] for c in carried),
+            )
+            for o in range(2)
         ]
         ti, pj = np.divmod(np.arange(n * n), n)  # pair k = (tool ti[k], probe pj[k])
         return Candidates(
@@ -311,6 +375,7 @@ class MultiScope:
             l_p=np.full(n * n, np.nan),
             lb_c=lb_c.reshape(-1),
             lb_f=lb_f.reshape(-1),
+            l_past=l_past.reshape(-1),
             w_T_ee=poke.w_T_ee,
         )
 
@@ -343,6 +408,7 @@ class MultiScope:
         n = cfg.n_opp
         weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
         clps = [self._init_clps(o, n) for o in range(2)]
+        past_clps = self._past_clps
         eps_min = [np.inf, np.inf]
         prev: Candidates | None = None
         noise_factor = 1.0
@@ -352,7 +418,7 @@ class MultiScope:
         ess, parents = [], []
         for step in range(cfg.n_scope_steps):
             n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
-            cand = self._measure_pairs(self.poses, clps, poke, weights_w, n_cpf, self.rng)
+            cand = self._measure_pairs(self.poses, clps, past_clps, poke, weights_w, (n_cpf, 1), self.rng)
             eps_min = [min(eps_min[o], float(cand.objects[o].eps.min())) for o in range(2)]
             if step == 0:
                 top, sel_s = self._top(cand, eps_min, False, n)  # S_C
@@ -376,6 +442,7 @@ class MultiScope:
             scale = noise_factor * max(cfg.noise_min_scale, cfg.noise_decay**step)
             self.poses = [self._perturb(o, nxt.poses(o), scale) for o in range(2)]
             clps = [nxt.clps(o) for o in range(2)]
+            past_clps = _transpose(nxt.past_clps(0), nxt.past_clps(1))
             prev = sel
         assert final is not None
         self.poses = [final.poses(0), final.poses(1)]
@@ -383,6 +450,9 @@ class MultiScope:
         self._last = final
         self._last_sc = float(self._score(final, eps_min, with_memory=False).mean())
         self._last_scoring = (poke, [float(e) for e in eps_min])
+        if cfg.past_pokes:
+            self._past.append((poke, weights_w))
+            self._past_clps = [*_transpose(final.past_clps(0), final.past_clps(1)), [final.clps(0), final.clps(1)]]
         result = ActionResult(
             action_index=self.n_actions,
             stamp_ns=poke.stamp_ns,
@@ -394,7 +464,7 @@ class MultiScope:
                 "L_F": final.l_f,
                 "eps_gamma_tool": final.eps(0),
                 "eps_gamma_probe": final.eps(1),
-                "L_M": self._memory_loss(final),
+                "L_M": final.l_past if cfg.past_pokes else self._memory_loss(final),
                 "S": final_scores,
             },
             memory_dropped=dropped,
@@ -426,12 +496,16 @@ class MultiScope:
         weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
         diagonal = np.arange(k) * k + np.arange(k)  # pair (i, i) of the k x k cross pairs
         best, best_c = np.full(k, np.inf), np.full(k, np.inf)
+        n_past = len(self._past) - 1 if cfg.past_pokes else 0  # the earlier pokes (the last is this one)
         for _ in range(repeats):
             clps = [self._init_clps(o, k, rng) for o in range(2)]
+            past_clps = [[self._init_clps(o, k, rng) for o in range(2)] for _ in range(n_past)]
             for step in range(cfg.n_scope_steps):
                 n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
-                cand = self._measure_pairs(poses, clps, poke, weights_w, n_cpf, rng).take(diagonal)
+                cand = self._measure_pairs(poses, clps, past_clps, poke, weights_w, (n_cpf, n_cpf), rng)
+                cand = cand.take(diagonal)
                 clps = [cand.clps(o) for o in range(2)]
+                past_clps = _transpose(cand.past_clps(0), cand.past_clps(1))
             best = np.minimum(best, self._score(cand, eps_min, with_memory=True))
             best_c = np.minimum(best_c, self._score(cand, eps_min, with_memory=False))
         return best, best_c
