@@ -74,6 +74,12 @@ CANDIDATES = {
     # memory by re-scoring the earlier pokes (summed over all pokes the truth scored better than the estimate in
     # 6 of 6 wrench runs while L_M let the estimate win)
     "past_pokes": dataclasses.replace(BASE, past_pokes=True),
+    # past_pokes turned ambiguities into search failures (the truth scores better, the set is 0.4-0.5 mm wide):
+    # wider search
+    "past_pokes_noise_floor_0.5": dataclasses.replace(BASE, past_pokes=True, noise_min_scale=0.5),
+    "past_pokes_noise_x2": dataclasses.replace(
+        BASE, past_pokes=True, noise_trans=2 * BASE.noise_trans, noise_rot=2 * BASE.noise_rot
+    ),
 }
 
 

@@ -24,6 +24,21 @@ def test_contact_and_alignment_by_hand() -> None:
     assert l_f[0] == pytest.approx(0.75 * np.sqrt(5.0))
 
 
+def test_mean_contact_consistency_by_hand() -> None:
+    # the same CLPs as above: the tool's mean contact is at x = 1.5 mm, its mean force (0.25, 1.5, 0); a second
+    # probe OPP at z = 3 mm pushing with (0, -1.5, 0)
+    w_t = np.array([[0.25, 0.75]])
+    r_t = np.array([[[0.0, 0, 0], [0.002, 0, 0]]])
+    f_t = np.array([[[1.0, 0, 0], [0.0, 2.0, 0]]])
+    w_p = np.array([[1.0], [2.0]])  # unnormalised weights are normalised
+    r_p = np.array([[[0.001, 0, 0]], [[0.0015, 0, 0.003]]])
+    f_p = np.array([[[-1.0, 0, 0]], [[0.0, -1.5, 0]]])
+    d_c, d_f = losses.mean_contact_consistency(w_t, r_t, f_t, w_p, r_p, f_p)
+    assert d_c.shape == d_f.shape == (1, 2)
+    np.testing.assert_allclose(d_c[0], [0.0005, 0.003], atol=1e-15)
+    np.testing.assert_allclose(d_f[0], [np.hypot(0.75, 1.5), 0.25], atol=1e-15)
+
+
 def test_pruning_bounds_never_exceed_the_exact_losses() -> None:
     rng = np.random.default_rng(0)
     n_t, n_p, a, b = 6, 5, 7, 4
