@@ -158,3 +158,22 @@ def test_memory_kept_when_consistent_and_dropped_after_a_slip(wrench: ObjectMode
             assert len(est.memory.clouds) == 1  # the first poke's contacts, weighed at the second
             dropped[case] += int(second.memory_dropped)
     assert dropped["consistent"] <= 1 and dropped["slipped"] >= 3, dropped
+
+
+def test_past_pokes_memory_sees_what_only_the_earlier_poke_can_see(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """``past_pokes``: a poke on the handle's +x side, then one on the jaw's top. A 4 mm shift of the tool along x
+    slides the top contact along its face (the second poke cannot see it) but moves the first contact by 4 mm: the
+    memory part of the score (S_OPP - S_C, ``score_pose_pairs``) grows for the shifted tool (by eta_C x 4 mm if the
+    CPF found both contacts exactly; at least a quarter of that over 6 scoring seeds here)."""
+    side, side_in = wrench.nearest_surface(np.array([0.03, 0.0, 0.02]))
+    top, top_in = wrench.nearest_surface(np.array([0.0, 0.0, 0.2]))
+    assert side_in[0] < -0.9 and top_in[2] < -0.9  # faces along x and z
+    rng = np.random.default_rng(0)
+    cfg = MultiScopeConfig(n_opp=10, n_scope_steps=8, past_pokes=True, delta_c=1e6)  # no memory dropout
+    est = MultiScope(wrench, probe, cfg, rng)
+    for point, inward in ((side, side_in), (top, top_in)):
+        est.update(make_poke(point, -inward, np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
+    tools = np.array([[0.0, 0.0, 0.0], [0.004, 0.0, 0.0]])
+    s, s_c = est.score_pose_pairs(tools, np.zeros((2, 3)), np.random.default_rng(0), repeats=8)
+    memory = s - s_c
+    assert memory[1] - memory[0] > 0.25 * cfg.losses.eta_c * 0.004

@@ -109,6 +109,9 @@ def summarise(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
         out["selection"]["tool_error_over_std"] = statistics.median(
             f["tool_trans_cm"] / max(f["tool_std_cm"], 1e-6) for f in finals
         )
+    # memory dropout (Delta_C): how many of a trial's actions lost their memory, mean over trials
+    if all("memory_dropped" in a for r in planned for a in r["per_action"]):
+        out["memory_drops_mean"] = statistics.fmean(sum(a["memory_dropped"] for a in r["per_action"]) for r in planned)
     per_action: list[dict[str, float]] = []
     for k in range(min(len(r["per_action"]) for r in planned)):
         errs = sorted(r["per_action"][k]["tool_trans_cm"] for r in planned)

@@ -209,7 +209,13 @@ def estimate(trial: Trial, simulated: SimulatedRun | list[DetectedPoke] | str) -
     for k in order:
         res = filt.update(pokes[k].poke)
         per_action.append(
-            {"action": k, "update_s": res.duration_s, **_errors(res.tool.mean, res.probe.mean, truth), **_spread(res)}
+            {
+                "action": k,
+                "update_s": res.duration_s,
+                "memory_dropped": res.memory_dropped,
+                **_errors(res.tool.mean, res.probe.mean, truth),
+                **_spread(res),
+            }
         )
         final = res
     last = per_action[-1]

@@ -52,7 +52,7 @@ def tuning_table(result: dict[str, dict[str, Any]]) -> list[str]:
     """One line per candidate and tool: tool cm (no data), |rot| deg, probe cm (no data), success, diagnosis."""
     lines = [
         "candidate | tool | tool cm (no data) | tool abs rot (deg) | probe cm (no data) | task | conv/search/ambig "
-        "(ambig. decided by memory) | ESS min / final | tool std cm (error / std)"
+        "(ambig. decided by memory) | ESS min / final | tool std cm (error / std) | memory drops / trial"
     ]
     for name, tools in result.items():
         for tool, st in tools.items():
@@ -66,9 +66,14 @@ def tuning_table(result: dict[str, dict[str, Any]]) -> list[str]:
                 f"{st['tool_abs_rot_deg_mean']:.2f} | {st['probe_trans_cm_mean']:.2f} "
                 f"({st['null_probe_trans_cm_mean']:.2f}) | {'-' if rate is None else f'{rate:.2f}'} | "
                 f"{d['converged']}/{d['search_failure']}/{d['ambiguity']} "
-                f"({st.get('ambiguity_truth_better_without_memory', '-')}) | {_selection(st)}"
+                f"({st.get('ambiguity_truth_better_without_memory', '-')}) | {_selection(st)} | "
+                f"{_float(st.get('memory_drops_mean'))}"
             )
     return lines
+
+
+def _float(value: float | None) -> str:
+    return "-" if value is None else f"{value:.2f}"
 
 
 def _selection(st: dict[str, Any]) -> str:
