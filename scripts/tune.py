@@ -80,11 +80,6 @@ CANDIDATES = {
     "past_pokes_noise_x2": dataclasses.replace(
         BASE, past_pokes=True, noise_trans=2 * BASE.noise_trans, noise_rot=2 * BASE.noise_rot
     ),
-    # CLPs on the wrench's line of action (deterministic: a fresh CPF gave one pose pair's score a std of 0.3-0.45
-    # against differences of 0.02 between the selected pairs)
-    "line": dataclasses.replace(BASE, clp_init="line"),
-    "line_past_pokes": dataclasses.replace(BASE, clp_init="line", past_pokes=True),
-    "line_past_pokes_noise_floor_0.5": dataclasses.replace(BASE, clp_init="line", past_pokes=True, noise_min_scale=0.5),
 }
 
 

@@ -50,9 +50,7 @@ class MultiScopeConfig:
         cpf_steps: CPF steps at later SCOPE steps (CLPs warm-started from the parent OPP).
         n_clp_min: fewest CLPs per OPP; segmentation may give more (one per face and ``n_per_face``).
         n_per_face: CLPs seeded on every segmented face (N_face).
-        clp_init: ``"faces"`` (tool segmentation), ``"random"`` (uniform over the surface, the paper's baseline) or
-            ``"line"``: at every SCOPE step the CLPs are the surface samples nearest the wrench's line of action
-            (``line_contact.py``; one measurement, no random walk; ``"faces"`` where the force is too small).
+        clp_init: ``"faces"`` (tool segmentation) or ``"random"`` (uniform over the surface, the paper's baseline).
         noise_trans / noise_rot: half-width of the uniform OPP noise at step 0, m and rad.
         noise_decay / noise_min_scale: noise scale ``max(min_scale, decay**step)``.
         dropout_noise_scale: noise factor for the rest of an action after memory dropout.
@@ -107,8 +105,8 @@ class MultiScopeConfig:
         counts = (self.n_opp, self.n_scope_steps, self.cpf_steps_first, self.cpf_steps, self.n_clp_min, self.n_per_face)
         if min(counts) < 1:
             raise ValueError("particle and step counts must be >= 1")
-        if self.clp_init not in ("faces", "random", "line"):
-            raise ValueError(f"clp_init must be 'faces', 'random' or 'line', not {self.clp_init!r}")
+        if self.clp_init not in ("faces", "random"):
+            raise ValueError(f"clp_init must be 'faces' or 'random', not {self.clp_init!r}")
         if self.noise_trans < 0 or self.noise_rot < 0 or not 0 < self.noise_decay <= 1:
             raise ValueError("noise half-widths must be >= 0 and noise_decay in (0, 1]")
         if self.delta_c <= 0 or self.score_temperature <= 0 or self.max_noise_tries < 1:

@@ -21,8 +21,7 @@ from multiscope_estimator.core.candidates import Candidates, OppRows
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
 from multiscope_estimator.core.grasp import sample_valid_grasps, valid_grasps
-from multiscope_estimator.core.line_contact import line_clps
-from multiscope_estimator.core.objects import SNAP_SPACING, ObjectModel
+from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
 from multiscope_estimator.core.se3 import se2_to_matrix, weighted_se2_mean, wrap_angle
 from multiscope_estimator.core.segmentation import Segmentation, init_clps_by_face, init_clps_uniform, segment_tool
@@ -152,7 +151,7 @@ class MultiScope:
         rng = self.rng if rng is None else rng
         pts, nrm = [], []
         for _ in range(n_opp):
-            if cfg.clp_init in ("faces", "line"):  # "line": where the force is too small for a line of action
+            if cfg.clp_init == "faces":
                 p, n = init_clps_by_face(self.segmentations[obj], cfg.n_per_face, cfg.n_clp_min, rng)
             else:
                 p, n = init_clps_uniform(self.models[obj], cfg.n_clp_min, rng)
@@ -280,26 +279,17 @@ class MultiScope:
         n_cpf: int,
         rng: np.random.Generator,
     ) -> tuple[list[ClpSet], list[ClpMeasurement], list[Array]]:
-        """CPFGrasp of both objects' OPPs at one poke: new CLPs, their measurement and eps_Gamma per object.
-
-        ``clp_init == "line"``: the CLPs are those on the wrench's line of action, measured once.
-        """
+        """CPFGrasp of both objects' OPPs at one poke: new CLPs, their measurement and eps_Gamma per object."""
         cfg = self.config
         meas, new_clps = [], []
         for obj in range(2):
-            ee_T_obj = se2_to_matrix(poses[obj])
-            start, steps = clps[obj], n_cpf
-            if cfg.clp_init == "line":
-                on_line = line_clps(self.models[obj], ee_T_obj, poke.wrench_ee[obj], cfg.n_clp_min, SNAP_SPACING)
-                if on_line is not None:
-                    start, steps = on_line, 1
             c, m = run_cpf(
-                start,
+                clps[obj],
                 self.models[obj],
-                ee_T_obj,
+                se2_to_matrix(poses[obj]),
                 poke.wrench_ee[obj],
                 weights_w[obj],
-                steps,
+                n_cpf,
                 cfg.cpf,
                 rng,
             )

@@ -68,21 +68,13 @@ class ObjectModel:
     def snap_surface(self, points: Array) -> tuple[Array, Array]:
         """``nearest_surface`` to within half a voxel diagonal (``snap.SnapTable``, about 100x faster); same shapes."""
         pts = np.asarray(points, dtype=np.float64)
-        return self._samples(self.snap_index(pts.reshape(-1, 3)), pts.shape)
-
-    def snap_index(self, points: Array) -> NDArray[np.intp]:
-        """Indices of the surface samples ``snap_surface`` gives for points (N, 3)."""
         table = self._snap_table
-        idx = self._tree.query(points)[1] if table is None else table.lookup(points, self._tree)
-        return np.asarray(idx, dtype=np.intp)
+        flat = pts.reshape(-1, 3)
+        idx = self._tree.query(flat)[1] if table is None else table.lookup(flat, self._tree)
+        return self._samples(idx, pts.shape)
 
     def _samples(self, idx: NDArray[np.intp], shape: tuple[int, ...]) -> tuple[Array, Array]:
         return self.surface_points[idx].reshape(shape), self.surface_normals[idx].reshape(shape)
-
-    @cached_property
-    def surface_bounds(self) -> tuple[Array, Array]:
-        """(3,) lower and upper corners of the surface samples' box, m."""
-        return self.surface_points.min(axis=0), self.surface_points.max(axis=0)
 
     @cached_property
     def _snap_table(self) -> SnapTable | None:
