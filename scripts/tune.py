@@ -80,6 +80,8 @@ CANDIDATES = {
     "past_pokes_noise_x2": dataclasses.replace(
         BASE, past_pokes=True, noise_trans=2 * BASE.noise_trans, noise_rot=2 * BASE.noise_rot
     ),
+    # removed: "line", "line_past_pokes", "line_past_pokes_noise_floor_0.5" (the run at e9f2b26: CLPs on the wrench's
+    # line of action instead of CPFGrasp, worse than the prior on every tool; the option was taken out again)
 }
 
 
