@@ -80,10 +80,13 @@ CANDIDATES = {
     "past_pokes_noise_x2": dataclasses.replace(
         BASE, past_pokes=True, noise_trans=2 * BASE.noise_trans, noise_rot=2 * BASE.noise_rot
     ),
+    # (runs after bbcaae8: "default" is past_pokes with a noise floor of 0.5; earlier runs' "default" is L_M, 0.2)
     # memory dropout fires 0.6-1.4 times per 5-poke trial, and a dropped poke is not re-scored
     "past_pokes_noise_floor_0.5_no_dropout": dataclasses.replace(
         BASE, past_pokes=True, noise_min_scale=0.5, delta_c=1e9
     ),
+    # the defaults before bbcaae8: the paper's L_M memory, noise floor 0.2
+    "paper_memory": dataclasses.replace(BASE, past_pokes=False, noise_min_scale=0.2),
     # removed: "line", "line_past_pokes", "line_past_pokes_noise_floor_0.5" (the run at e9f2b26: CLPs on the wrench's
     # line of action instead of CPFGrasp, worse than the prior on every tool; the option was taken out again)
 }

@@ -81,7 +81,9 @@ class MultiScopeConfig:
     noise_trans: float = 2.5e-3
     noise_rot: float = float(np.deg2rad(2.5))
     noise_decay: float = 0.93
-    noise_min_scale: float = 0.2
+    # tuning (10 sets x 2 seeds, sim seeds 1000-1009, with past_pokes): a floor of 0.2 -> 0.5 took the four tools'
+    # mean error from 0.56 to 0.48 cm and wrench task success from 10/20 to 13/20
+    noise_min_scale: float = 0.5
     dropout_noise_scale: float = 2.0
     delta_c: float = 4.0
     score_temperature: float = 1.0
@@ -92,7 +94,10 @@ class MultiScopeConfig:
     max_noise_tries: int = 20
     memory_summed: bool = False
     wrench_loss_mahalanobis: bool = False
-    past_pokes: bool = False
+    # adopted at these defaults against the paper's L_M (tuning, as above): probe 0.43 -> 0.33 cm and tool
+    # 0.54 -> 0.48 cm (means over the four tools), wrench task success 5/20 -> 13/20; the wrench's ambiguities
+    # (the estimate scored as well as the truth) 18 -> 6 of 20, the rest search failures (the truth scores better)
+    past_pokes: bool = True
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)
