@@ -68,6 +68,7 @@ class MultiScopeConfig:
             contacts were *believed* to be under the pose estimate of their time, so it holds on to that estimate's
             error; the earlier pokes' own data do not (tuning seeds 1000-1005, wrench: the truth scored better than
             the final estimate on the summed S_C of all pokes in 6 of 6 runs, on L_C alone in 6 of 6).
+        past_pokes_max: the most recent earlier pokes that ``past_pokes`` re-scores (older ones drop out).
 
     """
 
@@ -98,6 +99,10 @@ class MultiScopeConfig:
     # 0.54 -> 0.48 cm (means over the four tools), wrench task success 5/20 -> 13/20; the wrench's ambiguities
     # (the estimate scored as well as the truth) 18 -> 6 of 20, the rest search failures (the truth scores better)
     past_pokes: bool = True
+    # re-scoring costs a CPF measurement per earlier poke and step: the 4 most recent are kept (every one in the
+    # 5-poke runs of the benchmarks and the demo); with all 23 earlier pokes of the 1 kHz load benchmark's run the
+    # latency reached 1.74-1.98 s (load.json at efca0b1)
+    past_pokes_max: int = 4
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)
@@ -107,7 +112,15 @@ class MultiScopeConfig:
     segmentation_probe: SegmentationConfig = field(default_factory=SegmentationConfig)
 
     def __post_init__(self) -> None:
-        counts = (self.n_opp, self.n_scope_steps, self.cpf_steps_first, self.cpf_steps, self.n_clp_min, self.n_per_face)
+        counts = (
+            self.n_opp,
+            self.n_scope_steps,
+            self.cpf_steps_first,
+            self.cpf_steps,
+            self.n_clp_min,
+            self.n_per_face,
+            self.past_pokes_max,
+        )
         if min(counts) < 1:
             raise ValueError("particle and step counts must be >= 1")
         if self.clp_init not in ("faces", "random"):

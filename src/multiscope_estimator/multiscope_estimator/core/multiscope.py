@@ -138,7 +138,8 @@ class MultiScope:
         self.prior_means = tuple(weighted_se2_mean(p, self.weights)[0] for p in self.poses)
         self.memory = _Memory()
         # past_pokes: every earlier poke with its weight matrix, and the CLPs of the current OPPs at each of them
-        self._past: list[tuple[Poke, Array]] = []
+        # (the last ``past_pokes_max`` of them, and the last update's own poke at the end; action index first)
+        self._past: list[tuple[int, Poke, Array]] = []
         self._past_clps: list[list[ClpSet]] = []
         self.n_actions = 0
         self._last: Candidates | None = None
@@ -309,15 +310,15 @@ class MultiScope:
     ) -> tuple[Array, list[list[ClpSet]]]:
         """The earlier pokes' weighted terms (n, n) of every cross pair and the CLPs carried on (``past_pokes``).
 
-        ``past_clps[j][obj]`` are the OPPs' CLPs at the poke of action j (the first ``len(past_clps)`` of them); a
-        dropped action's poke is carried, not scored.
+        ``past_clps[j][obj]`` are the OPPs' CLPs at the poke ``self._past[j]`` (the first ``len(past_clps)`` of
+        them); a dropped action's poke is carried, not scored.
         """
         lw = self.config.losses
         n = len(poses[0])
         total = np.zeros((n, n))
         carried = []
-        for j, (poke, weights_w) in enumerate(self._past[: len(past_clps)]):
-            if j < len(self.memory.dropped) and self.memory.dropped[j]:
+        for j, (action, poke, weights_w) in enumerate(self._past[: len(past_clps)]):
+            if action < len(self.memory.dropped) and self.memory.dropped[action]:
                 carried.append(past_clps[j])
                 continue
             new_clps, meas, eps = self._cpf(poses, past_clps[j], poke, weights_w, n_cpf, rng)
@@ -408,6 +409,11 @@ class MultiScope:
         n = cfg.n_opp
         weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
         clps = [self._init_clps(o, n) for o in range(2)]
+        keep = cfg.past_pokes_max  # the earlier pokes re-scored: the most recent ones (bounded cost per step)
+        self._past, self._past_clps = (
+            self._past[len(self._past) - keep :],
+            self._past_clps[len(self._past_clps) - keep :],
+        )
         past_clps = self._past_clps
         eps_min = [np.inf, np.inf]
         prev: Candidates | None = None
@@ -451,7 +457,7 @@ class MultiScope:
         self._last_sc = float(self._score(final, eps_min, with_memory=False).mean())
         self._last_scoring = (poke, [float(e) for e in eps_min])
         if cfg.past_pokes:
-            self._past.append((poke, weights_w))
+            self._past.append((self.n_actions, poke, weights_w))
             self._past_clps = [*_transpose(final.past_clps(0), final.past_clps(1)), [final.clps(0), final.clps(1)]]
         result = ActionResult(
             action_index=self.n_actions,
