@@ -216,7 +216,15 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
             "Table III, wrench task success from Sec. VI-A2",
         )
         lines += _table("Noise injection (wrench)", "noise %", acc["noise"], paper.NOISE, "Sec. VI-A3, 5 trials each")
-        lines += _table("Loss ablation (wrench)", "losses", acc["loss_ablation"], paper.TABLE_I, "Table I, 5 trials")
+        lines += _table(
+            "Loss ablation (wrench)",
+            "losses",
+            acc["loss_ablation"],
+            paper.TABLE_I,
+            "Table I, 5 trials. Ours: L_M is the filter's memory term at its defaults, which with `past_pokes` "
+            "re-scores the earlier pokes (L_C, L_F, L_Gamma of their mean contacts) instead of the paper's contact "
+            "clouds",
+        )
         lines += _table(
             "Action ablation (wrench, one action alone)", "action", acc["action_ablation"], paper.TABLE_II, "Table II"
         )
