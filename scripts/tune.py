@@ -87,6 +87,8 @@ CANDIDATES = {
     ),
     # the defaults before bbcaae8: the paper's L_M memory, noise floor 0.2
     "paper_memory": dataclasses.replace(BASE, past_pokes=False, noise_min_scale=0.2),
+    # at the past_pokes defaults most failures are search failures (the truth scores better): more particles
+    "opps_50": dataclasses.replace(BASE, n_opp=50),
     # removed: "line", "line_past_pokes", "line_past_pokes_noise_floor_0.5" (the run at e9f2b26: CLPs on the wrench's
     # line of action instead of CPFGrasp, worse than the prior on every tool; the option was taken out again)
 }
