@@ -180,13 +180,17 @@ def test_past_pokes_memory_sees_what_only_the_earlier_poke_can_see(wrench: Objec
 
 
 def test_past_pokes_rescores_only_the_most_recent_earlier_pokes(wrench: ObjectModel, probe: ObjectModel) -> None:
-    """``past_pokes_max`` bounds the re-scored pokes: after five updates with a window of two, the filter holds the
-    two pokes before the last and the last itself (action indices 2, 3, 4), each with one CLP set per object."""
+    """``past_pokes_max`` bounds the re-scored pokes: with a window of three, after k updates the filter holds the
+    min(k - 1, 3) pokes before the last and the last itself, each with one CLP set per object (a window larger than
+    the pokes so far keeps all of them)."""
     rng = np.random.default_rng(0)
-    cfg = MultiScopeConfig(n_opp=5, n_scope_steps=3, cpf_steps_first=3, past_pokes=True, past_pokes_max=2)
+    cfg = MultiScopeConfig(n_opp=5, n_scope_steps=3, cpf_steps_first=3, past_pokes=True, past_pokes_max=3)
     est = MultiScope(wrench, probe, cfg, rng)
-    pts, nrm = poke_points(wrench, 5, rng)
-    for k in range(5):
+    pts, nrm = poke_points(wrench, 6, rng)
+    held = []
+    for k in range(6):
         est.update(make_poke(pts[k], nrm[k], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
-    assert [a for a, _, _ in est._past] == [2, 3, 4]
-    assert len(est._past_clps) == 3 and all(c.points_obj.shape[0] == 5 for pair in est._past_clps for c in pair)
+        held.append([a for a, _, _ in est._past])
+        assert len(est._past_clps) == len(est._past)
+        assert all(c.points_obj.shape[0] == 5 for pair in est._past_clps for c in pair)
+    assert held == [[0], [0, 1], [0, 1, 2], [0, 1, 2, 3], [1, 2, 3, 4], [2, 3, 4, 5]]

@@ -409,11 +409,8 @@ class MultiScope:
         n = cfg.n_opp
         weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
         clps = [self._init_clps(o, n) for o in range(2)]
-        keep = cfg.past_pokes_max  # the earlier pokes re-scored: the most recent ones (bounded cost per step)
-        self._past, self._past_clps = (
-            self._past[len(self._past) - keep :],
-            self._past_clps[len(self._past_clps) - keep :],
-        )
+        first = max(0, len(self._past) - cfg.past_pokes_max)  # the most recent earlier pokes (bounded cost per step)
+        self._past, self._past_clps = self._past[first:], self._past_clps[first:]
         past_clps = self._past_clps
         eps_min = [np.inf, np.inf]
         prev: Candidates | None = None
