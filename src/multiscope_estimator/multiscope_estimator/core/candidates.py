@@ -35,35 +35,21 @@ class OppRows:
 
     def take(self, idx: Index) -> OppRows:
         """The rows ``idx``."""
-        m = self.meas
-        meas = ClpMeasurement(m.weights[idx], m.loss[idx], m.points_ee[idx], m.forces_ee[idx], m.wrenches_ee[idx])
         past = tuple(c.take(idx) for c in self.past_clps)
-        return OppRows(self.poses[idx], self.clps.take(idx), meas, self.eps[idx], self.w_T_obj[idx], past)
+        return OppRows(
+            self.poses[idx], self.clps.take(idx), self.meas.take(idx), self.eps[idx], self.w_T_obj[idx], past
+        )
 
     @staticmethod
     def concat(a: OppRows, b: OppRows) -> OppRows:
         """The rows of ``a`` followed by those of ``b``."""
-
-        def cat(x: Array, y: Array) -> Array:
-            return np.concatenate([x, y])
-
-        ma, mb = a.meas, b.meas
         return OppRows(
-            poses=cat(a.poses, b.poses),
-            clps=ClpSet(cat(a.clps.points_obj, b.clps.points_obj), cat(a.clps.normals_obj, b.clps.normals_obj)),
-            meas=ClpMeasurement(
-                cat(ma.weights, mb.weights),
-                cat(ma.loss, mb.loss),
-                cat(ma.points_ee, mb.points_ee),
-                cat(ma.forces_ee, mb.forces_ee),
-                cat(ma.wrenches_ee, mb.wrenches_ee),
-            ),
-            eps=cat(a.eps, b.eps),
-            w_T_obj=cat(a.w_T_obj, b.w_T_obj),
-            past_clps=tuple(
-                ClpSet(cat(x.points_obj, y.points_obj), cat(x.normals_obj, y.normals_obj))
-                for x, y in zip(a.past_clps, b.past_clps, strict=True)
-            ),
+            poses=np.concatenate([a.poses, b.poses]),
+            clps=ClpSet.concat(a.clps, b.clps),
+            meas=ClpMeasurement.concat(a.meas, b.meas),
+            eps=np.concatenate([a.eps, b.eps]),
+            w_T_obj=np.concatenate([a.w_T_obj, b.w_T_obj]),
+            past_clps=tuple(ClpSet.concat(x, y) for x, y in zip(a.past_clps, b.past_clps, strict=True)),
         )
 
 

@@ -53,6 +53,11 @@ class ClpSet:
         """The CLP sets of the OPPs ``opp_index`` (follow resampled OPPs)."""
         return ClpSet(self.points_obj[opp_index], self.normals_obj[opp_index])
 
+    @staticmethod
+    def concat(a: ClpSet, b: ClpSet) -> ClpSet:
+        """The OPPs of ``a`` followed by those of ``b``."""
+        return ClpSet(np.concatenate([a.points_obj, b.points_obj]), np.concatenate([a.normals_obj, b.normals_obj]))
+
 
 @dataclass(frozen=True)
 class ClpMeasurement:
@@ -63,6 +68,18 @@ class ClpMeasurement:
     points_ee: Array
     forces_ee: Array
     wrenches_ee: Array
+
+    def take(self, opp_index: NDArray[np.intp]) -> ClpMeasurement:
+        """The measurements of the OPPs ``opp_index``."""
+        return ClpMeasurement(*(x[opp_index] for x in self._fields()))
+
+    @staticmethod
+    def concat(a: ClpMeasurement, b: ClpMeasurement) -> ClpMeasurement:
+        """The OPPs of ``a`` followed by those of ``b``."""
+        return ClpMeasurement(*(np.concatenate([x, y]) for x, y in zip(a._fields(), b._fields(), strict=True)))
+
+    def _fields(self) -> tuple[Array, Array, Array, Array, Array]:
+        return self.weights, self.loss, self.points_ee, self.forces_ee, self.wrenches_ee
 
 
 def _fit(

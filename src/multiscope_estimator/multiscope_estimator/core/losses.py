@@ -51,6 +51,12 @@ def contact_and_alignment(
     return l_c, l_f
 
 
+def _weighted_means(w: Array, points: Array, forces: Array) -> tuple[Array, Array]:
+    """Per OPP the weighted mean (K, 3) of its CLP points and of its forces (K, a, 3), weights (K, a) normalised."""
+    total = w.sum(axis=1)[:, None]
+    return np.einsum("ka,kai->ki", w, points) / total, np.einsum("ka,kai->ki", w, forces) / total
+
+
 def mean_contact_consistency(
     w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: Array
 ) -> tuple[Array, Array]:
@@ -60,9 +66,8 @@ def mean_contact_consistency(
     objects' contact estimates and the imbalance of their forces, at O(T P) cost (the terms of a past poke in
     ``MultiScopeConfig.past_pokes``). Arguments as ``contact_and_alignment_bounds``.
     """
-    wt, wp = w_t.sum(axis=1)[:, None], w_p.sum(axis=1)[:, None]
-    r_mt, f_mt = (np.einsum("ka,kai->ki", w_t, x) / wt for x in (r_t, f_t))
-    r_mp, f_mp = (np.einsum("kb,kbi->ki", w_p, x) / wp for x in (r_p, f_p))
+    r_mt, f_mt = _weighted_means(w_t, r_t, f_t)
+    r_mp, f_mp = _weighted_means(w_p, r_p, f_p)
     d_c = np.linalg.norm(r_mt[:, None, :] - r_mp[None, :, :], axis=-1)
     d_f = np.linalg.norm(f_mt[:, None, :] + f_mp[None, :, :], axis=-1)
     return np.asarray(d_c, dtype=np.float64), np.asarray(d_f, dtype=np.float64)
@@ -79,8 +84,8 @@ def contact_and_alignment_bounds(
     ``|f_a + f_b|``). Arguments as ``contact_and_alignment`` but per OPP: (T, a, ...) tool, (P, b, ...) probe.
     """
     wt, wp = w_t.sum(axis=1), w_p.sum(axis=1)
-    mean_t = [np.einsum("ka,kai->ki", w_t, x) / wt[:, None] for x in (r_t, f_t)]
-    mean_p = [np.einsum("kb,kbi->ki", w_p, x) / wp[:, None] for x in (r_p, f_p)]
+    mean_t = _weighted_means(w_t, r_t, f_t)
+    mean_p = _weighted_means(w_p, r_p, f_p)
 
     def one_side(w: Array, x: Array, other_mean: Array, sign: float) -> Array:
         # (T_or_P, a) weights, (., a, 3) values, (other, 3) means -> (., other) sum_a w_a |x_a + sign * mean|
