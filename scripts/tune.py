@@ -89,6 +89,10 @@ CANDIDATES = {
     "paper_memory": dataclasses.replace(BASE, past_pokes=False, noise_min_scale=0.2),
     # at the past_pokes defaults most failures are search failures (the truth scores better): more particles
     "opps_50": dataclasses.replace(BASE, n_opp=50),
+    # opps_50 with the window bug (1-2 earlier pokes re-scored from the 4th poke on, e00c238) beat the fixed window
+    # (4) on every tool: a shorter window
+    "past_pokes_max_2": dataclasses.replace(BASE, past_pokes_max=2),
+    "opps_50_past_pokes_max_2": dataclasses.replace(BASE, n_opp=50, past_pokes_max=2),
     # removed: "line", "line_past_pokes", "line_past_pokes_noise_floor_0.5" (the run at e9f2b26: CLPs on the wrench's
     # line of action instead of CPFGrasp, worse than the prior on every tool; the option was taken out again)
 }
