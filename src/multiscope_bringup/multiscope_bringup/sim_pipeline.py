@@ -154,7 +154,8 @@ class _Chooser:
             else facing_ee(self.sim.ee_pose(0), self.sim.object_pose(0)[:3, 3], probe_base)
         )
         cfg = PolicyConfig(objective=self.settings.policy_objective)
-        ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, facing)
+        past = [(r.tool.contacts.points_ee, r.tool.contacts.weights) for r in results]
+        ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, facing, past)
         if rows:
             rows[-1].stop = ranking.stop
             if ranking.stop and self.settings.auto_stop:

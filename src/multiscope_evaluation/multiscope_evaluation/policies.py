@@ -27,8 +27,12 @@ MAX_POKES = 8
 
 
 def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
-    """One trial ``(tool, policy, sim seed, filter seed)``: a row per poke (errors, estimate, stop decision)."""
-    tool, policy, seed, filter_seed = job
+    """One trial ``(tool, policy, sim seed, filter seed)``: a row per poke (errors, estimate, stop decision).
+
+    ``policy`` may name the ranking's objective after a colon (``active:design``, tuning): else the default's.
+    """
+    tool, name, seed, filter_seed = job
+    policy, _, objective = name.partition(":")
     run = random_truth_run(tool, seed)
     auto = policy == "auto"
     settings = dataclasses.replace(
@@ -38,6 +42,8 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
         auto_stop=auto,
         filter_seed=filter_seed,
     )
+    if objective:
+        settings = dataclasses.replace(settings, policy_objective=objective)
     rows: list[DemoRow] = []
     run_sim_demo(settings, None, rows.append)
     out = []
@@ -93,7 +99,7 @@ def run_policy_comparison(
             "task_success_rate_by_pokes": by_pokes["success"],
             "tool_trans_cm_by_trial_by_pokes": [[r["tool_trans_cm"] for r in rows] for rows in recs],
         }
-        if policy == "auto":
+        if policy.startswith("auto"):
             used = [len(rows) for rows in recs]
             entry["pokes_used_mean"] = statistics.fmean(used)
             entry["final_tool_trans_cm_mean"] = statistics.fmean(rows[-1]["tool_trans_cm"] for rows in recs)

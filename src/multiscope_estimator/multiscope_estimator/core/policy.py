@@ -14,6 +14,12 @@ outcomes jump between particles (a Gaussian measure of their spread would overra
 
 Candidates are ranked by the expected reduction of the tool pose's variance (linear-Gaussian, rotation weighted by
 ``lever_m``: what the task needs; ``objective = "pose"``) or by the expected information of the whole outcome.
+Both read the particles' spread, which after a few pokes is far narrower than the error (the filter's particle
+set ends 0.6-0.8 mm wide with errors 4-10 times that), so they stop seeing what is still unknown. ``objective =
+"design"`` does not read the spread: it is sequential A-optimal design on the linearised outcome model at the mean
+estimate. The Fisher information of the prior box plus that of every earlier poke (its line rebuilt from the
+estimated contact, ``past_lines``) is what is known; a candidate scores the reduction of the lever-weighted pose
+variance its own Fisher information would bring, so the next poke goes where the earlier ones saw least.
 The expected information of a candidate (reported either way, and what the stopping rule reads) is the Gaussian
 mutual information between the particle (drawn with its
 weight) and the noisy outcome, ``0.5 log det(I + R^-1 Sigma_y)``, with ``Sigma_y`` the weighted covariance of the
@@ -58,6 +64,10 @@ class PolicyConfig:
     # measure; "information": by the information of the whole outcome. On tuning seeds 1000-1009 (wrench, random
     # truth, 5 pokes) "pose" gave 3/10 task successes and 0.75 cm, "information" 1/10 and 0.54 cm.
     objective: str = "pose"
+    # "design": the outcome's Jacobian by central differences of these steps (m, m, rad), and the prior box's
+    # standard deviations (uniform 3 cm, 3 cm, 45 deg half-widths: MultiScopeConfig.prior_tool)
+    design_step: tuple[float, float, float] = (5e-4, 5e-4, float(np.deg2rad(0.5)))
+    design_prior_std: tuple[float, float, float] = (0.0173, 0.0173, 0.453)
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
@@ -66,8 +76,8 @@ class PolicyConfig:
     def __post_init__(self) -> None:
         if self.n_candidates < 1 or self.standoff_m <= 0 or self.force_n <= 0 or self.depth_sigma_m <= 0:
             raise ValueError("n_candidates >= 1, standoff_m, force_n and depth_sigma_m > 0 required")
-        if self.objective not in ("information", "pose") or self.lever_m <= 0:
-            raise ValueError("objective is 'information' or 'pose', lever_m > 0")
+        if self.objective not in ("information", "pose", "design") or self.lever_m <= 0:
+            raise ValueError("objective is 'information', 'pose' or 'design', lever_m > 0")
         if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
             raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
 
@@ -159,6 +169,55 @@ def predicted_outcomes(
     return outcomes, hits
 
 
+def past_lines(tool: ObjectModel, mean_pose: Array, contacts_ee: list[tuple[Array, Array]]) -> tuple[Array, Array]:
+    """The lines of earlier pokes (points, inward approaches; EE frame) at the mean pose, from their contact estimates.
+
+    ``contacts_ee``: per earlier poke the tool's estimated contact points (n, 3, EE frame) and weights (n,). The
+    weighted mean contact is moved onto the tool's surface at ``mean_pose`` (one step along the SDF gradient) and
+    the poke taken as pushing along the inward normal there, as a candidate line is built.
+    """
+    if not contacts_ee:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    m = se2_to_matrix(mean_pose)
+    rot, t = m[:3, :3], m[:3, 3]
+    centres = np.stack([np.asarray(w, dtype=np.float64) @ np.asarray(p) / np.sum(w) for p, w in contacts_ee])
+    obj = (centres - t) @ rot  # x_obj = R^T (x_ee - t)
+    outward = tool.sdf.gradient(obj)
+    on_surface = obj - tool.sdf(obj)[:, None] * outward
+    inward = -tool.sdf.gradient(on_surface)
+    return on_surface @ rot.T + t, inward @ rot.T
+
+
+def _design_gain(
+    tool: ObjectModel,
+    mean: Array,
+    lines: tuple[Array, Array],
+    past: tuple[Array, Array],
+    noise_inv: Array,
+    config: PolicyConfig,
+) -> Array:
+    """Sequential A-optimal design (``objective = "design"``): each candidate's expected reduction of tr(S C S).
+
+    C = (Lambda_0 + sum_past J^T R^-1 J)^-1 is the linearised pose covariance from the prior box and the earlier
+    pokes, S = diag(1, 1, lever); a candidate adds its own J^T R^-1 J. J (7 x 3): central differences of the
+    predicted outcome at the mean pose; a line that misses or slides for any of the perturbed poses gains nothing.
+    """
+    steps = np.asarray(config.design_step, dtype=np.float64)
+    perturbed = np.repeat(np.asarray(mean, dtype=np.float64)[None], 6, axis=0)
+    perturbed[0::2] += np.diag(steps)
+    perturbed[1::2] -= np.diag(steps)
+    points, approaches = np.concatenate([lines[0], past[0]]), np.concatenate([lines[1], past[1]])
+    outcomes, hits = predicted_outcomes(tool, perturbed, points, approaches, config)
+    jac = (outcomes[:, 0::2] - outcomes[:, 1::2]).transpose(0, 2, 1) / steps  # (K, 7, 3)
+    ok = hits.all(axis=1)
+    fisher = np.einsum("kai,ab,kbj->kij", jac, noise_inv, jac) * ok[:, None, None]
+    known = np.diag(1.0 / np.square(config.design_prior_std)) + fisher[len(lines[0]) :].sum(axis=0)
+    s = np.diag([1.0, 1.0, config.lever_m])
+    before = np.trace(s @ np.linalg.inv(known) @ s)
+    after = np.trace(s @ np.linalg.inv(known[None] + fisher[: len(lines[0])]) @ s, axis1=1, axis2=2)
+    return np.asarray(before - after, dtype=np.float64)
+
+
 def rank(
     tool: ObjectModel,
     poses: Array,
@@ -166,10 +225,12 @@ def rank(
     wrench_cov: Array,
     config: PolicyConfig,
     facing_ee: Array | None = None,
+    past_contacts_ee: list[tuple[Array, Array]] | None = None,
 ) -> Ranking:
     """Rank candidate pokes for the current tool particles (``poses`` (N, 3), ``weights`` (N,)); see the docstring.
 
     ``wrench_cov`` is the tool arm's Sigma_m (6, 6) of the last poke (the noise the next one will likely see).
+    ``past_contacts_ee``: the earlier pokes' estimated tool contacts (``past_lines``), read by ``"design"``.
     """
     w = np.asarray(weights, dtype=np.float64)
     w = w / w.sum()
@@ -197,7 +258,12 @@ def rank(
         info[c] = 0.5 * logdet * hit_fraction[c] if sign > 0 else 0.0
         if config.objective == "pose":
             gain[c] = hit_fraction[c] * _pose_variance_reduction(poses, wc, y, spread, noise, config.lever_m)
-    order = np.argsort(-(gain if config.objective == "pose" else info), kind="stable")
+    if config.objective == "design":
+        past = past_lines(tool, mean, past_contacts_ee or [])
+        gain = np.where(hit_fraction >= config.min_hit_fraction, 1.0, 0.0) * _design_gain(
+            tool, mean, (points, approaches), past, noise_inv, config
+        )
+    order = np.argsort(-(info if config.objective == "information" else gain), kind="stable")
     stop, reason = _stop(np.sqrt(np.diag(pose_cov)), info, config)
     return Ranking(points[order], approaches[order], info[order], hit_fraction[order], stop, reason)
 

@@ -474,8 +474,9 @@ class EstimatorNode(LifecycleNode):
         # towards the probe arm's side, or all round where the tool arm turns the tool for the probe to reach
         every_side = bool(self._param("recommend_every_side"))
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
+        past = [(r.tool.contacts.points_ee, r.tool.contacts.weights) for r in self.pipeline.results]  # type: ignore[union-attr]
         ranking = rank(
-            self.models[0], res.tool.poses, res.tool.weights, poke.poke.wrench_cov[0], PolicyConfig(), facing
+            self.models[0], res.tool.poses, res.tool.weights, poke.poke.wrench_cov[0], PolicyConfig(), facing, past
         )
         msg = NextPoke()
         msg.header.stamp, msg.header.frame_id = to_time(res.stamp_ns), self.frames[0]
