@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.policy import PolicyConfig, candidate_lines, predicted_outcomes, rank
+from multiscope_estimator.core.policy import PolicyConfig, candidate_lines, past_lines, predicted_outcomes, rank
 
 COV = np.diag([4e-4] * 3 + [2.5e-5] * 3)
 
@@ -66,3 +66,28 @@ def test_the_pose_objective_ranks_what_a_poke_tells_of_the_pose(wrench: ObjectMo
     assert pose.information[0] >= 0.5 * info.information[0]
     same = rank(wrench, np.zeros((30, 3)), np.ones(30), COV, PolicyConfig(objective="pose"))
     assert same.stop  # nothing to tell apart
+
+
+def test_past_lines_rebuild_a_candidates_line_from_its_contact(wrench: ObjectModel) -> None:
+    """A contact 1 mm off the surface is put back on it, pushed along the inward normal (the candidates' own)."""
+    pose = np.array([0.003, -0.002, 0.2])
+    points, approaches = candidate_lines(wrench, pose, PolicyConfig(n_candidates=20))
+    off = points - 0.001 * approaches  # 1 mm outside, along the outward normal
+    got_p, got_a = past_lines(wrench, pose, [(p[None], np.ones(1)) for p in off])
+    np.testing.assert_allclose(got_p, points, atol=3e-4)
+    assert np.median(np.sum(got_a * approaches, axis=1)) > 0.95
+
+
+def test_the_design_objective_goes_where_earlier_pokes_saw_least(wrench: ObjectModel) -> None:
+    """Collapsed particles tell the spread objectives nothing; the design still ranks, and discounts a repeat."""
+    poses = np.zeros((30, 3))
+    cfg = PolicyConfig(objective="design")
+    first = rank(wrench, poses, np.ones(30), COV, cfg)
+    assert rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="pose")).score.max() < 1e-12
+    assert first.score[0] > 0 and np.all(np.diff(first.score) <= 0)
+    best = first.points_ee[0]
+    again = rank(wrench, poses, np.ones(30), COV, cfg, past_contacts_ee=[(best[None], np.ones(1))] * 3)
+    same = int(np.argmin(np.linalg.norm(again.points_ee - best, axis=1)))
+    # three pokes on that line already: repeating it is worth less than before and it is no longer the best
+    assert again.score[same] < 0.5 * first.score[0]
+    assert same != 0 and np.linalg.norm(again.points_ee[0] - best) > 0.005

@@ -87,7 +87,7 @@ class Ranking:
     """Candidates (K) best first, and whether to stop.
 
     Points and approach directions in the tool arm's EE frame (m, unit), expected information (nats), the weighted
-    fraction of particles the line meets, and the stopping decision with its one-line reason.
+    fraction of particles the line meets, the stopping decision with its one-line reason, and the objective's score.
     """
 
     points_ee: Array
@@ -96,6 +96,7 @@ class Ranking:
     hit_fraction: Array
     stop: bool
     reason: str
+    score: Array  # what the objective ranks by: ``information`` (nats) or a pose variance reduction (m^2)
 
 
 def facing_ee(w_t_ee: Array, from_w: Array, to_w: Array) -> Array:
@@ -237,7 +238,8 @@ def rank(
     mean, pose_cov = weighted_se2_mean(poses, w)
     points, approaches = candidate_lines(tool, mean, config, facing_ee)
     if len(points) == 0:
-        return Ranking(points, approaches, np.zeros(0), np.zeros(0), True, "no candidate poke faces the probe arm")
+        none = np.zeros(0)
+        return Ranking(points, approaches, none, none, True, "no candidate poke faces the probe arm", none)
     outcomes, hits = predicted_outcomes(tool, poses, points, approaches, config)
     floor = np.repeat(np.square(np.asarray(config.wrench_sigma_floor)), 3)
     noise = np.zeros((7, 7))
@@ -263,9 +265,10 @@ def rank(
         gain = np.where(hit_fraction >= config.min_hit_fraction, 1.0, 0.0) * _design_gain(
             tool, mean, (points, approaches), past, noise_inv, config
         )
-    order = np.argsort(-(info if config.objective == "information" else gain), kind="stable")
+    score = info if config.objective == "information" else gain
+    order = np.argsort(-score, kind="stable")
     stop, reason = _stop(np.sqrt(np.diag(pose_cov)), info, config)
-    return Ranking(points[order], approaches[order], info[order], hit_fraction[order], stop, reason)
+    return Ranking(points[order], approaches[order], info[order], hit_fraction[order], stop, reason, score[order])
 
 
 def _pose_variance_reduction(poses: Array, w: Array, y: Array, spread: Array, noise: Array, lever_m: float) -> float:
