@@ -210,7 +210,7 @@ def _design_gain(
     points, approaches = np.concatenate([lines[0], past[0]]), np.concatenate([lines[1], past[1]])
     outcomes, hits = predicted_outcomes(tool, perturbed, points, approaches, config)
     jac = (outcomes[:, 0::2] - outcomes[:, 1::2]).transpose(0, 2, 1) / steps  # (K, 7, 3)
-    ok = hits.all(axis=1)
+    ok = np.asarray(hits.all(axis=1), dtype=bool)
     fisher = np.einsum("kai,ab,kbj->kij", jac, noise_inv, jac) * ok[:, None, None]
     known = np.diag(1.0 / np.square(config.design_prior_std)) + fisher[len(lines[0]) :].sum(axis=0)
     s = np.diag([1.0, 1.0, config.lever_m])
@@ -245,7 +245,7 @@ def rank(
     noise = np.zeros((7, 7))
     noise[:6, :6] = np.asarray(wrench_cov) + np.diag(floor)
     noise[6, 6] = config.depth_sigma_m**2
-    noise_inv = np.linalg.inv(noise)
+    noise_inv = np.asarray(np.linalg.inv(noise), dtype=np.float64)
     hit_fraction = hits.astype(np.float64) @ w
     info = np.zeros(len(points))
     gain = np.zeros(len(points))
