@@ -69,6 +69,10 @@ class MultiScopeConfig:
             error; the earlier pokes' own data do not (tuning seeds 1000-1005, wrench: the truth scored better than
             the final estimate on the summed S_C of all pokes in 6 of 6 runs, on L_C alone in 6 of 6).
         past_pokes_max: the most recent earlier pokes that ``past_pokes`` re-scores (older ones drop out).
+        search_fraction: the share of the resampled OPPs whose perturbation is ``search_scale`` times the
+            step's (every k-th row, k = round(1 / fraction)); the rest as before. The selection keeps the previous
+            step's pairs in competition, so a wide move survives only where it scores better.
+        search_scale: the wide perturbation's factor on the step's half-widths.
 
     """
 
@@ -103,6 +107,10 @@ class MultiScopeConfig:
     # 5-poke runs of the benchmarks and the demo); with all 23 earlier pokes of the 1 kHz load benchmark's run the
     # latency reached 1.74-1.98 s (load.json at efca0b1)
     past_pokes_max: int = 4
+    # the particle set ends 0.6-0.8 mm wide with errors 4-10 times that, and most failures are search failures (the
+    # truth scores better than the estimate): a share of wider moves keeps searching (0: off)
+    search_fraction: float = 0.0
+    search_scale: float = 4.0
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)
@@ -129,5 +137,7 @@ class MultiScopeConfig:
             raise ValueError("noise half-widths must be >= 0 and noise_decay in (0, 1]")
         if self.delta_c <= 0 or self.score_temperature <= 0 or self.max_noise_tries < 1:
             raise ValueError("delta_c and score_temperature must be > 0, max_noise_tries >= 1")
+        if not 0 <= self.search_fraction <= 1 or self.search_scale <= 0:
+            raise ValueError("search_fraction must be in [0, 1] and search_scale > 0")
         if min(self.wrench_sigma_floor) <= 0 or self.n_probe_points < 1:
             raise ValueError("wrench_sigma_floor must be > 0 and n_probe_points >= 1")

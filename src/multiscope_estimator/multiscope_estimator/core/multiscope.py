@@ -257,12 +257,16 @@ class MultiScope:
         return np.asarray(w / w.sum(), dtype=np.float64)
 
     def _perturb(self, obj: int, poses: Array, scale: float) -> Array:
+        """Uniform noise of ``scale`` times the noise half-widths (``search_scale`` times that on the search rows)."""
         cfg = self.config
-        half = scale * np.array([cfg.noise_trans, cfg.noise_trans, cfg.noise_rot])
+        scales = np.full(len(poses), scale)
+        if cfg.search_fraction > 0:
+            scales[:: max(1, round(1 / cfg.search_fraction))] *= cfg.search_scale
+        half = scales[:, None] * np.array([cfg.noise_trans, cfg.noise_trans, cfg.noise_rot])
         out = poses.copy()
         todo = np.arange(len(poses))
         for _ in range(cfg.max_noise_tries):
-            cand = poses[todo] + self.rng.uniform(-half, half, size=(len(todo), 3))
+            cand = poses[todo] + self.rng.uniform(-half[todo], half[todo], size=(len(todo), 3))
             cand[:, 2] = wrap_angle(cand[:, 2])
             ok = valid_grasps(self.models[obj], cand, cfg.gripper)
             out[todo[ok]] = cand[ok]
