@@ -90,6 +90,7 @@ class EstimatorNode(LifecycleNode):
         d("tool_frame", "multiscope_tool")  # TF child of the tool arm's EE frame: the tool's mean pose
         d("probe_frame", "multiscope_probe")  # TF child of the probe arm's EE frame
         d("next_poke", True)  # rank candidate pokes after every update and publish the best (core/policy.py)
+        d("next_poke_objective", PolicyConfig().objective)  # the ranking's objective: design, pose or information
         # recommend pokes on every side of the tool (the tool arm turns it for the probe to reach, as the simulator
         # does); false: only sides facing the probe arm
         d("recommend_every_side", False)
@@ -476,7 +477,13 @@ class EstimatorNode(LifecycleNode):
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
         past = [(r.tool.contacts.points_ee, r.tool.contacts.weights) for r in self.pipeline.results]  # type: ignore[union-attr]
         ranking = rank(
-            self.models[0], res.tool.poses, res.tool.weights, poke.poke.wrench_cov[0], PolicyConfig(), facing, past
+            self.models[0],
+            res.tool.poses,
+            res.tool.weights,
+            poke.poke.wrench_cov[0],
+            PolicyConfig(objective=str(self._param("next_poke_objective"))),
+            facing,
+            past,
         )
         msg = NextPoke()
         msg.header.stamp, msg.header.frame_id = to_time(res.stamp_ns), self.frames[0]
