@@ -165,6 +165,49 @@ def plot_policies(policies: dict[str, Any], baseline_cm: float, path: Any, tool:
     plt.close(fig)
 
 
+def _by_pokes_rows(pol: dict[str, Any], tool: str) -> list[str]:
+    """Table rows (header first) of policies' tool translation mean (median) cm and task success after each poke."""
+    lines = [
+        "| policy | " + " | ".join(f"{k} poke{'s' if k > 1 else ''}" for k in range(1, MAX_POKES + 1)) + " |",
+        "|---|" + "---|" * MAX_POKES,
+    ]
+    for name, entry in pol.items():
+        e = entry[tool]
+        cells = [
+            f"{m:.2f} ({med:.2f})" + (f", {s:.0%}" if e["task_success_rate_by_pokes"] else "")
+            for m, med, s in zip(
+                e["tool_trans_cm_mean_by_pokes"],
+                e["tool_trans_cm_median_by_pokes"],
+                e["task_success_rate_by_pokes"] or [0.0] * MAX_POKES,
+                strict=True,
+            )
+        ]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def policy_tuning_section(runs: list[dict[str, Any]]) -> list[str]:
+    """The BENCHMARKS.md section of ``policy_tuning.jsonl`` (``scripts/tune_policy.py``), oldest run first."""
+    if not runs:
+        return []
+    lines = [
+        "## Next-poke policy tuning (sim seeds >= 1000 only; `scripts/tune_policy.py`)",
+        "",
+        "Wrench, random truth, the estimator in the loop; cells as in the policy comparison. `active:<objective>`",
+        "names `PolicyConfig.objective`. A commit marked -dirty measured uncommitted code.",
+        "",
+    ]
+    for run in runs:
+        lines += [
+            f"commit `{run['commit']}`, {run['machine']}, {run['date']}; {run['sets']} action sets x "
+            f"{run['seeds']} filter seeds:",
+            "",
+            *_by_pokes_rows(run["result"], "wrench"),
+            "",
+        ]
+    return lines
+
+
 def policies_section(doc: dict[str, Any]) -> list[str]:
     """The BENCHMARKS.md section of ``accuracy.json``'s ``policies`` (written by ``benchmark policies``)."""
     pol = doc.get("policies")
@@ -181,21 +224,8 @@ def policies_section(doc: dict[str, Any]) -> list[str]:
         "the loop; no-data baseline "
         f"{meta.get('baseline_cm', float('nan')):.2f} cm. Figure: `benchmarks/results/policies_{tool}.png`.",
         "",
-        "| policy | " + " | ".join(f"{k} poke{'s' if k > 1 else ''}" for k in range(1, MAX_POKES + 1)) + " |",
-        "|---|" + "---|" * MAX_POKES,
+        *_by_pokes_rows(pol, tool),
     ]
-    for name, entry in pol.items():
-        e = entry[tool]
-        cells = [
-            f"{m:.2f} ({med:.2f})" + (f", {s:.0%}" if e["task_success_rate_by_pokes"] else "")
-            for m, med, s in zip(
-                e["tool_trans_cm_mean_by_pokes"],
-                e["tool_trans_cm_median_by_pokes"],
-                e["task_success_rate_by_pokes"] or [0.0] * MAX_POKES,
-                strict=True,
-            )
-        ]
-        lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines += ["", "Cells: tool translation mean (median) cm, task success. `auto`: `active` with the stopping rule,"]
     lines += ["holding its last estimate after it stopped.", ""]
     for name, t in meta.get("targets", {}).items():

@@ -267,6 +267,12 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
                 *[f"| {r} |" for r in rows],
                 "",
             ]
+    policy_tuning = results / "policy_tuning.jsonl"
+    if policy_tuning.exists():
+        from multiscope_evaluation.policies import policy_tuning_section  # noqa: PLC0415
+
+        runs = [json.loads(raw) for raw in policy_tuning.read_text(encoding="utf-8").splitlines() if raw.strip()]
+        lines += policy_tuning_section(runs)
     mesh_path = results / "mesh.json"
     if mesh_path.exists():
         mesh = json.loads(mesh_path.read_text())
