@@ -33,6 +33,7 @@
     probe_frame: multiscope_probe
     autostart: true                  # false: a lifecycle manager configures and activates it
     recommend_every_side: false      # true: multiscope/next_poke may name the tool's far side (your cell turns it)
+    next_poke_objective: design      # the ranking: design (what earlier pokes saw least), pose or information
 
 /multiscope_calibration:
   ros__parameters:

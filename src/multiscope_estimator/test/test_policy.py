@@ -28,7 +28,7 @@ def test_a_line_from_the_mean_pose_touches_where_the_mean_says(wrench: ObjectMod
 
 
 def test_information_is_where_the_particles_disagree(wrench: ObjectModel) -> None:
-    cfg = PolicyConfig()
+    cfg = PolicyConfig(objective="information")
     same = np.zeros((30, 3))
     one = rank(wrench, same, np.ones(30), COV, cfg)
     assert one.information.max() < 1e-6  # every particle predicts the same outcome: nothing to learn

@@ -60,10 +60,12 @@ class PolicyConfig:
     hit_tolerance_m: float = 2e-4
     min_incidence_cos: float = 0.7  # a contact more oblique than 45 deg is a slide along an edge, not a poke
     max_steps: int = 96
-    # "pose" (default): rank by the expected reduction of the lever-weighted pose variance, the task-relevant
-    # measure; "information": by the information of the whole outcome. On tuning seeds 1000-1009 (wrench, random
-    # truth, 5 pokes) "pose" gave 3/10 task successes and 0.75 cm, "information" 1/10 and 0.54 cm.
-    objective: str = "pose"
+    # "design" (default): sequential A-optimal design on the linearised outcome model (the earlier pokes' Fisher
+    # information, not the particles' spread); "pose": the expected reduction of the lever-weighted pose variance
+    # read from the particles' spread; "information": the information of the whole outcome. On tuning seeds
+    # 1000-1009 (wrench, random truth, 5 pokes, 38c1e19) "design" gave 0.55 cm and 6/10 task successes, "pose"
+    # 0.65 cm and 5/10 (policy_tuning.jsonl); before that (6c87b19) "pose" 3/10 and 0.75 cm, "information" 1/10.
+    objective: str = "design"
     # "design": the outcome's Jacobian by central differences of these steps (m, m, rad), and the prior box's
     # standard deviations (uniform 3 cm, 3 cm, 45 deg half-widths: MultiScopeConfig.prior_tool)
     design_step: tuple[float, float, float] = (5e-4, 5e-4, float(np.deg2rad(0.5)))
