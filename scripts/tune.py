@@ -93,6 +93,8 @@ CANDIDATES = {
     # (4) on every tool: a shorter window
     "past_pokes_max_2": dataclasses.replace(BASE, past_pokes_max=2),
     "opps_50_past_pokes_max_2": dataclasses.replace(BASE, n_opp=50, past_pokes_max=2),
+    # the default before 958b23e (after it, "default" re-scores the 2 most recent earlier pokes)
+    "past_pokes_max_4": dataclasses.replace(BASE, past_pokes_max=4),
     # search failures (the truth scores better, the set is 4x narrower than the error): every 5th OPP moves 4x wider
     "search_0.2": dataclasses.replace(BASE, search_fraction=0.2),
     "opps_50_search_0.2": dataclasses.replace(BASE, n_opp=50, search_fraction=0.2),
