@@ -105,7 +105,8 @@ class MultiScopeConfig:
     past_pokes: bool = True
     # re-scoring costs a CPF measurement per earlier poke and step: the 4 most recent are kept (every one in the
     # 5-poke runs of the benchmarks and the demo); with all 23 earlier pokes of the 1 kHz load benchmark's run the
-    # latency reached 1.74-1.98 s (load.json at efca0b1). Tuning (10 sets x 2 seeds, sim seeds 1000-1009, dee55cb):
+    # latency reached 1.74-1.98 s (load.json at efca0b1). Tuning (10 sets x 2 seeds, sim seeds 1000-1009, dee55cb;
+    # the run's record was overwritten before it was committed, its printed table is in the session-8 note):
     # the 2 most recent instead of 4 took the tool error from 0.41 / 0.40 / 0.34 / 0.76 cm (wrench, hex key, pawl,
     # gear; bbcaae8) to 0.38 / 0.19 / 0.29 / 0.68 cm and the probe's on every tool too (likely: an older poke's
     # term, one CPF step per SCOPE step at a pose the filter has moved on from, adds more noise than information)
