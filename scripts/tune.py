@@ -93,11 +93,11 @@ CANDIDATES = {
     # (4) on every tool: a shorter window
     "past_pokes_max_2": dataclasses.replace(BASE, past_pokes_max=2),
     "opps_50_past_pokes_max_2": dataclasses.replace(BASE, n_opp=50, past_pokes_max=2),
-    # the default before 958b23e (after it, "default" re-scores the 2 most recent earlier pokes)
+    # the default before 958b23e (after it, "default" re-scores the 2 most recent earlier pokes); its run against
+    # "default" at b605193 was stopped for time, no record
     "past_pokes_max_4": dataclasses.replace(BASE, past_pokes_max=4),
     # search failures (the truth scores better, the set is 4x narrower than the error): every 5th OPP moves 4x wider
     "search_0.2": dataclasses.replace(BASE, search_fraction=0.2),
-    "opps_50_search_0.2": dataclasses.replace(BASE, n_opp=50, search_fraction=0.2),
     # removed: "line", "line_past_pokes", "line_past_pokes_noise_floor_0.5" (the run at e9f2b26: CLPs on the wrench's
     # line of action instead of CPFGrasp, worse than the prior on every tool; the option was taken out again)
 }

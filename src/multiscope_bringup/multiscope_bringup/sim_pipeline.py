@@ -136,7 +136,7 @@ class _Chooser:
             return self.planned[k]
         if self.settings.policy == "random":
             return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
-        from multiscope_estimator.core.policy import facing_ee, rank  # noqa: PLC0415
+        from multiscope_estimator.core.policy import facing_ee, past_contacts, rank  # noqa: PLC0415
 
         results = self.pipeline.results
         if results:
@@ -154,8 +154,7 @@ class _Chooser:
             else facing_ee(self.sim.ee_pose(0), self.sim.object_pose(0)[:3, 3], probe_base)
         )
         cfg = PolicyConfig(objective=self.settings.policy_objective)
-        past = [(r.tool.contacts.points_ee, r.tool.contacts.weights) for r in results]
-        ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, facing, past)
+        ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, facing, past_contacts(results))
         if rows:
             rows[-1].stop = ranking.stop
             if ranking.stop and self.settings.auto_stop:

@@ -34,11 +34,13 @@ Written by hand rather than taken from a library: the ray casts are sphere traci
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.se3 import cross, se2_to_matrix, weighted_se2_mean
 
@@ -170,6 +172,11 @@ def predicted_outcomes(
     contact_ee = np.einsum("nij,knj->kni", rot, contact_obj) + trans[None]
     outcomes = np.concatenate([force_ee, cross(contact_ee, force_ee), np.where(hits, depth, 0.0)[..., None]], -1)
     return outcomes, hits
+
+
+def past_contacts(results: Sequence[ActionResult]) -> list[tuple[Array, Array]]:
+    """The tool's estimated contacts (EE-frame points, weights) of each update: ``rank``'s ``past_contacts_ee``."""
+    return [(r.tool.contacts.points_ee, r.tool.contacts.weights) for r in results]
 
 
 def past_lines(tool: ObjectModel, mean_pose: Array, contacts_ee: list[tuple[Array, Array]]) -> tuple[Array, Array]:

@@ -36,7 +36,7 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import PolicyConfig, facing_ee, rank
+from multiscope_estimator.core.policy import PolicyConfig, facing_ee, past_contacts, rank
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
@@ -475,7 +475,6 @@ class EstimatorNode(LifecycleNode):
         # towards the probe arm's side, or all round where the tool arm turns the tool for the probe to reach
         every_side = bool(self._param("recommend_every_side"))
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
-        past = [(r.tool.contacts.points_ee, r.tool.contacts.weights) for r in self.pipeline.results]  # type: ignore[union-attr]
         ranking = rank(
             self.models[0],
             res.tool.poses,
@@ -483,7 +482,7 @@ class EstimatorNode(LifecycleNode):
             poke.poke.wrench_cov[0],
             PolicyConfig(objective=str(self._param("next_poke_objective"))),
             facing,
-            past,
+            past_contacts(self.pipeline.results),  # type: ignore[union-attr]
         )
         msg = NextPoke()
         msg.header.stamp, msg.header.frame_id = to_time(res.stamp_ns), self.frames[0]
