@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import TransformStamped
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -30,7 +29,7 @@ from multiscope_calibration.core.session import attachment_matrix, calibrate, wr
 from multiscope_estimator.core.kinematics import ArmKinematics
 from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, to_time
 from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
-from multiscope_estimator.node.spin import spin_until_shutdown
+from multiscope_estimator.node.spin import init, spin_until_shutdown
 from multiscope_estimator.node.tf import create_tf_publishers, tf_message, transform_msg
 from multiscope_msgs.msg import CalibrationResult
 
@@ -139,7 +138,7 @@ class CalibrationNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run multiscope_calibration calibration_node``; one-line error on bad parameters."""
-    rclpy.init(args=args)
+    init(args=args)
     try:
         node = CalibrationNode()
     except (OSError, ValueError) as err:  # a missing URDF, no robot description, a malformed base

@@ -17,7 +17,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import try_shutdown
@@ -26,7 +25,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 
 from multiscope_bringup.bag import qos, typestore
 from multiscope_estimator.node.inbox import RawInbox, RawMessage
-from multiscope_estimator.node.spin import spin_until_shutdown
+from multiscope_estimator.node.spin import init, spin_until_shutdown
 
 
 def _offered(info: Any) -> Qos:
@@ -131,7 +130,7 @@ def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run multiscope_bringup recorder_node``; exits 2 with one line on bad parameters."""
     import sys  # noqa: PLC0415
 
-    rclpy.init(args=args)
+    init(args=args)
     try:
         node = RecorderNode()
     except ValueError as err:

@@ -14,7 +14,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import try_shutdown
@@ -22,7 +21,7 @@ from rosbags.highlevel import AnyReader
 from rosgraph_msgs.msg import Clock
 
 from multiscope_bringup.bag import typestore
-from multiscope_estimator.node.spin import spin_until_shutdown
+from multiscope_estimator.node.spin import init, spin_until_shutdown
 
 DEFAULT_SKIP = ["/multiscope/*", "/rosout", "/parameter_events", "/multiscope_estimator/transition_event"]
 
@@ -116,7 +115,7 @@ def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run multiscope_bringup replay_node``; exits 2 with one line on bad parameters."""
     import sys  # noqa: PLC0415
 
-    rclpy.init(args=args)
+    init(args=args)
     try:
         node = ReplayNode()
     except (ValueError, OSError) as err:
@@ -124,16 +123,18 @@ def main(args: list[str] | None = None) -> None:
         try_shutdown()
         raise SystemExit(2) from None
 
+    stop = threading.Event()
+
     def stop_when_done() -> None:
         node.done.wait()
         if node.shutdown_when_done:
             time.sleep(1.0)  # let the last messages leave
-            try_shutdown(context=node.context)
+            stop.set()
 
     stopper = threading.Thread(target=stop_when_done, daemon=True)
     stopper.start()
     try:
-        spin_until_shutdown(node)
+        spin_until_shutdown(node, stop)
     finally:
         print(f"replay_node: published {node.published} messages", file=sys.stderr)
         node.destroy_node()

@@ -18,7 +18,6 @@ import time
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point, PoseArray, PoseWithCovarianceStamped, Vector3, WrenchStamped
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
@@ -51,7 +50,7 @@ from multiscope_estimator.node.boundary import (
 from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
 from multiscope_estimator.node.inbox import RawInbox, RawMessage
 from multiscope_estimator.node.remote_filter import RemoteFilter
-from multiscope_estimator.node.spin import spin_until_shutdown
+from multiscope_estimator.node.spin import init, spin_until_shutdown
 from multiscope_estimator.node.tf import TF_QOS, tf_message, transform_msg
 from multiscope_estimator.node.visual import (
     COLOURS,
@@ -574,7 +573,7 @@ def main(args: list[str] | None = None) -> None:
     configuration fails; otherwise it waits in ``unconfigured`` for a lifecycle manager. SIGINT and SIGTERM end it
     cleanly.
     """
-    rclpy.init(args=args)
+    init(args=args)
     node = EstimatorNode()
     if bool(node.get_parameter("autostart").value):
         if node.trigger_configure() != TransitionCallbackReturn.SUCCESS:
