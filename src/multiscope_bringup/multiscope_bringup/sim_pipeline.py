@@ -8,7 +8,7 @@ truth is used only to report errors.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -64,6 +64,7 @@ class DemoSettings:
     policy: str = "spread"
     auto_stop: bool = False
     policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
+    policy_overrides: tuple[tuple[str, float], ...] = ()  # active: other PolicyConfig fields (tuning)
     filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
     turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
     flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)
@@ -136,7 +137,7 @@ class _Chooser:
             return self.planned[k]
         if self.settings.policy == "random":
             return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
-        from multiscope_estimator.core.policy import facing_ee, past_contacts, rank  # noqa: PLC0415
+        from multiscope_estimator.core.policy import facing_ee, past_contacts, past_pushes, rank  # noqa: PLC0415
 
         results = self.pipeline.results
         if results:
@@ -153,8 +154,11 @@ class _Chooser:
             if self.settings.turn_tool
             else facing_ee(self.sim.ee_pose(0), self.sim.object_pose(0)[:3, 3], probe_base)
         )
-        cfg = PolicyConfig(objective=self.settings.policy_objective)
-        ranking = rank(self.pipeline.models[0], poses, weights, cov, cfg, facing, past_contacts(results))
+        overrides: dict[str, Any] = dict(self.settings.policy_overrides)
+        cfg = replace(PolicyConfig(objective=self.settings.policy_objective), **overrides)
+        ranking = rank(
+            self.pipeline.models[0], poses, weights, cov, cfg, facing, past_contacts(results), past_pushes(results)
+        )
         if rows:
             rows[-1].stop = ranking.stop
             if ranking.stop and self.settings.auto_stop:

@@ -5,7 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.policy import PolicyConfig, candidate_lines, past_lines, predicted_outcomes, rank
+from multiscope_estimator.core.policy import (
+    PolicyConfig,
+    candidate_lines,
+    past_lines,
+    past_pushes,
+    predicted_outcomes,
+    rank,
+)
 
 COV = np.diag([4e-4] * 3 + [2.5e-5] * 3)
 
@@ -91,3 +98,29 @@ def test_the_design_objective_goes_where_earlier_pokes_saw_least(wrench: ObjectM
     # three pokes on that line already: repeating it is worth less than before and it is no longer the best
     assert again.score[same] < 0.5 * first.score[0]
     assert same != 0 and np.linalg.norm(again.points_ee[0] - best) > 0.005
+
+
+def test_novelty_orders_by_the_directions_already_pushed(wrench: ObjectModel) -> None:
+    """``novelty_bin``: after a push along the best line, the first candidate pushes along another direction."""
+    poses = np.zeros((30, 3))
+    plain = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="design"))
+    pushed = plain.approaches_ee[:1]
+    novel = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="design", novelty_bin=0.1), None, None, pushed)
+    # the most novel bin first: the first candidate's direction is the one least like the push (an independent
+    # minimum over the same candidates), and within a bin the design score still decides
+    cos = novel.approaches_ee @ pushed[0]
+    assert cos[0] <= cos.min() + 0.05 + 1e-9 and cos[0] < 0.5
+    first_bin = np.round(cos / 0.1) == np.round(cos[0] / 0.1)
+    assert np.all(np.diff(novel.score[first_bin]) <= 0)
+    # off (0) or without pushes: the plain order
+    same = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="design", novelty_bin=0.1))
+    np.testing.assert_array_equal(same.points_ee, plain.points_ee)
+
+
+def test_past_pushes_are_the_unit_mean_contact_forces() -> None:
+    """The push direction of an update: its weighted mean contact force, normalised (by hand)."""
+    from types import SimpleNamespace  # noqa: PLC0415
+
+    contacts = SimpleNamespace(forces_ee=np.array([[0.0, 0.0, 2.0], [0.0, 2.0, 0.0]]), weights=np.array([0.75, 0.25]))
+    got = past_pushes([SimpleNamespace(tool=SimpleNamespace(contacts=contacts))])  # type: ignore[list-item]
+    np.testing.assert_allclose(got, [[0.0, 0.5 / np.hypot(0.5, 1.5), 1.5 / np.hypot(0.5, 1.5)]])

@@ -29,10 +29,12 @@ MAX_POKES = 8
 def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     """One trial ``(tool, policy, sim seed, filter seed)``: a row per poke (errors, estimate, stop decision).
 
-    ``policy`` may name the ranking's objective after a colon (``active:design``, tuning): else the default's.
+    ``policy`` may name the ranking's objective after a colon (``active:design``, tuning), else the default's,
+    and other ``PolicyConfig`` fields after commas (``active:design,novelty_bin=0.1``).
     """
     tool, name, seed, filter_seed = job
-    policy, _, objective = name.partition(":")
+    policy, _, spec = name.partition(":")
+    objective, *fields = spec.split(",")
     run = random_truth_run(tool, seed)
     auto = policy == "auto"
     settings = dataclasses.replace(
@@ -44,6 +46,9 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     )
     if objective:
         settings = dataclasses.replace(settings, policy_objective=objective)
+    if fields:
+        overrides = tuple((k, float(v)) for k, _, v in (f.partition("=") for f in fields))
+        settings = dataclasses.replace(settings, policy_overrides=overrides)
     rows: list[DemoRow] = []
     run_sim_demo(settings, None, rows.append)
     out = []

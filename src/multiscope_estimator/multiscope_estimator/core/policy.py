@@ -73,6 +73,11 @@ class PolicyConfig:
     design_step: tuple[float, float, float] = (5e-4, 5e-4, float(np.deg2rad(0.5)))
     design_prior_std: tuple[float, float, float] = (0.0173, 0.0173, 0.453)
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
+    # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
+    # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
+    # the simulator planner's ordering (panda_sim_bridge plan_action), on measured directions, so a wrong estimate
+    # cannot make the policy poke along one direction again. 0: the score alone.
+    novelty_bin: float = 0.0
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
@@ -84,6 +89,8 @@ class PolicyConfig:
             raise ValueError("objective is 'information', 'pose' or 'design', lever_m > 0")
         if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
             raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
+        if not 0 <= self.novelty_bin <= 2:
+            raise ValueError("novelty_bin in [0, 2] required (a cosine bin width; 0: off)")
 
 
 @dataclass(frozen=True)
@@ -179,6 +186,22 @@ def past_contacts(results: Sequence[ActionResult]) -> list[tuple[Array, Array]]:
     return [(r.tool.contacts.points_ee, r.tool.contacts.weights) for r in results]
 
 
+def past_pushes(results: Sequence[ActionResult]) -> Array:
+    """Unit push directions on the tool (P, 3; EE frame) of each update: ``rank``'s ``past_pushes_ee``.
+
+    The weighted mean of the tool's contact forces, which the filter fits to the measured wrench: the direction the
+    probe pushed, the tool's inward normal at the contact, read from the measurement, not from the pose estimate.
+    """
+    out = np.zeros((0, 3))
+    for r in results:
+        c = r.tool.contacts
+        f = np.asarray(c.weights, dtype=np.float64) @ np.asarray(c.forces_ee, dtype=np.float64)
+        norm = float(np.linalg.norm(f))
+        if norm > 0:
+            out = np.vstack([out, f / norm])
+    return out
+
+
 def past_lines(tool: ObjectModel, mean_pose: Array, contacts_ee: list[tuple[Array, Array]]) -> tuple[Array, Array]:
     """The lines of earlier pokes (points, inward approaches; EE frame) at the mean pose, from their contact estimates.
 
@@ -236,11 +259,13 @@ def rank(
     config: PolicyConfig,
     facing_ee: Array | None = None,
     past_contacts_ee: list[tuple[Array, Array]] | None = None,
+    past_pushes_ee: Array | None = None,
 ) -> Ranking:
     """Rank candidate pokes for the current tool particles (``poses`` (N, 3), ``weights`` (N,)); see the docstring.
 
     ``wrench_cov`` is the tool arm's Sigma_m (6, 6) of the last poke (the noise the next one will likely see).
-    ``past_contacts_ee``: the earlier pokes' estimated tool contacts (``past_lines``), read by ``"design"``.
+    ``past_contacts_ee``: the earlier pokes' estimated tool contacts (``past_lines``), read by ``"design"``;
+    ``past_pushes_ee``: their push directions (``past_pushes``), read where ``novelty_bin > 0``.
     """
     w = np.asarray(weights, dtype=np.float64)
     w = w / w.sum()
@@ -276,6 +301,11 @@ def rank(
         )
     score = info if config.objective == "information" else gain
     order = np.argsort(-score, kind="stable")
+    if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee):
+        similar = (approaches @ np.asarray(past_pushes_ee, dtype=np.float64).T).max(axis=1)
+        bins = np.round(similar / config.novelty_bin)
+        unproposed = hit_fraction < config.min_hit_fraction
+        order = np.lexsort((-score, bins, unproposed))  # the most novel bin first, the best score first within it
     stop, reason = _stop(np.sqrt(np.diag(pose_cov)), info, config)
     return Ranking(points[order], approaches[order], info[order], hit_fraction[order], stop, reason, score[order])
 

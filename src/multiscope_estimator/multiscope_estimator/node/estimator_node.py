@@ -35,7 +35,7 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import PolicyConfig, facing_ee, past_contacts, rank
+from multiscope_estimator.core.policy import PolicyConfig, facing_ee, past_contacts, past_pushes, rank
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
@@ -482,6 +482,7 @@ class EstimatorNode(LifecycleNode):
             PolicyConfig(objective=str(self._param("next_poke_objective"))),
             facing,
             past_contacts(self.pipeline.results),  # type: ignore[union-attr]
+            past_pushes(self.pipeline.results),  # type: ignore[union-attr]
         )
         msg = NextPoke()
         msg.header.stamp, msg.header.frame_id = to_time(res.stamp_ns), self.frames[0]
