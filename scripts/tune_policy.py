@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Tuning of the next-poke policy on seeds >= 1000 only (never the benchmark's): error and success after each poke.
 
-    source scripts/env.sh && python3 scripts/tune_policy.py [--sets 10] [--seeds 1] [POLICY ...]
+    source scripts/env.sh && python3 scripts/tune_policy.py [--first 1000] [--sets 10] [--seeds 1] [POLICY ...]
 
 A policy is ``spread``, ``random``, ``active``, ``auto`` or ``active:<objective>`` / ``auto:<objective>`` (a
-``PolicyConfig.objective``). Prints one row per policy (tool translation mean and task success after 1..8 pokes,
-wrench, random truth) and appends the run, stamped with commit and machine, to
-``benchmarks/results/policy_tuning.jsonl``.
+``PolicyConfig.objective``; other ``PolicyConfig`` fields after commas, ``active:design,novelty_bin=0.1``).
+Prints one row per policy (tool translation mean and task success after 1..8 pokes, wrench, random truth) and
+appends the run, stamped with commit and machine, to ``benchmarks/results/policy_tuning.jsonl``.
 """
 
 from __future__ import annotations
@@ -25,12 +25,15 @@ def main() -> int:
     """Run the named policies and print their by-pokes rows."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("policies", nargs="*", default=["spread", "active:pose", "active:design"])
-    parser.add_argument("--sets", type=int, default=10, help="action sets (sim seeds 1000..)")
+    parser.add_argument("--first", type=int, default=FIRST_SEED, help=f"first sim seed (>= {FIRST_SEED})")
+    parser.add_argument("--sets", type=int, default=10, help="action sets (sim seeds first..)")
     parser.add_argument("--seeds", type=int, default=1, help="filter seeds per set (1000..)")
     args = parser.parse_args()
+    if args.first < FIRST_SEED:
+        parser.error(f"--first {args.first}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
     result = run_policy_comparison(
         "wrench",
-        range(FIRST_SEED, FIRST_SEED + args.sets),
+        range(args.first, args.first + args.sets),
         tuple(args.policies),
         filter_seeds=range(FIRST_SEED, FIRST_SEED + args.seeds),
     )
@@ -39,7 +42,7 @@ def main() -> int:
         cm = " ".join(f"{v:.2f}" for v in e["tool_trans_cm_mean_by_pokes"])
         ok = " ".join(f"{v:.0%}" for v in e["task_success_rate_by_pokes"])
         print(f"{name:14s} tool cm by pokes: {cm}  success: {ok}")
-    doc = {**provenance(), "sets": args.sets, "seeds": args.seeds, "result": result}
+    doc = {**provenance(), "first": args.first, "sets": args.sets, "seeds": args.seeds, "result": result}
     out = Path("benchmarks/results/policy_tuning.jsonl")
     with out.open("a", encoding="utf-8") as f:
         f.write(json.dumps(doc) + "\n")

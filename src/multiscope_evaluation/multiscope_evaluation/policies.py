@@ -199,13 +199,14 @@ def policy_tuning_section(runs: list[dict[str, Any]]) -> list[str]:
         "## Next-poke policy tuning (sim seeds >= 1000 only; `scripts/tune_policy.py`)",
         "",
         "Wrench, random truth, the estimator in the loop; cells as in the policy comparison. `active:<objective>`",
-        "names `PolicyConfig.objective`. A commit marked -dirty measured uncommitted code.",
+        "names `PolicyConfig.objective`, fields after commas other `PolicyConfig` settings. A commit marked -dirty",
+        "measured uncommitted code.",
         "",
     ]
     for run in runs:
         lines += [
-            f"commit `{run['commit']}`, {run['machine']}, {run['date']}; {run['sets']} action sets x "
-            f"{run['seeds']} filter seeds:",
+            f"commit `{run['commit']}`, {run['machine']}, {run['date']}; {run['sets']} action sets (sim seeds "
+            f"from {run.get('first', 1000)}) x {run['seeds']} filter seeds:",
             "",
             *_by_pokes_rows(run["result"], "wrench"),
             "",
