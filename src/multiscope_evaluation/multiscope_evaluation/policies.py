@@ -47,7 +47,9 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     if objective:
         settings = dataclasses.replace(settings, policy_objective=objective)
     if fields:
-        overrides = tuple((k, float(v)) for k, _, v in (f.partition("=") for f in fields))
+        overrides = tuple(
+            (k, int(v) if v.lstrip("-").isdigit() else float(v)) for k, _, v in (f.partition("=") for f in fields)
+        )
         settings = dataclasses.replace(settings, policy_overrides=overrides)
     rows: list[DemoRow] = []
     run_sim_demo(settings, None, rows.append)

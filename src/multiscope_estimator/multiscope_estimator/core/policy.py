@@ -78,6 +78,7 @@ class PolicyConfig:
     # the simulator planner's ordering (panda_sim_bridge plan_action), on measured directions, so a wrong estimate
     # cannot make the policy poke along one direction again. 0: the score alone.
     novelty_bin: float = 0.0
+    novelty_after: int = 1  # ... once at least this many earlier pokes were made (before: the score alone)
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
@@ -89,8 +90,8 @@ class PolicyConfig:
             raise ValueError("objective is 'information', 'pose' or 'design', lever_m > 0")
         if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
             raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
-        if not 0 <= self.novelty_bin <= 2:
-            raise ValueError("novelty_bin in [0, 2] required (a cosine bin width; 0: off)")
+        if not 0 <= self.novelty_bin <= 2 or self.novelty_after < 1:
+            raise ValueError("novelty_bin in [0, 2] (a cosine bin width; 0: off) and novelty_after >= 1 required")
 
 
 @dataclass(frozen=True)
@@ -301,7 +302,7 @@ def rank(
         )
     score = info if config.objective == "information" else gain
     order = np.argsort(-score, kind="stable")
-    if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee):
+    if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:
         similar = (approaches @ np.asarray(past_pushes_ee, dtype=np.float64).T).max(axis=1)
         bins = np.round(similar / config.novelty_bin)
         unproposed = hit_fraction < config.min_hit_fraction
