@@ -103,18 +103,22 @@ def test_the_design_objective_goes_where_earlier_pokes_saw_least(wrench: ObjectM
 def test_novelty_orders_by_the_directions_already_pushed(wrench: ObjectModel) -> None:
     """``novelty_bin``: after a push along the best line, the first candidate pushes along another direction."""
     poses = np.zeros((30, 3))
-    plain = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="design"))
+    plain = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="design", novelty_bin=0.0))
     pushed = plain.approaches_ee[:1]
-    novel = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="design", novelty_bin=0.1), None, None, pushed)
+    cfg = PolicyConfig(objective="design", novelty_bin=0.1, novelty_after=1)
+    novel = rank(wrench, poses, np.ones(30), COV, cfg, None, None, pushed)
     # the most novel bin first: the first candidate's direction is the one least like the push (an independent
     # minimum over the same candidates), and within a bin the design score still decides
     cos = novel.approaches_ee @ pushed[0]
     assert cos[0] <= cos.min() + 0.05 + 1e-9 and cos[0] < 0.5
     first_bin = np.round(cos / 0.1) == np.round(cos[0] / 0.1)
     assert np.all(np.diff(novel.score[first_bin]) <= 0)
-    # off (0) or without pushes: the plain order
-    same = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="design", novelty_bin=0.1))
+    # without pushes, or fewer than novelty_after of them: the plain order
+    same = rank(wrench, poses, np.ones(30), COV, cfg)
     np.testing.assert_array_equal(same.points_ee, plain.points_ee)
+    later = PolicyConfig(objective="design", novelty_bin=0.1, novelty_after=2)
+    one_push = rank(wrench, poses, np.ones(30), COV, later, None, None, pushed)
+    np.testing.assert_array_equal(one_push.points_ee, plain.points_ee)
 
 
 def test_past_pushes_are_the_unit_mean_contact_forces() -> None:

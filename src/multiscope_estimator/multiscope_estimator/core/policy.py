@@ -76,9 +76,14 @@ class PolicyConfig:
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
     # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
     # the simulator planner's ordering (panda_sim_bridge plan_action), on measured directions, so a wrong estimate
-    # cannot make the policy poke along one direction again. 0: the score alone.
-    novelty_bin: float = 0.0
-    novelty_after: int = 1  # ... once at least this many earlier pokes were made (before: the score alone)
+    # cannot make the policy poke along one direction again. 0: the score alone. Tuned on sim seeds 1000-1019
+    # (wrench, random truth, 1 filter seed; policy_tuning.jsonl), tool cm / task success after 3, 5, 8 pokes:
+    # design alone 0.92 / 35 %, 0.72 / 60 %, 0.56 / 60 %; bin 0.1 1.01 / 30 %, 0.57 / 55 %, 0.51 / 80 %; bin 0.5
+    # 0.95 / 25 %, 0.50 / 55 %, 0.46 / 80 %; bin 1.0 0.95 / 35 %, 0.60 / 65 %, 0.54 / 75 %; bin 0.5 from the third
+    # poke on (novelty_after 2, adopted) 0.67 / 25 %, 0.42 / 65 %, 0.37 / 85 %: the design's own second poke is the
+    # better one (0.88 cm after two pokes against 1.20 with the novelty ordering).
+    novelty_bin: float = 0.5
+    novelty_after: int = 2  # ... once at least this many earlier pokes were made (before: the score alone)
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
