@@ -103,13 +103,13 @@ class MultiScopeConfig:
     # 0.54 -> 0.48 cm (means over the four tools), wrench task success 5/20 -> 13/20; the wrench's ambiguities
     # (the estimate scored as well as the truth) 18 -> 6 of 20, the rest search failures (the truth scores better)
     past_pokes: bool = True
-    # re-scoring costs a CPF measurement per earlier poke and step: the 4 most recent are kept (every one in the
-    # 5-poke runs of the benchmarks and the demo); with all 23 earlier pokes of the 1 kHz load benchmark's run the
-    # latency reached 1.74-1.98 s (load.json at efca0b1). Tuning (10 sets x 2 seeds, sim seeds 1000-1009, dee55cb;
-    # the run's record was overwritten before it was committed, its printed table is in the session-8 note):
-    # the 2 most recent instead of 4 took the tool error from 0.41 / 0.40 / 0.34 / 0.76 cm (wrench, hex key, pawl,
-    # gear; bbcaae8) to 0.38 / 0.19 / 0.29 / 0.68 cm and the probe's on every tool too (likely: an older poke's
-    # term, one CPF step per SCOPE step at a pose the filter has moved on from, adds more noise than information)
+    # re-scoring costs a CPF measurement per earlier poke and step, so only the most recent are kept; with all 23
+    # earlier pokes of the 1 kHz load benchmark's run the latency reached 1.74-1.98 s (load.json at efca0b1).
+    # Tuning (10 sets x 2 seeds, sim seeds 1000-1009, dee55cb; that run's record was lost before it was committed;
+    # "default" re-run at 0870f87, in tuning.jsonl, gave the same table to the digit): the 2 most recent instead
+    # of 4 took the tool error from 0.41 / 0.40 / 0.34 / 0.76 cm (wrench, hex key, pawl, gear; bbcaae8) to
+    # 0.38 / 0.19 / 0.29 / 0.68 cm and the probe's on every tool too (likely: an older poke's term, one CPF step
+    # per SCOPE step at a pose the filter has moved on from, adds more noise than information)
     past_pokes_max: int = 2
     # the particle set ends 0.6-0.8 mm wide with errors 4-10 times that, and most failures are search failures (the
     # truth scores better than the estimate): a share of wider moves keeps searching (0: off)
