@@ -198,14 +198,9 @@ def past_pushes(results: Sequence[ActionResult]) -> Array:
     The weighted mean of the tool's contact forces, which the filter fits to the measured wrench: the direction the
     probe pushed, the tool's inward normal at the contact, read from the measurement, not from the pose estimate.
     """
-    out = np.zeros((0, 3))
-    for r in results:
-        c = r.tool.contacts
-        f = np.asarray(c.weights, dtype=np.float64) @ np.asarray(c.forces_ee, dtype=np.float64)
-        norm = float(np.linalg.norm(f))
-        if norm > 0:
-            out = np.vstack([out, f / norm])
-    return out
+    forces = [np.asarray(r.tool.contacts.weights, dtype=np.float64) @ r.tool.contacts.forces_ee for r in results]
+    pushes = [f / np.linalg.norm(f) for f in forces if np.linalg.norm(f) > 0]
+    return np.asarray(pushes, dtype=np.float64).reshape(-1, 3)
 
 
 def past_lines(tool: ObjectModel, mean_pose: Array, contacts_ee: list[tuple[Array, Array]]) -> tuple[Array, Array]:
@@ -306,12 +301,13 @@ def rank(
             tool, mean, (points, approaches), past, noise_inv, config
         )
     score = info if config.objective == "information" else gain
-    order = np.argsort(-score, kind="stable")
     if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:
         similar = (approaches @ np.asarray(past_pushes_ee, dtype=np.float64).T).max(axis=1)
         bins = np.round(similar / config.novelty_bin)
         unproposed = hit_fraction < config.min_hit_fraction
         order = np.lexsort((-score, bins, unproposed))  # the most novel bin first, the best score first within it
+    else:
+        order = np.argsort(-score, kind="stable")
     stop, reason = _stop(np.sqrt(np.diag(pose_cov)), info, config)
     return Ranking(points[order], approaches[order], info[order], hit_fraction[order], stop, reason, score[order])
 

@@ -28,7 +28,7 @@ def init(args: list[str] | None = None) -> None:
 def spin_until_shutdown(node: Any, stop: threading.Event | None = None) -> None:
     """Spin ``node`` on an EventsExecutor until SIGINT, SIGTERM, ``stop`` is set or the context is shut down.
 
-    ``spin_once`` in a loop rather than ``spin()``: the 7.1.6 EventsExecutor's ``spin()`` neither returns when the
+    ``spin_once`` in a loop rather than ``spin()``: the 7.1.5 EventsExecutor's ``spin()`` neither returns when the
     signal handler shuts the context down nor stays idle (measured: a full core); the 0.1 s timeout is also how
     soon a signal is noticed. Signals are taken only when called from the main thread (Python's rule).
     """
