@@ -17,12 +17,13 @@ Written here because no library solves millions of tiny cone projections in one 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.se3 import cross, skew
+from multiscope_estimator.core.se3 import cross, norm3, skew
 
 Array = NDArray[np.float64]
 _SKEW_GENERATORS = skew(np.eye(3))  # (3, 3, 3): skew(e_k)
@@ -33,7 +34,7 @@ def contact_frames(normals_in: Array) -> Array:
     n = np.asarray(normals_in, dtype=np.float64)
     helper = np.where(np.abs(n[..., :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
     t1 = cross(n, helper)
-    t1 /= np.linalg.norm(t1, axis=-1, keepdims=True)
+    t1 /= norm3(t1)[..., None]
     t2 = cross(n, t1)
     return np.stack([t1, t2, n], axis=-1)
 
@@ -42,6 +43,23 @@ def cone_edges_local(mu: float, n_edges: int) -> Array:
     """Cone edges ``(mu cos phi_k, mu sin phi_k, 1)`` in the local contact frame, (K, 3), ordered around the cone."""
     phi = 2.0 * np.pi * np.arange(n_edges) / n_edges
     return np.stack([mu * np.cos(phi), mu * np.sin(phi), np.ones(n_edges)], axis=1)
+
+
+@functools.cache
+def _cone_constants(mu: float, n_edges: int) -> tuple[Array, NDArray[np.intp], Array, Array, Array]:
+    """The constants of one linearised cone for ``fit_contact``, computed once.
+
+    Edges (K, 3), next-edge index (K,), the edge outer products flattened as (9, K) for ``e_k' M e_k`` and
+    ``e_k' M e_k+1``, and the inward normals of the K faces (K, 3); read-only.
+    """
+    eps = cone_edges_local(mu, n_edges)
+    nxt = (np.arange(n_edges) + 1) % n_edges
+    outer_ee = np.ascontiguousarray((eps[:, :, None] * eps[:, None, :]).reshape(n_edges, 9).T)
+    outer_en = np.ascontiguousarray((eps[:, :, None] * eps[nxt][:, None, :]).reshape(n_edges, 9).T)
+    face_normals = cross(eps, eps[nxt])  # point into the cone (towards +z) for counter-clockwise edges
+    for a in (eps, nxt, outer_ee, outer_en, face_normals):
+        a.flags.writeable = False
+    return eps, nxt, outer_ee, outer_en, face_normals
 
 
 def friction_cone_edges(normals_in: Array, mu: float, n_edges: int) -> Array:
@@ -140,24 +158,25 @@ def fit_contact(points: Array, normals_in: Array, wrench: Array, weight: Array, 
     m_loc = frames_t @ M @ frames  # the metric in each local contact frame
     b_loc = (frames_t @ b[:, :, None])[:, :, 0]
 
-    eps = cone_edges_local(mu, n_edges)
-    nxt = (np.arange(n_edges) + 1) % n_edges
+    eps, nxt, outer_ee, outer_en, face_normals = _cone_constants(float(mu), int(n_edges))
     m_flat = m_loc.reshape(n_prob, 9)
-    e_m_e = m_flat @ (eps[:, :, None] * eps[:, None, :]).reshape(n_edges, 9).T  # (N, K) e_k' M e_k
-    e_m_n = m_flat @ (eps[:, :, None] * eps[nxt][:, None, :]).reshape(n_edges, 9).T  # e_k' M e_k+1
+    e_m_e = m_flat @ outer_ee  # (N, K) e_k' M e_k
+    e_m_n = m_flat @ outer_en  # e_k' M e_k+1
     e_b = b_loc @ eps.T  # (N, K)
 
     t = e_b / e_m_e  # edge rays
-    obj_edge = np.where(t >= 0, c - e_b * t, np.inf)
+    obj_edge = c - e_b * t
+    obj_edge[~(t >= 0)] = np.inf  # also where t is NaN
     a22, b2 = e_m_e[:, nxt], e_b[:, nxt]  # faces (k, k+1): 2 x 2 normal equations
-    det = e_m_e * a22 - e_m_n * e_m_n
+    det = e_m_e * a22
+    det -= e_m_n * e_m_n
     safe = np.abs(det) > 1e-300
-    det = np.where(safe, det, 1.0)
+    det[~safe] = 1.0
     al1 = (a22 * e_b - e_m_n * b2) / det
     al2 = (e_m_e * b2 - e_m_n * e_b) / det
-    obj_face = np.where(safe & (al1 >= 0) & (al2 >= 0), c - (e_b * al1 + b2 * al2), np.inf)
+    obj_face = c - (e_b * al1 + b2 * al2)
+    obj_face[~(safe & (al1 >= 0) & (al2 >= 0))] = np.inf
     f_star = _solve_sym3(m_loc, b_loc)  # interior
-    face_normals = cross(eps, eps[nxt])  # point into the cone (towards +z) for counter-clockwise edges
     inside = (f_star @ face_normals.T >= 0).all(axis=1)
     obj_in = np.where(inside, c - np.sum(b_loc * f_star, axis=1), np.inf)
 

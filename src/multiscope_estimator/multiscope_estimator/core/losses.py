@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import invert, rotate_vectors, transform_points
+from multiscope_estimator.core.se3 import invert, norm3, rotate_vectors, transform_points
 
 Array = NDArray[np.float64]
 _CHUNK_ELEMENTS = 4_000_000
@@ -44,8 +44,8 @@ def contact_and_alignment(
     for s in range(0, n_k, chunk):
         e = min(n_k, s + chunk)
         ww = w_t[s:e, :, None] * w_p[s:e, None, :]
-        dr = np.linalg.norm(r_t[s:e, :, None, :] - r_p[s:e, None, :, :], axis=-1)
-        df = np.linalg.norm(f_t[s:e, :, None, :] + f_p[s:e, None, :, :], axis=-1)
+        dr = norm3(r_t[s:e, :, None, :] - r_p[s:e, None, :, :])
+        df = norm3(f_t[s:e, :, None, :] + f_p[s:e, None, :, :])
         l_c[s:e] = (ww * dr).sum(axis=(-1, -2))
         l_f[s:e] = (ww * df).sum(axis=(-1, -2))
     return l_c, l_f
@@ -68,8 +68,8 @@ def mean_contact_consistency(
     """
     r_mt, f_mt = _weighted_means(w_t, r_t, f_t)
     r_mp, f_mp = _weighted_means(w_p, r_p, f_p)
-    d_c = np.linalg.norm(r_mt[:, None, :] - r_mp[None, :, :], axis=-1)
-    d_f = np.linalg.norm(f_mt[:, None, :] + f_mp[None, :, :], axis=-1)
+    d_c = norm3(r_mt[:, None, :] - r_mp[None, :, :])
+    d_f = norm3(f_mt[:, None, :] + f_mp[None, :, :])
     return np.asarray(d_c, dtype=np.float64), np.asarray(d_f, dtype=np.float64)
 
 
@@ -89,7 +89,7 @@ def contact_and_alignment_bounds(
 
     def one_side(w: Array, x: Array, other_mean: Array, sign: float) -> Array:
         # (T_or_P, a) weights, (., a, 3) values, (other, 3) means -> (., other) sum_a w_a |x_a + sign * mean|
-        d = np.linalg.norm(x[:, None, :, :] + sign * other_mean[None, :, None, :], axis=-1)
+        d = norm3(x[:, None, :, :] + sign * other_mean[None, :, None, :])
         return np.asarray(np.einsum("ka,kja->kj", w, d), dtype=np.float64)
 
     l_c = np.maximum(

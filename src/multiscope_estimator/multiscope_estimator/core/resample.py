@@ -34,9 +34,11 @@ def low_variance_resample(
     cdf[..., -1] = 1.0  # guard the last bin against round-off so every u < 1 lands in a bin
     offsets = rng.uniform(0.0, 1.0, size=(*w.shape[:-1], 1))
     u = (offsets + np.arange(n)) / n
-    flat_cdf = cdf.reshape(-1, m)
-    flat_u = u.reshape(-1, n)
-    idx = np.stack([np.searchsorted(c, uu, side="right") for c, uu in zip(flat_cdf, flat_u, strict=True)])
+    # one searchsorted for every row: row r's cdf and draws are shifted by r, so the rows form one ascending array
+    # (row r's values lie in [r, r + 1], its draws in [r, r + 1)) and a draw can only land in its own row
+    shift = np.arange(cdf.size // m, dtype=np.float64)[:, None]
+    flat = np.searchsorted((cdf.reshape(-1, m) + shift).ravel(), (u.reshape(-1, n) + shift).ravel(), side="right")
+    idx = flat.reshape(-1, n) - (m * shift).astype(np.intp)
     return np.asarray(np.minimum(idx, m - 1).reshape((*w.shape[:-1], n)), dtype=np.intp)
 
 

@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from scipy.ndimage import map_coordinates
 
 from multiscope_estimator.core.errors import ModelError
+from multiscope_estimator.core.se3 import norm3
 
 Array = NDArray[np.float64]
 # Largest SDF grid built (voxels): 8 M float64 values are 64 MB; the construction's temporaries (grid points,
@@ -76,7 +77,7 @@ class SdfGrid:
         idx = (flat - self.origin) / self.resolution
         vals = map_coordinates(self.values, idx.T, order=1, mode="nearest")
         clamped = np.clip(flat, self.origin, self.upper)
-        outside = np.linalg.norm(flat - clamped, axis=1)
+        outside = norm3(flat - clamped)
         return np.asarray((vals + outside).reshape(pts.shape[:-1]), dtype=np.float64)
 
     def gradient(self, points: Array) -> Array:
