@@ -42,6 +42,20 @@ def test_rows_are_independent_and_all_zero_row_is_uniform() -> None:
     assert sorted(idx[1].tolist()) == [0, 1, 2]
 
 
+def test_a_batch_of_rows_never_draws_across_rows() -> None:
+    """Every row of a (4, 5, m) batch resampled at once lands on its own one-hot index, next to rows whose weight
+    sits at the other end (last index then first), so a draw that crossed into a neighbour row would show."""
+    rng = np.random.default_rng(3)
+    m = 6
+    hot = np.array([m - 1, 0, 0, m - 1, 3] * 4).reshape(4, 5)
+    w = np.zeros((4, 5, m))
+    np.put_along_axis(w, hot[..., None], 0.7, axis=-1)
+    for _ in range(20):
+        idx = low_variance_resample(w, rng, n=9)
+        assert idx.shape == (4, 5, 9)
+        assert np.array_equal(idx, np.broadcast_to(hot[..., None], idx.shape))
+
+
 def test_effective_sample_size_against_hand_values() -> None:
     """Uniform weights count fully, one weight counts once, and two equal of four unequal: (1)^2 / (2 * 0.25) = 2."""
     assert effective_sample_size(np.full(30, 1 / 30)) == pytest.approx(30.0)
