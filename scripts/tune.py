@@ -100,6 +100,10 @@ CANDIDATES = {
     "search_0.2": dataclasses.replace(BASE, search_fraction=0.2),
     # removed: "line", "line_past_pokes", "line_past_pokes_noise_floor_0.5" (the run at e9f2b26: CLPs on the wrench's
     # line of action instead of CPFGrasp, worse than the prior on every tool; the option was taken out again)
+    # the earlier pokes' CLPs resampled and moved too (1: only re-weighted, so an earlier contact stays where it was
+    # found under that poke's pose estimate while the diagnosis scores the truth with CLPs that follow it)
+    "past_cpf_2": dataclasses.replace(BASE, past_cpf_steps=2),
+    "past_cpf_5": dataclasses.replace(BASE, past_cpf_steps=5),
 }
 
 

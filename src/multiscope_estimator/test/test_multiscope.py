@@ -194,3 +194,24 @@ def test_past_pokes_rescores_only_the_most_recent_earlier_pokes(wrench: ObjectMo
         assert len(est._past_clps) == len(est._past)
         assert all(c.points_obj.shape[0] == 5 for pair in est._past_clps for c in pair)
     assert held == [[0], [0, 1], [0, 1, 2], [0, 1, 2, 3], [1, 2, 3, 4], [2, 3, 4, 5]]
+
+
+def test_past_cpf_steps_moves_the_earlier_pokes_clps_only_when_asked(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """With ``past_cpf_steps`` 1 the first poke's CLPs carried through the second update are the points its own
+    action ended with (re-weighted, following their OPPs); with 3 they are also resampled and moved over the
+    surface, so points that no CLP held after the first action appear."""
+    pts, nrm = poke_points(wrench, 2, np.random.default_rng(1))
+    new_points = {}
+    for steps in (1, 3):
+        rng = np.random.default_rng(0)
+        cfg = MultiScopeConfig(n_opp=5, n_scope_steps=3, cpf_steps_first=3, past_pokes=True, past_cpf_steps=steps)
+        est = MultiScope(wrench, probe, cfg, rng)
+        est.update(make_poke(pts[0], nrm[0], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
+        after_first = [{tuple(p) for p in c.points_obj.reshape(-1, 3)} for c in est._past_clps[-1]]
+        est.update(make_poke(pts[1], nrm[1], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
+        carried = est._past_clps[0]
+        new_points[steps] = sum(
+            sum(tuple(p) not in after_first[o] for p in carried[o].points_obj.reshape(-1, 3)) for o in range(2)
+        )
+    assert new_points[1] == 0
+    assert new_points[3] > 0

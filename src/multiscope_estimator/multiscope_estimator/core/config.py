@@ -69,6 +69,9 @@ class MultiScopeConfig:
             error; the earlier pokes' own data do not (tuning seeds 1000-1005, wrench: the truth scored better than
             the final estimate on the summed S_C of all pokes in 6 of 6 runs, on L_C alone in 6 of 6).
         past_pokes_max: the most recent earlier pokes that ``past_pokes`` re-scores (older ones drop out).
+        past_cpf_steps: CPF steps per SCOPE step at each re-scored earlier poke; 1 only re-weights the CLPs
+            carried from that poke's own action, more also resamples and moves them, so an earlier contact can slide
+            over the surface as the OPP moves away from the pose it was found under.
         search_fraction: the share of the resampled OPPs whose perturbation is ``search_scale`` times the
             step's (every k-th row, k = round(1 / fraction)); the rest as before. The selection keeps the previous
             step's pairs in competition, so a wide move survives only where it scores better.
@@ -111,6 +114,12 @@ class MultiScopeConfig:
     # 0.38 / 0.19 / 0.29 / 0.68 cm and the probe's on every tool too (likely: an older poke's term, one CPF step
     # per SCOPE step at a pose the filter has moved on from, adds more noise than information)
     past_pokes_max: int = 2
+    # tried, not adopted (10 sets x 2 seeds, sim seeds 1000-1009, in tuning.jsonl as 2a2731a-dirty: the speed changes of
+    # de754a1 plus this field): 2 steps took the tool error from 0.38 / 0.19 / 0.29 / 0.68 cm (wrench, hex key, pawl,
+    # gear; "default" in the same run, equal to the 0870f87 run to the digit) to 0.39 / 0.14 / 0.25 / 0.71 cm and the
+    # probe's from 0.35 / 0.19 / 0.24 / 0.39 to 0.29 / 0.26 / 0.36 / 0.40 cm: within noise, and the wrench's search
+    # failures stayed (13 of 20 against 14)
+    past_cpf_steps: int = 1
     # the particle set ends 0.6-0.8 mm wide with errors 4-10 times that, and most failures are search failures (the
     # truth scores better than the estimate): a share of wider moves keeps searching (0: off)
     search_fraction: float = 0.0
@@ -132,6 +141,7 @@ class MultiScopeConfig:
             self.n_clp_min,
             self.n_per_face,
             self.past_pokes_max,
+            self.past_cpf_steps,
         )
         if min(counts) < 1:
             raise ValueError("particle and step counts must be >= 1")

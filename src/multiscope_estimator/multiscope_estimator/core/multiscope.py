@@ -425,7 +425,9 @@ class MultiScope:
         ess, parents = [], []
         for step in range(cfg.n_scope_steps):
             n_cpf = cfg.cpf_steps_first if step == 0 else cfg.cpf_steps
-            cand = self._measure_pairs(self.poses, clps, past_clps, poke, weights_w, (n_cpf, 1), self.rng)
+            cand = self._measure_pairs(
+                self.poses, clps, past_clps, poke, weights_w, (n_cpf, cfg.past_cpf_steps), self.rng
+            )
             eps_min = [min(eps_min[o], float(cand.objects[o].eps.min())) for o in range(2)]
             if step == 0:
                 top, sel_s = self._top(cand, eps_min, False, n)  # S_C
