@@ -82,6 +82,9 @@ class MultiScopeConfig:
     n_opp: int = 30  # tuning seeds 1000-1005: 10 -> 20 -> 30 OPPs, 1.04 -> 1.00 -> 0.69 cm (pruned selection)
     n_scope_steps: int = 30
     cpf_steps_first: int = 30
+    # 8 tried (10 sets x 2 seeds, sim seeds 1000-1009, tuning.jsonl at 721b3d9-dirty, that commit plus the candidate):
+    # search failures fell on every tool (wrench 14 -> 9 of 20, gear 15 -> 11) but became ambiguities, and the tool
+    # error rose (0.38 / 0.19 / 0.29 / 0.68 -> 0.42 / 0.23 / 0.33 / 0.82 cm) at 1.3x the CPF cost: not adopted
     cpf_steps: int = 5
     n_clp_min: int = 20
     n_per_face: int = 1
