@@ -103,7 +103,6 @@ CANDIDATES = {
     # the earlier pokes' CLPs resampled and moved too (1: only re-weighted, so an earlier contact stays where it was
     # found under that poke's pose estimate while the diagnosis scores the truth with CLPs that follow it)
     "past_cpf_2": dataclasses.replace(BASE, past_cpf_steps=2),
-    "past_cpf_5": dataclasses.replace(BASE, past_cpf_steps=5),
     # more CPF steps per SCOPE step: is the pair score's noise (CLPs that have not settled) what lets a wrong pose
     # beat the truth during the search (the diagnosis scores both with the full schedule, best of 3)?
     "cpf_steps_8": dataclasses.replace(BASE, cpf_steps=8),

@@ -40,14 +40,12 @@ def se2_to_matrix(pose: Array) -> Array:
 
 def transform_points(a_T_b: Array, points_b: Array) -> Array:
     """Apply transforms ``(..., 4, 4)`` to points ``(..., N, 3)``; leading dims broadcast. Returns ``(..., N, 3)``."""
-    # matmul, not einsum: on the filter's (n_opp, n_clp, 3) batches it is 8-13x faster (a fifth of an update was here)
-    rot_t = np.swapaxes(a_T_b[..., :3, :3], -1, -2)
-    trans = a_T_b[..., None, :3, 3]
-    return np.asarray(np.matmul(points_b, rot_t) + trans, dtype=np.float64)
+    return np.asarray(rotate_vectors(a_T_b, points_b) + a_T_b[..., None, :3, 3], dtype=np.float64)
 
 
 def rotate_vectors(a_T_b: Array, vectors_b: Array) -> Array:
     """Rotate free vectors ``(..., N, 3)`` by the rotation part of ``a_T_b`` ``(..., 4, 4)``."""
+    # matmul, not einsum: on the filter's (n_opp, n_clp, 3) batches it is 8-13x faster (a fifth of an update was here)
     return np.asarray(np.matmul(vectors_b, np.swapaxes(a_T_b[..., :3, :3], -1, -2)), dtype=np.float64)
 
 
