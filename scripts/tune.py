@@ -106,6 +106,9 @@ CANDIDATES = {
     # more CPF steps per SCOPE step: is the pair score's noise (CLPs that have not settled) what lets a wrong pose
     # beat the truth during the search (the diagnosis scores both with the full schedule, best of 3)?
     "cpf_steps_8": dataclasses.replace(BASE, cpf_steps=8),
+    # 16 of the 240 final estimates of the accuracy headline at 958b23e lie outside their object's prior box (a
+    # probe 68-112 deg off, a tool at 53 deg) and they are among the worst: OPPs may not walk out of the prior
+    "confine_to_prior": dataclasses.replace(BASE, confine_to_prior=True),
 }
 
 

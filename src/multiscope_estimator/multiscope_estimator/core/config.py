@@ -76,6 +76,8 @@ class MultiScopeConfig:
             step's (every k-th row, k = round(1 / fraction)); the rest as before. The selection keeps the previous
             step's pairs in competition, so a wide move survives only where it scores better.
         search_scale: the wide perturbation's factor on the step's half-widths.
+        confine_to_prior: a perturbed OPP outside its object's prior box is re-drawn like an invalid grasp (the
+            prior is uniform over the box, so the posterior has no mass outside it); off, OPPs may walk out of it.
 
     """
 
@@ -127,6 +129,7 @@ class MultiScopeConfig:
     # truth scores better than the estimate): a share of wider moves keeps searching (0: off)
     search_fraction: float = 0.0
     search_scale: float = 4.0
+    confine_to_prior: bool = False
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from multiscope_estimator.core.errors import GraspError
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points
+from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 
 Array = NDArray[np.float64]
 
@@ -81,6 +81,12 @@ class PriorRange:
         """(n, 3) uniform draws from the box (validity not checked)."""
         half = np.array([self.half_x, self.half_z, self.half_theta])
         return np.asarray(np.array(self.centre) + rng.uniform(-half, half, size=(n, 3)), dtype=np.float64)
+
+    def contains(self, poses: Array) -> NDArray[np.bool_]:
+        """(N,) whether each pose ``(N, 3)`` lies in the box (the angle's offset from the centre wrapped first)."""
+        off = np.asarray(poses, dtype=np.float64) - np.array(self.centre)
+        off[:, 2] = wrap_angle(off[:, 2])
+        return np.asarray((np.abs(off) <= np.array([self.half_x, self.half_z, self.half_theta])).all(axis=1))
 
 
 def sample_valid_grasps(

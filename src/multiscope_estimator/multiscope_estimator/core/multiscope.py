@@ -269,6 +269,8 @@ class MultiScope:
             cand = poses[todo] + self.rng.uniform(-half[todo], half[todo], size=(len(todo), 3))
             cand[:, 2] = wrap_angle(cand[:, 2])
             ok = valid_grasps(self.models[obj], cand, cfg.gripper)
+            if cfg.confine_to_prior:
+                ok &= (cfg.prior_tool, cfg.prior_probe)[obj].contains(cand)
             out[todo[ok]] = cand[ok]
             todo = todo[~ok]
             if len(todo) == 0:
