@@ -91,6 +91,21 @@ def test_grasp_validity_and_prior(wrench: ObjectModel) -> None:
         sample_valid_grasps(wrench, 5, PriorRange(centre=(0.5, 0.0, 0.0), half_x=0.0, half_z=0.0), gripper, rng, 3)
 
 
+def test_prior_box_contains_its_poses_and_wraps_the_angle() -> None:
+    prior = PriorRange(centre=(0.01, 0.0, 3.1), half_x=0.02, half_z=0.01, half_theta=0.5)
+    poses = np.array(
+        [
+            [0.01, 0.0, 3.1],  # the centre
+            [0.029, -0.009, -2.8],  # 3.1 + 0.38 rad, written past pi
+            [0.031, 0.0, 3.1],  # x 0.021 from the centre
+            [0.01, 0.011, 3.1],  # z
+            [0.01, 0.0, 2.5],  # theta 0.6 short
+            [0.01, 0.0, -2.6],  # theta 0.58 past
+        ]
+    )
+    assert prior.contains(poses).tolist() == [True, True, False, False, False, False]
+
+
 def test_se3_round_trip_and_angle_mean() -> None:
     rng = np.random.default_rng(0)
     poses = rng.uniform(-1, 1, (20, 3))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.grasp import sample_valid_grasps
+from multiscope_estimator.core.grasp import PriorRange, sample_valid_grasps
 from multiscope_estimator.core.multiscope import ActionResult, MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
@@ -215,3 +215,29 @@ def test_past_cpf_steps_moves_the_earlier_pokes_clps_only_when_asked(wrench: Obj
         )
     assert new_points[1] == 0
     assert new_points[3] > 0
+
+
+def test_confine_to_prior_keeps_every_opp_inside_the_prior_box(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """A narrow prior and perturbations far wider than it: confined, every OPP of both objects ends inside its box
+    (checked against the half-widths by hand); not confined, some walk out."""
+    half = np.array([0.004, 0.004, np.deg2rad(5.0)])
+    box = PriorRange(half_x=half[0], half_z=half[1], half_theta=half[2])
+    pts, nrm = poke_points(wrench, 1, np.random.default_rng(1))
+    outside = {}
+    for confine in (True, False):
+        rng = np.random.default_rng(0)
+        cfg = MultiScopeConfig(
+            n_opp=8,
+            n_scope_steps=4,
+            cpf_steps_first=3,
+            noise_trans=0.01,
+            noise_rot=np.deg2rad(10.0),
+            prior_tool=box,
+            prior_probe=box,
+            confine_to_prior=confine,
+        )
+        est = MultiScope(wrench, probe, cfg, rng)
+        est.update(make_poke(pts[0], nrm[0], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
+        outside[confine] = sum(int((np.abs(p) > half).any(axis=1).sum()) for p in est.poses)
+    assert outside[True] == 0
+    assert outside[False] > 0
