@@ -129,6 +129,9 @@ class MultiScopeConfig:
     # truth scores better than the estimate): a share of wider moves keeps searching (0: off)
     search_fraction: float = 0.0
     search_scale: float = 4.0
+    # tried, not adopted (10 sets x 2 seeds, sim seeds 1000-1009, tuning.jsonl at 82df93f): the tool error went from
+    # 0.38 / 0.19 / 0.29 / 0.68 cm (wrench, hex key, pawl, gear; "default" at 0870f87, the same code) to
+    # 0.44 / 0.34 / 0.39 / 0.53 cm, the probe's from 0.35 / 0.19 / 0.24 / 0.39 to 0.40 / 0.26 / 0.34 / 0.33 cm
     confine_to_prior: bool = False
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
