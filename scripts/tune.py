@@ -109,6 +109,10 @@ CANDIDATES = {
     # 16 of the 240 final estimates of the accuracy headline at 958b23e lie outside their object's prior box (a
     # probe 68-112 deg off, a tool at 53 deg) and they are among the worst: OPPs may not walk out of the prior
     "confine_to_prior": dataclasses.replace(BASE, confine_to_prior=True),
+    # the n best of the n x n cross pairs hold 3-12 distinct tool poses (wrench, synthetic pokes): the tool search
+    # descends from a few parents; a cap on the pairs per OPP keeps at least n / cap of each object
+    "pairs_per_opp_2": dataclasses.replace(BASE, max_pairs_per_opp=2),
+    "pairs_per_opp_4": dataclasses.replace(BASE, max_pairs_per_opp=4),
 }
 
 

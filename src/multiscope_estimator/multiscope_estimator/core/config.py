@@ -76,6 +76,10 @@ class MultiScopeConfig:
             step's (every k-th row, k = round(1 / fraction)); the rest as before. The selection keeps the previous
             step's pairs in competition, so a wide move survives only where it scores better.
         search_scale: the wide perturbation's factor on the step's half-widths.
+        max_pairs_per_opp: a cap on how many of a step's selected pairs may share one tool OPP or one probe OPP
+            (0: none, plain truncation to the n best). Uncapped, the n best of the n x n cross pairs often hold only
+            3-12 distinct tool poses (the best tool OPP with many probe partners), so the next step's OPPs descend
+            from a few parents whatever the pair weights' ESS says.
         confine_to_prior: a perturbed OPP outside its object's prior box is re-drawn like an invalid grasp (the
             prior is uniform over the box, so the posterior has no mass outside it); off, OPPs may walk out of it.
 
@@ -129,6 +133,7 @@ class MultiScopeConfig:
     # truth scores better than the estimate): a share of wider moves keeps searching (0: off)
     search_fraction: float = 0.0
     search_scale: float = 4.0
+    max_pairs_per_opp: int = 0
     # tried, not adopted (10 sets x 2 seeds, sim seeds 1000-1009, tuning.jsonl at 82df93f): the tool error went from
     # 0.38 / 0.19 / 0.29 / 0.68 cm (wrench, hex key, pawl, gear; "default" at 0870f87, the same code) to
     # 0.44 / 0.34 / 0.39 / 0.53 cm, the probe's from 0.35 / 0.19 / 0.24 / 0.39 to 0.40 / 0.26 / 0.34 / 0.33 cm
@@ -160,6 +165,8 @@ class MultiScopeConfig:
             raise ValueError("noise half-widths must be >= 0 and noise_decay in (0, 1]")
         if self.delta_c <= 0 or self.score_temperature <= 0 or self.max_noise_tries < 1:
             raise ValueError("delta_c and score_temperature must be > 0, max_noise_tries >= 1")
+        if self.max_pairs_per_opp < 0:
+            raise ValueError("max_pairs_per_opp must be >= 0 (0: no cap)")
         if not 0 <= self.search_fraction <= 1 or self.search_scale <= 0:
             raise ValueError("search_fraction must be in [0, 1] and search_scale > 0")
         if min(self.wrench_sigma_floor) <= 0 or self.n_probe_points < 1:

@@ -113,6 +113,27 @@ class _Memory:
         return pts, w
 
 
+def _capped(
+    ranked: NDArray[np.intp], tool_rows: NDArray[np.intp], probe_rows: NDArray[np.intp], cap: int, n: int
+) -> NDArray[np.intp]:
+    """The first ``n`` of ``ranked`` in which no tool or probe row occurs more than ``cap`` times, taken greedily.
+
+    ``ranked``: positions, best first. A sequential rule, so a short loop (over at most a few times n positions).
+    """
+    used_t: dict[int, int] = {}
+    used_p: dict[int, int] = {}
+    taken = []
+    for k in ranked:
+        t, p = int(tool_rows[k]), int(probe_rows[k])
+        if used_t.get(t, 0) < cap and used_p.get(p, 0) < cap:
+            used_t[t] = used_t.get(t, 0) + 1
+            used_p[p] = used_p.get(p, 0) + 1
+            taken.append(k)
+            if len(taken) == n:
+                break
+    return np.asarray(taken, dtype=np.intp)
+
+
 class MultiScope:
     """The MultiSCOPE estimator over a sequence of pokes (stateful wrapper of the stateless pieces)."""
 
@@ -213,17 +234,23 @@ class MultiScope:
         n-th best exact score among those is no higher than the bound of the next pair, no other pair can enter the
         top n (else m doubles). The pair count grows as n_opp^2 while exact losses are needed for a few times n_opp,
         so a step costs close to linear in n_opp. Ties are broken by pair index, as a stable sort would.
+
+        With ``max_pairs_per_opp`` c > 0 the n pairs are taken greedily in score order, skipping a pair whose tool
+        or probe OPP is already in c taken pairs; the same stopping rule stays exact, since a pair not evaluated
+        scores no better than the n-th taken one and so comes after it in the greedy order.
         """
         per_object = self._score_per_object(cand, eps_min, with_memory)
         lower = per_object + self._pair_terms(cand, exact=False)
         order = np.argsort(lower, kind="stable")
+        cap = self.config.max_pairs_per_opp
         m = min(len(order), 2 * n)
         while True:
             head = order[:m]
             self._fill_pair_losses(cand, head)
             full = per_object[head] + self._pair_terms(cand, exact=True)[head]
-            best = np.lexsort((head, full))[:n]
-            if m == len(order) or full[best[-1]] <= lower[order[m]]:
+            ranked = np.lexsort((head, full))
+            best = ranked[:n] if cap <= 0 else _capped(ranked, cand.rows[0][head], cand.rows[1][head], cap, n)
+            if m == len(order) or (len(best) == n and full[best[-1]] <= lower[order[m]]):
                 return head[best], full[best]
             m = min(len(order), 2 * m)
 
