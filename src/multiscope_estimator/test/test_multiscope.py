@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -9,6 +12,7 @@ from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.grasp import PriorRange, sample_valid_grasps
 from multiscope_estimator.core.multiscope import ActionResult, MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.sensor import weight_matrix
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points
 
@@ -118,6 +122,8 @@ def test_config_validation() -> None:
         MultiScopeConfig(n_opp=0)
     with pytest.raises(ValueError):
         MultiScopeConfig(clp_init="everywhere")
+    with pytest.raises(ValueError, match="max_pairs_per_opp"):
+        MultiScopeConfig(max_pairs_per_opp=-1)
 
 
 def test_score_pose_pairs_prefers_the_truth_and_leaves_the_filter_alone(
@@ -241,3 +247,38 @@ def test_confine_to_prior_keeps_every_opp_inside_the_prior_box(wrench: ObjectMod
         outside[confine] = sum(int((np.abs(p) > half).any(axis=1).sum()) for p in est.poses)
     assert outside[True] == 0
     assert outside[False] > 0
+
+
+def test_capped_selection_is_the_greedy_pass_over_every_pair(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """With ``max_pairs_per_opp`` 2 the pruned selection equals a greedy pass over all n x n pairs with every loss
+    computed (best score first, ties by pair index; a pair is skipped once its tool or its probe OPP is in 2 taken
+    pairs). Uncapped, the same pairs' best n use some OPP more than twice, so the cap acts here."""
+    n, cap = 12, 2
+    rng = np.random.default_rng(0)
+    cfg = MultiScopeConfig(n_opp=n, n_scope_steps=2, cpf_steps_first=3, max_pairs_per_opp=cap)
+    est = MultiScope(wrench, probe, cfg, rng)
+    pts, nrm = poke_points(wrench, 1, rng)
+    poke = make_poke(pts[0], nrm[0], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng)
+    clps = [est._init_clps(o, n) for o in range(2)]
+    cand = est._measure_pairs(
+        est.poses, clps, [], poke, weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor), (3, 1), rng
+    )
+    eps_min = [float(cand.objects[o].eps.min()) for o in range(2)]
+    every, plain = copy.deepcopy(cand), copy.deepcopy(cand)
+    top, scores = est._top(cand, eps_min, False, n)
+    s = est._score(every, eps_min, False)  # every pair's exact score
+    taken: list[int] = []
+    count = np.zeros((2, n), dtype=int)
+    for k in np.lexsort((np.arange(n * n), s)):
+        t, p = divmod(int(k), n)  # pair k = (tool k // n, probe k % n) of the n x n grid
+        if count[0, t] < cap and count[1, p] < cap:
+            taken.append(int(k))
+            count[0, t] += 1
+            count[1, p] += 1
+        if len(taken) == n:
+            break
+    assert top.tolist() == taken
+    np.testing.assert_array_equal(scores, s[taken])
+    est.config = dataclasses.replace(cfg, max_pairs_per_opp=0)
+    uncapped, _ = est._top(plain, eps_min, False, n)
+    assert max(np.bincount(uncapped // n).max(), np.bincount(uncapped % n).max()) > cap
