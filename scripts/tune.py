@@ -121,6 +121,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("names", nargs="*", default=list(CANDIDATES), help=f"candidates ({', '.join(CANDIDATES)})")
     parser.add_argument("--sets", type=int, default=4, help="action sets per tool (sim seeds 1000..)")
+    parser.add_argument("--first-set", type=int, default=0, help="the first action set is sim seed 1000 + this")
     parser.add_argument("--seeds", type=int, default=2, help="filter seeds per set (1000..)")
     parser.add_argument("--tools", default="wrench,hex_key,pawl,gear")
     parser.add_argument("--no-turn-tool", action="store_true", help="the planner never turns the tool (as before)")
@@ -131,10 +132,14 @@ def main() -> int:
         parser.error(f"unknown candidates {unknown}")
     turn_tool = not args.no_turn_tool
     chosen = {n: CANDIDATES[n] for n in args.names}
-    result = run_tuning(chosen, args.tools.split(","), args.sets, args.seeds, None, turn_tool, args.flank_every)
+    result = run_tuning(
+        chosen, args.tools.split(","), args.sets, args.seeds, None, turn_tool, args.flank_every, args.first_set
+    )
     print("\n".join(tuning_table(result)))
     planner = {"turn_tool": turn_tool, "flank_every": args.flank_every}
     doc = {**provenance(), "sets": args.sets, "seeds": args.seeds, **planner, "result": result}
+    if args.first_set:
+        doc["first_set"] = args.first_set  # sim seeds 1000 + first_set ... (absent: from 1000)
     out = Path("benchmarks/results/tuning.jsonl")
     with out.open("a", encoding="utf-8") as f:
         f.write(json.dumps(doc) + "\n")

@@ -244,7 +244,7 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
         lines += _calibration(json.loads(cal_path.read_text()))
     tuning_path = results / "tuning.jsonl"
     if tuning_path.exists():
-        from multiscope_evaluation.tuning import tuning_table  # noqa: PLC0415
+        from multiscope_evaluation.tuning import TUNING_SEED_BASE, tuning_table  # noqa: PLC0415
 
         lines += [
             "## Tuning runs (sim seeds >= 1000 only; `scripts/tune.py`)",
@@ -259,7 +259,9 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
             head, *rows = tuning_table(run["result"])
             planner = {True: "; the planner turns the tool", False: "; the planner never turns the tool"}
             lines += [
-                f"{_provenance(run)}; {run['sets']} action sets x {run['seeds']} filter seeds per tool"
+                f"{_provenance(run)}; {run['sets']} action sets (sim seeds from "
+                f"{TUNING_SEED_BASE + run.get('first_set', 0)}) x "
+                f"{run['seeds']} filter seeds per tool"
                 f"{planner.get(run.get('turn_tool'), '')}{_planner_extras(run)}:",
                 "",
                 f"| {head} |",

@@ -26,14 +26,16 @@ def run_tuning(
     workers: int | None = None,
     turn_tool: bool = DemoSettings.turn_tool,
     flank_every: int = DemoSettings.flank_every,
+    first_set: int = 0,
 ) -> dict[str, dict[str, Any]]:
     """Summaries per candidate and tool (``summarise``) over the same simulated runs.
 
-    ``turn_tool`` and ``flank_every``: the planner's settings for those runs.
+    ``turn_tool`` and ``flank_every``: the planner's settings for those runs. ``first_set``: the action sets are sim
+    seeds ``TUNING_SEED_BASE + first_set`` on (a later block of tuning seeds, for a second, independent look).
     """
-    if min(action_sets, filter_seeds) < 1:
-        raise ValueError("action_sets and filter_seeds must be >= 1")
-    seeds = [TUNING_SEED_BASE + s for s in range(action_sets)]
+    if min(action_sets, filter_seeds) < 1 or first_set < 0:
+        raise ValueError("action_sets and filter_seeds must be >= 1 and first_set >= 0")
+    seeds = [TUNING_SEED_BASE + first_set + s for s in range(action_sets)]
     runs = [random_truth_run(tool, seed, turn_tool, flank_every) for tool in tools for seed in seeds]
     trials = [
         (Trial(run, seed, group=name, config=cfg), i)
