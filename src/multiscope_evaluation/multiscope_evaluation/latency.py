@@ -28,6 +28,8 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
 
     latencies: list[float] = []
     updates: list[float] = []
+    live: list[float] = []  # the estimator's own wall time per update in the live run (EstimatorStatus)
+    outside: list[float] = []  # latency minus that: detection to the update's start, and the way back
     per_trial = []
     with tempfile.TemporaryDirectory() as tmp:
         for seed in progress(range(trials), "latency (live runs)"):
@@ -54,6 +56,8 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
             lat += [float("inf")] * max(0, 5 - len(res["actions"]))  # ... as is a poke never estimated
             latencies += lat
             updates += [float(a["update_s"]) for a in res["actions"]]
+            live += [float(a["live_update_s"]) for a in res["actions"] if "live_update_s" in a]
+            outside += [float(a["latency_s"] - a["live_update_s"]) for a in res["actions"] if "live_update_s" in a]
             per_trial.append({"seed": seed, "latency_s": lat, "pokes": len(res["actions"])})
     result: dict[str, Any] = {
         **provenance(),
@@ -63,6 +67,11 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
         "latency_median_s": statistics.median(latencies),
         "latency_max_s": max(latencies),
         "update_median_s": statistics.median(updates),
+        "update_what": "update_median_s: offline re-estimation of the bags (alone on the machine); live_update: the "
+        "estimator node's own wall time per update during the live run, beside the simulator and the recorder",
+        "live_update_median_s": statistics.median(live) if live else None,
+        "live_update_max_s": max(live) if live else None,
+        "outside_update_max_s": max(outside) if outside else None,
         "met_at_demo_rate": max(latencies) <= TARGET_S,
         "trials": per_trial,
     }
@@ -73,6 +82,11 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
         worst = load.get("targets", {}).get("latency_max_s", {}).get("worst", load["latency_s"]["max"])
         result["at_1khz_load"] = {"commit": load["commit"], "latency_max_s": worst, "met": worst <= TARGET_S}
     result["met"] = result["met_at_demo_rate"] and result.get("at_1khz_load", {}).get("met", False)
+    if live:
+        print(
+            f"live update median {statistics.median(live):.2f} s, max {max(live):.2f} s (offline median "
+            f"{statistics.median(updates):.2f} s); latency minus the live update at most {max(outside) * 1e3:.0f} ms"
+        )
     print(
         f"latency max {max(latencies):.2f} s at the demo's 100 Hz (target {TARGET_S} s): "
         f"{'met' if result['met_at_demo_rate'] else 'MISSED'}; at 1 kHz load: "

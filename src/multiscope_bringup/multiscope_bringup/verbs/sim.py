@@ -144,7 +144,7 @@ def run_system(
     from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
 
-    from multiscope_msgs.msg import PokeEvent  # noqa: PLC0415
+    from multiscope_msgs.msg import EstimatorStatus, PokeEvent  # noqa: PLC0415
     from panda_sim_bridge.core.urdf import urdf_parameters  # noqa: PLC0415
 
     out.mkdir(parents=True)
@@ -174,6 +174,15 @@ def run_system(
                 PoseWithCovarianceStamped, f"/multiscope/{obj}/pose", arrived(obj, received), latched
             )
         node.create_subscription(PokeEvent, "/multiscope/poke", arrived("poke"), 10)
+        # the estimator's own wall time of each update (live, beside the simulator), by pokes processed: the last
+        # status at a count is kept (a timer's status may come between an update's end and its duration's record)
+        live_update_s: dict[int, float] = {}
+
+        def status(msg: Any) -> None:
+            if msg.pokes_processed > 0:
+                live_update_s[int(msg.pokes_processed) - 1] = float(msg.last_update_duration_s)
+
+        node.create_subscription(EstimatorStatus, "/multiscope/status", status, 10)
         executor = SingleThreadedExecutor(context=ctx)
         executor.add_node(node)
         spin = threading.Thread(target=executor.spin, daemon=True)
@@ -264,6 +273,8 @@ def run_system(
         for i, action in enumerate(offline["actions"]):
             if i < min(len(arrivals["poke"]), len(arrivals["tool"]), len(arrivals["probe"])):
                 action["latency_s"] = _latency(arrivals, i)
+            if i in live_update_s:  # update_s is the offline estimation's (no simulator beside it)
+                action["live_update_s"] = live_update_s[i]
         offline["estimator_received"], offline["estimator_received_source"] = estimator_counts(
             out / "estimator.log", out / "bag"
         )
