@@ -136,6 +136,7 @@ def test_live_demo_over_dds_equals_offline(tmp_path: Path, capsys: pytest.Captur
     assert last["tool_error"] == results["tool"]["error"]  # the last action's errors are the final ones
     assert last["probe_error"] == results["probe"]["error"]
     assert 0.0 < last["latency_s"] < 10.0  # PokeEvent to pose, measured by the CLI's own subscriber
+    assert 0.0 < last["live_update_s"] < 10.0  # the estimator's own wall time of that update (its status)
 
 
 @pytest.mark.ros

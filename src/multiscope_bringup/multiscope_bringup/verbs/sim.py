@@ -237,7 +237,8 @@ def run_system(
                 if procs["source"].poll() is not None:
                     exited = exited or time.monotonic()
                     target = len(arrivals["poke"]) if expected < 0 else expected  # auto: every detected poke
-                    if shown >= target or time.monotonic() - exited > 30.0:
+                    done = shown >= target and len(live_update_s) >= shown  # the last update's status too
+                    if done or time.monotonic() - exited > 30.0:
                         break
                 time.sleep(0.1)
         finally:
