@@ -113,6 +113,8 @@ CANDIDATES = {
     # descends from a few parents; a cap on the pairs per OPP keeps at least n / cap of each object
     "pairs_per_opp_2": dataclasses.replace(BASE, max_pairs_per_opp=2),
     "pairs_per_opp_4": dataclasses.replace(BASE, max_pairs_per_opp=4),
+    # (runs after 499efee: "default" caps the pairs per OPP at 2; this is the default before)
+    "uncapped": dataclasses.replace(BASE, max_pairs_per_opp=0),
 }
 
 
