@@ -42,6 +42,7 @@ class EstimatorSpec:
     n_opp: int = MultiScopeConfig().n_opp
     n_scope_steps: int = 30
     n_clp_min: int = 20
+    max_pairs_per_opp: int = MultiScopeConfig().max_pairs_per_opp
     mu: float = 0.4
     pairing_tolerance_ns: int = 5_000_000
     onset_force: float = 0.6
@@ -72,6 +73,7 @@ class EstimatorSpec:
                 n_opp=self.n_opp,
                 n_scope_steps=self.n_scope_steps,
                 n_clp_min=self.n_clp_min,
+                max_pairs_per_opp=self.max_pairs_per_opp,
                 cpf=dataclasses.replace(base.cpf, mu=self.mu),
             ),
             seed=self.seed,

@@ -99,6 +99,8 @@ class EstimatorNode(LifecycleNode):
         d("n_opp", MultiScopeConfig().n_opp)
         d("n_scope_steps", 30)
         d("n_clp_min", 20)
+        # pairs of one step that may share an OPP (0: no cap): 2 is more accurate, 0 about 12 % faster per update
+        d("max_pairs_per_opp", MultiScopeConfig().max_pairs_per_opp)
         d("mu", 0.4)
         d("pairing_tolerance_s", 0.005)
         d("onset_force", 0.6)
@@ -151,6 +153,7 @@ class EstimatorNode(LifecycleNode):
                 n_opp=int(self._param("n_opp")),
                 n_scope_steps=int(self._param("n_scope_steps")),
                 n_clp_min=int(self._param("n_clp_min")),
+                max_pairs_per_opp=int(self._param("max_pairs_per_opp")),
                 mu=float(self._param("mu")),
                 pairing_tolerance_ns=int(self._param("pairing_tolerance_s") * 1e9),
                 onset_force=float(self._param("onset_force")),

@@ -1,0 +1,23 @@
+"""The estimator's spec (what the node records on /multiscope/config) carries the filter settings it exposes."""
+
+from __future__ import annotations
+
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.spec import EstimatorSpec
+
+IDENTITY = tuple(float(v) for v in (1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1))
+
+
+def _spec(**kw: int) -> EstimatorSpec:
+    return EstimatorSpec(("a", "b"), ("a_ee", "b_ee"), ("<robot/>", "<robot/>"), (IDENTITY, IDENTITY), **kw)  # type: ignore[arg-type]
+
+
+def test_the_pair_cap_reaches_the_filter_and_survives_the_recorded_json() -> None:
+    assert _spec().pipeline_config().filter.max_pairs_per_opp == MultiScopeConfig().max_pairs_per_opp
+    spec = EstimatorSpec.from_json(_spec(max_pairs_per_opp=0).to_json())
+    assert spec.max_pairs_per_opp == 0
+    assert spec.pipeline_config().filter.max_pairs_per_opp == 0
+    # a spec recorded before the field existed reads as the default
+    old = _spec().to_json().replace(', "max_pairs_per_opp": 2', "")
+    assert "max_pairs_per_opp" not in old
+    assert EstimatorSpec.from_json(old).pipeline_config().filter.max_pairs_per_opp == 2
