@@ -137,8 +137,9 @@ class MultiScopeConfig:
     # tool cm mean (median) per block, wrench 0.38 (0.28) / 0.40 (0.24) -> 0.36 (0.27) / 0.35 (0.27), task success
     # 13/20 / 13/20 -> 15/20 / 14/20, probe 0.35 / 0.36 -> 0.28 / 0.25; gear 0.68 (0.47) / 1.09 (0.71) -> 0.78 (0.26)
     # / 0.77 (0.31); pawl 0.29 / 0.71 -> 0.31 / 0.68; hex key 0.19 / 0.15 -> 0.56 / 0.17 (one trial ~5 cm off in the
-    # first block, median 0.17 -> 0.16). 4 was worse than 2 on every tool but the hex key (first block). Costs about
-    # 12 % more per update (2.2x the pairs with exact losses)
+    # first block, median 0.17 -> 0.16). 4 (first block) was worse than 2 on the wrench and the pawl and in converged
+    # trials (6 of 80 against 20), better in the mean on the hex key and the gear. Costs about 12 % more per update
+    # (2.2x the pairs with exact losses)
     max_pairs_per_opp: int = 2
     # tried, not adopted (10 sets x 2 seeds, sim seeds 1000-1009, tuning.jsonl at 82df93f): the tool error went from
     # 0.38 / 0.19 / 0.29 / 0.68 cm (wrench, hex key, pawl, gear; "default" at 0870f87, the same code) to
