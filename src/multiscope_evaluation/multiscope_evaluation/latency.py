@@ -56,8 +56,11 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
             lat += [float("inf")] * max(0, 5 - len(res["actions"]))  # ... as is a poke never estimated
             latencies += lat
             updates += [float(a["update_s"]) for a in res["actions"]]
-            live += [float(a["live_update_s"]) for a in res["actions"] if "live_update_s" in a]
-            outside += [float(a["latency_s"] - a["live_update_s"]) for a in res["actions"] if "live_update_s" in a]
+            for a in res["actions"]:
+                if "live_update_s" in a:
+                    live.append(float(a["live_update_s"]))
+                    if "latency_s" in a:  # a poke whose poses never arrived has no latency (counted as a miss above)
+                        outside.append(float(a["latency_s"] - a["live_update_s"]))
             per_trial.append({"seed": seed, "latency_s": lat, "pokes": len(res["actions"])})
     result: dict[str, Any] = {
         **provenance(),
@@ -83,9 +86,10 @@ def run_latency_benchmark(out_dir: Path, trials: int = 3) -> dict[str, Any]:
         result["at_1khz_load"] = {"commit": load["commit"], "latency_max_s": worst, "met": worst <= TARGET_S}
     result["met"] = result["met_at_demo_rate"] and result.get("at_1khz_load", {}).get("met", False)
     if live:
+        rest = f"; latency minus the live update at most {max(outside) * 1e3:.0f} ms" if outside else ""
         print(
             f"live update median {statistics.median(live):.2f} s, max {max(live):.2f} s (offline median "
-            f"{statistics.median(updates):.2f} s); latency minus the live update at most {max(outside) * 1e3:.0f} ms"
+            f"{statistics.median(updates):.2f} s){rest}"
         )
     print(
         f"latency max {max(latencies):.2f} s at the demo's 100 Hz (target {TARGET_S} s): "
