@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.spec import EstimatorSpec
 
@@ -18,6 +20,7 @@ def test_the_pair_cap_reaches_the_filter_and_survives_the_recorded_json() -> Non
     assert spec.max_pairs_per_opp == 0
     assert spec.pipeline_config().filter.max_pairs_per_opp == 0
     # a spec recorded before the field existed reads as the default
-    old = _spec().to_json().replace(', "max_pairs_per_opp": 2', "")
-    assert "max_pairs_per_opp" not in old
-    assert EstimatorSpec.from_json(old).pipeline_config().filter.max_pairs_per_opp == 2
+    recorded = json.loads(_spec(max_pairs_per_opp=0).to_json())
+    del recorded["max_pairs_per_opp"]
+    old = EstimatorSpec.from_json(json.dumps(recorded))
+    assert old.pipeline_config().filter.max_pairs_per_opp == MultiScopeConfig().max_pairs_per_opp

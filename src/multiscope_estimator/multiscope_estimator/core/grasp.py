@@ -77,16 +77,21 @@ class PriorRange:
         if min(self.half_x, self.half_z, self.half_theta) < 0:
             raise ValueError("prior half-widths must be non-negative")
 
+    @property
+    def half_widths(self) -> Array:
+        """(3,) the box's half-widths (x, z, theta)."""
+        return np.array([self.half_x, self.half_z, self.half_theta])
+
     def sample(self, n: int, rng: np.random.Generator) -> Array:
         """(n, 3) uniform draws from the box (validity not checked)."""
-        half = np.array([self.half_x, self.half_z, self.half_theta])
+        half = self.half_widths
         return np.asarray(np.array(self.centre) + rng.uniform(-half, half, size=(n, 3)), dtype=np.float64)
 
     def contains(self, poses: Array) -> NDArray[np.bool_]:
         """(N,) whether each pose ``(N, 3)`` lies in the box (the angle's offset from the centre wrapped first)."""
         off = np.asarray(poses, dtype=np.float64) - np.array(self.centre)
         off[:, 2] = wrap_angle(off[:, 2])
-        return np.asarray((np.abs(off) <= np.array([self.half_x, self.half_z, self.half_theta])).all(axis=1))
+        return np.asarray((np.abs(off) <= self.half_widths).all(axis=1))
 
 
 def sample_valid_grasps(
