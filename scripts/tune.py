@@ -115,6 +115,9 @@ CANDIDATES = {
     "pairs_per_opp_4": dataclasses.replace(BASE, max_pairs_per_opp=4),
     # (runs after 499efee: "default" caps the pairs per OPP at 2; this is the default before)
     "uncapped": dataclasses.replace(BASE, max_pairs_per_opp=0),
+    # search failures (the truth scores better) dominate: the first poke ranks more prior draws (cross pairs of them)
+    "init_x4": dataclasses.replace(BASE, init_oversample=4),
+    "init_x8": dataclasses.replace(BASE, init_oversample=8),
 }
 
 

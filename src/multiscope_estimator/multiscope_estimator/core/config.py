@@ -80,6 +80,9 @@ class MultiScopeConfig:
             (0: none, plain truncation to the n best). Uncapped, the n best of the n x n cross pairs often hold only
             3-12 distinct tool poses (the best tool OPP with many probe partners), so the next step's OPPs descend
             from a few parents whatever the pair weights' ESS says.
+        init_oversample: the first poke's first SCOPE step draws this many times ``n_opp`` OPPs per object from the
+            prior and keeps the ``n_opp`` best of their cross pairs (1: the paper's n_opp); the n_opp particles
+            cover a +-3 cm, +-45 deg prior about 2 cm and 30 deg apart, coarser than the basin the noise explores.
         confine_to_prior: a perturbed OPP outside its object's prior box is re-drawn like an invalid grasp (the
             prior is uniform over the box, so the posterior has no mass outside it); off, OPPs may walk out of it.
 
@@ -145,6 +148,7 @@ class MultiScopeConfig:
     # 0.38 / 0.19 / 0.29 / 0.68 cm (wrench, hex key, pawl, gear; "default" at 0870f87, the same code) to
     # 0.44 / 0.34 / 0.39 / 0.53 cm, the probe's from 0.35 / 0.19 / 0.24 / 0.39 to 0.40 / 0.26 / 0.34 / 0.33 cm
     confine_to_prior: bool = False
+    init_oversample: int = 1
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)
@@ -163,6 +167,7 @@ class MultiScopeConfig:
             self.n_per_face,
             self.past_pokes_max,
             self.past_cpf_steps,
+            self.init_oversample,
         )
         if min(counts) < 1:
             raise ValueError("particle and step counts must be >= 1")

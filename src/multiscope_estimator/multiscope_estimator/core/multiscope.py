@@ -150,11 +150,11 @@ class MultiScope:
         take = rng.choice(len(probe.surface_points), size=min(config.n_probe_points, len(probe.surface_points)))
         self.probe_points_obj = probe.surface_points[take]
         priors = (config.prior_tool, config.prior_probe)
+        n_init = config.n_opp * config.init_oversample  # the first poke's first step ranks them all
         self.poses = [
-            sample_valid_grasps(m, config.n_opp, p, config.gripper, rng)
-            for m, p in zip(self.models, priors, strict=True)
+            sample_valid_grasps(m, n_init, p, config.gripper, rng) for m, p in zip(self.models, priors, strict=True)
         ]
-        self.weights = np.full(config.n_opp, 1.0 / config.n_opp)
+        self.weights = np.full(n_init, 1.0 / n_init)
         # the no-data baseline: what the filter would answer without a poke (the mean of its initial particles)
         self.prior_means = tuple(weighted_se2_mean(p, self.weights)[0] for p in self.poses)
         self.memory = _Memory()
@@ -441,7 +441,7 @@ class MultiScope:
         cfg = self.config
         n = cfg.n_opp
         weights_w = weight_matrix(poke.wrench_cov, cfg.wrench_sigma_floor)
-        clps = [self._init_clps(o, n) for o in range(2)]
+        clps = [self._init_clps(o, len(self.poses[o])) for o in range(2)]  # n, or more before the first poke
         first = max(0, len(self._past) - cfg.past_pokes_max)  # the most recent earlier pokes (bounded cost per step)
         self._past, self._past_clps = self._past[first:], self._past_clps[first:]
         past_clps = self._past_clps
