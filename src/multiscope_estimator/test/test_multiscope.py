@@ -282,3 +282,39 @@ def test_capped_selection_is_the_greedy_pass_over_every_pair(wrench: ObjectModel
     est.config = dataclasses.replace(cfg, max_pairs_per_opp=0)
     uncapped, _ = est._top(plain, eps_min, False, n)
     assert max(np.bincount(uncapped // n).max(), np.bincount(uncapped % n).max()) > cap
+
+
+def test_init_oversample_ranks_more_prior_draws_at_the_first_step_only(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """``init_oversample`` k: the filter starts from k n prior draws per object (the no-data baseline is their plain
+    mean), the first poke's first step ranks all (k n)^2 cross pairs and keeps n, every later step sees n x n (and
+    the n carried pairs). The best pair of many more draws scores better than the best of n^2 (over three seeds)."""
+    n, k = 8, 4
+    pts, nrm = poke_points(wrench, 2, np.random.default_rng(3))
+    best = {}
+    for factor in (1, k):
+        firsts = []
+        for seed in range(3):
+            rng = np.random.default_rng(seed)
+            cfg = MultiScopeConfig(n_opp=n, n_scope_steps=3, cpf_steps_first=5, cpf_steps=2, init_oversample=factor)
+            est = MultiScope(wrench, probe, cfg, rng)
+            assert [len(p) for p in est.poses] == [factor * n] * 2
+            for o in range(2):
+                np.testing.assert_allclose(est.prior_means[o][:2], est.poses[o][:, :2].mean(axis=0), atol=1e-12)
+            seen: list[tuple[int, float]] = []
+            top = est._top
+
+            def spy(cand, eps_min, with_memory, m, top=top, seen=seen):  # type: ignore[no-untyped-def]
+                idx, s = top(cand, eps_min, with_memory, m)
+                seen.append((len(cand.l_c), float(s.min())))
+                return idx, s
+
+            est._top = spy  # type: ignore[method-assign]
+            for a in range(2):
+                res = est.update(make_poke(pts[a], nrm[a], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
+                assert res.tool.poses.shape == (n, 3) and res.probe.poses.shape == (n, 3)
+            # first update: step 0 (factor n)^2, steps 1-2 n^2 + n; second update: n^2, then n^2 + n twice,
+            # plus one scoring of the final pairs at the end of each update (not a _top call)
+            assert [s[0] for s in seen] == [(factor * n) ** 2, n * n + n, n * n + n, n * n, n * n + n, n * n + n]
+            firsts.append(seen[0][1])
+        best[factor] = float(np.mean(firsts))
+    assert best[k] < best[1]
