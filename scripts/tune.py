@@ -118,6 +118,11 @@ CANDIDATES = {
     # search failures (the truth scores better) dominate: the first poke ranks more prior draws (cross pairs of them)
     "init_x4": dataclasses.replace(BASE, init_oversample=4),
     "init_x8": dataclasses.replace(BASE, init_oversample=8),
+    # (74fd77f, sim seeds 1000-1009 x 2: neither adopted; against pairs_per_opp_2 at 92d85c6, the same default,
+    # tool cm medians x4 0.31 / 0.11 / 0.29 / 0.21, x8 0.35 / 0.13 / 0.26 / 0.45 against 0.27 / 0.16 / 0.26 / 0.26)
+    # fewer SCOPE steps per action (the update's cost is linear in them), and the time spent on more OPPs instead
+    "steps_20": dataclasses.replace(BASE, n_scope_steps=20),
+    "steps_20_opps_40": dataclasses.replace(BASE, n_scope_steps=20, n_opp=40),
 }
 
 

@@ -148,6 +148,11 @@ class MultiScopeConfig:
     # 0.38 / 0.19 / 0.29 / 0.68 cm (wrench, hex key, pawl, gear; "default" at 0870f87, the same code) to
     # 0.44 / 0.34 / 0.39 / 0.53 cm, the probe's from 0.35 / 0.19 / 0.24 / 0.39 to 0.40 / 0.26 / 0.34 / 0.33 cm
     confine_to_prior: bool = False
+    # tried, not adopted (10 sets x 2 seeds, sim seeds 1000-1009, tuning.jsonl at 74fd77f): tool cm mean (median)
+    # wrench, hex key, pawl, gear 0.36 (0.27) / 0.56 (0.16) / 0.31 (0.26) / 0.78 (0.26) at 1 (pairs_per_opp_2 at
+    # 92d85c6, the same code), 0.39 (0.31) / 0.70 (0.11) / 0.75 (0.29) / 0.65 (0.21) at 4, 0.37 (0.35) / 0.36 (0.13) /
+    # 0.55 (0.26) / 0.78 (0.45) at 8, wrench task success 15 -> 14 -> 13 of 20: the best pairs of one poke among more
+    # draws are not nearer the truth (one poke leaves most of the pose pair free), and the first update costs more
     init_oversample: int = 1
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
