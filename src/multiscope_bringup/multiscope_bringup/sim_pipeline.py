@@ -64,7 +64,7 @@ class DemoSettings:
     policy: str = "spread"
     auto_stop: bool = False
     policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
-    policy_overrides: tuple[tuple[str, float], ...] = ()  # active: other PolicyConfig fields (tuning)
+    policy_overrides: tuple[tuple[str, int | float | str], ...] = ()  # active: other PolicyConfig fields (tuning)
     filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
     turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
     flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)

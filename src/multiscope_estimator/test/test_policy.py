@@ -128,3 +128,21 @@ def test_past_pushes_are_the_unit_mean_contact_forces() -> None:
     contacts = SimpleNamespace(forces_ee=np.array([[0.0, 0.0, 2.0], [0.0, 2.0, 0.0]]), weights=np.array([0.75, 0.25]))
     got = past_pushes([SimpleNamespace(tool=SimpleNamespace(contacts=contacts))])  # type: ignore[list-item]
     np.testing.assert_allclose(got, [[0.0, 0.5 / np.hypot(0.5, 1.5), 1.5 / np.hypot(0.5, 1.5)]])
+
+
+def test_first_objective_ranks_only_the_first_poke(wrench: ObjectModel) -> None:
+    """``first_objective``: with no earlier poke the ranking is that objective's own (checked against a config that
+    names it as ``objective``); once a poke was made, ``objective``'s, as without the field."""
+    rng = np.random.default_rng(0)
+    poses = rng.uniform([-0.01, -0.01, -0.3], [0.01, 0.01, 0.3], size=(30, 3))
+    w = np.ones(30)
+    cfg = PolicyConfig(objective="design", first_objective="information", novelty_bin=0.0)
+    info = rank(wrench, poses, w, COV, PolicyConfig(objective="information", novelty_bin=0.0))
+    design = PolicyConfig(objective="design", novelty_bin=0.0)
+    first = rank(wrench, poses, w, COV, cfg)
+    np.testing.assert_array_equal(first.points_ee, info.points_ee)
+    np.testing.assert_array_equal(first.score, info.score)
+    assert not np.array_equal(first.points_ee, rank(wrench, poses, w, COV, design).points_ee)
+    contacts = [(first.points_ee[:1], np.ones(1))]
+    later = rank(wrench, poses, w, COV, cfg, None, contacts)
+    np.testing.assert_array_equal(later.points_ee, rank(wrench, poses, w, COV, design, None, contacts).points_ee)

@@ -47,9 +47,7 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     if objective:
         settings = dataclasses.replace(settings, policy_objective=objective)
     if fields:
-        overrides = tuple(
-            (k, int(v) if v.lstrip("-").isdigit() else float(v)) for k, _, v in (f.partition("=") for f in fields)
-        )
+        overrides = tuple((k, _field_value(v)) for k, _, v in (f.partition("=") for f in fields))
         settings = dataclasses.replace(settings, policy_overrides=overrides)
     rows: list[DemoRow] = []
     run_sim_demo(settings, None, rows.append)
@@ -66,6 +64,16 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
             }
         )
     return out
+
+
+def _field_value(text: str) -> int | float | str:
+    """A ``PolicyConfig`` override from the policy's name: an int, else a float, else the text itself."""
+    if text.lstrip("-").isdigit():
+        return int(text)
+    try:
+        return float(text)
+    except ValueError:
+        return text
 
 
 def _record(job: tuple[str, str, int, int], rows: Any) -> dict[str, Any]:

@@ -68,6 +68,10 @@ class PolicyConfig:
     # 1000-1009 (wrench, random truth, 5 pokes, 38c1e19) "design" gave 0.55 cm and 6/10 task successes, "pose"
     # 0.65 cm and 5/10 (policy_tuning.jsonl); before that (6c87b19) "pose" 3/10 and 0.75 cm, "information" 1/10.
     objective: str = "design"
+    # the objective of the first poke (no earlier poke yet; "": ``objective``). The design linearises the outcome at
+    # the mean of the prior's particles, which spread +-3 cm and +-45 deg, and its first poke is the worst of the
+    # three policies' (tuning: 1.30-1.64 cm after it against the planner's 1.01-1.08)
+    first_objective: str = ""
     # "design": the outcome's Jacobian by central differences of these steps (m, m, rad), and the prior box's
     # standard deviations (uniform 3 cm, 3 cm, 45 deg half-widths: MultiScopeConfig.prior_tool)
     design_step: tuple[float, float, float] = (5e-4, 5e-4, float(np.deg2rad(0.5)))
@@ -93,6 +97,8 @@ class PolicyConfig:
             raise ValueError("n_candidates >= 1, standoff_m, force_n and depth_sigma_m > 0 required")
         if self.objective not in ("information", "pose", "design") or self.lever_m <= 0:
             raise ValueError("objective is 'information', 'pose' or 'design', lever_m > 0")
+        if self.first_objective not in ("", "information", "pose", "design"):
+            raise ValueError("first_objective is '' (objective's), 'information', 'pose' or 'design'")
         if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
             raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
         if not 0 <= self.novelty_bin <= 2 or self.novelty_after < 1:
@@ -268,6 +274,7 @@ def rank(
     ``past_contacts_ee``: the earlier pokes' estimated tool contacts (``past_lines``), read by ``"design"``;
     ``past_pushes_ee``: their push directions (``past_pushes``), read where ``novelty_bin > 0``.
     """
+    objective = config.first_objective if config.first_objective and not past_contacts_ee else config.objective
     w = np.asarray(weights, dtype=np.float64)
     w = w / w.sum()
     mean, pose_cov = weighted_se2_mean(poses, w)
@@ -293,14 +300,14 @@ def rank(
         spread = (y * wc[:, None]).T @ y
         sign, logdet = np.linalg.slogdet(np.eye(7) + noise_inv @ spread)
         info[c] = 0.5 * logdet * hit_fraction[c] if sign > 0 else 0.0
-        if config.objective == "pose":
+        if objective == "pose":
             gain[c] = hit_fraction[c] * _pose_variance_reduction(poses, wc, y, spread, noise, config.lever_m)
-    if config.objective == "design":
+    if objective == "design":
         past = past_lines(tool, mean, past_contacts_ee or [])
         gain = np.where(hit_fraction >= config.min_hit_fraction, 1.0, 0.0) * _design_gain(
             tool, mean, (points, approaches), past, noise_inv, config
         )
-    score = info if config.objective == "information" else gain
+    score = info if objective == "information" else gain
     if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:
         similar = (approaches @ np.asarray(past_pushes_ee, dtype=np.float64).T).max(axis=1)
         bins = np.round(similar / config.novelty_bin)
