@@ -14,6 +14,7 @@ several rays kept every hit of every ray in memory, so an open 1.3k-triangle mes
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import igl
 import numpy as np
@@ -80,12 +81,16 @@ class SdfGrid:
         outside = norm3(flat - clamped)
         return np.asarray((vals + outside).reshape(pts.shape[:-1]), dtype=np.float64)
 
+    @cached_property
+    def _gradient_grids(self) -> tuple[Array, ...]:
+        """The central-difference gradient of ``values`` per axis, computed once (a grid's worth per call before)."""
+        return tuple(np.gradient(self.values, self.resolution))
+
     def gradient(self, points: Array) -> Array:
         """Unit SDF gradient (outward normal) at ``points`` (..., 3), trilinear over central differences."""
         pts = np.asarray(points, dtype=np.float64)
         idx = ((pts.reshape(-1, 3) - self.origin) / self.resolution).T
-        grads = np.gradient(self.values, self.resolution)
-        g = np.stack([map_coordinates(gc, idx, order=1, mode="nearest") for gc in grads], axis=-1)
+        g = np.stack([map_coordinates(gc, idx, order=1, mode="nearest") for gc in self._gradient_grids], axis=-1)
         norm = np.linalg.norm(g, axis=-1, keepdims=True)
         return np.asarray((g / np.maximum(norm, 1e-12)).reshape(pts.shape), dtype=np.float64)
 
