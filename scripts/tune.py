@@ -123,6 +123,8 @@ CANDIDATES = {
     # fewer SCOPE steps per action (the update's cost is linear in them), and the time spent on more OPPs instead
     "steps_20": dataclasses.replace(BASE, n_scope_steps=20),
     "steps_20_opps_40": dataclasses.replace(BASE, n_scope_steps=20, n_opp=40),
+    # late in an action 85-100 % of the selected pairs are the previous step's, kept with their (lucky) scores
+    "fresh_selection": dataclasses.replace(BASE, keep_previous=False),
 }
 
 

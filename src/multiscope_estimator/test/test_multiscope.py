@@ -318,3 +318,28 @@ def test_init_oversample_ranks_more_prior_draws_at_the_first_step_only(wrench: O
             firsts.append(seen[0][1])
         best[factor] = float(np.mean(firsts))
     assert best[k] < best[1]
+
+
+def test_keep_previous_off_selects_among_the_new_pairs_only(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """``keep_previous``: on, steps after the first rank their n^2 new pairs and the n pairs selected before; off,
+    only the n^2 new ones, so no selected pair is a kept one."""
+    n = 6
+    pts, nrm = poke_points(wrench, 1, np.random.default_rng(3))
+    for keep in (True, False):
+        rng = np.random.default_rng(0)
+        cfg = MultiScopeConfig(n_opp=n, n_scope_steps=4, cpf_steps_first=3, cpf_steps=2, keep_previous=keep)
+        est = MultiScope(wrench, probe, cfg, rng)
+        seen: list[tuple[int, int]] = []
+        top = est._top
+
+        def spy(cand, eps_min, with_memory, m, top=top, seen=seen):  # type: ignore[no-untyped-def]
+            idx, s = top(cand, eps_min, with_memory, m)
+            seen.append((len(cand.l_c), int((idx >= n * n).sum())))
+            return idx, s
+
+        est._top = spy  # type: ignore[method-assign]
+        est.update(make_poke(pts[0], nrm[0], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
+        sizes = [s[0] for s in seen]
+        assert sizes == ([n * n] + [n * n + n] * 3 if keep else [n * n] * 4)
+        if not keep:
+            assert all(s[1] == 0 for s in seen)

@@ -80,6 +80,10 @@ class MultiScopeConfig:
             (0: none, plain truncation to the n best). Uncapped, the n best of the n x n cross pairs often hold only
             3-12 distinct tool poses (the best tool OPP with many probe partners), so the next step's OPPs descend
             from a few parents whatever the pair weights' ESS says.
+        keep_previous: each SCOPE step selects among its new pairs and the previous step's selected pairs, which
+            keep the scores they were measured with (off: among the new pairs only, as the SCOPE reference). The
+            CPF measurement is random, so a kept pair's score is the best of its draws: in the late steps of an
+            action 85-100 % of the selected pairs are kept ones (synthetic wrench pokes), and the search stalls.
         init_oversample: the first poke's first SCOPE step draws this many times ``n_opp`` OPPs per object from the
             prior and keeps the ``n_opp`` best of their cross pairs (1: the paper's n_opp); the n_opp particles
             cover a +-3 cm, +-45 deg prior about 2 cm and 30 deg apart, coarser than the basin the noise explores.
@@ -154,6 +158,7 @@ class MultiScopeConfig:
     # 0.55 (0.26) / 0.78 (0.45) at 8, wrench task success 15 -> 14 -> 13 of 20: the best pairs of one poke among more
     # draws are not nearer the truth (one poke leaves most of the pose pair free), and the first update costs more
     init_oversample: int = 1
+    keep_previous: bool = True
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
     gripper: GripperModel = field(default_factory=GripperModel)

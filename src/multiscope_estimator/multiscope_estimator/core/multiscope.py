@@ -465,7 +465,7 @@ class MultiScope:
                     if dropped:
                         noise_factor = cfg.dropout_noise_scale
             else:
-                if prev is not None:
+                if prev is not None and cfg.keep_previous:
                     cand = Candidates.concat(cand, prev)
                 top, sel_s = self._top(cand, eps_min, True, n)  # S_OPP
             sel = cand.take(top)
