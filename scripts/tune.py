@@ -125,6 +125,9 @@ CANDIDATES = {
     "steps_20_opps_40": dataclasses.replace(BASE, n_scope_steps=20, n_opp=40),
     # late in an action 85-100 % of the selected pairs are the previous step's, kept with their (lucky) scores
     "fresh_selection": dataclasses.replace(BASE, keep_previous=False),
+    # (62bdbff, sim seeds 1000-1009 x 2: 20 steps alone worse on three tools, 20 steps with 40 OPPs better on three
+    # at about the same cost per update) fewer steps and more OPPs still
+    "steps_15_opps_50": dataclasses.replace(BASE, n_scope_steps=15, n_opp=50),
 }
 
 
