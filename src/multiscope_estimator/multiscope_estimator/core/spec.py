@@ -40,8 +40,8 @@ class EstimatorSpec:
     probe: str = "probe"
     seed: int = 0
     n_opp: int = MultiScopeConfig().n_opp
-    n_scope_steps: int = 30
-    n_clp_min: int = 20
+    n_scope_steps: int = MultiScopeConfig().n_scope_steps
+    n_clp_min: int = MultiScopeConfig().n_clp_min
     max_pairs_per_opp: int = MultiScopeConfig().max_pairs_per_opp
     mu: float = 0.4
     pairing_tolerance_ns: int = 5_000_000

@@ -97,8 +97,8 @@ class EstimatorNode(LifecycleNode):
         d("probe", "probe")
         d("seed", 0)
         d("n_opp", MultiScopeConfig().n_opp)
-        d("n_scope_steps", 30)
-        d("n_clp_min", 20)
+        d("n_scope_steps", MultiScopeConfig().n_scope_steps)
+        d("n_clp_min", MultiScopeConfig().n_clp_min)
         # pairs of one step that may share an OPP (0: no cap): 2 is more accurate, 0 about 12 % faster per update
         d("max_pairs_per_opp", MultiScopeConfig().max_pairs_per_opp)
         d("mu", 0.4)
