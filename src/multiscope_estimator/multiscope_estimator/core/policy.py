@@ -70,7 +70,9 @@ class PolicyConfig:
     objective: str = "design"
     # the objective of the first poke (no earlier poke yet; "": ``objective``). The design linearises the outcome at
     # the mean of the prior's particles, which spread +-3 cm and +-45 deg, and its first poke is the worst of the
-    # three policies' (tuning: 1.30-1.64 cm after it against the planner's 1.01-1.08)
+    # three policies' (tuning: 1.30-1.64 cm after it against the planner's 1.01-1.08). Tried, not adopted (sim seeds
+    # 1000-1009, 1 filter seed, policy_tuning.jsonl at c96bf9d): "pose" and "information" chose alike, 1.71 cm after
+    # the first poke against the design's 1.66, 0.85 / 0.69 cm after 3 / 5 against 0.80 / 0.40
     first_objective: str = ""
     # "design": the outcome's Jacobian by central differences of these steps (m, m, rad), and the prior box's
     # standard deviations (uniform 3 cm, 3 cm, 45 deg half-widths: MultiScopeConfig.prior_tool)
