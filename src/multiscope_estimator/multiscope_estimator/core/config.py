@@ -158,6 +158,9 @@ class MultiScopeConfig:
     # 0.55 (0.26) / 0.78 (0.45) at 8, wrench task success 15 -> 14 -> 13 of 20: the best pairs of one poke among more
     # draws are not nearer the truth (one poke leaves most of the pose pair free), and the first update costs more
     init_oversample: int = 1
+    # off tried, not adopted (10 sets x 2 seeds, sim seeds 1000-1009, tuning.jsonl at 62bdbff): tool cm 0.36 / 0.56 /
+    # 0.31 / 0.78 (wrench, hex key, pawl, gear; pairs_per_opp_2 at 92d85c6, the same code) -> 0.44 / 0.47 / 0.32 /
+    # 0.76, wrench task success 15 -> 11 of 20, gear probe 0.29 -> 0.65 cm: the kept pairs hold more than they block
     keep_previous: bool = True
     cpf: CpfConfig = field(default_factory=lambda: CpfConfig(qp_scaler=4.0, step_decay=0.85))
     losses: LossWeights = field(default_factory=LossWeights)
