@@ -23,8 +23,8 @@
     probe_frame: multiscope_probe
     autostart: true
     seed: 0
-    n_opp: 30                              # object pose particles per object
-    n_scope_steps: 30                      # SCOPE steps per poke
+    n_opp: 40                              # object pose particles per object
+    n_scope_steps: 20                      # SCOPE steps per poke
     n_clp_min: 20                          # contact location particles per OPP (at least)
     max_pairs_per_opp: 2                   # selected pairs sharing one OPP, at most (0: no cap, ~12 % faster)
     mu: 0.4                                # friction coefficient of the cone

@@ -78,7 +78,7 @@ def test_five_actions_beat_the_prior_at_random_truths(wrench: ObjectModel, probe
 
     The baseline is the filter's own initial particle mean: a do-nothing estimator scores exactly 1.0 x. Measured
     (seeds 0-5), tool: 0.42 x with the old weights and 10 OPPs, 0.71 x with the reference scale and 20, 0.80 x at the
-    defaults (30 OPPs), which the pybullet tuning runs (48 trials each) found better every step: on these six
+    defaults of then (30 OPPs), which the pybullet tuning runs (48 trials each) found better every step: on these six
     analytic trials the trend is the opposite and not understood yet (issue 13). The probe, about 1.1-1.25 x, no
     better than no data, is issue 13's open defect (``tests/test_bags.py`` holds it as a strict expected failure).
     """

@@ -92,8 +92,16 @@ class MultiScopeConfig:
 
     """
 
-    n_opp: int = 30  # tuning seeds 1000-1005: 10 -> 20 -> 30 OPPs, 1.04 -> 1.00 -> 0.69 cm (pruned selection)
-    n_scope_steps: int = 30
+    # tuning seeds 1000-1005: 10 -> 20 -> 30 OPPs, 1.04 -> 1.00 -> 0.69 cm (pruned selection). 40 OPPs with 20
+    # SCOPE steps (about the same cost per update) adopted against 30 with 30 (10 sets x 2 seeds on sim seeds
+    # 1000-1009 at 62bdbff and 1010-1019 at 8ed4a2e, against pairs_per_opp_2 at 92d85c6 / 499efee, the same code;
+    # tuning.jsonl): wrench tool cm 0.36 / 0.35 -> 0.29 / 0.35 (medians 0.27 / 0.27 -> 0.26 / 0.21), task success
+    # 15 / 14 -> 16 / 16 of 20; converged trials of the four tools 29 -> 36 of 160; the four tools' mean 0.50 ->
+    # 0.48 cm (median 0.26 -> 0.25), hex key 0.56 / 0.17 -> 0.46 / 0.18, pawl 0.31 / 0.68 -> 0.54 / 0.68, gear
+    # 0.78 / 0.77 -> 0.50 / 0.82; the probe worse, 0.32 -> 0.35 cm (mean of the eight). 20 steps with 30 OPPs was
+    # worse on three tools (0.46 / 0.48 / 0.31 / 0.92 cm, block 1000-1009)
+    n_opp: int = 40
+    n_scope_steps: int = 20
     cpf_steps_first: int = 30
     # 8 tried (10 sets x 2 seeds, sim seeds 1000-1009, tuning.jsonl at 721b3d9-dirty, that commit plus the candidate):
     # search failures fell on every tool (wrench 14 -> 9 of 20, gear 15 -> 11) but became ambiguities, and the tool
