@@ -38,9 +38,8 @@ def _errors_and_baseline(name: str) -> tuple[dict[str, float], dict[str, float]]
 KNOWN_BAD = pytest.mark.xfail(
     strict=True,
     reason="issue 13 (open): at the prior centre the probe ends worse than its no-data baseline (it only touches "
-    "with its tip, so its rotation about the tip is unobservable: panda_sim_bridge's observability), and the noisy "
-    "hex key's fixture pokes (recorded before the planner turned the tool) leave a null space; strict: the day this "
-    "passes it fails, and the mark goes",
+    "with its tip, so its rotation about the tip is unobservable: panda_sim_bridge's observability); strict: the day "
+    "this passes it fails, and the mark goes (the noisy hex key's tool went at 411aefd: 0.46 x its baseline)",
 )
 
 
@@ -48,7 +47,7 @@ KNOWN_BAD = pytest.mark.xfail(
     ("name", "obj"),
     [
         ("wrench_5pokes", "tool"),
-        pytest.param("hex_key_5pokes_noise5", "tool", marks=KNOWN_BAD),
+        ("hex_key_5pokes_noise5", "tool"),
         pytest.param("wrench_5pokes", "probe", marks=KNOWN_BAD),
         pytest.param("hex_key_5pokes_noise5", "probe", marks=KNOWN_BAD),
     ],
