@@ -63,6 +63,7 @@ def _rss_mb(pid: int) -> float:
     return 0.0
 
 
+READY_TIMEOUT_S = 60.0  # the estimator's start (model loading) on a slow machine, before the load begins
 WRENCH_SUFFIX = "franka_robot_state_broadcaster/external_wrench_in_stiffness_frame"  # received counts say "wrench"
 
 
@@ -75,7 +76,7 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
 
     from multiscope_bringup.offline import BagError  # noqa: PLC0415
-    from multiscope_msgs.msg import PokeEvent  # noqa: PLC0415
+    from multiscope_msgs.msg import EstimatorStatus, PokeEvent  # noqa: PLC0415
 
     tmp = Path(tempfile.mkdtemp(prefix="multiscope-load-"))
     with domain_id() as did:
@@ -83,7 +84,7 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
         ctx = rclpy.context.Context()
         rclpy.init(context=ctx, domain_id=int(did))
         node = rclpy.create_node("load_probe", context=ctx)
-        arrivals: dict[str, list[float]] = {"poke": [], "tool": [], "probe": []}
+        arrivals: dict[str, list[float]] = {"poke": [], "tool": [], "probe": [], "status": []}
         latched = QoSProfile(
             depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
         )
@@ -95,6 +96,7 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
             ("poke", PokeEvent, "/multiscope/poke", 10),
             ("tool", PoseWithCovarianceStamped, "/multiscope/tool/pose", latched),
             ("probe", PoseWithCovarianceStamped, "/multiscope/probe/pose", latched),
+            ("status", EstimatorStatus, "/multiscope/status", 10),
         ):
             node.create_subscription(typ, topic, arrived(key), qos)
         executor = SingleThreadedExecutor(context=ctx)
@@ -113,7 +115,16 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
             env,
             tmp / "rec.log",
         )
-        time.sleep(4.0)  # configure (SDF cache) and discovery
+        # configured (models and SDF cache loaded) and active: its 1 Hz status arrives. A fixed 4 s wait measured
+        # a node still loading on a busy VM (start RSS 100 MB low, the loading's CPU counted as ingestion)
+        ready_by = time.monotonic() + READY_TIMEOUT_S
+        while not arrivals["status"] and time.monotonic() < ready_by and est.poll() is None:
+            time.sleep(0.2)
+        if not arrivals["status"]:
+            stop_all((est, rec), timeout_s=30)
+            log = tmp / "estimator.log"
+            raise RuntimeError(f"estimator_node not active within {READY_TIMEOUT_S:.0f} s (see {log})")
+        time.sleep(2.0)  # discovery of the recorder and of the load publisher's topics
         kids = _children(est.pid)
         rss = [_rss_mb(est.pid) + sum(_rss_mb(k) for k in kids)]
         cpu0, wall0 = _thread_cpu(est.pid), time.monotonic()
