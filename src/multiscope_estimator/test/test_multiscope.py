@@ -284,6 +284,20 @@ def test_capped_selection_is_the_greedy_pass_over_every_pair(wrench: ObjectModel
     assert max(np.bincount(uncapped // n).max(), np.bincount(uncapped % n).max()) > cap
 
 
+def _record_selections(est: MultiScope) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """Wrap ``est._top``: per selection, the candidate pairs' count, the selected indices and their scores."""
+    seen: list[tuple[int, np.ndarray, np.ndarray]] = []
+    top = est._top
+
+    def spy(cand, eps_min, with_memory, m):  # type: ignore[no-untyped-def]
+        idx, s = top(cand, eps_min, with_memory, m)
+        seen.append((len(cand.l_c), idx, s))
+        return idx, s
+
+    est._top = spy  # type: ignore[method-assign]
+    return seen
+
+
 def test_init_oversample_ranks_more_prior_draws_at_the_first_step_only(wrench: ObjectModel, probe: ObjectModel) -> None:
     """``init_oversample`` k: the filter starts from k n prior draws per object (the no-data baseline is their plain
     mean), the first poke's first step ranks all (k n)^2 cross pairs and keeps n, every later step sees n x n (and
@@ -300,22 +314,14 @@ def test_init_oversample_ranks_more_prior_draws_at_the_first_step_only(wrench: O
             assert [len(p) for p in est.poses] == [factor * n] * 2
             for o in range(2):
                 np.testing.assert_allclose(est.prior_means[o][:2], est.poses[o][:, :2].mean(axis=0), atol=1e-12)
-            seen: list[tuple[int, float]] = []
-            top = est._top
-
-            def spy(cand, eps_min, with_memory, m, top=top, seen=seen):  # type: ignore[no-untyped-def]
-                idx, s = top(cand, eps_min, with_memory, m)
-                seen.append((len(cand.l_c), float(s.min())))
-                return idx, s
-
-            est._top = spy  # type: ignore[method-assign]
+            seen = _record_selections(est)
             for a in range(2):
                 res = est.update(make_poke(pts[a], nrm[a], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
                 assert res.tool.poses.shape == (n, 3) and res.probe.poses.shape == (n, 3)
             # first update: step 0 (factor n)^2, steps 1-2 n^2 + n; second update: n^2, then n^2 + n twice,
             # plus one scoring of the final pairs at the end of each update (not a _top call)
             assert [s[0] for s in seen] == [(factor * n) ** 2, n * n + n, n * n + n, n * n, n * n + n, n * n + n]
-            firsts.append(seen[0][1])
+            firsts.append(float(seen[0][2].min()))
         best[factor] = float(np.mean(firsts))
     assert best[k] < best[1]
 
@@ -329,17 +335,9 @@ def test_keep_previous_off_selects_among_the_new_pairs_only(wrench: ObjectModel,
         rng = np.random.default_rng(0)
         cfg = MultiScopeConfig(n_opp=n, n_scope_steps=4, cpf_steps_first=3, cpf_steps=2, keep_previous=keep)
         est = MultiScope(wrench, probe, cfg, rng)
-        seen: list[tuple[int, int]] = []
-        top = est._top
-
-        def spy(cand, eps_min, with_memory, m, top=top, seen=seen):  # type: ignore[no-untyped-def]
-            idx, s = top(cand, eps_min, with_memory, m)
-            seen.append((len(cand.l_c), int((idx >= n * n).sum())))
-            return idx, s
-
-        est._top = spy  # type: ignore[method-assign]
+        seen = _record_selections(est)
         est.update(make_poke(pts[0], nrm[0], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng))
         sizes = [s[0] for s in seen]
         assert sizes == ([n * n] + [n * n + n] * 3 if keep else [n * n] * 4)
         if not keep:
-            assert all(s[1] == 0 for s in seen)
+            assert all(not (s[1] >= n * n).any() for s in seen)

@@ -21,6 +21,8 @@ from multiscope_estimator.core.objects import load_object
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig, PokeFilter
 from multiscope_estimator.core.poke_detector import DetectorConfig
 
+_FILTER_DEFAULTS = MultiScopeConfig()  # the filter's defaults, the spec's own where it names a field
+
 
 @dataclass(frozen=True)
 class EstimatorSpec:
@@ -39,10 +41,10 @@ class EstimatorSpec:
     tool: str = "wrench"
     probe: str = "probe"
     seed: int = 0
-    n_opp: int = MultiScopeConfig().n_opp
-    n_scope_steps: int = MultiScopeConfig().n_scope_steps
-    n_clp_min: int = MultiScopeConfig().n_clp_min
-    max_pairs_per_opp: int = MultiScopeConfig().max_pairs_per_opp
+    n_opp: int = _FILTER_DEFAULTS.n_opp
+    n_scope_steps: int = _FILTER_DEFAULTS.n_scope_steps
+    n_clp_min: int = _FILTER_DEFAULTS.n_clp_min
+    max_pairs_per_opp: int = _FILTER_DEFAULTS.max_pairs_per_opp
     mu: float = 0.4
     pairing_tolerance_ns: int = 5_000_000
     onset_force: float = 0.6
@@ -64,7 +66,7 @@ class EstimatorSpec:
 
     def pipeline_config(self) -> PipelineConfig:
         """The pipeline settings of this spec."""
-        base = MultiScopeConfig()
+        base = _FILTER_DEFAULTS
         return PipelineConfig(
             pairing_tolerance_ns=self.pairing_tolerance_ns,
             detector=DetectorConfig(onset_force=self.onset_force, release_force=self.release_force),
