@@ -8,6 +8,7 @@ import numpy as np
 
 from multiscope_estimator.core.cpf import CpfConfig
 from multiscope_estimator.core.grasp import GripperModel, PriorRange
+from multiscope_estimator.core.refine import RefineConfig
 from multiscope_estimator.core.segmentation import SegmentationConfig
 
 
@@ -177,6 +178,7 @@ class MultiScopeConfig:
     prior_probe: PriorRange = field(default_factory=lambda: PriorRange(half_x=0.01, half_z=0.01))
     segmentation_tool: SegmentationConfig = field(default_factory=SegmentationConfig)
     segmentation_probe: SegmentationConfig = field(default_factory=SegmentationConfig)
+    refine: RefineConfig = field(default_factory=RefineConfig)
 
     def __post_init__(self) -> None:
         counts = (

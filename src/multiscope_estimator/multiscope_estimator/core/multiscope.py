@@ -10,6 +10,7 @@ the action's memory is dropped and the noise widened for the rest of the action.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -22,6 +23,7 @@ from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
 from multiscope_estimator.core.grasp import sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.refine import Refined, refine_pair
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
 from multiscope_estimator.core.se3 import se2_to_matrix, weighted_se2_mean, wrap_angle
 from multiscope_estimator.core.segmentation import Segmentation, init_clps_by_face, init_clps_uniform, segment_tool
@@ -89,6 +91,9 @@ class ActionResult:
     # diversity of the selection per SCOPE step: "ess" (n_scope_steps,) the effective sample size 1 / sum w^2 of the
     # selected pairs' weights, "parents" (n_scope_steps - 1,) the distinct pairs the resampling kept
     selection: dict[str, Array] = field(default_factory=dict)
+    # the polish of the point estimate (``refine.py``): "cost_start", "cost", "evaluations", "seconds", "applied"
+    # (1.0 when the means are the polished pair); empty when it did not run
+    refinement: dict[str, float] = field(default_factory=dict)
 
 
 def _transpose(tool: list[ClpSet], probe: list[ClpSet]) -> list[list[ClpSet]]:
@@ -163,6 +168,7 @@ class MultiScope:
         self._past: list[tuple[int, Poke, Array]] = []
         self._past_clps: list[list[ClpSet]] = []
         self.n_actions = 0
+        self._pokes: list[Poke] = []  # the most recent pokes, for the polish (refine.max_pokes of them)
         self._last: Candidates | None = None
         self._last_sc: float | None = None
         self._last_scoring: tuple[Poke, list[float]] | None = None  # last poke and its eps_min (for score_pose_pairs)
@@ -491,11 +497,19 @@ class MultiScope:
         if cfg.past_pokes:
             self._past.append((self.n_actions, poke, weights_w))
             self._past_clps = [*_transpose(final.past_clps(0), final.past_clps(1)), [final.clps(0), final.clps(1)]]
+        self._pokes = [*self._pokes, poke][-cfg.refine.max_pokes :]
+        tool, probe = self._estimate(0, final), self._estimate(1, final)
+        refinement: dict[str, float] = {}
+        if cfg.refine.enabled and len(self._pokes) >= cfg.refine.min_pokes:
+            refined, refinement = self._refine(tool, probe, final)
+            if refined is not None:
+                tool = dataclasses.replace(tool, mean=refined.tool)
+                probe = dataclasses.replace(probe, mean=refined.probe)
         result = ActionResult(
             action_index=self.n_actions,
             stamp_ns=poke.stamp_ns,
-            tool=self._estimate(0, final),
-            probe=self._estimate(1, final),
+            tool=tool,
+            probe=probe,
             pair_losses={
                 "L_P": final.l_p,
                 "L_C": final.l_c,
@@ -508,6 +522,7 @@ class MultiScope:
             memory_dropped=dropped,
             duration_s=time.perf_counter() - t0,
             selection={"ess": np.array(ess), "parents": np.array(parents, dtype=np.int64)},
+            refinement=refinement,
         )
         self.n_actions += 1
         return result
@@ -547,6 +562,36 @@ class MultiScope:
             best = np.minimum(best, self._score(cand, eps_min, with_memory=True))
             best_c = np.minimum(best_c, self._score(cand, eps_min, with_memory=False))
         return best, best_c
+
+    def _refine(
+        self, tool: ObjectEstimate, probe: ObjectEstimate, final: Candidates
+    ) -> tuple[Refined | None, dict[str, float]]:
+        """The polished pair from the weighted means and the best pair, or None where it is not a valid grasp.
+
+        With ``refine.inject`` the polished pair also replaces the final selection's lowest-weight pair, so the
+        next update's particles start from it too.
+        """
+        t0 = time.perf_counter()
+        cfg = self.config
+        best = int(np.argmax(self.weights))
+        starts = [np.concatenate([tool.mean, probe.mean]), np.concatenate([final.poses(0)[best], final.poses(1)[best]])]
+        refined = refine_pair(self.models[0], self.models[1], self._pokes, starts[0], starts, cfg.refine)
+        ok = all(
+            bool(valid_grasps(m, pose[None], cfg.gripper)[0])
+            for m, pose in zip(self.models, (refined.tool, refined.probe), strict=True)
+        )
+        if ok and cfg.refine.inject:
+            worst = int(np.argmin(self.weights))
+            self.poses = [p.copy() for p in self.poses]
+            self.poses[0][worst], self.poses[1][worst] = refined.tool, refined.probe
+        info = {
+            "cost_start": refined.cost_start,
+            "cost": refined.cost,
+            "evaluations": float(refined.evaluations),
+            "seconds": time.perf_counter() - t0,
+            "applied": float(ok),
+        }
+        return (refined if ok else None), info
 
     def _estimate(self, obj: int, final: Candidates) -> ObjectEstimate:
         poses = final.poses(obj)

@@ -1,0 +1,212 @@
+"""Deterministic refinement of the filter's pose pair on the kept pokes (a local least-squares polish).
+
+The particle filter scores pairs with a stochastic CPF measurement, and its particles end 0.6-0.8 mm apart with
+errors several times that; most wrong answers are search failures (the truth scores better). Here the estimate is
+polished by ``scipy.optimize.least_squares`` on a deterministic contact model of every kept poke, starting from the
+filter's point estimate and its best pair. Per poke, with the probe's surface samples placed in the tool frame by
+both arms' kinematics and the two in-hand poses:
+
+- ``gap``: the smallest tool SDF over the probe's samples, in units of ``sigma_gap_m`` (touching, not penetrating);
+- ``contact``: the best contact candidate among the samples within ``3 sigma_gap_m`` of the closest one: its SDF,
+  its distance to each arm's measured line of action (a point force ``f`` at ``r`` gives the torque ``r x f``, so
+  ``|tau - r x f| / |f|`` in m, per arm in its EE frame), and its friction-cone violation against the tool's SDF
+  normal, added in quadrature (a flank or edge contact may be any point of the patch);
+- a prior term per object pulling toward the filter's estimate (``prior_sigma_*``): the probe touches with one
+  rounded tip along its own axis, so its turn about the tip is seen by no poke, and without the term the polish
+  slides it freely (probe errors of about 1 cm on tuning seeds), while the tool is observed by the turned pokes.
+
+Written here rather than taken from a library: the residuals are this filter's contact model; the solver is SciPy's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import least_squares
+
+from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.se3 import invert, rotate_vectors, se2_to_matrix, transform_points, wrap_angle
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class RefineConfig:
+    """Settings of the polish; ``enabled`` False leaves the filter's estimate as it is.
+
+    Attributes:
+        enabled: polish the estimate after every update.
+        sigma_gap_m: tolerance of the gap and the contact candidate's SDF, m (about the SDF grid's accuracy).
+        sigma_line_m: tolerance of a contact's distance to a measured line of action, m.
+        mu / sigma_friction: friction coefficient of the cone, and the tolerance of a violation (share of |f|).
+        prior_sigma_tool / prior_sigma_probe: the prior term's tolerances (x m, z m, theta rad) per object.
+        contact_radius_m: probe samples within this of the closest one (at a pass's start) are the candidates.
+        passes: least-squares runs per start, each re-selecting the candidate samples at its start.
+        max_evaluations: residual evaluations per pass (the Jacobian is by finite differences).
+        max_pokes: the most recent pokes used (bounded cost per update).
+        min_pokes: pokes needed before the polish runs (one poke leaves most of the pair free).
+        inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
+
+    """
+
+    enabled: bool = True
+    sigma_gap_m: float = 1e-3
+    sigma_line_m: float = 1e-3
+    mu: float = 0.5
+    sigma_friction: float = 0.1
+    prior_sigma_tool: tuple[float, float, float] = (1e-2, 1e-2, 0.17)
+    prior_sigma_probe: tuple[float, float, float] = (2e-3, 2e-3, 0.035)
+    contact_radius_m: float = 4e-3
+    passes: int = 2
+    max_evaluations: int = 60
+    max_pokes: int = 8
+    min_pokes: int = 2
+    inject: bool = False
+
+    def __post_init__(self) -> None:
+        sigmas = (self.sigma_gap_m, self.sigma_line_m, self.sigma_friction, *self.prior_sigma_tool)
+        if min(*sigmas, *self.prior_sigma_probe, self.contact_radius_m) <= 0 or self.mu < 0:
+            raise ValueError("refine tolerances and the contact radius must be > 0, mu >= 0")
+        if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
+            raise ValueError("refine passes, evaluations and poke counts must be >= 1")
+
+
+class PokeData(Protocol):
+    """What the polish needs of one poke (``multiscope.Poke`` has it).
+
+    Both arms' ``w_T_ee`` (2, 4, 4) and the zeroed wrenches on the held objects about the EE origins in EE axes
+    ``wrench_ee`` (2, 6), N and N m.
+    """
+
+    @property
+    def w_T_ee(self) -> Array:  # noqa: D102
+        ...
+
+    @property
+    def wrench_ee(self) -> Array:  # noqa: D102
+        ...
+
+
+@dataclass(frozen=True)
+class Refined:
+    """The polished pair: tool and probe ``(x, z, theta)``, its cost and the start's, residual evaluations."""
+
+    tool: Array
+    probe: Array
+    cost: float
+    cost_start: float
+    evaluations: int
+
+
+def _line_distance(points: Array, wrench: Array) -> Array:
+    """Distance (...,) of ``points`` (..., 3) to the line of action of ``wrench`` (6,) in the same frame, m."""
+    f, tau = wrench[:3], wrench[3:]
+    return np.asarray(np.linalg.norm(tau - np.cross(points, f), axis=-1) / max(float(np.linalg.norm(f)), 1e-6))
+
+
+def _se2_batch(poses: Array) -> Array:
+    """(m, 4, 4) EE-from-object transforms of poses (m, 3) (``se3.se2_to_matrix`` per row)."""
+    return np.stack([se2_to_matrix(p) for p in poses])
+
+
+class _Problem:
+    """Residuals of pose pairs ``x`` = (tool x, z, theta, probe x, z, theta) over the pokes.
+
+    ``batch`` evaluates m pairs at once (one SDF look-up per poke for all of them), so the finite-difference
+    Jacobian costs about one evaluation instead of seven.
+    """
+
+    def __init__(self, tool: ObjectModel, probe: ObjectModel, pokes: Sequence[PokeData], ref: Array, cfg: RefineConfig):
+        self.tool, self.probe, self.pokes, self.ref, self.cfg = tool, probe, pokes, ref, cfg
+        self.prior = np.array([*cfg.prior_sigma_tool, *cfg.prior_sigma_probe])
+        self.samples: list[Array] = []
+        self.step = np.array([1e-4, 1e-4, 1e-3, 1e-4, 1e-4, 1e-3])  # finite-difference steps, m and rad
+        self.evaluations = 0
+
+    def _placed(self, x: Array, poke: PokeData) -> tuple[Array, Array, Array]:
+        """Per pair (m,): tool-from-probe-object, EE-from-tool-object and EE-from-probe-object transforms."""
+        ee_T_tool, ee_T_probe = _se2_batch(x[:, :3]), _se2_batch(x[:, 3:])
+        w_T_tool = poke.w_T_ee[0] @ ee_T_tool
+        return invert(w_T_tool) @ (poke.w_T_ee[1] @ ee_T_probe), ee_T_tool, ee_T_probe
+
+    def select(self, x: Array) -> None:
+        """The probe samples near the contact of each poke at ``x`` (6,): the candidates of the next pass."""
+        self.samples = []
+        pts = self.probe.surface_points
+        for poke in self.pokes:
+            d = self.tool.sdf(transform_points(self._placed(x[None], poke)[0][0], pts))
+            self.samples.append(pts[d < d.min() + self.cfg.contact_radius_m])
+
+    def batch(self, x: Array) -> Array:
+        """Residuals (m, r) of pairs ``x`` (m, 6)."""
+        cfg = self.cfg
+        self.evaluations += len(x)
+        out = []
+        for poke, pts in zip(self.pokes, self.samples, strict=True):
+            t_T_p, ee_T_tool, ee_T_probe = self._placed(x, poke)
+            q = transform_points(t_T_p, pts[None])  # (m, s, 3) in the tool's frame
+            d = self.tool.sdf(q)
+            q_ee = transform_points(ee_T_tool, q)
+            p_ee = transform_points(ee_T_probe, pts[None])
+            e = np.square(d / cfg.sigma_gap_m)
+            e += np.square(_line_distance(q_ee, poke.wrench_ee[0]) / cfg.sigma_line_m)
+            e += np.square(_line_distance(p_ee, poke.wrench_ee[1]) / cfg.sigma_line_m)
+            normal = rotate_vectors(ee_T_tool, self.tool.sdf.gradient(q))  # outward, tool EE axes
+            f = poke.wrench_ee[0][:3]
+            f_in = -(normal @ f)
+            f_perp = np.linalg.norm(f + f_in[..., None] * normal, axis=-1)
+            violation = np.maximum(0.0, f_perp - cfg.mu * f_in) / max(float(np.linalg.norm(f)), 1e-6)
+            e += np.square(violation / cfg.sigma_friction)
+            d_min = d.min(axis=1)
+            e = np.where(d < d_min[:, None] + 3 * cfg.sigma_gap_m, e, np.inf)
+            out += [d_min / cfg.sigma_gap_m, np.sqrt(e.min(axis=1))]
+        dx = x - self.ref
+        dx[:, [2, 5]] = wrap_angle(dx[:, [2, 5]])
+        return np.concatenate([np.stack(out, axis=1), dx / self.prior], axis=1)
+
+    def residuals(self, x: Array) -> Array:
+        """Residuals (r,) of one pair (6,)."""
+        return np.asarray(self.batch(x[None])[0], dtype=np.float64)
+
+    def jacobian(self, x: Array) -> Array:
+        """Forward differences of all six parameters in one batch with the point itself."""
+        values = self.batch(np.vstack([x, x + np.diag(self.step)]))
+        return np.asarray((values[1:] - values[0]).T / self.step)
+
+
+def refine_pair(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    pokes: Sequence[PokeData],
+    reference: Array,
+    starts: Sequence[Array],
+    config: RefineConfig,
+) -> Refined:
+    """Polish from every start (6,) toward the pokes' contact model with the prior at ``reference`` (6,).
+
+    Returns the start with the lowest final cost (0.5 sum of squared residuals) and the cost at ``reference``.
+    """
+    ref = np.asarray(reference, dtype=np.float64)
+    problem = _Problem(tool, probe, pokes, ref, config)
+    problem.select(ref)
+    cost_start = 0.5 * float(np.sum(np.square(problem.residuals(ref))))
+    best_x, best_cost = ref, cost_start
+    scale = np.array([1e-3, 1e-3, 1e-2, 1e-3, 1e-3, 1e-2])
+    for start in starts:
+        x = np.asarray(start, dtype=np.float64)
+        for _ in range(config.passes):
+            problem.select(x)
+            sol = least_squares(
+                problem.residuals, x, jac=problem.jacobian, x_scale=scale, max_nfev=config.max_evaluations
+            )
+            x = sol.x
+        cost = 0.5 * float(np.sum(np.square(problem.residuals(x))))
+        if cost < best_cost:
+            best_x, best_cost = x, cost
+    best_x = best_x.copy()
+    best_x[[2, 5]] = wrap_angle(best_x[[2, 5]])
+    return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations)
