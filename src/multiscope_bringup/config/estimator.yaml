@@ -27,6 +27,7 @@
     n_scope_steps: 20                      # SCOPE steps per poke
     n_clp_min: 20                          # contact location particles per OPP (at least)
     max_pairs_per_opp: 2                   # selected pairs sharing one OPP, at most (0: no cap, ~12 % faster)
+    refine_estimate: true                  # least-squares polish of each estimate on the recent pokes
     mu: 0.4                                # friction coefficient of the cone
     pairing_tolerance_s: 0.005             # joint state / wrench pairing by stamp
     onset_force: 0.6                       # N, zeroed force that starts a poke

@@ -24,3 +24,12 @@ def test_the_pair_cap_reaches_the_filter_and_survives_the_recorded_json() -> Non
     del recorded["max_pairs_per_opp"]
     old = EstimatorSpec.from_json(json.dumps(recorded))
     assert old.pipeline_config().filter.max_pairs_per_opp == MultiScopeConfig().max_pairs_per_opp
+
+
+def test_the_polish_switch_reaches_the_filter_and_old_specs_replay_without_it() -> None:
+    assert _spec().pipeline_config().filter.refine.enabled == MultiScopeConfig().refine.enabled
+    assert EstimatorSpec.from_json(_spec(refine=False).to_json()).pipeline_config().filter.refine.enabled is False
+    # a spec recorded before the polish existed was estimated without it: its bag replays the same way
+    recorded = json.loads(_spec(refine=True).to_json())
+    del recorded["refine"]
+    assert EstimatorSpec.from_json(json.dumps(recorded)).pipeline_config().filter.refine.enabled is False

@@ -45,6 +45,7 @@ class EstimatorSpec:
     n_scope_steps: int = _FILTER_DEFAULTS.n_scope_steps
     n_clp_min: int = _FILTER_DEFAULTS.n_clp_min
     max_pairs_per_opp: int = _FILTER_DEFAULTS.max_pairs_per_opp
+    refine: bool = _FILTER_DEFAULTS.refine.enabled  # the least-squares polish of the estimate (core/refine.py)
     mu: float = 0.4
     pairing_tolerance_ns: int = 5_000_000
     onset_force: float = 0.6
@@ -62,6 +63,7 @@ class EstimatorSpec:
         for key in ("arms", "frames", "urdfs", "joint_state_topics", "wrench_topics"):
             data[key] = tuple(data.get(key, ()))
         data["bases"] = tuple(tuple(float(v) for v in b) for b in data["bases"])
+        data.setdefault("refine", False)  # a spec recorded before the polish existed was estimated without it
         return EstimatorSpec(**data)
 
     def pipeline_config(self) -> PipelineConfig:
@@ -76,6 +78,7 @@ class EstimatorSpec:
                 n_scope_steps=self.n_scope_steps,
                 n_clp_min=self.n_clp_min,
                 max_pairs_per_opp=self.max_pairs_per_opp,
+                refine=dataclasses.replace(base.refine, enabled=self.refine),
                 cpf=dataclasses.replace(base.cpf, mu=self.mu),
             ),
             seed=self.seed,

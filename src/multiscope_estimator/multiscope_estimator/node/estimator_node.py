@@ -102,6 +102,8 @@ class EstimatorNode(LifecycleNode):
         d("n_clp_min", filter_defaults.n_clp_min)
         # pairs of one step that may share an OPP (0: no cap): 2 is more accurate, 0 about 12 % faster per update
         d("max_pairs_per_opp", filter_defaults.max_pairs_per_opp)
+        # polish each estimate by least squares on the recent pokes' contact model (core/refine.py)
+        d("refine_estimate", filter_defaults.refine.enabled)
         d("mu", 0.4)
         d("pairing_tolerance_s", 0.005)
         d("onset_force", 0.6)
@@ -155,6 +157,7 @@ class EstimatorNode(LifecycleNode):
                 n_scope_steps=int(self._param("n_scope_steps")),
                 n_clp_min=int(self._param("n_clp_min")),
                 max_pairs_per_opp=int(self._param("max_pairs_per_opp")),
+                refine=bool(self._param("refine_estimate")),
                 mu=float(self._param("mu")),
                 pairing_tolerance_ns=int(self._param("pairing_tolerance_s") * 1e9),
                 onset_force=float(self._param("onset_force")),

@@ -1,0 +1,77 @@
+"""The least-squares polish (``core/refine.py``) on analytic pokes whose true in-hand poses are known."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.multiscope import MultiScope
+from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.refine import RefineConfig, refine_pair
+from multiscope_estimator.core.se3 import wrap_angle
+from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.synthetic import make_poke, poke_points
+
+TOOL_TRUTH = np.array([0.004, -0.003, np.deg2rad(4.0)])
+PROBE_TRUTH = np.array([0.001, 0.002, np.deg2rad(-2.0)])
+
+
+def _pokes(tool: ObjectModel, n: int, seed: int) -> list:
+    rng = np.random.default_rng(seed)
+    pts, nrm = poke_points(tool, n, rng)
+    return [make_poke(pts[k], nrm[k], TOOL_TRUTH, PROBE_TRUTH, PROBE_TIP_OBJ, rng) for k in range(n)]
+
+
+def _tool_error(pose: np.ndarray) -> tuple[float, float]:
+    """Translation (m) and |rotation| (rad) of a tool pose from the truth."""
+    return float(np.linalg.norm(pose[:2] - TOOL_TRUTH[:2])), float(abs(wrap_angle(pose[2] - TOOL_TRUTH[2])))
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_polish_pulls_a_wrong_tool_pose_to_the_truth(wrench: ObjectModel, probe: ObjectModel, seed: int) -> None:
+    """From a start 3.6 mm and 3 deg off (the probe at its truth), the polish ends within a third of that."""
+    pokes = _pokes(wrench, 5, seed)
+    start = np.concatenate([TOOL_TRUTH + [0.003, 0.002, np.deg2rad(3.0)], PROBE_TRUTH])
+    out = refine_pair(wrench, probe, pokes, start, [start], RefineConfig())
+    trans0, rot0 = _tool_error(start[:3])
+    trans, rot = _tool_error(out.tool)
+    assert out.cost < out.cost_start
+    assert trans < trans0 / 3 and rot < rot0 / 3, (trans, rot)
+
+
+def test_polish_keeps_the_truth(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Started at the truth, the polish stays within 0.5 mm and 0.5 deg (the model has its optimum there)."""
+    pokes = _pokes(wrench, 5, 2)
+    truth = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
+    out = refine_pair(wrench, probe, pokes, truth, [truth], RefineConfig())
+    trans, rot = _tool_error(out.tool)
+    assert trans < 5e-4 and rot < np.deg2rad(0.5), (trans, rot)
+
+
+def test_filter_reports_the_polished_means(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """With the polish on, the point estimates after the second poke are the polished pair (a valid grasp), the
+    particles are the filter's own, and the refinement is reported; one poke (``min_pokes`` 2) is not polished."""
+    cfg = dataclasses.replace(MultiScopeConfig(), n_scope_steps=8)
+    pokes = _pokes(wrench, 2, 3)
+    est = MultiScope(wrench, probe, cfg, np.random.default_rng(0))
+    first = est.update(pokes[0])
+    assert first.refinement == {}
+    second = est.update(pokes[1])
+    assert second.refinement["applied"] == 1.0
+    assert second.refinement["cost"] <= second.refinement["cost_start"]
+    weighted = second.tool.weights @ second.tool.poses
+    assert not np.allclose(second.tool.mean, weighted)
+    off = dataclasses.replace(cfg, refine=dataclasses.replace(cfg.refine, enabled=False))
+    plain = MultiScope(wrench, probe, off, np.random.default_rng(0))
+    plain.update(pokes[0])
+    assert plain.update(pokes[1]).refinement == {}
+
+
+def test_refine_config_refuses_bad_values() -> None:
+    with pytest.raises(ValueError, match="tolerances"):
+        RefineConfig(sigma_line_m=0.0)
+    with pytest.raises(ValueError, match="passes"):
+        RefineConfig(max_evaluations=0)
