@@ -47,6 +47,8 @@ class RefineConfig:
         contact_radius_m: probe samples within this of the closest one (at a pass's start) are the candidates.
         passes: least-squares runs per start, each re-selecting the candidate samples at its start.
         max_evaluations: residual evaluations per pass (the Jacobian is by finite differences).
+        tolerance: ``least_squares``' ftol, xtol and gtol (tuning seeds 1000, 1001, 1003, 1006, wrench: 1e-4 gave
+            the estimates of 1e-8 to 0.01 cm and 0.1 deg at 0.6x the time).
         max_pokes: the most recent pokes used (bounded cost per update).
         min_pokes: pokes needed before the polish runs (one poke leaves most of the pair free).
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
@@ -63,14 +65,15 @@ class RefineConfig:
     contact_radius_m: float = 4e-3
     passes: int = 2
     max_evaluations: int = 60
+    tolerance: float = 1e-4
     max_pokes: int = 8
     min_pokes: int = 2
     inject: bool = False
 
     def __post_init__(self) -> None:
         sigmas = (self.sigma_gap_m, self.sigma_line_m, self.sigma_friction, *self.prior_sigma_tool)
-        if min(*sigmas, *self.prior_sigma_probe, self.contact_radius_m) <= 0 or self.mu < 0:
-            raise ValueError("refine tolerances and the contact radius must be > 0, mu >= 0")
+        if min(*sigmas, *self.prior_sigma_probe, self.contact_radius_m, self.tolerance) <= 0 or self.mu < 0:
+            raise ValueError("refine tolerances, the contact radius and tolerance must be > 0, mu >= 0")
         if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
 
@@ -201,7 +204,14 @@ def refine_pair(
         for _ in range(config.passes):
             problem.select(x)
             sol = least_squares(
-                problem.residuals, x, jac=problem.jacobian, x_scale=scale, max_nfev=config.max_evaluations
+                problem.residuals,
+                x,
+                jac=problem.jacobian,
+                x_scale=scale,
+                max_nfev=config.max_evaluations,
+                ftol=config.tolerance,
+                xtol=config.tolerance,
+                gtol=config.tolerance,
             )
             x = sol.x
         cost = 0.5 * float(np.sum(np.square(problem.residuals(x))))
