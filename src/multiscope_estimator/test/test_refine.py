@@ -34,7 +34,7 @@ def _tool_error(pose: np.ndarray) -> tuple[float, float]:
 def test_polish_pulls_a_wrong_tool_pose_to_the_truth(wrench: ObjectModel, probe: ObjectModel, seed: int) -> None:
     """From a start 3.6 mm and 3 deg off (the probe at its truth), the polish ends within a third of that."""
     pokes = _pokes(wrench, 5, seed)
-    start = np.concatenate([TOOL_TRUTH + [0.003, 0.002, np.deg2rad(3.0)], PROBE_TRUTH])
+    start = np.concatenate([TOOL_TRUTH + np.array([0.003, 0.002, np.deg2rad(3.0)]), PROBE_TRUTH])
     out = refine_pair(wrench, probe, pokes, start, [start], RefineConfig())
     trans0, rot0 = _tool_error(start[:3])
     trans, rot = _tool_error(out.tool)

@@ -39,7 +39,12 @@ class RefineConfig:
     """Settings of the polish; ``enabled`` False leaves the filter's estimate as it is.
 
     Attributes:
-        enabled: polish the estimate after every update.
+        enabled: polish the estimate after every update. Adopted on tuning seeds (sim seeds 1000-1009 x filter
+            seeds 1000-1001, ``scripts/tune.py``, tuning.jsonl at 64b0473, "no_refine" the same code without it):
+            tool cm wrench 0.29 -> 0.17, hex key 0.46 -> 0.35, pawl 0.54 -> 0.36, gear 0.50 -> 0.45 (medians 0.26 /
+            0.14 / 0.18 / 0.14 -> 0.09 / 0.03 / 0.03 / 0.08); |rotation| deg
+            2.23 -> 1.20, 8.44 -> 5.96, 7.76 -> 5.65, 7.13 -> 6.91; wrench task success 16 -> 19 of 20; converged
+            trials 23 -> 40 of 80; probe cm 0.32 -> 0.27 (mean of the four tools).
         sigma_gap_m: tolerance of the gap and the contact candidate's SDF, m (about the SDF grid's accuracy).
         sigma_line_m: tolerance of a contact's distance to a measured line of action, m.
         mu / sigma_friction: friction coefficient of the cone, and the tolerance of a violation (share of |f|).
@@ -52,6 +57,8 @@ class RefineConfig:
         max_pokes: the most recent pokes used (bounded cost per update).
         min_pokes: pokes needed before the polish runs (one poke leaves most of the pair free).
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
+            Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
+            20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
 
     """
 
