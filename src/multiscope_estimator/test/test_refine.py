@@ -32,7 +32,10 @@ def _tool_error(pose: np.ndarray) -> tuple[float, float]:
 
 @pytest.mark.parametrize("seed", [0, 1])
 def test_polish_pulls_a_wrong_tool_pose_to_the_truth(wrench: ObjectModel, probe: ObjectModel, seed: int) -> None:
-    """From a start 3.6 mm and 3 deg off (the probe at its truth), the polish ends within a third of that."""
+    """From a start 3.6 mm and 3 deg off (the probe at its truth), the polish ends within a third of that.
+
+    A local polish: the start is within the 4 mm the contact candidates reach (``contact_radius_m``).
+    """
     pokes = _pokes(wrench, 5, seed)
     start = np.concatenate([TOOL_TRUTH + np.array([0.003, 0.002, np.deg2rad(3.0)]), PROBE_TRUTH])
     out = refine_pair(wrench, probe, pokes, start, [start], RefineConfig())

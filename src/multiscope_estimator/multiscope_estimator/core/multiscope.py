@@ -566,7 +566,7 @@ class MultiScope:
     def _refine(
         self, tool: ObjectEstimate, probe: ObjectEstimate, final: Candidates
     ) -> tuple[Refined | None, dict[str, float]]:
-        """The polished pair from the weighted means and the best pair, or None where it is not a valid grasp.
+        """The polished pair from the weighted means (and the best pair), or None where it is not a valid grasp.
 
         With ``refine.inject`` the polished pair also replaces the final selection's lowest-weight pair, so the
         next update's particles start from it too.
@@ -574,7 +574,9 @@ class MultiScope:
         t0 = time.perf_counter()
         cfg = self.config
         best = int(np.argmax(self.weights))
-        starts = [np.concatenate([tool.mean, probe.mean]), np.concatenate([final.poses(0)[best], final.poses(1)[best]])]
+        starts = [np.concatenate([tool.mean, probe.mean])]
+        if cfg.refine.start_best_pair:
+            starts.append(np.concatenate([final.poses(0)[best], final.poses(1)[best]]))
         refined = refine_pair(self.models[0], self.models[1], self._pokes, starts[0], starts, cfg.refine)
         ok = all(
             bool(valid_grasps(m, pose[None], cfg.gripper)[0])

@@ -50,6 +50,11 @@ class RefineConfig:
         mu / sigma_friction: friction coefficient of the cone, and the tolerance of a violation (share of |f|).
         prior_sigma_tool / prior_sigma_probe: the prior term's tolerances (x m, z m, theta rad) per object.
         contact_radius_m: probe samples within this of the closest one (at a pass's start) are the candidates.
+        start_best_pair: start from the filter's best pair as well as from its weighted mean. Off: on tuning seeds
+            1000-1007 (wrench, final estimates of filter seed 1000) the mean alone gave tool errors 0.04 / 0.30 /
+            0.05 / 0.04 / 0.58 / 0.12 / 0.01 / 2.00 cm at 0.29 s, both starts 0.02 / 0.30 / 0.11 / 0.04 / 0.58 /
+            0.12 / 0.02 / 2.00 at 0.52 s. A 3 mm ``contact_radius_m`` found seed 1007 (0.14 cm) but stalled on
+            analytic pokes 2.5 mm off (``test_refine.py``), where 4 mm converges.
         passes: least-squares runs per start, each re-selecting the candidate samples at its start.
         max_evaluations: residual evaluations per pass (the Jacobian is by finite differences).
         tolerance: ``least_squares``' ftol, xtol and gtol (tuning seeds 1000, 1001, 1003, 1006, wrench: 1e-4 gave
@@ -76,6 +81,7 @@ class RefineConfig:
     max_pokes: int = 8
     min_pokes: int = 2
     inject: bool = False
+    start_best_pair: bool = False
 
     def __post_init__(self) -> None:
         sigmas = (self.sigma_gap_m, self.sigma_line_m, self.sigma_friction, *self.prior_sigma_tool)
