@@ -124,11 +124,6 @@ def _line_distance(points: Array, wrench: Array) -> Array:
     return np.asarray(np.linalg.norm(tau - np.cross(points, f), axis=-1) / max(float(np.linalg.norm(f)), 1e-6))
 
 
-def _se2_batch(poses: Array) -> Array:
-    """(m, 4, 4) EE-from-object transforms of poses (m, 3) (``se3.se2_to_matrix`` per row)."""
-    return np.stack([se2_to_matrix(p) for p in poses])
-
-
 class _Problem:
     """Residuals of pose pairs ``x`` = (tool x, z, theta, probe x, z, theta) over the pokes.
 
@@ -145,7 +140,7 @@ class _Problem:
 
     def _placed(self, x: Array, poke: PokeData) -> tuple[Array, Array, Array]:
         """Per pair (m,): tool-from-probe-object, EE-from-tool-object and EE-from-probe-object transforms."""
-        ee_T_tool, ee_T_probe = _se2_batch(x[:, :3]), _se2_batch(x[:, 3:])
+        ee_T_tool, ee_T_probe = se2_to_matrix(x[:, :3]), se2_to_matrix(x[:, 3:])
         w_T_tool = poke.w_T_ee[0] @ ee_T_tool
         return invert(w_T_tool) @ (poke.w_T_ee[1] @ ee_T_probe), ee_T_tool, ee_T_probe
 
