@@ -131,6 +131,9 @@ CANDIDATES = {
     # the deterministic least-squares polish of the point estimate (core/refine.py) off, and feeding the filter
     "no_refine": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, enabled=False)),
     "refine_inject": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, inject=True)),
+    # where the polished cost says the data are not explained, polish again from wider tool starts
+    "refine_retry_4": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, retry_starts=4)),
+    "refine_retry_8": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, retry_starts=8)),
 }
 
 

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.multiscope import MultiScope
+from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.refine import RefineConfig, refine_pair
-from multiscope_estimator.core.se3 import wrap_angle
+from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points
 
@@ -19,10 +19,25 @@ TOOL_TRUTH = np.array([0.004, -0.003, np.deg2rad(4.0)])
 PROBE_TRUTH = np.array([0.001, 0.002, np.deg2rad(-2.0)])
 
 
-def _pokes(tool: ObjectModel, n: int, seed: int) -> list:
+def _pokes(tool: ObjectModel, probe: ObjectModel, n: int, seed: int) -> list[Poke]:
+    """``n`` analytic pokes at the true poses whose probe does not pass through the tool elsewhere.
+
+    ``make_poke`` places the probe along the contact normal without a collision check, so a poke near a concave
+    corner can put the probe's body inside the tool (3 mm deep for two of the first five of seed 0): no cell can
+    make such a poke, and its data are inconsistent with any pose. Those are skipped.
+    """
     rng = np.random.default_rng(seed)
-    pts, nrm = poke_points(tool, n, rng)
-    return [make_poke(pts[k], nrm[k], TOOL_TRUTH, PROBE_TRUTH, PROBE_TIP_OBJ, rng) for k in range(n)]
+    pts, nrm = poke_points(tool, 4 * n, rng)
+    out = []
+    for k in range(len(pts)):
+        poke = make_poke(pts[k], nrm[k], TOOL_TRUTH, PROBE_TRUTH, PROBE_TIP_OBJ, rng)
+        w_T_tool = poke.w_T_ee[0] @ se2_to_matrix(TOOL_TRUTH)
+        w_T_probe = poke.w_T_ee[1] @ se2_to_matrix(PROBE_TRUTH)
+        if tool.sdf(transform_points(invert(w_T_tool) @ w_T_probe, probe.surface_points)).min() > -5e-4:
+            out.append(poke)
+        if len(out) == n:
+            return out
+    raise AssertionError("too few feasible analytic pokes")
 
 
 def _tool_error(pose: np.ndarray) -> tuple[float, float]:
@@ -36,7 +51,7 @@ def test_polish_pulls_a_wrong_tool_pose_to_the_truth(wrench: ObjectModel, probe:
 
     A local polish: the start is within the 4 mm the contact candidates reach (``contact_radius_m``).
     """
-    pokes = _pokes(wrench, 5, seed)
+    pokes = _pokes(wrench, probe, 5, seed)
     start = np.concatenate([TOOL_TRUTH + np.array([0.003, 0.002, np.deg2rad(3.0)]), PROBE_TRUTH])
     out = refine_pair(wrench, probe, pokes, start, [start], RefineConfig())
     trans0, rot0 = _tool_error(start[:3])
@@ -47,7 +62,7 @@ def test_polish_pulls_a_wrong_tool_pose_to_the_truth(wrench: ObjectModel, probe:
 
 def test_polish_keeps_the_truth(wrench: ObjectModel, probe: ObjectModel) -> None:
     """Started at the truth, the polish stays within 0.5 mm and 0.5 deg (the model has its optimum there)."""
-    pokes = _pokes(wrench, 5, 2)
+    pokes = _pokes(wrench, probe, 5, 2)
     truth = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
     out = refine_pair(wrench, probe, pokes, truth, [truth], RefineConfig())
     trans, rot = _tool_error(out.tool)
@@ -58,7 +73,7 @@ def test_filter_reports_the_polished_means(wrench: ObjectModel, probe: ObjectMod
     """With the polish on, the point estimates after the second poke are the polished pair (a valid grasp), the
     particles are the filter's own, and the refinement is reported; one poke (``min_pokes`` 2) is not polished."""
     cfg = dataclasses.replace(MultiScopeConfig(), n_scope_steps=8)
-    pokes = _pokes(wrench, 2, 3)
+    pokes = _pokes(wrench, probe, 2, 3)
     est = MultiScope(wrench, probe, cfg, np.random.default_rng(0))
     first = est.update(pokes[0])
     assert first.refinement == {}
@@ -78,3 +93,15 @@ def test_refine_config_refuses_bad_values() -> None:
         RefineConfig(sigma_line_m=0.0)
     with pytest.raises(ValueError, match="passes"):
         RefineConfig(max_evaluations=0)
+
+
+def test_wider_starts_where_the_polish_leaves_the_data_unexplained(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """From 7 mm and 8 deg off the local polish stalls (a high cost); the wider starts find the truth."""
+    pokes = _pokes(wrench, probe, 5, 1)
+    start = np.concatenate([TOOL_TRUTH + np.array([0.006, -0.004, np.deg2rad(8.0)]), PROBE_TRUTH])
+    cfg = RefineConfig(retry_starts=8, retry_half_width_tool=(8e-3, 8e-3, 0.15))
+    local = refine_pair(wrench, probe, pokes, start, [start], cfg)  # no generator: no wider starts
+    wide = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0))
+    assert not local.retried and wide.retried
+    assert _tool_error(local.tool)[0] > 2e-3
+    assert _tool_error(wide.tool)[0] < 5e-4 and wide.cost < local.cost

@@ -92,7 +92,7 @@ class ActionResult:
     # selected pairs' weights, "parents" (n_scope_steps - 1,) the distinct pairs the resampling kept
     selection: dict[str, Array] = field(default_factory=dict)
     # the polish of the point estimate (``refine.py``): "cost_start", "cost", "evaluations", "seconds", "applied"
-    # (1.0 when the means are the polished pair); empty when it did not run
+    # (1.0 when the means are the polished pair), "retried" (1.0: wider starts were tried); empty when it did not run
     refinement: dict[str, float] = field(default_factory=dict)
 
 
@@ -577,7 +577,7 @@ class MultiScope:
         starts = [np.concatenate([tool.mean, probe.mean])]
         if cfg.refine.start_best_pair:
             starts.append(np.concatenate([final.poses(0)[best], final.poses(1)[best]]))
-        refined = refine_pair(self.models[0], self.models[1], self._pokes, starts[0], starts, cfg.refine)
+        refined = refine_pair(self.models[0], self.models[1], self._pokes, starts[0], starts, cfg.refine, self.rng)
         ok = all(
             bool(valid_grasps(m, pose[None], cfg.gripper)[0])
             for m, pose in zip(self.models, (refined.tool, refined.probe), strict=True)
@@ -592,6 +592,7 @@ class MultiScope:
             "evaluations": float(refined.evaluations),
             "seconds": time.perf_counter() - t0,
             "applied": float(ok),
+            "retried": float(refined.retried),
         }
         return (refined if ok else None), info
 

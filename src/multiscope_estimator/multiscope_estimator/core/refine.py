@@ -61,6 +61,11 @@ class RefineConfig:
             the estimates of 1e-8 to 0.01 cm and 0.1 deg at 0.6x the time).
         max_pokes: the most recent pokes used (bounded cost per update).
         min_pokes: pokes needed before the polish runs (one poke leaves most of the pair free).
+        retry_cost_per_poke / retry_starts / retry_half_width_tool: where the polished cost exceeds
+            ``retry_cost_per_poke`` times the pokes used, ``retry_starts`` more tool starts (0: none) are drawn within
+            the half-widths (m, m, rad) of the filter's estimate, the probe at its estimate. On tuning seed 1007
+            (wrench) the polish took the filter's 0.49 cm to 2.00 cm at cost 19; eight such starts found 0.03 cm
+            (cost 4.9); converged trials end at costs of about 0.2-1.5 over five pokes.
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
@@ -80,6 +85,9 @@ class RefineConfig:
     tolerance: float = 1e-4
     max_pokes: int = 8
     min_pokes: int = 2
+    retry_cost_per_poke: float = 0.6
+    retry_starts: int = 0
+    retry_half_width_tool: tuple[float, float, float] = (6e-3, 6e-3, 0.1)
     inject: bool = False
     start_best_pair: bool = False
 
@@ -109,13 +117,14 @@ class PokeData(Protocol):
 
 @dataclass(frozen=True)
 class Refined:
-    """The polished pair: tool and probe ``(x, z, theta)``, its cost and the start's, residual evaluations."""
+    """The polished pair: tool and probe ``(x, z, theta)``, costs, residual evaluations, wider starts tried."""
 
     tool: Array
     probe: Array
     cost: float
     cost_start: float
     evaluations: int
+    retried: bool = False
 
 
 def _line_distance(points: Array, wrench: Array) -> Array:
@@ -189,23 +198,10 @@ class _Problem:
         return np.asarray((values[1:] - values[0]).T / self.step)
 
 
-def refine_pair(
-    tool: ObjectModel,
-    probe: ObjectModel,
-    pokes: Sequence[PokeData],
-    reference: Array,
-    starts: Sequence[Array],
-    config: RefineConfig,
-) -> Refined:
-    """Polish from every start (6,) toward the pokes' contact model with the prior at ``reference`` (6,).
-
-    Returns the start with the lowest final cost (0.5 sum of squared residuals) and the cost at ``reference``.
-    """
-    ref = np.asarray(reference, dtype=np.float64)
-    problem = _Problem(tool, probe, pokes, ref, config)
-    problem.select(ref)
-    cost_start = 0.5 * float(np.sum(np.square(problem.residuals(ref))))
-    best_x, best_cost = ref, cost_start
+def _polish_from(
+    problem: _Problem, starts: Sequence[Array], best_x: Array, best_cost: float, config: RefineConfig
+) -> tuple[Array, float]:
+    """The lowest-cost result of least squares from each start, or ``best_x`` where none is lower."""
     scale = np.array([1e-3, 1e-3, 1e-2, 1e-3, 1e-3, 1e-2])
     for start in starts:
         x = np.asarray(start, dtype=np.float64)
@@ -225,6 +221,37 @@ def refine_pair(
         cost = 0.5 * float(np.sum(np.square(problem.residuals(x))))
         if cost < best_cost:
             best_x, best_cost = x, cost
+    return best_x, best_cost
+
+
+def refine_pair(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    pokes: Sequence[PokeData],
+    reference: Array,
+    starts: Sequence[Array],
+    config: RefineConfig,
+    rng: np.random.Generator | None = None,
+) -> Refined:
+    """Polish from every start (6,) toward the pokes' contact model with the prior at ``reference`` (6,).
+
+    Returns the start with the lowest final cost (0.5 sum of squared residuals) and the cost at ``reference``.
+    With ``rng``, a final cost above ``retry_cost_per_poke`` per poke (the data are not explained) polishes again
+    from ``retry_starts`` tool poses drawn uniformly within ``retry_half_width_tool`` of the reference's.
+    """
+    ref = np.asarray(reference, dtype=np.float64)
+    problem = _Problem(tool, probe, pokes, ref, config)
+    problem.select(ref)
+    cost_start = 0.5 * float(np.sum(np.square(problem.residuals(ref))))
+    best_x, best_cost = ref, cost_start
+    best_x, best_cost = _polish_from(problem, starts, best_x, best_cost, config)
+    retried = False
+    if rng is not None and config.retry_starts > 0 and best_cost > config.retry_cost_per_poke * len(pokes):
+        half = np.array(config.retry_half_width_tool)
+        tools = ref[:3] + rng.uniform(-half, half, size=(config.retry_starts, 3))
+        more = [np.concatenate([t, ref[3:]]) for t in tools]
+        best_x, best_cost = _polish_from(problem, more, best_x, best_cost, config)
+        retried = True
     best_x = best_x.copy()
     best_x[[2, 5]] = wrap_angle(best_x[[2, 5]])
-    return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations)
+    return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations, retried)
