@@ -65,7 +65,10 @@ class RefineConfig:
             ``retry_cost_per_poke`` times the pokes used, ``retry_starts`` more tool starts (0: none) are drawn within
             the half-widths (m, m, rad) of the filter's estimate, the probe at its estimate. On tuning seed 1007
             (wrench) the polish took the filter's 0.49 cm to 2.00 cm at cost 19; eight such starts found 0.03 cm
-            (cost 4.9); converged trials end at costs of about 0.2-1.5 over five pokes.
+            (cost 4.9); converged trials end at costs of about 0.2-1.5 over five pokes. Adopted at 8 (sim seeds
+            1000-1009 x 2, tuning.jsonl at b78e70d, "default" the same code with 0): tool cm wrench 0.21 -> 0.14,
+            hex key 0.39 -> 0.39, pawl 0.38 -> 0.36, gear 0.44 -> 0.30; |rotation| deg 1.45 -> 1.12, 7.59 -> 7.54,
+            5.86 -> 5.55, 7.02 -> 4.23; wrench task success 18 -> 20 of 20; probe 0.30 -> 0.29 cm (mean of four).
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
@@ -86,7 +89,7 @@ class RefineConfig:
     max_pokes: int = 8
     min_pokes: int = 2
     retry_cost_per_poke: float = 0.6
-    retry_starts: int = 0
+    retry_starts: int = 8
     retry_half_width_tool: tuple[float, float, float] = (6e-3, 6e-3, 0.1)
     inject: bool = False
     start_best_pair: bool = False
