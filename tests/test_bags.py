@@ -39,7 +39,8 @@ KNOWN_BAD = pytest.mark.xfail(
     strict=True,
     reason="issue 13 (open): at the prior centre the probe ends worse than its no-data baseline (it only touches "
     "with its tip, so its rotation about the tip is unobservable: panda_sim_bridge's observability); strict: the day "
-    "this passes it fails, and the mark goes (the noisy hex key's tool went at 411aefd: 0.46 x its baseline)",
+    "this passes it fails, and the mark goes (the noisy hex key's tool went at 411aefd: 0.46 x its baseline, its probe "
+    "with the polish's wider starts at b78e70d)",
 )
 
 
@@ -49,7 +50,7 @@ KNOWN_BAD = pytest.mark.xfail(
         ("wrench_5pokes", "tool"),
         ("hex_key_5pokes_noise5", "tool"),
         pytest.param("wrench_5pokes", "probe", marks=KNOWN_BAD),
-        pytest.param("hex_key_5pokes_noise5", "probe", marks=KNOWN_BAD),
+        ("hex_key_5pokes_noise5", "probe"),
     ],
 )
 def test_offline_estimate_beats_the_prior(name: str, obj: str) -> None:
