@@ -573,9 +573,9 @@ class MultiScope:
         """
         t0 = time.perf_counter()
         cfg = self.config
-        best = int(np.argmax(self.weights))
         starts = [np.concatenate([tool.mean, probe.mean])]
         if cfg.refine.start_best_pair:
+            best = int(np.argmax(self.weights))
             starts.append(np.concatenate([final.poses(0)[best], final.poses(1)[best]]))
         refined = refine_pair(self.models[0], self.models[1], self._pokes, starts[0], starts, cfg.refine, self.rng)
         ok = all(

@@ -195,6 +195,10 @@ class _Problem:
         """Residuals (r,) of one pair (6,)."""
         return np.asarray(self.batch(x[None])[0], dtype=np.float64)
 
+    def cost(self, x: Array) -> float:
+        """0.5 times the sum of squared residuals of one pair (6,)."""
+        return 0.5 * float(np.sum(np.square(self.residuals(x))))
+
     def jacobian(self, x: Array) -> Array:
         """Forward differences of all six parameters in one batch with the point itself."""
         values = self.batch(np.vstack([x, x + np.diag(self.step)]))
@@ -221,7 +225,7 @@ def _polish_from(
                 gtol=config.tolerance,
             )
             x = sol.x
-        cost = 0.5 * float(np.sum(np.square(problem.residuals(x))))
+        cost = problem.cost(x)
         if cost < best_cost:
             best_x, best_cost = x, cost
     return best_x, best_cost
@@ -245,9 +249,8 @@ def refine_pair(
     ref = np.asarray(reference, dtype=np.float64)
     problem = _Problem(tool, probe, pokes, ref, config)
     problem.select(ref)
-    cost_start = 0.5 * float(np.sum(np.square(problem.residuals(ref))))
-    best_x, best_cost = ref, cost_start
-    best_x, best_cost = _polish_from(problem, starts, best_x, best_cost, config)
+    cost_start = problem.cost(ref)
+    best_x, best_cost = _polish_from(problem, starts, ref, cost_start, config)
     retried = False
     if rng is not None and config.retry_starts > 0 and best_cost > config.retry_cost_per_poke * len(pokes):
         half = np.array(config.retry_half_width_tool)
