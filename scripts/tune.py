@@ -134,6 +134,11 @@ CANDIDATES = {
     # where the polished cost says the data are not explained, polish again from wider tool starts
     "refine_retry_4": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, retry_starts=4)),
     "refine_retry_8": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, retry_starts=8)),
+    # (runs after this line: "default" screens the wider starts by a short pass and polishes the best one in full)
+    # every wider start polished in full, the default before (latency: up to 2-4 s per update on hard trials)
+    "refine_retry_unscreened": dataclasses.replace(
+        BASE, refine=dataclasses.replace(BASE.refine, retry_screen_evaluations=0)
+    ),
 }
 
 

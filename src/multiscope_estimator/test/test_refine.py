@@ -93,6 +93,8 @@ def test_refine_config_refuses_bad_values() -> None:
         RefineConfig(sigma_line_m=0.0)
     with pytest.raises(ValueError, match="passes"):
         RefineConfig(max_evaluations=0)
+    with pytest.raises(ValueError, match="retry_keep"):
+        RefineConfig(retry_keep=0)
 
 
 def test_wider_starts_where_the_polish_leaves_the_data_unexplained(wrench: ObjectModel, probe: ObjectModel) -> None:
@@ -105,3 +107,20 @@ def test_wider_starts_where_the_polish_leaves_the_data_unexplained(wrench: Objec
     assert not local.retried and wide.retried
     assert _tool_error(local.tool)[0] > 2e-3
     assert _tool_error(wide.tool)[0] < 5e-4 and wide.cost < local.cost
+
+
+def test_screened_wider_starts_cost_less_and_find_the_same(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Screening the wider starts by one short pass keeps the answer of polishing all of them, in fewer evaluations.
+
+    The starts span 1.5 cm and 17 deg, so that about half of them stall when polished (generator 1): the screen must
+    keep one that does not.
+    """
+    pokes = _pokes(wrench, probe, 5, 1)
+    start = np.concatenate([TOOL_TRUTH + np.array([0.006, -0.004, np.deg2rad(8.0)]), PROBE_TRUTH])
+    full = RefineConfig(retry_starts=8, retry_half_width_tool=(1.5e-2, 1.5e-2, 0.3), retry_screen_evaluations=0)
+    every = refine_pair(wrench, probe, pokes, start, [start], full, np.random.default_rng(1))
+    assert _tool_error(every.tool)[0] < 5e-4
+    screened = dataclasses.replace(full, retry_screen_evaluations=8, retry_keep=1)
+    best = refine_pair(wrench, probe, pokes, start, [start], screened, np.random.default_rng(1))
+    assert best.retried and _tool_error(best.tool)[0] < 5e-4
+    assert best.evaluations < 0.7 * every.evaluations

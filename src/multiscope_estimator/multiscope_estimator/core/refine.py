@@ -21,7 +21,7 @@ Written here rather than taken from a library: the residuals are this filter's c
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Protocol
 
 import numpy as np
@@ -69,6 +69,10 @@ class RefineConfig:
             1000-1009 x 2, tuning.jsonl at b78e70d, "default" the same code with 0): tool cm wrench 0.21 -> 0.14,
             hex key 0.39 -> 0.39, pawl 0.38 -> 0.36, gear 0.44 -> 0.30; |rotation| deg 1.45 -> 1.12, 7.59 -> 7.54,
             5.86 -> 5.55, 7.02 -> 4.23; wrench task success 18 -> 20 of 20; probe 0.30 -> 0.29 cm (mean of four).
+        retry_screen_evaluations / retry_keep: each wider start first gets one short pass of this many evaluations
+            (0: none, every start polished in full), and only the ``retry_keep`` lowest-cost of them are polished in
+            full. The cost at a start does not rank the starts (on tuning seed 1007 the start nearest in cost missed
+            the 0.07 cm answer that the full polish of all eight found); a short pass does, at half the time.
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
@@ -91,6 +95,8 @@ class RefineConfig:
     retry_cost_per_poke: float = 0.6
     retry_starts: int = 8
     retry_half_width_tool: tuple[float, float, float] = (6e-3, 6e-3, 0.1)
+    retry_screen_evaluations: int = 8
+    retry_keep: int = 1
     inject: bool = False
     start_best_pair: bool = False
 
@@ -100,6 +106,8 @@ class RefineConfig:
             raise ValueError("refine tolerances, the contact radius and tolerance must be > 0, mu >= 0")
         if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
+        if self.retry_starts < 0 or self.retry_screen_evaluations < 0 or self.retry_keep < 1:
+            raise ValueError("refine retry_starts and retry_screen_evaluations must be >= 0, retry_keep >= 1")
 
 
 class PokeData(Protocol):
@@ -205,30 +213,45 @@ class _Problem:
         return np.asarray((values[1:] - values[0]).T / self.step)
 
 
+def _polish(problem: _Problem, start: Array, config: RefineConfig) -> tuple[Array, float]:
+    """Least squares from ``start`` (6,) for ``config.passes`` passes; the result and its cost."""
+    scale = np.array([1e-3, 1e-3, 1e-2, 1e-3, 1e-3, 1e-2])
+    x = np.asarray(start, dtype=np.float64)
+    for _ in range(config.passes):
+        problem.select(x)
+        sol = least_squares(
+            problem.residuals,
+            x,
+            jac=problem.jacobian,
+            x_scale=scale,
+            max_nfev=config.max_evaluations,
+            ftol=config.tolerance,
+            xtol=config.tolerance,
+            gtol=config.tolerance,
+        )
+        x = sol.x
+    return x, problem.cost(x)
+
+
 def _polish_from(
     problem: _Problem, starts: Sequence[Array], best_x: Array, best_cost: float, config: RefineConfig
 ) -> tuple[Array, float]:
-    """The lowest-cost result of least squares from each start, or ``best_x`` where none is lower."""
-    scale = np.array([1e-3, 1e-3, 1e-2, 1e-3, 1e-3, 1e-2])
+    """The lowest-cost result of the polish from each start, or ``best_x`` where none is lower."""
     for start in starts:
-        x = np.asarray(start, dtype=np.float64)
-        for _ in range(config.passes):
-            problem.select(x)
-            sol = least_squares(
-                problem.residuals,
-                x,
-                jac=problem.jacobian,
-                x_scale=scale,
-                max_nfev=config.max_evaluations,
-                ftol=config.tolerance,
-                xtol=config.tolerance,
-                gtol=config.tolerance,
-            )
-            x = sol.x
-        cost = problem.cost(x)
+        x, cost = _polish(problem, start, config)
         if cost < best_cost:
             best_x, best_cost = x, cost
     return best_x, best_cost
+
+
+def _screen(problem: _Problem, starts: Sequence[Array], config: RefineConfig) -> list[Array]:
+    """The ``retry_keep`` starts that one short pass (``retry_screen_evaluations``) takes lowest, moved there."""
+    if config.retry_screen_evaluations == 0:
+        return list(starts)
+    short = replace(config, passes=1, max_evaluations=config.retry_screen_evaluations)
+    moved = [_polish(problem, start, short) for start in starts]
+    order = sorted(range(len(moved)), key=lambda i: moved[i][1])
+    return [moved[i][0] for i in order[: config.retry_keep]]
 
 
 def refine_pair(
@@ -244,7 +267,8 @@ def refine_pair(
 
     Returns the start with the lowest final cost (0.5 sum of squared residuals) and the cost at ``reference``.
     With ``rng``, a final cost above ``retry_cost_per_poke`` per poke (the data are not explained) polishes again
-    from ``retry_starts`` tool poses drawn uniformly within ``retry_half_width_tool`` of the reference's.
+    from ``retry_starts`` tool poses drawn uniformly within ``retry_half_width_tool`` of the reference's (the best
+    ``retry_keep`` of them after a short screening pass).
     """
     ref = np.asarray(reference, dtype=np.float64)
     problem = _Problem(tool, probe, pokes, ref, config)
@@ -256,7 +280,7 @@ def refine_pair(
         half = np.array(config.retry_half_width_tool)
         tools = ref[:3] + rng.uniform(-half, half, size=(config.retry_starts, 3))
         more = [np.concatenate([t, ref[3:]]) for t in tools]
-        best_x, best_cost = _polish_from(problem, more, best_x, best_cost, config)
+        best_x, best_cost = _polish_from(problem, _screen(problem, more, config), best_x, best_cost, config)
         retried = True
     best_x = best_x.copy()
     best_x[[2, 5]] = wrap_angle(best_x[[2, 5]])
