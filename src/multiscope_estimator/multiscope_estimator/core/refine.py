@@ -73,6 +73,10 @@ class RefineConfig:
             (0: none, every start polished in full), and only the ``retry_keep`` lowest-cost of them are polished in
             full. The cost at a start does not rank the starts (on tuning seed 1007 the start nearest in cost missed
             the 0.07 cm answer that the full polish of all eight found); a short pass does, at half the time.
+            Adopted (sim seeds 1010-1019 x 2, tuning.jsonl at be46ff3, "refine_retry_unscreened" the same code with
+            0): tool cm within 0.01 of polishing every start on all four tools (wrench 0.12, hex key 0.06 / 0.05,
+            pawl 0.57, gear 0.69 / 0.68), wrench task success 20 of 20 either way. The same run confirmed the
+            polish on a second block ("no_refine"): tool cm 0.35 -> 0.12, 0.18 -> 0.06, 0.68 -> 0.57, 0.82 -> 0.69.
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
