@@ -253,9 +253,8 @@ def _screen(problem: _Problem, starts: Sequence[Array], config: RefineConfig) ->
     if config.retry_screen_evaluations == 0:
         return list(starts)
     short = replace(config, passes=1, max_evaluations=config.retry_screen_evaluations)
-    moved = [_polish(problem, start, short) for start in starts]
-    order = sorted(range(len(moved)), key=lambda i: moved[i][1])
-    return [moved[i][0] for i in order[: config.retry_keep]]
+    moved = sorted((_polish(problem, start, short) for start in starts), key=lambda m: m[1])  # stable
+    return [x for x, _ in moved[: config.retry_keep]]
 
 
 def refine_pair(
