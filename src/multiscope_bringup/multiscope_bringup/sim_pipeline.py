@@ -137,15 +137,23 @@ class _Chooser:
             return self.planned[k]
         if self.settings.policy == "random":
             return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
-        from multiscope_estimator.core.policy import facing_ee, past_contacts, past_pushes, rank  # noqa: PLC0415
+        from multiscope_estimator.core.policy import (  # noqa: PLC0415
+            facing_ee,
+            past_contacts,
+            past_pushes,
+            rank,
+            tip_spread_m,
+        )
 
         results = self.pipeline.results
         if results:
             poses, weights = results[-1].tool.poses, results[-1].tool.weights
+            probe_poses, probe_weights = results[-1].probe.poses, results[-1].probe.weights
             cov = self.pipeline.pokes[len(results) - 1].poke.wrench_cov[0]
         else:  # the first poke: the prior's particles
-            poses = self.pipeline.filter.poses[0]  # type: ignore[attr-defined]
+            poses, probe_poses = self.pipeline.filter.poses  # type: ignore[attr-defined]
             weights = np.full(len(poses), 1.0 / len(poses))
+            probe_weights = np.full(len(probe_poses), 1.0 / len(probe_poses))
             cov = np.diag([4e-4] * 3 + [2.5e-5] * 3)
         probe_base = np.asarray(self.sim.config.arms[1].base_xyz)
         # a tool arm that turns the tool reaches every side: candidates all round (else those facing the probe arm)
@@ -156,8 +164,17 @@ class _Chooser:
         )
         overrides: dict[str, Any] = dict(self.settings.policy_overrides)
         cfg = replace(PolicyConfig(objective=self.settings.policy_objective), **overrides)
+        depth = tip_spread_m(self.pipeline.models[1], probe_poses, probe_weights) if cfg.depth_from_probe else None
         ranking = rank(
-            self.pipeline.models[0], poses, weights, cov, cfg, facing, past_contacts(results), past_pushes(results)
+            self.pipeline.models[0],
+            poses,
+            weights,
+            cov,
+            cfg,
+            facing,
+            past_contacts(results),
+            past_pushes(results),
+            depth,
         )
         if rows:
             rows[-1].stop = ranking.stop

@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_estimator.core.multiscope import ActionResult
-from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.objects import ObjectModel, tip_point
 from multiscope_estimator.core.se3 import cross, se2_to_matrix, weighted_se2_mean
 
 Array = NDArray[np.float64]
@@ -57,6 +57,9 @@ class PolicyConfig:
     max_normal_y: float = 0.3  # rims, not flat sides, as the simulator's planner
     force_n: float = 3.0
     depth_sigma_m: float = 0.002  # where along the line the probe stops: the probe's in-hand uncertainty, detection
+    # the caller passes the probe tip's spread over the probe's particles (``tip_spread_m``) as the depth's noise
+    # (at least ``depth_sigma_m``): the wrench says where the line of action is, the probe's pose where along it
+    depth_from_probe: bool = False
     wrench_sigma_floor: tuple[float, float] = (0.01, 0.001)  # N, N m per axis, added to Sigma_m
     min_hit_fraction: float = 0.8  # candidates that miss the tool for more of the particles are not proposed
     hit_tolerance_m: float = 2e-4
@@ -78,6 +81,10 @@ class PolicyConfig:
     # standard deviations (uniform 3 cm, 3 cm, 45 deg half-widths: MultiScopeConfig.prior_tool)
     design_step: tuple[float, float, float] = (5e-4, 5e-4, float(np.deg2rad(0.5)))
     design_prior_std: tuple[float, float, float] = (0.0173, 0.0173, 0.453)
+    # "design": > 0 scores a candidate by its gain averaged over this many of the highest-weighted particles (each
+    # with the earlier pokes' lines rebuilt at its pose, a line that misses it gaining nothing there): the Bayesian
+    # design, the expectation over the belief instead of the value at its mean; 0: at the mean
+    design_particles: int = 0
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
     # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
@@ -103,6 +110,8 @@ class PolicyConfig:
             raise ValueError("first_objective is '' (objective's), 'information', 'pose' or 'design'")
         if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
             raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
+        if self.design_particles < 0:
+            raise ValueError("design_particles >= 0 required (0: the design at the mean)")
         if not 0 <= self.novelty_bin <= 2 or self.novelty_after < 1:
             raise ValueError("novelty_bin in [0, 2] (a cosine bin width; 0: off) and novelty_after >= 1 required")
 
@@ -132,6 +141,20 @@ def facing_ee(w_t_ee: Array, from_w: Array, to_w: Array) -> Array:
     towards = np.asarray(to_w, dtype=np.float64) - np.asarray(from_w, dtype=np.float64)
     towards[2] = 0.0
     return np.asarray(np.asarray(w_t_ee)[:3, :3].T @ towards, dtype=np.float64)
+
+
+def tip_spread_m(probe: ObjectModel, poses: Array, weights: Array) -> float:
+    """RMS per-axis spread (m) of the probe's tip over its particles (``poses`` (N, 3), ``weights``), EE frame.
+
+    Where along a poke's line the contact lies is read from the probe's pose: this is how well (``rank``'s
+    ``depth_sigma_m``).
+    """
+    tip = tip_point(probe.mesh)
+    m = np.stack([se2_to_matrix(p) for p in np.asarray(poses, dtype=np.float64)])
+    tips = m[:, :3, :3] @ tip + m[:, :3, 3]
+    w = np.asarray(weights, dtype=np.float64) / np.sum(weights)
+    resid = tips - w @ tips
+    return float(np.sqrt(w @ np.sum(resid**2, axis=1) / 2))  # in the arm's plane: two axes
 
 
 def candidate_lines(
@@ -232,32 +255,44 @@ def past_lines(tool: ObjectModel, mean_pose: Array, contacts_ee: list[tuple[Arra
 
 def _design_gain(
     tool: ObjectModel,
-    mean: Array,
+    poses: Array,
     lines: tuple[Array, Array],
-    past: tuple[Array, Array],
+    past: list[tuple[Array, Array]],
     noise_inv: Array,
     config: PolicyConfig,
 ) -> Array:
     """Sequential A-optimal design (``objective = "design"``): each candidate's expected reduction of tr(S C S).
 
-    C = (Lambda_0 + sum_past J^T R^-1 J)^-1 is the linearised pose covariance from the prior box and the earlier
-    pokes, S = diag(1, 1, lever); a candidate adds its own J^T R^-1 J. J (7 x 3): central differences of the
-    predicted outcome at the mean pose; a line that misses or slides for any of the perturbed poses gains nothing.
+    At each of ``poses`` (M, 3), with ``past[m]`` the earlier pokes' lines rebuilt at pose m: C = (Lambda_0 +
+    sum_past J^T R^-1 J)^-1 is the linearised pose covariance from the prior box and the earlier pokes, S =
+    diag(1, 1, lever); a candidate adds its own J^T R^-1 J. J (7 x 3): central differences of the predicted outcome
+    at the pose; a line that misses or slides for any of the perturbed poses gains nothing there. Returns (M, K).
     """
     steps = np.asarray(config.design_step, dtype=np.float64)
-    perturbed = np.repeat(np.asarray(mean, dtype=np.float64)[None], 6, axis=0)
-    perturbed[0::2] += np.diag(steps)
-    perturbed[1::2] -= np.diag(steps)
-    points, approaches = np.concatenate([lines[0], past[0]]), np.concatenate([lines[1], past[1]])
-    outcomes, hits = predicted_outcomes(tool, perturbed, points, approaches, config)
-    jac = (outcomes[:, 0::2] - outcomes[:, 1::2]).transpose(0, 2, 1) / steps  # (K, 7, 3)
-    ok = np.asarray(hits.all(axis=1), dtype=bool)
-    fisher = np.einsum("kai,ab,kbj->kij", jac, noise_inv, jac) * ok[:, None, None]
-    known = np.diag(1.0 / np.square(config.design_prior_std)) + fisher[len(lines[0]) :].sum(axis=0)
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+    m, k = len(poses), len(lines[0])
+    perturbed = np.repeat(poses, 6, axis=0)  # (6M, 3): +step, -step of x, z, theta per pose
+    perturbed[0::2] += np.tile(np.diag(steps), (m, 1))
+    perturbed[1::2] -= np.tile(np.diag(steps), (m, 1))
+
+    def fisher(outcomes: Array, hits: Array) -> Array:  # (L, 6, 7) outcomes at one pose's perturbations -> (L, 3, 3)
+        jac = (outcomes[:, 0::2] - outcomes[:, 1::2]).transpose(0, 2, 1) / steps  # (L, 7, 3)
+        ok = np.asarray(hits.all(axis=1), dtype=bool)
+        return np.asarray(np.einsum("kai,ab,kbj->kij", jac, noise_inv, jac) * ok[:, None, None], dtype=np.float64)
+
+    outcomes, hits = predicted_outcomes(tool, perturbed, lines[0], lines[1], config)  # (K, 6M, 7)
     s = np.diag([1.0, 1.0, config.lever_m])
-    before = np.trace(s @ np.linalg.inv(known) @ s)
-    after = np.trace(s @ np.linalg.inv(known[None] + fisher[: len(lines[0])]) @ s, axis1=1, axis2=2)
-    return np.asarray(before - after, dtype=np.float64)
+    gain = np.zeros((m, k))
+    for i in range(m):
+        cols = slice(6 * i, 6 * i + 6)
+        known = np.diag(1.0 / np.square(config.design_prior_std))
+        if len(past[i][0]):
+            known = known + fisher(*predicted_outcomes(tool, perturbed[cols], past[i][0], past[i][1], config)).sum(0)
+        before = np.trace(s @ np.linalg.inv(known) @ s)
+        added = fisher(outcomes[:, cols], hits[:, cols])
+        after = np.trace(s @ np.linalg.inv(known[None] + added) @ s, axis1=1, axis2=2)
+        gain[i] = before - after
+    return gain
 
 
 def rank(
@@ -269,12 +304,15 @@ def rank(
     facing_ee: Array | None = None,
     past_contacts_ee: list[tuple[Array, Array]] | None = None,
     past_pushes_ee: Array | None = None,
+    depth_sigma_m: float | None = None,
 ) -> Ranking:
     """Rank candidate pokes for the current tool particles (``poses`` (N, 3), ``weights`` (N,)); see the docstring.
 
     ``wrench_cov`` is the tool arm's Sigma_m (6, 6) of the last poke (the noise the next one will likely see).
     ``past_contacts_ee``: the earlier pokes' estimated tool contacts (``past_lines``), read by ``"design"``;
     ``past_pushes_ee``: their push directions (``past_pushes``), read where ``novelty_bin > 0``.
+    ``depth_sigma_m``: how well the stop depth along a line is known (the probe's ``tip_spread_m``), at least
+    ``config.depth_sigma_m``; None: ``config.depth_sigma_m``.
     """
     objective = config.first_objective if config.first_objective and not past_contacts_ee else config.objective
     w = np.asarray(weights, dtype=np.float64)
@@ -288,7 +326,7 @@ def rank(
     floor = np.repeat(np.square(np.asarray(config.wrench_sigma_floor)), 3)
     noise = np.zeros((7, 7))
     noise[:6, :6] = np.asarray(wrench_cov) + np.diag(floor)
-    noise[6, 6] = config.depth_sigma_m**2
+    noise[6, 6] = max(config.depth_sigma_m, depth_sigma_m or 0.0) ** 2
     noise_inv = np.asarray(np.linalg.inv(noise), dtype=np.float64)
     hit_fraction = hits.astype(np.float64) @ w
     info = np.zeros(len(points))
@@ -305,9 +343,13 @@ def rank(
         if objective == "pose":
             gain[c] = hit_fraction[c] * _pose_variance_reduction(poses, wc, y, spread, noise, config.lever_m)
     if objective == "design":
-        past = past_lines(tool, mean, past_contacts_ee or [])
-        gain = np.where(hit_fraction >= config.min_hit_fraction, 1.0, 0.0) * _design_gain(
-            tool, mean, (points, approaches), past, noise_inv, config
+        # at the mean, or the expectation over the highest-weighted particles (their weights renormalised)
+        at = np.argsort(-w, kind="stable")[: config.design_particles]
+        at_poses = poses[at] if config.design_particles else mean[None]
+        at_w = w[at] / w[at].sum() if config.design_particles else np.ones(1)
+        past = [past_lines(tool, pose, past_contacts_ee or []) for pose in at_poses]
+        gain = np.where(hit_fraction >= config.min_hit_fraction, 1.0, 0.0) * (
+            at_w @ _design_gain(tool, at_poses, (points, approaches), past, noise_inv, config)
         )
     score = info if objective == "information" else gain
     if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:
