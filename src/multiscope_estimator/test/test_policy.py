@@ -146,3 +146,22 @@ def test_first_objective_ranks_only_the_first_poke(wrench: ObjectModel) -> None:
     contacts = [(first.points_ee[:1], np.ones(1))]
     later = rank(wrench, poses, w, COV, cfg, None, contacts)
     np.testing.assert_array_equal(later.points_ee, rank(wrench, poses, w, COV, design, None, contacts).points_ee)
+
+
+def test_tip_spread_is_the_tips_rms_offset_and_ignores_turns_about_the_tip(probe: ObjectModel) -> None:
+    """Two particles 4 mm apart along x: each tip 2 mm from their mean on one of the plane's two axes; particles
+    turned about the tip itself (poses solved by hand from the tip point) put it in one place: no spread."""
+    from multiscope_estimator.core.objects import tip_point  # noqa: PLC0415
+    from multiscope_estimator.core.policy import tip_spread_m  # noqa: PLC0415
+    from multiscope_estimator.core.se3 import se2_to_matrix  # noqa: PLC0415
+
+    shifted = np.array([[0.0, 0.0, 0.2], [0.004, 0.0, 0.2]])
+    assert np.isclose(tip_spread_m(probe, shifted, np.ones(2)), 0.002 / np.sqrt(2))
+    tip = tip_point(probe.mesh)
+    turned = []
+    for theta in (-0.6, 0.0, 0.4, 0.9):
+        rot = se2_to_matrix(np.array([0.0, 0.0, theta]))[:3, :3]
+        t = tip - rot @ tip  # R tip + t = tip: the tip stays put
+        turned.append([t[0], t[2], theta])
+    assert tip_spread_m(probe, np.array(turned), np.ones(4)) < 1e-9
+    assert tip_spread_m(probe, np.array(turned) * [1.0, 1.0, 0.0], np.ones(4)) > 1e-3  # shifted, not turned

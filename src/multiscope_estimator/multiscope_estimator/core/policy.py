@@ -85,6 +85,12 @@ class PolicyConfig:
     # with the earlier pokes' lines rebuilt at its pose, a line that misses it gaining nothing there): the Bayesian
     # design, the expectation over the belief instead of the value at its mean; 0: at the mean
     design_particles: int = 0
+    # "design": "a" (A-optimal) scores the reduction of the lever-weighted pose variance; one poke's linearised
+    # information is far above the prior box's, so every reasonable first poke scores nearly the whole prior
+    # variance and the ranking is flat. "d" (D-optimal) scores the gain in log det of the information, which keeps
+    # growing with the information: a contact far from the grasp (rotation seen with a long lever) or on a slanted
+    # face (x and z seen at once) scores higher
+    design_criterion: str = "a"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
     # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
@@ -110,6 +116,8 @@ class PolicyConfig:
             raise ValueError("first_objective is '' (objective's), 'information', 'pose' or 'design'")
         if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
             raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
+        if self.design_criterion not in ("a", "d"):
+            raise ValueError("design_criterion is 'a' (A-optimal) or 'd' (D-optimal)")
         if self.design_particles < 0:
             raise ValueError("design_particles >= 0 required (0: the design at the mean)")
         if not 0 <= self.novelty_bin <= 2 or self.novelty_after < 1:
@@ -288,8 +296,11 @@ def _design_gain(
         known = np.diag(1.0 / np.square(config.design_prior_std))
         if len(past[i][0]):
             known = known + fisher(*predicted_outcomes(tool, perturbed[cols], past[i][0], past[i][1], config)).sum(0)
-        before = np.trace(s @ np.linalg.inv(known) @ s)
         added = fisher(outcomes[:, cols], hits[:, cols])
+        if config.design_criterion == "d":  # log det of the (lever-weighted) information: never saturates
+            gain[i] = np.linalg.slogdet(known[None] + added)[1] - np.linalg.slogdet(known)[1]
+            continue
+        before = np.trace(s @ np.linalg.inv(known) @ s)
         after = np.trace(s @ np.linalg.inv(known[None] + added) @ s, axis1=1, axis2=2)
         gain[i] = before - after
     return gain
