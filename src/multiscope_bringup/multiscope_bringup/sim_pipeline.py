@@ -65,6 +65,10 @@ class DemoSettings:
     auto_stop: bool = False
     policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
     policy_overrides: tuple[tuple[str, int | float | str], ...] = ()  # active: other PolicyConfig fields (tuning)
+    # active: a recommended line that misses is retried shifted by these offsets (m), for the first n lines
+    line_sweep_m: tuple[float, ...] = ()
+    line_sweep_first: int = 0
+    line_sweep_after: int = 2  # ... once this many pokes were made
     filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
     turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
     flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)
@@ -180,7 +184,14 @@ class _Chooser:
             rows[-1].stop = ranking.stop
             if ranking.stop and self.settings.auto_stop:
                 return None
-        action = plan_first_line_action(self.sim, ranking.points_ee, ranking.approaches_ee, self.settings.turn_tool)
+        action = plan_first_line_action(
+            self.sim,
+            ranking.points_ee,
+            ranking.approaches_ee,
+            self.settings.turn_tool,
+            self.settings.line_sweep_m,
+            self.settings.line_sweep_first if len(results) >= self.settings.line_sweep_after else 0,
+        )
         # nothing recommended is reachable: the planner's
         return action or plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
 

@@ -47,8 +47,12 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     if objective:
         settings = dataclasses.replace(settings, policy_objective=objective)
     if fields:
-        overrides = tuple((k, _field_value(v)) for k, _, v in (f.partition("=") for f in fields))
-        settings = dataclasses.replace(settings, policy_overrides=overrides)
+        # a DemoSettings field (how the cell executes a recommendation) is set there; any other is a PolicyConfig's
+        values = [(k, _field_value(v)) for k, _, v in (f.partition("=") for f in fields)]
+        demo = {f.name for f in dataclasses.fields(settings)}
+        execution: dict[str, Any] = {k: v for k, v in values if k in demo}
+        policy_fields = tuple((k, v) for k, v in values if k not in demo)
+        settings = dataclasses.replace(settings, policy_overrides=policy_fields, **execution)  # type: ignore[arg-type]
     rows: list[DemoRow] = []
     run_sim_demo(settings, None, rows.append)
     out = []
@@ -66,8 +70,10 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     return out
 
 
-def _field_value(text: str) -> int | float | str:
-    """A ``PolicyConfig`` override from the policy's name: an int, else a float, else the text itself."""
+def _field_value(text: str) -> int | float | str | tuple[float, ...]:
+    """An override from the policy's name: an int, else a float, a tuple of floats (``a/b/c``), else the text."""
+    if "/" in text:
+        return tuple(float(v) for v in text.split("/"))
     if text.lstrip("-").isdigit():
         return int(text)
     try:

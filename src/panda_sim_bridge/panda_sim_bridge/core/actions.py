@@ -189,21 +189,34 @@ def plan_line_action(
 
 
 def plan_first_line_action(
-    sim: PandaSim, points_ee: Array, approaches_ee: Array, turn_tool: bool = False
+    sim: PandaSim,
+    points_ee: Array,
+    approaches_ee: Array,
+    turn_tool: bool = False,
+    sweep_m: tuple[float, ...] = (),
+    sweep_first: int = 0,
 ) -> PokeAction | None:
     """``plan_line_action`` of the first reachable line of a ranking (best first); None when none is.
 
     ``turn_tool``: a line the probe cannot reach with the tool as it is may be poked with the tool turned
     (``PandaSim.tool_presentations``), so a recommendation on the tool's far side is executed, not skipped.
+    ``sweep_m``: where one of the first ``sweep_first`` lines misses, the cell tries it again shifted by these
+    offsets (m, across the approach in the tool's plane, the EE x-z plane) before the next line, as a guarded move
+    that found nothing is retried beside itself: the recommended direction is kept where the estimate is off.
     """
     current = sim.tool_target
     others = [q for q in sim.tool_presentations() if not np.allclose(q, current)] if turn_tool else []
-    for point, approach in zip(points_ee, approaches_ee, strict=True):
-        for q_tool in [None, *others]:
-            try:
-                return plan_line_action(sim, np.asarray(point), np.asarray(approach), q_tool=q_tool)
-            except ActionError:
-                continue
+    for k, (point, approach) in enumerate(zip(points_ee, approaches_ee, strict=True)):
+        across = np.cross(np.asarray(approach, dtype=np.float64), [0.0, 1.0, 0.0])
+        norm = float(np.linalg.norm(across))
+        offsets = (0.0, *sweep_m) if k < sweep_first and norm > 1e-6 else (0.0,)
+        for offset in offsets:
+            shifted = np.asarray(point, dtype=np.float64) + (offset / norm if offset else 0.0) * across
+            for q_tool in [None, *others]:
+                try:
+                    return plan_line_action(sim, shifted, np.asarray(approach), q_tool=q_tool)
+                except ActionError:
+                    continue
     return None
 
 
