@@ -88,6 +88,7 @@ class DemoRow:
     tool_mean: list[float]
     probe_mean: list[float]
     stop: bool = False  # the active policy's stopping rule after this poke
+    refine_cost: float = float("nan")  # the polish's final cost (core/refine.py); NaN where it did not run
 
 
 def random_ground_truth(
@@ -146,6 +147,7 @@ class _Chooser:
             past_contacts,
             past_pushes,
             rank,
+            settled,
             tip_spread_m,
         )
 
@@ -181,8 +183,8 @@ class _Chooser:
             depth,
         )
         if rows:
-            rows[-1].stop = ranking.stop
-            if ranking.stop and self.settings.auto_stop:
+            rows[-1].stop = ranking.stop or bool(settled(results, cfg))
+            if rows[-1].stop and self.settings.auto_stop:
                 return None
         action = plan_first_line_action(
             self.sim,
@@ -304,6 +306,7 @@ def run_sim_demo(
             res.memory_dropped,
             res.tool.mean.tolist(),
             res.probe.mean.tolist(),
+            refine_cost=float(res.refinement.get("cost", float("nan"))),
         )
         rows.append(row)
         on_row(row)

@@ -165,3 +165,27 @@ def test_tip_spread_is_the_tips_rms_offset_and_ignores_turns_about_the_tip(probe
         turned.append([t[0], t[2], theta])
     assert tip_spread_m(probe, np.array(turned), np.ones(4)) < 1e-9
     assert tip_spread_m(probe, np.array(turned) * [1.0, 1.0, 0.0], np.ones(4)) > 1e-3  # shifted, not turned
+
+
+def test_settled_needs_an_explained_estimate_that_stopped_moving() -> None:
+    """``settled``: after settle_pokes updates, a polish cost per poke within the bound and a last step under
+    1 mm and 0.5 deg; any one of them missing (or the rule off) and it is not settled."""
+    from types import SimpleNamespace  # noqa: PLC0415
+
+    from multiscope_estimator.core.policy import settled  # noqa: PLC0415
+
+    def update(x: float, theta: float, cost: float, applied: float = 1.0) -> SimpleNamespace:
+        polish = {"cost": cost, "pokes": 3.0, "applied": applied}
+        return SimpleNamespace(tool=SimpleNamespace(mean=np.array([x, 0.0, theta])), refinement=polish)
+
+    cfg = PolicyConfig(settle_pokes=3)
+    first = [update(0.0, 0.0, 9.0), update(0.01, 0.0, 9.0)]
+    assert settled([*first, update(0.0105, 0.002, 0.9)], cfg)  # type: ignore[arg-type]
+    assert not settled([*first, update(0.0105, 0.002, 0.9)], PolicyConfig())  # type: ignore[arg-type]  # off
+    assert not settled([*first, update(0.0125, 0.0, 0.9)], cfg)  # type: ignore[arg-type]  # moved 2.5 mm
+    assert not settled([*first, update(0.01, 0.02, 0.9)], cfg)  # type: ignore[arg-type]  # turned 1.1 deg
+    assert not settled([*first, update(0.01, 0.0, 3.0)], cfg)  # type: ignore[arg-type]  # 1.0 per poke: unexplained
+    assert not settled([*first, update(0.01, 0.0, 0.9, 0.0)], cfg)  # type: ignore[arg-type]  # polish not applied
+    assert not settled(first, PolicyConfig(settle_pokes=2, settle_m=0.02))  # type: ignore[arg-type]  # cost 4.5
+    two = PolicyConfig(settle_pokes=2, settle_m=0.01)
+    assert settled([first[0], update(0.005, 0.0, 1.0)], two)  # type: ignore[arg-type]

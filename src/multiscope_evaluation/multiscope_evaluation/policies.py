@@ -12,6 +12,7 @@ success are recorded after every poke; ``auto`` is ``active`` with the stopping 
 from __future__ import annotations
 
 import dataclasses
+import math
 import statistics
 from typing import Any
 
@@ -65,9 +66,16 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
                 "probe_trans_cm": r.probe_trans_err_cm,
                 "task_success": success,
                 "stop": r.stop,
+                "tool_mean": r.tool_mean,
+                "refine_cost": r.refine_cost,
             }
         )
     return out
+
+
+def _finite(value: float) -> float | None:
+    """``value``, or None where it is NaN (JSON has no NaN): the polish did not run."""
+    return None if math.isnan(value) else value
 
 
 def _field_value(text: str) -> int | float | str | tuple[float, ...]:
@@ -119,6 +127,10 @@ def run_policy_comparison(
             "tool_trans_cm_median_by_pokes": by_pokes["median"],
             "task_success_rate_by_pokes": by_pokes["success"],
             "tool_trans_cm_by_trial_by_pokes": [[r["tool_trans_cm"] for r in rows] for rows in recs],
+            # what a stopping rule reads, per trial and poke (the rule's tuning replays these)
+            "tool_mean_by_trial_by_pokes": [[[round(v, 6) for v in r["tool_mean"]] for r in rows] for rows in recs],
+            "refine_cost_by_trial_by_pokes": [[_finite(r["refine_cost"]) for r in rows] for rows in recs],
+            "task_success_by_trial_by_pokes": [[r["task_success"] for r in rows] for rows in recs],
         }
         if policy.startswith("auto"):
             used = [len(rows) for rows in recs]

@@ -51,3 +51,16 @@ def test_the_planner_pokes_both_sides_when_it_may_turn_the_tool(sim: PandaSim) -
     kinds = {round(float(q[6]), 3) for q in turned if q is not None}
     assert len(kinds) == 2  # both presentations are used
     assert all(plan_action(sim, rng, turn_tool=False).q_tool is None for _ in range(3))
+
+
+def test_a_line_that_misses_is_swept_across_its_approach_keeping_its_direction(sim: PandaSim) -> None:
+    """A near-side line 3 cm above the wrench's head misses; swept down across its approach it touches the head's
+    flank, pushed along the recommended direction (the flank's outward normal along +x of the EE)."""
+    point, approach = np.array([0.007, 0.0, 0.11]), np.array([-1.0, 0.0, 0.0])
+    assert plan_first_line_action(sim, point[None], approach[None]) is None
+    assert plan_first_line_action(sim, point[None], approach[None], sweep_m=(0.01, 0.02, 0.03)) is None  # off
+    action = plan_first_line_action(sim, point[None], approach[None], sweep_m=(0.01, 0.02, 0.03), sweep_first=1)
+    assert action is not None
+    run_pokes(sim, [action])
+    normal_ee = sim.ee_pose(0)[:3, :3].T @ sim.pokes[-1].normal_w
+    assert normal_ee[0] > 0.7

@@ -92,7 +92,8 @@ class ActionResult:
     # selected pairs' weights, "parents" (n_scope_steps - 1,) the distinct pairs the resampling kept
     selection: dict[str, Array] = field(default_factory=dict)
     # the polish of the point estimate (``refine.py``): "cost_start", "cost", "evaluations", "seconds", "applied"
-    # (1.0 when the means are the polished pair), "retried" (1.0: wider starts were tried); empty when it did not run
+    # (1.0 when the means are the polished pair), "retried" (1.0: wider starts were tried), "pokes" (the pokes it
+    # fitted); empty when it did not run
     refinement: dict[str, float] = field(default_factory=dict)
 
 
@@ -593,6 +594,7 @@ class MultiScope:
             "seconds": time.perf_counter() - t0,
             "applied": float(ok),
             "retried": float(refined.retried),
+            "pokes": float(len(self._pokes)),
         }
         return (refined if ok else None), info
 

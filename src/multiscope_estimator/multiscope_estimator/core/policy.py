@@ -104,6 +104,13 @@ class PolicyConfig:
     novelty_bin: float = 0.5
     novelty_after: int = 2  # ... once at least this many earlier pokes were made (before: the score alone)
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
+    # ``settled``: stop once, after at least ``settle_pokes`` pokes (0: off), the polished estimate explains every
+    # poke (its cost per poke at most ``settle_cost_per_poke``) and the last poke moved it less than
+    # ``settle_m`` / ``settle_rad``: the particles' spread is no guide (it ends far narrower than the error)
+    settle_pokes: int = 0
+    settle_cost_per_poke: float = 0.6
+    settle_m: float = 1e-3
+    settle_rad: float = float(np.deg2rad(0.5))
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 
@@ -116,6 +123,8 @@ class PolicyConfig:
             raise ValueError("first_objective is '' (objective's), 'information', 'pose' or 'design'")
         if not 0 < self.min_hit_fraction <= 1 or self.max_steps < 1 or self.hit_tolerance_m <= 0:
             raise ValueError("min_hit_fraction in (0, 1], max_steps >= 1, hit_tolerance_m > 0 required")
+        if self.settle_pokes < 0 or min(self.settle_cost_per_poke, self.settle_m, self.settle_rad) <= 0:
+            raise ValueError("settle_pokes >= 0 (0: off) and positive settle_cost_per_poke, settle_m, settle_rad")
         if self.design_criterion not in ("a", "d"):
             raise ValueError("design_criterion is 'a' (A-optimal) or 'd' (D-optimal)")
         if self.design_particles < 0:
@@ -386,6 +395,27 @@ def _pose_variance_reduction(poses: Array, w: Array, y: Array, spread: Array, no
     dp[:, 2] *= lever_m
     cross_cov = (dp * w[:, None]).T @ y  # (3, 7)
     return float(np.trace(cross_cov @ np.linalg.solve(spread + noise, cross_cov.T)))
+
+
+def settled(results: Sequence[ActionResult], config: PolicyConfig) -> str:
+    """Why the tool estimate is settled (``PolicyConfig.settle_pokes``), or ``""`` where it is not (or the rule is off).
+
+    Reads the last two updates' tool means and the last polish's cost and pokes (``ActionResult.refinement``).
+    """
+    if config.settle_pokes < 1 or len(results) < max(config.settle_pokes, 2):
+        return ""
+    polish = results[-1].refinement
+    if polish.get("applied") != 1.0 or "pokes" not in polish:
+        return ""
+    per_poke = polish["cost"] / max(polish["pokes"], 1.0)
+    step = np.asarray(results[-1].tool.mean, dtype=np.float64) - np.asarray(results[-2].tool.mean, dtype=np.float64)
+    moved, turn = float(np.hypot(step[0], step[1])), abs(float(np.arctan2(np.sin(step[2]), np.cos(step[2]))))
+    if per_poke > config.settle_cost_per_poke or moved > config.settle_m or turn > config.settle_rad:
+        return ""
+    return (
+        f"the estimate explains every poke (polished cost {per_poke:.2f} per poke) and the last one moved it"
+        f" {moved * 1e3:.2f} mm and {np.rad2deg(turn):.2f} deg"
+    )
 
 
 def _stop(std: Array, info: Array, config: PolicyConfig) -> tuple[bool, str]:

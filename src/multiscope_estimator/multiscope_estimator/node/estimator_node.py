@@ -35,7 +35,7 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import PolicyConfig, facing_ee, past_contacts, past_pushes, rank
+from multiscope_estimator.core.policy import PolicyConfig, facing_ee, past_contacts, past_pushes, rank, settled
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
@@ -481,12 +481,13 @@ class EstimatorNode(LifecycleNode):
         # towards the probe arm's side, or all round where the tool arm turns the tool for the probe to reach
         every_side = bool(self._param("recommend_every_side"))
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
+        config = PolicyConfig(objective=str(self._param("next_poke_objective")))
         ranking = rank(
             self.models[0],
             res.tool.poses,
             res.tool.weights,
             poke.poke.wrench_cov[0],
-            PolicyConfig(objective=str(self._param("next_poke_objective"))),
+            config,
             facing,
             past_contacts(self.pipeline.results),  # type: ignore[union-attr]
             past_pushes(self.pipeline.results),  # type: ignore[union-attr]
@@ -499,7 +500,8 @@ class EstimatorNode(LifecycleNode):
             msg.point, msg.approach = points[0], approaches[0]
             msg.expected_information = float(ranking.information[0])
             msg.hit_fraction = float(ranking.hit_fraction[0])
-        msg.stop, msg.stop_reason = bool(ranking.stop), ranking.reason
+        done = settled(self.pipeline.results, config)  # type: ignore[union-attr]
+        msg.stop, msg.stop_reason = bool(ranking.stop or done), ranking.reason if ranking.stop or not done else done
         msg.ranked_points, msg.ranked_approaches = points, approaches
         msg.ranked_information = [float(v) for v in ranking.information]
         self.pub_next.publish(msg)
