@@ -27,6 +27,9 @@ from multiscope_estimator.core.policy import PolicyConfig
 from multiscope_estimator.core.se3 import wrap_angle
 from panda_sim_bridge.core.actions import (
     FLANK_EVERY,
+    LINE_SWEEP_AFTER,
+    LINE_SWEEP_FIRST,
+    LINE_SWEEP_M,
     TURN_TOOL,
     PokeAction,
     plan_action,
@@ -66,9 +69,9 @@ class DemoSettings:
     policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
     policy_overrides: tuple[tuple[str, int | float | str], ...] = ()  # active: other PolicyConfig fields (tuning)
     # active: a recommended line that misses is retried shifted by these offsets (m), for the first n lines
-    line_sweep_m: tuple[float, ...] = ()
-    line_sweep_first: int = 0
-    line_sweep_after: int = 2  # ... once this many pokes were made
+    line_sweep_m: tuple[float, ...] = LINE_SWEEP_M
+    line_sweep_first: int = LINE_SWEEP_FIRST
+    line_sweep_after: int = LINE_SWEEP_AFTER  # ... once this many pokes were made
     filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
     turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
     flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)

@@ -43,6 +43,9 @@ from multiscope_estimator.node.tf import create_tf_publishers, tf_message, trans
 from multiscope_msgs.msg import NextPoke, PokeEvent
 from multiscope_msgs.srv import Poke
 from panda_sim_bridge.core.actions import (
+    LINE_SWEEP_AFTER,
+    LINE_SWEEP_FIRST,
+    LINE_SWEEP_M,
     TURN_TOOL,
     ActionError,
     PokeAction,
@@ -358,7 +361,8 @@ class SimNode(Node):
                     return None
                 points = np.array([[p.x, p.y, p.z] for p in rec.ranked_points]).reshape(-1, 3)
                 approaches = np.array([[a.x, a.y, a.z] for a in rec.ranked_approaches]).reshape(-1, 3)
-                action = plan_first_line_action(self.sim, points, approaches, self.turn_tool)
+                sweep = LINE_SWEEP_FIRST if len(self._done) >= LINE_SWEEP_AFTER else 0
+                action = plan_first_line_action(self.sim, points, approaches, self.turn_tool, LINE_SWEEP_M, sweep)
                 if action is not None:
                     return action
                 self.get_logger().warning("no recommended poke is reachable: the planner's")

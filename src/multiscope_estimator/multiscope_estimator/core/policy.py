@@ -16,10 +16,14 @@ Candidates are ranked by the expected reduction of the tool pose's variance (lin
 ``lever_m``: what the task needs; ``objective = "pose"``) or by the expected information of the whole outcome.
 Both read the particles' spread, which after a few pokes is far narrower than the error (the filter's particle
 set ends 0.6-0.8 mm wide with errors 4-10 times that), so they stop seeing what is still unknown. ``objective =
-"design"`` does not read the spread: it is sequential A-optimal design on the linearised outcome model at the mean
-estimate. The Fisher information of the prior box plus that of every earlier poke (its line rebuilt from the
-estimated contact, ``past_lines``) is what is known; a candidate scores the reduction of the lever-weighted pose
-variance its own Fisher information would bring, so the next poke goes where the earlier ones saw least.
+"design"`` does not read the spread: it is sequential optimal design on the linearised outcome model. The Fisher
+information of the prior box plus that of every earlier poke (its line rebuilt from the estimated contact,
+``past_lines``) is what is known; a candidate scores the gain its own Fisher information would bring (D-optimal:
+in log det of the information; A-optimal: in the lever-weighted pose variance), so the next poke goes where the
+earlier ones saw least. The gain is the expectation over the particles (each linearised at its own pose, a line
+that misses it gaining nothing there: Bayesian design), not its value at the mean, which after 0-1 pokes lies
+1-3 cm from most particles; one linearised poke tells far more than the prior box, so the A-optimal gain of
+nearly every first poke is the whole prior variance, where the D-optimal one still ranks.
 The expected information of a candidate (reported either way, and what the stopping rule reads) is the Gaussian
 mutual information between the particle (drawn with its
 weight) and the noisy outcome, ``0.5 log det(I + R^-1 Sigma_y)``, with ``Sigma_y`` the weighted covariance of the
@@ -61,7 +65,10 @@ class PolicyConfig:
     # (at least ``depth_sigma_m``): the wrench says where the line of action is, the probe's pose where along it
     depth_from_probe: bool = False
     wrench_sigma_floor: tuple[float, float] = (0.01, 0.001)  # N, N m per axis, added to Sigma_m
-    min_hit_fraction: float = 0.8  # candidates that miss the tool for more of the particles are not proposed
+    # candidates that miss the tool for more of the particles are not proposed. 0.3 (with the D-optimal design
+    # averaged over the particles, below): lines onto the tool's far end, which a wide belief often misses, are
+    # proposed; the design's expectation counts a miss as no gain, and the cell tries the next line where one misses
+    min_hit_fraction: float = 0.3
     hit_tolerance_m: float = 2e-4
     min_incidence_cos: float = 0.7  # a contact more oblique than 45 deg is a slide along an edge, not a poke
     max_steps: int = 96
@@ -84,13 +91,19 @@ class PolicyConfig:
     # "design": > 0 scores a candidate by its gain averaged over this many of the highest-weighted particles (each
     # with the earlier pokes' lines rebuilt at its pose, a line that misses it gaining nothing there): the Bayesian
     # design, the expectation over the belief instead of the value at its mean; 0: at the mean
-    design_particles: int = 0
+    # Adopted with ``design_criterion = "d"`` and ``min_hit_fraction = 0.3`` (the cell sweeping a missed line from
+    # the third poke, panda_sim_bridge LINE_SWEEP_M): on sim seeds 1000-1019 (wrench, random truth, 1 filter seed,
+    # policy_tuning.jsonl at 5f664ec) tool cm after 1..5 pokes 1.34 1.05 0.69 0.45 0.24, task success 5 20 45 80
+    # 95 %, against 1.16 1.44 0.90 0.62 0.26 and 0 5 20 60 70 % with the A-optimal design at the mean (0.8 hit
+    # fraction; policy_tuning.jsonl at 7a64c7e and 47422ef); without the sweep 1.35 1.05 0.67 0.43 0.41 (two of
+    # the 20 trials locked 3-4 cm off, their later pokes all on the handle's flanks), 5 20 50 85 90 %
+    design_particles: int = 40
     # "design": "a" (A-optimal) scores the reduction of the lever-weighted pose variance; one poke's linearised
     # information is far above the prior box's, so every reasonable first poke scores nearly the whole prior
     # variance and the ranking is flat. "d" (D-optimal) scores the gain in log det of the information, which keeps
     # growing with the information: a contact far from the grasp (rotation seen with a long lever) or on a slanted
     # face (x and z seen at once) scores higher
-    design_criterion: str = "a"
+    design_criterion: str = "d"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
     # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:

@@ -47,6 +47,13 @@ TURN_TOOL = True  # the planner may turn the tool between pokes (``plan_action``
 MAX_WORST_STD_M = 1e-3  # a sequence whose tool is less observable than this (linearised std, m) is re-planned
 MAX_SEQUENCE_ATTEMPTS = 4
 FLANK_EVERY = 0  # every FLANK_EVERY-th poke of a planned sequence touches with the probe's flank (0: tip only)
+# a recommended line that misses (``plan_first_line_action``) is retried shifted by these offsets (m), for the best
+# LINE_SWEEP_FIRST line, once LINE_SWEEP_AFTER pokes were made: the estimate is then often a few cm off in a wrong
+# mode, its lines miss, and the next lines down the ranking were all onto the handle's flanks (two of 20 tuning
+# trials locked 3-4 cm off); see multiscope_estimator PolicyConfig.design_particles for the tuning
+LINE_SWEEP_M = (0.01, -0.01, 0.02, -0.02, 0.03, -0.03)
+LINE_SWEEP_FIRST = 1
+LINE_SWEEP_AFTER = 2
 
 
 def plan_action(
