@@ -178,14 +178,14 @@ def test_settled_needs_an_explained_estimate_that_stopped_moving() -> None:
         polish = {"cost": cost, "pokes": 3.0, "applied": applied}
         return SimpleNamespace(tool=SimpleNamespace(mean=np.array([x, 0.0, theta])), refinement=polish)
 
-    cfg = PolicyConfig(settle_pokes=3)
+    cfg = PolicyConfig(settle_pokes=3, settle_cost_per_poke=0.6, settle_m=1e-3, settle_rad=np.deg2rad(0.5))
     first = [update(0.0, 0.0, 9.0), update(0.01, 0.0, 9.0)]
     assert settled([*first, update(0.0105, 0.002, 0.9)], cfg)  # type: ignore[arg-type]
-    assert not settled([*first, update(0.0105, 0.002, 0.9)], PolicyConfig())  # type: ignore[arg-type]  # off
+    assert not settled([*first, update(0.0105, 0.002, 0.9)], PolicyConfig(settle_pokes=0))  # type: ignore[arg-type]
     assert not settled([*first, update(0.0125, 0.0, 0.9)], cfg)  # type: ignore[arg-type]  # moved 2.5 mm
     assert not settled([*first, update(0.01, 0.02, 0.9)], cfg)  # type: ignore[arg-type]  # turned 1.1 deg
     assert not settled([*first, update(0.01, 0.0, 3.0)], cfg)  # type: ignore[arg-type]  # 1.0 per poke: unexplained
     assert not settled([*first, update(0.01, 0.0, 0.9, 0.0)], cfg)  # type: ignore[arg-type]  # polish not applied
-    assert not settled(first, PolicyConfig(settle_pokes=2, settle_m=0.02))  # type: ignore[arg-type]  # cost 4.5
-    two = PolicyConfig(settle_pokes=2, settle_m=0.01)
+    assert not settled(first, PolicyConfig(settle_pokes=2, settle_cost_per_poke=0.6, settle_m=0.02))  # type: ignore[arg-type]
+    two = PolicyConfig(settle_pokes=2, settle_cost_per_poke=0.6, settle_m=0.01)
     assert settled([first[0], update(0.005, 0.0, 1.0)], two)  # type: ignore[arg-type]

@@ -119,11 +119,16 @@ class PolicyConfig:
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     # ``settled``: stop once, after at least ``settle_pokes`` pokes (0: off), the polished estimate explains every
     # poke (its cost per poke at most ``settle_cost_per_poke``) and the last poke moved it less than
-    # ``settle_m`` / ``settle_rad``: the particles' spread is no guide (it ends far narrower than the error)
-    settle_pokes: int = 0
+    # ``settle_m`` / ``settle_rad``: the particles' spread is no guide (it ends far narrower than the error).
+    # Tuned by replaying the 20 ``active`` trials of sim seeds 1000-1019 (``scripts/tune_stop.py``, policy_tuning.jsonl
+    # at 1def581): 3 pokes, 0.6 per poke (the polish's own retry bound), 2 mm, 1 deg stop after 5.30 pokes on
+    # average, 95 % task success, tool 0.19 cm (running all 8: 95 %, 0.18 cm); 1 mm / 0.5 deg 5.60 pokes, the same
+    # success; the cost bound 0.3-1.0 changes nothing. The 4th poke still moves most estimates 2-8 mm, so no rule
+    # of this kind stops before the 5th in most trials; the cost per poke is 0.04-0.4 after 2 pokes even 1.1-1.3 cm off
+    settle_pokes: int = 3
     settle_cost_per_poke: float = 0.6
-    settle_m: float = 1e-3
-    settle_rad: float = float(np.deg2rad(0.5))
+    settle_m: float = 2e-3
+    settle_rad: float = float(np.deg2rad(1.0))
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 
@@ -415,13 +420,20 @@ def settled(results: Sequence[ActionResult], config: PolicyConfig) -> str:
 
     Reads the last two updates' tool means and the last polish's cost and pokes (``ActionResult.refinement``).
     """
-    if config.settle_pokes < 1 or len(results) < max(config.settle_pokes, 2):
+    if len(results) < 2 or results[-1].refinement.get("applied") != 1.0 or "pokes" not in results[-1].refinement:
         return ""
     polish = results[-1].refinement
-    if polish.get("applied") != 1.0 or "pokes" not in polish:
+    return settled_step(
+        results[-2].tool.mean, results[-1].tool.mean, polish["cost"], polish["pokes"], len(results), config
+    )
+
+
+def settled_step(previous: Array, mean: Array, cost: float, pokes: float, updates: int, config: PolicyConfig) -> str:
+    """``settled`` of one step: the tool mean before and after the last poke, the polish's cost over ``pokes``."""
+    if config.settle_pokes < 1 or updates < max(config.settle_pokes, 2):
         return ""
-    per_poke = polish["cost"] / max(polish["pokes"], 1.0)
-    step = np.asarray(results[-1].tool.mean, dtype=np.float64) - np.asarray(results[-2].tool.mean, dtype=np.float64)
+    per_poke = cost / max(pokes, 1.0)
+    step = np.asarray(mean, dtype=np.float64) - np.asarray(previous, dtype=np.float64)
     moved, turn = float(np.hypot(step[0], step[1])), abs(float(np.arctan2(np.sin(step[2]), np.cos(step[2]))))
     if per_poke > config.settle_cost_per_poke or moved > config.settle_m or turn > config.settle_rad:
         return ""
