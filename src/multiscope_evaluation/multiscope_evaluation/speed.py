@@ -20,6 +20,7 @@ from multiscope_estimator.core.contact import friction_cone_edges
 from multiscope_estimator.core.cpf import ClpSet, measure
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel, load_object
+from multiscope_estimator.core.policy import PolicyConfig, past_contacts, rank
 from multiscope_estimator.core.se3 import rotate_vectors, se2_to_matrix, transform_points
 from multiscope_estimator.core.sensor import weight_matrix
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
@@ -27,16 +28,29 @@ from multiscope_estimator.core.synthetic import make_poke, poke_points
 from multiscope_evaluation.runner import progress
 
 
-def _run(tool: ObjectModel, probe: ObjectModel, cfg: MultiScopeConfig, seed: int, n_actions: int) -> list[float]:
+def _run(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    cfg: MultiScopeConfig,
+    seed: int,
+    n_actions: int,
+    ranked: list[float] | None = None,
+) -> list[float]:
+    """Update durations (s) of one synthetic run; ``ranked`` (a list) gets the next-poke ranking's after each."""
     rng = np.random.default_rng(seed)
     pts, nrm = poke_points(tool, n_actions, rng)
     est = MultiScope(tool, probe, cfg, rng)
     pokes = [make_poke(pts[k], nrm[k], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng) for k in range(n_actions)]
-    durations = []
+    durations, results = [], []
     for p in pokes:
         t0 = time.perf_counter()
-        est.update(p)
+        results.append(est.update(p))
         durations.append(time.perf_counter() - t0)
+        if ranked is not None:  # as the estimator node does after each update (every side: the simulated cell's)
+            t0 = time.perf_counter()
+            res = results[-1]
+            rank(tool, res.tool.poses, res.tool.weights, p.wrench_cov[0], PolicyConfig(), None, past_contacts(results))
+            ranked.append(time.perf_counter() - t0)
     return durations
 
 
@@ -75,8 +89,10 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
     tool, probe = load_object("wrench"), load_object("probe")
     cfg = MultiScopeConfig()
     seeds = 2 if quick else 5
-    runs = [_run(tool, probe, cfg, s, 5) for s in progress(range(seeds), "speed (default runs)")]
+    ranked: list[float] = []
+    runs = [_run(tool, probe, cfg, s, 5, ranked) for s in progress(range(seeds), "speed (default runs)")]
     per_action = [d for r in runs for d in r]
+    with_ranking = [d + r for d, r in zip(per_action, ranked, strict=True)]
     scaling = []
     for n_opp, n_clp in progress([(o, c) for o in (10, 20, 50, 100) for c in (20, 50)], "speed (scaling)"):
         c = MultiScopeConfig(n_opp=n_opp, n_clp_min=n_clp)
@@ -91,6 +107,10 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
         "per_action_s_median": statistics.median(per_action),
         "full_run_s_median": statistics.median(sum(r) for r in runs),
         "runs": seeds,
+        "ranking_s_median": statistics.median(ranked),
+        "ranking_candidates": PolicyConfig().n_candidates,
+        "update_plus_ranking_s_median": statistics.median(with_ranking),
+        "update_plus_ranking_s_max": max(with_ranking),
         "cpf_step": cpf_speedup(tool, cfg.n_opp, 40, 20),
         "scaling": scaling,
     }
@@ -98,9 +118,11 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
     result["targets"] = {
         "per_action_at_defaults_le_1.0_s": {"value": result["per_action_s_median"], "n_opp": cfg.n_opp},
         "per_action_at_50_opps_le_1.5_s": {"value": at_50},
+        "update_plus_ranking_le_1.5_s": {"value": result["update_plus_ranking_s_median"]},
     }
     result["targets"]["per_action_at_defaults_le_1.0_s"]["met"] = result["per_action_s_median"] <= 1.0
     result["targets"]["per_action_at_50_opps_le_1.5_s"]["met"] = at_50 <= 1.5
+    result["targets"]["update_plus_ranking_le_1.5_s"]["met"] = result["update_plus_ranking_s_median"] <= 1.5
     for name, t in result["targets"].items():
         print(f"speed target {name}: {t['value']:.2f} s -> {'met' if t['met'] else 'MISSED'}")
     result["cpf_step_speedup_vs_loop"] = result["cpf_step"]["speedup"]
