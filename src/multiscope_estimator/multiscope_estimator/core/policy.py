@@ -116,6 +116,9 @@ class PolicyConfig:
     # better one (0.88 cm after two pokes against 1.20 with the novelty ordering).
     novelty_bin: float = 0.5
     novelty_after: int = 2  # ... once at least this many earlier pokes were made (before: the score alone)
+    # True: a push against an earlier one counts as alike (|cosine|: the same axis), so after pushes from both sides
+    # along one axis the next goes across it; False: the cosine (the opposite direction is the most novel)
+    novelty_axis: bool = False
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     # ``settled``: stop once, after at least ``settle_pokes`` pokes (0: off), the polished estimate explains every
     # poke (its cost per poke at most ``settle_cost_per_poke``) and the last poke moved it less than
@@ -391,7 +394,8 @@ def rank(
         )
     score = info if objective == "information" else gain
     if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:
-        similar = (approaches @ np.asarray(past_pushes_ee, dtype=np.float64).T).max(axis=1)
+        cosines = approaches @ np.asarray(past_pushes_ee, dtype=np.float64).T
+        similar = (np.abs(cosines) if config.novelty_axis else cosines).max(axis=1)
         bins = np.round(similar / config.novelty_bin)
         unproposed = hit_fraction < config.min_hit_fraction
         order = np.lexsort((-score, bins, unproposed))  # the most novel bin first, the best score first within it
