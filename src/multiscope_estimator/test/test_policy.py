@@ -189,3 +189,30 @@ def test_settled_needs_an_explained_estimate_that_stopped_moving() -> None:
     assert not settled(first, PolicyConfig(settle_pokes=2, settle_cost_per_poke=0.6, settle_m=0.02))  # type: ignore[arg-type]
     two = PolicyConfig(settle_pokes=2, settle_cost_per_poke=0.6, settle_m=0.01)
     assert settled([first[0], update(0.005, 0.0, 1.0)], two)  # type: ignore[arg-type]
+
+
+def test_the_bayesian_design_is_the_weighted_expectation_of_each_particles_gain(wrench: ObjectModel) -> None:
+    """``design_particles``: two modes 3 cm apart, equal weights; each line's score is the mean of its gains with
+    either mode alone the one particle used (the other's weight a hair lower or higher, so the lines, built at the
+    weighted mean, are the same), and neither mode's gain alone; at the mean pose it is something else again."""
+    a, b = np.array([0.0, 0.0, 0.1]), np.array([0.03, 0.0, 0.1])
+    poses = np.array([a, b])
+    eps = 1e-9
+
+    def ranked(weights: list[float], used: int) -> dict[tuple[float, ...], float]:
+        cfg = PolicyConfig(design_particles=used, min_hit_fraction=1e-6, novelty_bin=0.0)
+        r = rank(wrench, poses, np.array(weights), COV, cfg)
+        return {
+            tuple(np.round(np.r_[p, d], 6)): s for p, d, s in zip(r.points_ee, r.approaches_ee, r.score, strict=True)
+        }
+
+    both = ranked([0.5, 0.5], 2)
+    only_a, only_b = ranked([0.5 + eps, 0.5 - eps], 1), ranked([0.5 - eps, 0.5 + eps], 1)
+    at_mean = ranked([0.5, 0.5], 0)
+    lines = [k for k in both if k in only_a and k in only_b and k in at_mean]
+    assert len(lines) >= 0.8 * len(both)
+    expected = np.array([(only_a[k] + only_b[k]) / 2 for k in lines])
+    got = np.array([both[k] for k in lines])
+    np.testing.assert_allclose(got, expected, rtol=1e-4, atol=1e-6)
+    assert np.any(np.abs(np.array([only_a[k] - only_b[k] for k in lines])) > 0.1)  # the modes disagree
+    assert np.any(np.abs(np.array([at_mean[k] for k in lines]) - got) > 0.1)  # and the mean is neither
