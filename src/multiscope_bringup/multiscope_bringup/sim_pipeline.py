@@ -91,7 +91,7 @@ class DemoRow:
     tool_mean: list[float]
     probe_mean: list[float]
     stop: bool = False  # the active policy's stopping rule after this poke
-    refine_cost: float = float("nan")  # the polish's final cost (core/refine.py); NaN where it did not run
+    refine_cost: float | None = None  # the polish's final cost (core/refine.py); None where it did not run
 
 
 def random_ground_truth(
@@ -309,7 +309,7 @@ def run_sim_demo(
             res.memory_dropped,
             res.tool.mean.tolist(),
             res.probe.mean.tolist(),
-            refine_cost=float(res.refinement.get("cost", float("nan"))),
+            refine_cost=res.refinement.get("cost"),
         )
         rows.append(row)
         on_row(row)

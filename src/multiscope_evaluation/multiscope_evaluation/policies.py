@@ -12,7 +12,6 @@ success are recorded after every poke; ``auto`` is ``active`` with the stopping 
 from __future__ import annotations
 
 import dataclasses
-import math
 import statistics
 from typing import Any
 
@@ -73,11 +72,6 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     return out
 
 
-def _finite(value: float) -> float | None:
-    """``value``, or None where it is NaN (JSON has no NaN): the polish did not run."""
-    return None if math.isnan(value) else value
-
-
 def _field_value(text: str) -> int | float | str | tuple[float, ...]:
     """An override from the policy's name: an int, else a float, a tuple of floats (``a/b/c``), else the text."""
     if "/" in text:
@@ -129,7 +123,7 @@ def run_policy_comparison(
             "tool_trans_cm_by_trial_by_pokes": [[r["tool_trans_cm"] for r in rows] for rows in recs],
             # what a stopping rule reads, per trial and poke (the rule's tuning replays these)
             "tool_mean_by_trial_by_pokes": [[[round(v, 6) for v in r["tool_mean"]] for r in rows] for rows in recs],
-            "refine_cost_by_trial_by_pokes": [[_finite(r["refine_cost"]) for r in rows] for rows in recs],
+            "refine_cost_by_trial_by_pokes": [[r["refine_cost"] for r in rows] for rows in recs],
             "task_success_by_trial_by_pokes": [[r["task_success"] for r in rows] for rows in recs],
         }
         if policy.startswith("auto"):
