@@ -150,7 +150,7 @@ class _Chooser:
             past_contacts,
             past_pushes,
             rank,
-            settled,
+            stop_decision,
             tip_spread_m,
         )
 
@@ -186,7 +186,7 @@ class _Chooser:
             depth,
         )
         if rows:
-            rows[-1].stop = ranking.stop or bool(settled(results, cfg))
+            rows[-1].stop = stop_decision(ranking, results, cfg)[0]
             if rows[-1].stop and self.settings.auto_stop:
                 return None
         action = plan_first_line_action(

@@ -216,3 +216,22 @@ def test_the_bayesian_design_is_the_weighted_expectation_of_each_particles_gain(
     np.testing.assert_allclose(got, expected, rtol=1e-4, atol=1e-6)
     assert np.any(np.abs(np.array([only_a[k] - only_b[k] for k in lines])) > 0.1)  # the modes disagree
     assert np.any(np.abs(np.array([at_mean[k] for k in lines]) - got) > 0.1)  # and the mean is neither
+
+
+def test_the_stop_decision_is_the_rankings_rule_else_settled() -> None:
+    """``stop_decision``: the ranking's own stop and reason first; where it says go on, ``settled``'s reason."""
+    from types import SimpleNamespace  # noqa: PLC0415
+
+    from multiscope_estimator.core.policy import stop_decision  # noqa: PLC0415
+
+    def update(x: float) -> SimpleNamespace:
+        polish = {"cost": 0.3, "pokes": 3.0, "applied": 1.0}
+        return SimpleNamespace(tool=SimpleNamespace(mean=np.array([x, 0.0, 0.0])), refinement=polish)
+
+    calm = [update(0.0), update(0.0), update(0.0005)]
+    cfg = PolicyConfig(settle_pokes=3, settle_cost_per_poke=0.6, settle_m=1e-3)
+    go, halt = SimpleNamespace(stop=False, reason="go on"), SimpleNamespace(stop=True, reason="tight")
+    assert stop_decision(halt, calm, cfg) == (True, "tight")  # type: ignore[arg-type]
+    stop, reason = stop_decision(go, calm, cfg)  # type: ignore[arg-type]
+    assert stop and "explains every poke" in reason
+    assert stop_decision(go, [*calm[:2], update(0.01)], cfg) == (False, "go on")  # type: ignore[arg-type]

@@ -46,7 +46,7 @@ from numpy.typing import NDArray
 
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import ObjectModel, tip_point
-from multiscope_estimator.core.se3 import cross, se2_to_matrix, weighted_se2_mean
+from multiscope_estimator.core.se3 import cross, se2_to_matrix, weighted_se2_mean, wrap_angle
 
 Array = NDArray[np.float64]
 
@@ -299,12 +299,13 @@ def _design_gain(
     noise_inv: Array,
     config: PolicyConfig,
 ) -> Array:
-    """Sequential A-optimal design (``objective = "design"``): each candidate's expected reduction of tr(S C S).
+    """Sequential design (``objective = "design"``): each candidate's gain at each of ``poses``, (M, K).
 
-    At each of ``poses`` (M, 3), with ``past[m]`` the earlier pokes' lines rebuilt at pose m: C = (Lambda_0 +
-    sum_past J^T R^-1 J)^-1 is the linearised pose covariance from the prior box and the earlier pokes, S =
-    diag(1, 1, lever); a candidate adds its own J^T R^-1 J. J (7 x 3): central differences of the predicted outcome
-    at the pose; a line that misses or slides for any of the perturbed poses gains nothing there. Returns (M, K).
+    At each of ``poses`` (M, 3), with ``past[m]`` the earlier pokes' lines rebuilt at pose m: Lambda = Lambda_0 +
+    sum_past J^T R^-1 J is the linearised information from the prior box and the earlier pokes, and a candidate
+    adds its own J^T R^-1 J; the gain is the rise in log det Lambda (``design_criterion = "d"``) or the fall in
+    tr(S Lambda^-1 S), S = diag(1, 1, lever) (``"a"``). J (7 x 3): central differences of the predicted outcome
+    at the pose; a line that misses or slides for any of the perturbed poses gains nothing there.
     """
     steps = np.asarray(config.design_step, dtype=np.float64)
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
@@ -327,7 +328,7 @@ def _design_gain(
         if len(past[i][0]):
             known = known + fisher(*predicted_outcomes(tool, perturbed[cols], past[i][0], past[i][1], config)).sum(0)
         added = fisher(outcomes[:, cols], hits[:, cols])
-        if config.design_criterion == "d":  # log det of the (lever-weighted) information: never saturates
+        if config.design_criterion == "d":  # log det of the information (S would only add a constant)
             gain[i] = np.linalg.slogdet(known[None] + added)[1] - np.linalg.slogdet(known)[1]
             continue
         before = np.trace(s @ np.linalg.inv(known) @ s)
@@ -438,13 +439,21 @@ def settled_step(previous: Array, mean: Array, cost: float, pokes: float, update
         return ""
     per_poke = cost / max(pokes, 1.0)
     step = np.asarray(mean, dtype=np.float64) - np.asarray(previous, dtype=np.float64)
-    moved, turn = float(np.hypot(step[0], step[1])), abs(float(np.arctan2(np.sin(step[2]), np.cos(step[2]))))
+    moved, turn = float(np.hypot(step[0], step[1])), abs(float(wrap_angle(step[2])))
     if per_poke > config.settle_cost_per_poke or moved > config.settle_m or turn > config.settle_rad:
         return ""
     return (
         f"the estimate explains every poke (polished cost {per_poke:.2f} per poke) and the last one moved it"
         f" {moved * 1e3:.2f} mm and {np.rad2deg(turn):.2f} deg"
     )
+
+
+def stop_decision(ranking: Ranking, results: Sequence[ActionResult], config: PolicyConfig) -> tuple[bool, str]:
+    """Whether to stop after ``results`` and why: the ranking's own rule (``_stop``), else ``settled``."""
+    if ranking.stop:
+        return True, ranking.reason
+    done = settled(results, config)
+    return (True, done) if done else (False, ranking.reason)
 
 
 def _stop(std: Array, info: Array, config: PolicyConfig) -> tuple[bool, str]:

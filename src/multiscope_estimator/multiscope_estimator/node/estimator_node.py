@@ -35,7 +35,14 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import PolicyConfig, facing_ee, past_contacts, past_pushes, rank, settled
+from multiscope_estimator.core.policy import (
+    PolicyConfig,
+    facing_ee,
+    past_contacts,
+    past_pushes,
+    rank,
+    stop_decision,
+)
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
@@ -500,8 +507,7 @@ class EstimatorNode(LifecycleNode):
             msg.point, msg.approach = points[0], approaches[0]
             msg.expected_information = float(ranking.information[0])
             msg.hit_fraction = float(ranking.hit_fraction[0])
-        done = settled(self.pipeline.results, config)  # type: ignore[union-attr]
-        msg.stop, msg.stop_reason = bool(ranking.stop or done), ranking.reason if ranking.stop or not done else done
+        msg.stop, msg.stop_reason = stop_decision(ranking, self.pipeline.results, config)  # type: ignore[union-attr]
         msg.ranked_points, msg.ranked_approaches = points, approaches
         msg.ranked_information = [float(v) for v in ranking.information]
         self.pub_next.publish(msg)
