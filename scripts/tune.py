@@ -139,6 +139,9 @@ CANDIDATES = {
     "refine_retry_unscreened": dataclasses.replace(
         BASE, refine=dataclasses.replace(BASE.refine, retry_screen_evaluations=0)
     ),
+    # (runs after this line: "default" keeps the polish to valid grasps and, where the wider starts leave the pokes
+    # unexplained, polishes from 8 tool starts drawn from the whole prior) the same without the prior-wide starts
+    "refine_no_global": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, global_starts=0)),
 }
 
 

@@ -7,7 +7,7 @@ import pytest
 import trimesh
 
 from multiscope_estimator.core.errors import GraspError, ModelError
-from multiscope_estimator.core.grasp import GripperModel, PriorRange, sample_valid_grasps, valid_grasps
+from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import SNAP_SPACING, ObjectModel, build_object, load_mesh, load_object
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, weighted_se2_mean
 from multiscope_estimator.core.segmentation import SegmentationConfig, segment_tool
@@ -207,3 +207,16 @@ def test_snap_table_snaps_to_within_half_a_voxel_of_the_exact_nearest_sample(box
     assert on_surface.all() and np.allclose(np.linalg.norm(normals, axis=1), 1.0)
     far = np.array([[1.0, 0.0, 0.0], [0.0, -2.0, 0.5]])
     np.testing.assert_array_equal(box.snap_surface(far)[0], box.nearest_surface(far)[0])
+
+
+def test_grasp_violation_is_the_palm_depth_and_zero_exactly_on_valid_grasps(box: ObjectModel) -> None:
+    """The 4 x 2 x 6 cm box lowered 2 cm puts the palm plane (4.5 cm below the pads) 5 mm deep in its bottom face;
+    centred it is a valid grasp; and on random poses the violation is zero where ``valid_grasps`` holds."""
+    gripper = GripperModel()
+    assert grasp_violation(box, np.zeros((1, 3)), gripper).max() == 0.0
+    depth = grasp_violation(box, np.array([[0.0, -0.02, 0.0]]), gripper).max()
+    assert abs(depth - 0.005) < 1e-3, depth
+    poses = PriorRange(half_x=0.04, half_z=0.04).sample(300, np.random.default_rng(0))
+    valid = valid_grasps(box, poses, gripper)
+    assert 0 < valid.sum() < len(valid)
+    assert np.array_equal(grasp_violation(box, poses, gripper).max(axis=1) == 0.0, valid)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps
 from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.refine import RefineConfig, refine_pair
@@ -19,7 +20,7 @@ TOOL_TRUTH = np.array([0.004, -0.003, np.deg2rad(4.0)])
 PROBE_TRUTH = np.array([0.001, 0.002, np.deg2rad(-2.0)])
 
 
-def _pokes(tool: ObjectModel, probe: ObjectModel, n: int, seed: int) -> list[Poke]:
+def _pokes(tool: ObjectModel, probe: ObjectModel, n: int, seed: int, tool_truth: np.ndarray = TOOL_TRUTH) -> list[Poke]:
     """``n`` analytic pokes at the true poses whose probe does not pass through the tool elsewhere.
 
     ``make_poke`` places the probe along the contact normal without a collision check, so a poke near a concave
@@ -30,8 +31,8 @@ def _pokes(tool: ObjectModel, probe: ObjectModel, n: int, seed: int) -> list[Pok
     pts, nrm = poke_points(tool, 4 * n, rng)
     out = []
     for k in range(len(pts)):
-        poke = make_poke(pts[k], nrm[k], TOOL_TRUTH, PROBE_TRUTH, PROBE_TIP_OBJ, rng)
-        w_T_tool = poke.w_T_ee[0] @ se2_to_matrix(TOOL_TRUTH)
+        poke = make_poke(pts[k], nrm[k], tool_truth, PROBE_TRUTH, PROBE_TIP_OBJ, rng)
+        w_T_tool = poke.w_T_ee[0] @ se2_to_matrix(tool_truth)
         w_T_probe = poke.w_T_ee[1] @ se2_to_matrix(PROBE_TRUTH)
         if tool.sdf(transform_points(invert(w_T_tool) @ w_T_probe, probe.surface_points)).min() > -5e-4:
             out.append(poke)
@@ -124,3 +125,41 @@ def test_screened_wider_starts_cost_less_and_find_the_same(wrench: ObjectModel, 
     best = refine_pair(wrench, probe, pokes, start, [start], screened, np.random.default_rng(1))
     assert best.retried and _tool_error(best.tool)[0] < 5e-4
     assert best.evaluations < 0.7 * every.evaluations
+
+
+def test_prior_wide_starts_where_the_wider_ones_leave_the_data_unexplained(
+    wrench: ObjectModel, probe: ObjectModel
+) -> None:
+    """From 2.5 cm and 25 deg off (outside the wider starts' reach) only starts drawn from the whole prior find the
+    truth; they are drawn only when needed (the draw is not called where the wider starts explain the pokes)."""
+    pokes = _pokes(wrench, probe, 5, 1)
+    start = np.concatenate([TOOL_TRUTH + np.array([0.02, -0.015, np.deg2rad(25.0)]), PROBE_TRUTH])
+    gripper, calls = GripperModel(), []
+
+    def draw(n: int) -> np.ndarray:
+        calls.append(n)
+        return sample_valid_grasps(wrench, n, PriorRange(), gripper, np.random.default_rng(2))
+
+    cfg = RefineConfig(global_starts=16)
+    wider = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper)
+    wide = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper, draw)
+    assert _tool_error(wider.tool)[0] > 5e-3
+    assert calls == [16] and _tool_error(wide.tool)[0] < 5e-4 and wide.cost < wider.cost
+    near = np.concatenate([TOOL_TRUTH + np.array([0.001, 0.0, 0.0]), PROBE_TRUTH])
+    refine_pair(wrench, probe, pokes, near, [near], cfg, np.random.default_rng(0), gripper, draw)
+    assert calls == [16]
+
+
+def test_polish_keeps_to_valid_grasps(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Pokes made with the tool 1 cm lower, 3 mm through the palm (no valid grasp explains them): the polish without
+    the gripper model finds that pose, with it the answer is a valid grasp within 0.2 mm."""
+    gripper = GripperModel()
+    lowered = TOOL_TRUTH - np.array([0.0, 0.01, 0.0])
+    assert grasp_violation(wrench, lowered[None], gripper).max() > 2e-3
+    pokes = _pokes(wrench, probe, 4, 2, lowered)
+    start = np.concatenate([lowered, PROBE_TRUTH])
+    cfg = RefineConfig(global_starts=0)
+    free = refine_pair(wrench, probe, pokes, start, [start], cfg, None)
+    kept = refine_pair(wrench, probe, pokes, start, [start], cfg, None, gripper)
+    assert grasp_violation(wrench, free.tool[None], gripper).max() > 2e-3
+    assert grasp_violation(wrench, kept.tool[None], gripper).max() < 2e-4

@@ -56,12 +56,28 @@ class GripperModel:
         return np.stack([x, np.zeros_like(x), np.full_like(x, self.palm_z)], axis=1)
 
 
-def valid_grasps(model: ObjectModel, poses: Array, gripper: GripperModel) -> NDArray[np.bool_]:
-    """Validity of in-hand poses ``(N, 3)`` of ``model``; returns (N,) bool."""
+def _grasp_sdfs(model: ObjectModel, poses: Array, gripper: GripperModel) -> tuple[Array, Array]:
+    """The object's SDF at the gripper points (N, 5) and at the palm points (N, 13) for in-hand poses (N, 3)."""
     obj_T_ee = invert(se2_to_matrix(poses))
     grip = model.sdf(transform_points(obj_T_ee, gripper.gripper_points_ee()[None]))
     palm = model.sdf(transform_points(obj_T_ee, gripper.palm_points_ee()[None]))
+    return np.asarray(grip), np.asarray(palm)
+
+
+def valid_grasps(model: ObjectModel, poses: Array, gripper: GripperModel) -> NDArray[np.bool_]:
+    """Validity of in-hand poses ``(N, 3)`` of ``model``; returns (N,) bool."""
+    grip, palm = _grasp_sdfs(model, poses, gripper)
     return np.asarray((grip <= gripper.contact_tolerance).all(axis=1) & (palm >= 0.0).all(axis=1))
+
+
+def grasp_violation(model: ObjectModel, poses: Array, gripper: GripperModel) -> Array:
+    """How far each pose (N, 3) is from a valid grasp, per point (N, 18), m: 0 where ``valid_grasps`` holds.
+
+    The gripper points' SDF beyond ``contact_tolerance`` and the palm points' depth inside the object; continuous,
+    so a least-squares solver can be kept to valid grasps by it.
+    """
+    grip, palm = _grasp_sdfs(model, poses, gripper)
+    return np.concatenate([np.maximum(0.0, grip - gripper.contact_tolerance), np.maximum(0.0, -palm)], axis=1)
 
 
 @dataclass(frozen=True)

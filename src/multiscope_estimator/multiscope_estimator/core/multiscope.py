@@ -21,7 +21,7 @@ from multiscope_estimator.core import losses
 from multiscope_estimator.core.candidates import Candidates, OppRows
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
-from multiscope_estimator.core.grasp import sample_valid_grasps, valid_grasps
+from multiscope_estimator.core.grasp import grasp_violation, sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.refine import Refined, refine_pair
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
@@ -578,9 +578,25 @@ class MultiScope:
         if cfg.refine.start_best_pair:
             best = int(np.argmax(self.weights))
             starts.append(np.concatenate([final.poses(0)[best], final.poses(1)[best]]))
-        refined = refine_pair(self.models[0], self.models[1], self._pokes, starts[0], starts, cfg.refine, self.rng)
+
+        def draw_tools(n: int) -> Array:
+            return sample_valid_grasps(self.models[0], n, cfg.prior_tool, cfg.gripper, self.rng)
+
+        refined = refine_pair(
+            self.models[0],
+            self.models[1],
+            self._pokes,
+            starts[0],
+            starts,
+            cfg.refine,
+            self.rng,
+            cfg.gripper,
+            draw_tools,
+        )
+        # valid within the SDF's own accuracy (sigma_gap_m): the polish keeps to valid grasps by a penalty, so it
+        # may end a fraction of a millimetre outside, and the filter's mean is far worse then
         ok = all(
-            bool(valid_grasps(m, pose[None], cfg.gripper)[0])
+            float(grasp_violation(m, pose[None], cfg.gripper).max()) <= cfg.refine.sigma_gap_m
             for m, pose in zip(self.models, (refined.tool, refined.probe), strict=True)
         )
         if ok and cfg.refine.inject:

@@ -13,14 +13,17 @@ both arms' kinematics and the two in-hand poses:
   normal, added in quadrature (a flank or edge contact may be any point of the patch);
 - a prior term per object pulling toward the filter's estimate (``prior_sigma_*``): the probe touches with one
   rounded tip along its own axis, so its turn about the tip is seen by no poke, and without the term the polish
-  slides it freely (probe errors of about 1 cm on tuning seeds), while the tool is observed by the turned pokes.
+  slides it freely (probe errors of about 1 cm on tuning seeds), while the tool is observed by the turned pokes;
+- with a ``GripperModel``, the grasp's validity per object (``grasp.valid_grasps``' two conditions as hinges in units
+  of ``sigma_grasp_m``: material between the pads, nothing through the palm). The prior is uniform over valid grasps,
+  so the answer must be one; without the term the polish stepped 0.2-0.3 mm through the palm and was thrown away.
 
 Written here rather than taken from a library: the residuals are this filter's contact model; the solver is SciPy's.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Protocol
 
@@ -28,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
+from multiscope_estimator.core.grasp import GripperModel, grasp_violation
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.se3 import invert, rotate_vectors, se2_to_matrix, transform_points, wrap_angle
 
@@ -49,6 +53,10 @@ class RefineConfig:
         sigma_line_m: tolerance of a contact's distance to a measured line of action, m.
         mu / sigma_friction: friction coefficient of the cone, and the tolerance of a violation (share of |f|).
         prior_sigma_tool / prior_sigma_probe: the prior term's tolerances (x m, z m, theta rad) per object.
+        sigma_grasp_m: tolerance of a grasp-validity violation, m (a gripper point off the material beyond the
+            gripper's contact tolerance, or a palm point inside the object). Why: on tuning seeds 1000-1019
+            (wrench, the active policy) the polished pair was an invalid grasp, and so discarded for the filter's
+            mean, after 7 of 20 third pokes, most by 0.2-0.3 mm of the palm in the tool.
         contact_radius_m: probe samples within this of the closest one (at a pass's start) are the candidates.
         start_best_pair: start from the filter's best pair as well as from its weighted mean. Off: on tuning seeds
             1000-1007 (wrench, final estimates of filter seed 1000) the mean alone gave tool errors 0.04 / 0.30 /
@@ -77,6 +85,11 @@ class RefineConfig:
             0): tool cm within 0.01 of polishing every start on all four tools (wrench 0.12, hex key 0.06 / 0.05,
             pawl 0.57, gear 0.69 / 0.68), wrench task success 20 of 20 either way. The same run confirmed the
             polish on a second block ("no_refine"): tool cm 0.35 -> 0.12, 0.18 -> 0.06, 0.68 -> 0.57, 0.82 -> 0.69.
+        global_starts: where the cost still exceeds the bound after the wider starts, this many tool starts (0:
+            none) drawn from the tool's whole prior (valid grasps, the probe at its estimate), screened and polished
+            like the wider ones. Why: on tuning seeds 1000-1019 (wrench, the active policy) three trials stayed 1-3.5
+            cm off after the third poke at costs of 2-1800 while the truth, polished, explained the pokes at 0.06-0.4:
+            the filter had put no particle in the truth's basin, and the wider starts (+-6 mm, +-6 deg) do not reach it.
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
@@ -90,6 +103,7 @@ class RefineConfig:
     sigma_friction: float = 0.1
     prior_sigma_tool: tuple[float, float, float] = (1e-2, 1e-2, 0.17)
     prior_sigma_probe: tuple[float, float, float] = (2e-3, 2e-3, 0.035)
+    sigma_grasp_m: float = 1e-4
     contact_radius_m: float = 4e-3
     passes: int = 2
     max_evaluations: int = 60
@@ -101,17 +115,20 @@ class RefineConfig:
     retry_half_width_tool: tuple[float, float, float] = (6e-3, 6e-3, 0.1)
     retry_screen_evaluations: int = 8
     retry_keep: int = 1
+    global_starts: int = 8
     inject: bool = False
     start_best_pair: bool = False
 
     def __post_init__(self) -> None:
-        sigmas = (self.sigma_gap_m, self.sigma_line_m, self.sigma_friction, *self.prior_sigma_tool)
+        sigmas = (self.sigma_gap_m, self.sigma_line_m, self.sigma_friction, self.sigma_grasp_m, *self.prior_sigma_tool)
         if min(*sigmas, *self.prior_sigma_probe, self.contact_radius_m, self.tolerance) <= 0 or self.mu < 0:
             raise ValueError("refine tolerances, the contact radius and tolerance must be > 0, mu >= 0")
         if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
-        if self.retry_starts < 0 or self.retry_screen_evaluations < 0 or self.retry_keep < 1:
-            raise ValueError("refine retry_starts and retry_screen_evaluations must be >= 0, retry_keep >= 1")
+        if min(self.retry_starts, self.retry_screen_evaluations, self.global_starts) < 0 or self.retry_keep < 1:
+            raise ValueError(
+                "refine retry_starts, retry_screen_evaluations, global_starts must be >= 0, retry_keep >= 1"
+            )
 
 
 class PokeData(Protocol):
@@ -155,8 +172,17 @@ class _Problem:
     Jacobian costs about one evaluation instead of seven.
     """
 
-    def __init__(self, tool: ObjectModel, probe: ObjectModel, pokes: Sequence[PokeData], ref: Array, cfg: RefineConfig):
+    def __init__(
+        self,
+        tool: ObjectModel,
+        probe: ObjectModel,
+        pokes: Sequence[PokeData],
+        ref: Array,
+        cfg: RefineConfig,
+        gripper: GripperModel | None = None,
+    ):
         self.tool, self.probe, self.pokes, self.ref, self.cfg = tool, probe, pokes, ref, cfg
+        self.gripper = gripper
         self.prior = np.array([*cfg.prior_sigma_tool, *cfg.prior_sigma_probe])
         self.samples: list[Array] = []
         self.step = np.array([1e-4, 1e-4, 1e-3, 1e-4, 1e-4, 1e-3])  # finite-difference steps, m and rad
@@ -201,7 +227,11 @@ class _Problem:
             out += [d_min / cfg.sigma_gap_m, np.sqrt(e.min(axis=1))]
         dx = x - self.ref
         dx[:, [2, 5]] = wrap_angle(dx[:, [2, 5]])
-        return np.concatenate([np.stack(out, axis=1), dx / self.prior], axis=1)
+        blocks = [np.stack(out, axis=1), dx / self.prior]
+        if self.gripper is not None:
+            for model, pose in ((self.tool, x[:, :3]), (self.probe, x[:, 3:])):
+                blocks.append(grasp_violation(model, pose, self.gripper) / cfg.sigma_grasp_m)
+        return np.concatenate(blocks, axis=1)
 
     def residuals(self, x: Array) -> Array:
         """Residuals (r,) of one pair (6,)."""
@@ -265,24 +295,32 @@ def refine_pair(
     starts: Sequence[Array],
     config: RefineConfig,
     rng: np.random.Generator | None = None,
+    gripper: GripperModel | None = None,
+    draw_tools: Callable[[int], Array] | None = None,
 ) -> Refined:
     """Polish from every start (6,) toward the pokes' contact model with the prior at ``reference`` (6,).
 
     Returns the start with the lowest final cost (0.5 sum of squared residuals) and the cost at ``reference``.
     With ``rng``, a final cost above ``retry_cost_per_poke`` per poke (the data are not explained) polishes again
     from ``retry_starts`` tool poses drawn uniformly within ``retry_half_width_tool`` of the reference's (the best
-    ``retry_keep`` of them after a short screening pass).
+    ``retry_keep`` of them after a short screening pass), and where it is still above, from ``global_starts`` tool
+    poses ``draw_tools(n)`` returns (the prior's valid grasps). With ``gripper``, invalid grasps are penalised.
     """
     ref = np.asarray(reference, dtype=np.float64)
-    problem = _Problem(tool, probe, pokes, ref, config)
+    problem = _Problem(tool, probe, pokes, ref, config, gripper)
     problem.select(ref)
     cost_start = problem.cost(ref)
     best_x, best_cost = _polish_from(problem, starts, ref, cost_start, config)
     retried = False
-    if rng is not None and config.retry_starts > 0 and best_cost > config.retry_cost_per_poke * len(pokes):
+    bound = config.retry_cost_per_poke * len(pokes)
+    if rng is not None and config.retry_starts > 0 and best_cost > bound:
         half = np.array(config.retry_half_width_tool)
         tools = ref[:3] + rng.uniform(-half, half, size=(config.retry_starts, 3))
         more = [np.concatenate([t, ref[3:]]) for t in tools]
+        best_x, best_cost = _polish_from(problem, _screen(problem, more, config), best_x, best_cost, config)
+        retried = True
+    if draw_tools is not None and config.global_starts > 0 and best_cost > bound:
+        more = [np.concatenate([t, ref[3:]]) for t in draw_tools(config.global_starts)]
         best_x, best_cost = _polish_from(problem, _screen(problem, more, config), best_x, best_cost, config)
         retried = True
     best_x = best_x.copy()
