@@ -56,7 +56,10 @@ class RefineConfig:
         sigma_grasp_m: tolerance of a grasp-validity violation, m (a gripper point off the material beyond the
             gripper's contact tolerance, or a palm point inside the object). Why: on tuning seeds 1000-1019
             (wrench, the active policy) the polished pair was an invalid grasp, and so discarded for the filter's
-            mean, after 7 of 20 third pokes, most by 0.2-0.3 mm of the palm in the tool.
+            mean, after 7 of 20 third pokes, most by 0.2-0.3 mm of the palm in the tool. Adopted with
+            ``global_starts`` (sim seeds 1010-1019 x 2, tuning.jsonl at 5603d93, against "default" at be46ff3 on the
+            same trials): tool cm wrench 0.12 -> 0.12, hex key 0.06 -> 0.05, pawl 0.57 -> 0.14, gear 0.69 -> 0.55;
+            probe cm 0.20 / 0.37 / 0.46 / 0.32 -> 0.22 / 0.34 / 0.64 / 0.36 (the pawl's probe worse).
         contact_radius_m: probe samples within this of the closest one (at a pass's start) are the candidates.
         start_best_pair: start from the filter's best pair as well as from its weighted mean. Off: on tuning seeds
             1000-1007 (wrench, final estimates of filter seed 1000) the mean alone gave tool errors 0.04 / 0.30 /
@@ -90,6 +93,8 @@ class RefineConfig:
             like the wider ones. Why: on tuning seeds 1000-1019 (wrench, the active policy) three trials stayed 1-3.5
             cm off after the third poke at costs of 2-1800 while the truth, polished, explained the pokes at 0.06-0.4:
             the filter had put no particle in the truth's basin, and the wider starts (+-6 mm, +-6 deg) do not reach it.
+            Adopted (same run, "refine_no_global" the same code with 0): tool cm 0.12 / 0.06 / 0.32 / 0.51 -> 0.12 /
+            0.05 / 0.14 / 0.55, converged trials 28 -> 34 of 80.
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
