@@ -213,8 +213,9 @@ def _check_recorded_tf(bag: Path) -> None:
 
 @pytest.mark.ros
 def test_active_policy_over_dds_follows_the_estimator(tmp_path: Path) -> None:
-    """``--policy active``: the estimator publishes its ranking after each update and the simulator follows it
-    (no fallback to its own planner); the recording carries the recommendations and re-estimates identically."""
+    """``--policy active``: the estimator publishes its ranking before the first poke (its prior's particles) and
+    after each update, and the simulator follows it from the first poke on (no fallback to its own planner); the
+    recording carries the recommendations and re-estimates identically."""
     from rosbags.highlevel import AnyReader  # noqa: PLC0415
 
     from multiscope_bringup.bag import typestore  # noqa: PLC0415
@@ -229,7 +230,15 @@ def test_active_policy_over_dds_follows_the_estimator(tmp_path: Path) -> None:
     with AnyReader([out / "bag"], default_typestore=typestore()) as reader:
         conn = next(c for c in reader.connections if c.topic == "/multiscope/next_poke")
         recs = [reader.deserialize(raw, conn.msgtype) for _, _, raw in reader.messages(connections=[conn])]
-    assert recs and all(r.header.frame_id == "panda_1_grasptarget" for r in recs)
+        conn = next(c for c in reader.connections if c.topic == "/multiscope/poke")
+        pokes = [reader.deserialize(raw, conn.msgtype) for _, _, raw in reader.messages(connections=[conn])]
+    assert len(recs) == 3 and all(r.header.frame_id == "panda_1_grasptarget" for r in recs)
+
+    def ns(t: Any) -> int:
+        return int(t.sec) * 10**9 + int(t.nanosec)
+
+    assert ns(recs[0].header.stamp) < ns(pokes[0].start)  # the first poke's recommendation came before it
+    assert "poke 1: along the estimator's recommended line" in log
     first = recs[0]
     assert len(first.ranked_points) == len(first.ranked_approaches) == len(first.ranked_information) > 1
     assert first.expected_information == first.ranked_information[0] > 0.0  # the recommendation heads the ranking

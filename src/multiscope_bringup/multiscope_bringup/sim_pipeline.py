@@ -146,6 +146,7 @@ class _Chooser:
         if self.settings.policy == "random":
             return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
         from multiscope_estimator.core.policy import (  # noqa: PLC0415
+            PRIOR_WRENCH_COV,
             facing_ee,
             past_contacts,
             past_pushes,
@@ -160,10 +161,10 @@ class _Chooser:
             probe_poses, probe_weights = results[-1].probe.poses, results[-1].probe.weights
             cov = self.pipeline.pokes[len(results) - 1].poke.wrench_cov[0]
         else:  # the first poke: the prior's particles
-            poses, probe_poses = self.pipeline.filter.poses  # type: ignore[attr-defined]
+            poses, probe_poses = self.pipeline.prior_particles()
             weights = np.full(len(poses), 1.0 / len(poses))
             probe_weights = np.full(len(probe_poses), 1.0 / len(probe_poses))
-            cov = np.diag([4e-4] * 3 + [2.5e-5] * 3)
+            cov = PRIOR_WRENCH_COV
         probe_base = np.asarray(self.sim.config.arms[1].base_xyz)
         # a tool arm that turns the tool reaches every side: candidates all round (else those facing the probe arm)
         facing = (

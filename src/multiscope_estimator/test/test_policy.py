@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
+from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel
+from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
 from multiscope_estimator.core.policy import (
     PolicyConfig,
     candidate_lines,
@@ -235,3 +239,17 @@ def test_the_stop_decision_is_the_rankings_rule_else_settled() -> None:
     stop, reason = stop_decision(go, calm, cfg)  # type: ignore[arg-type]
     assert stop and "explains every poke" in reason
     assert stop_decision(go, [*calm[:2], update(0.01)], cfg) == (False, "go on")  # type: ignore[arg-type]
+
+
+def test_prior_particles_are_the_filters_own_initial_draw(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """What the first poke is ranked on (live, where the filter runs in a worker process) is the particle set the
+    filter itself starts from, and another seed draws another set."""
+    no_kinematics: Any = (None, None)  # prior_particles needs none
+    pipe = EstimationPipeline(wrench, probe, no_kinematics, PipelineConfig(seed=7))
+    tool, probe_poses = pipe.prior_particles()
+    first = pipe.filter
+    assert isinstance(first, MultiScope)
+    np.testing.assert_array_equal(tool, first.poses[0])
+    np.testing.assert_array_equal(probe_poses, first.poses[1])
+    other = EstimationPipeline(wrench, probe, no_kinematics, PipelineConfig(seed=8)).prior_particles()[0]
+    assert not np.allclose(other, tool)

@@ -14,7 +14,8 @@ at start (``-1``: until the estimator's stopping rule, at most ``MAX_AUTO_POKES`
 (novel directions / any reachable poke). ``active``: the estimator's recommendation on ``multiscope/next_poke``
 (``multiscope_msgs/NextPoke``, tool EE frame), executed as a real cell would: the probe moves along the recommended
 line until it touches the true tool (``actions.plan_line_action``); the next recommendation in the ranking when one
-is unreachable, the planner's poke when none arrives within ``recommendation_timeout_s``.
+is unreachable, the planner's poke when none arrives within ``recommendation_timeout_s``. The first poke too: the
+estimator ranks its prior's particles on the first tool-arm joint state it receives.
 """
 
 from __future__ import annotations
@@ -350,8 +351,8 @@ class SimNode(Node):
         """The next poke under ``policy``; None when the estimator says stop (``actions: -1``)."""
         if self.policy == "random":
             return plan_action(self.sim, self.plan_rng, turn_tool=self.turn_tool)
-        if self.policy == "active" and self._done:
-            wanted = len(self._done)  # one recommendation per estimated poke
+        if self.policy == "active":
+            wanted = len(self._done) + 1  # the first from the estimator's prior, then one per estimated poke
             deadline = time.monotonic() + self.recommendation_timeout
             while len(self.recommendations) < wanted and time.monotonic() < deadline and not self._stop.is_set():
                 step()  # time and topics keep flowing while the estimator updates
@@ -364,6 +365,7 @@ class SimNode(Node):
                 sweep = LINE_SWEEP_FIRST if len(self._done) >= LINE_SWEEP_AFTER else 0
                 action = plan_first_line_action(self.sim, points, approaches, self.turn_tool, LINE_SWEEP_M, sweep)
                 if action is not None:
+                    self.get_logger().info(f"poke {len(self._done) + 1}: along the estimator's recommended line")
                     return action
                 self.get_logger().warning("no recommended poke is reachable: the planner's")
             else:

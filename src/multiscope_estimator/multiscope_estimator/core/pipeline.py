@@ -110,6 +110,15 @@ class EstimationPipeline:
         self.results.append(result)
         return result
 
+    def prior_particles(self) -> tuple[Array, Array]:
+        """The tool's and the probe's particles before the first poke, (N, 3) each (uniform weights).
+
+        The filter's own initial draw, made again: ``MultiScope`` is deterministic for its seed, and a filter in a
+        worker process (the live node's) cannot be asked. What the first poke is ranked on, live and in simulation.
+        """
+        first = MultiScope(*self.models, self.config.filter, np.random.default_rng(self.config.seed))
+        return first.poses[0], first.poses[1]
+
     @property
     def rejected(self) -> dict[str, int]:
         """Counted rejections of pairing and detection, by reason."""

@@ -50,6 +50,10 @@ from multiscope_estimator.core.se3 import cross, se2_to_matrix, weighted_se2_mea
 
 Array = NDArray[np.float64]
 
+# the tool arm's Sigma_m before any poke has measured it, for ranking the first poke: a Franka's external-wrench
+# estimate at rest (about 0.02 N and 0.005 N m standard deviation per axis)
+PRIOR_WRENCH_COV: Array = np.diag([4e-4] * 3 + [2.5e-5] * 3)
+
 
 @dataclass(frozen=True)
 class PolicyConfig:

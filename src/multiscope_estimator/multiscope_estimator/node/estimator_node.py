@@ -18,8 +18,10 @@ import time
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
+import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point, PoseArray, PoseWithCovarianceStamped, Vector3, WrenchStamped
+from numpy.typing import NDArray
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -36,6 +38,7 @@ from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.policy import (
+    PRIOR_WRENCH_COV,
     PolicyConfig,
     facing_ee,
     past_contacts,
@@ -70,6 +73,8 @@ from multiscope_estimator.node.visual import (
 )
 from multiscope_msgs.msg import ContactParticles, EstimatorStatus, NextPoke, Particle, ParticleCloud, PokeEvent
 from tf2_msgs.msg import TFMessage
+
+Array = NDArray[np.float64]
 
 CLOUD_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
 POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -125,6 +130,7 @@ class EstimatorNode(LifecycleNode):
         self._worker = ThreadPoolExecutor(max_workers=1)
         self._pending: list[Future[None]] = []
         self._lock = threading.Lock()
+        self._first_poke_due = False  # recommend the first poke on the next tool-arm joint state
         self.received: dict[str, int] = {}
         self.rejected_inputs: dict[str, int] = {}
         self.reasons: dict[str, int] = {}
@@ -213,6 +219,7 @@ class EstimatorNode(LifecycleNode):
             ("timer", self.create_timer(1.0, self._publish_status)),
         ]
         self.state_code = EstimatorStatus.STATE_WAITING
+        self._first_poke_due = True
         return super().on_configure(state)
 
     def _resolve(self, template: str, arm: str) -> str:
@@ -370,6 +377,10 @@ class EstimatorNode(LifecycleNode):
                 return
             assert self.pipeline is not None
             self._handle(self.pipeline.feed_joint_state(arm, stamp_ns(msg), q))
+            if arm == 0 and self._first_poke_due and bool(self._param("next_poke")):
+                self._first_poke_due = False
+                with self._lock:  # on the update worker: in order with the updates, off the input path
+                    self._pending.append(self._worker.submit(self._publish_first_poke, stamp_ns(msg), q))
 
         return cb
 
@@ -483,31 +494,47 @@ class EstimatorNode(LifecycleNode):
 
     def _publish_next_poke(self, res: ActionResult, poke: DetectedPoke) -> None:
         """Rank candidate pokes for the tool's particles after ``res`` and publish the recommendation."""
-        w_t_ee = poke.poke.w_T_ee[0]
-        probe_base = self.pipeline.kinematics[1].world_T_base[:3, 3]  # type: ignore[union-attr]
+        self._publish_ranking(
+            res.stamp_ns, poke.poke.w_T_ee[0], res.tool.poses, res.tool.weights, poke.poke.wrench_cov[0]
+        )
+
+    def _publish_first_poke(self, stamp: int, q_tool: Array) -> None:
+        """The recommendation before any poke: the prior's particles, ranked at the tool arm's pose ``q_tool``.
+
+        Published once per estimation (after configure and each reset), on the first tool-arm joint state, so an
+        operator, or ``sim_node --policy active``, has the first poke from the estimator as well as the later ones.
+        """
+        assert self.pipeline is not None
+        if self.pipeline.results:  # a poke came first: its update already recommended
+            return
+        try:
+            poses, _ = self.pipeline.prior_particles()
+            w_t_ee = self.pipeline.kinematics[0].fk(q_tool)
+            self._publish_ranking(stamp, w_t_ee, poses, np.full(len(poses), 1.0 / len(poses)), PRIOR_WRENCH_COV)
+        except Exception as err:  # a failed ranking must not stop the estimation
+            self._count("update", "next_poke_failed", str(err))
+
+    def _publish_ranking(self, stamp: int, w_t_ee: Array, poses: Array, weights: Array, cov: Array) -> None:
+        """Rank candidate pokes for tool particles ``poses``, the tool arm's EE at ``w_t_ee``; publish the best."""
+        assert self.pipeline is not None
+        probe_base = self.pipeline.kinematics[1].world_T_base[:3, 3]
         # towards the probe arm's side, or all round where the tool arm turns the tool for the probe to reach
         every_side = bool(self._param("recommend_every_side"))
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
         config = PolicyConfig(objective=str(self._param("next_poke_objective")))
+        results = self.pipeline.results
         ranking = rank(
-            self.models[0],
-            res.tool.poses,
-            res.tool.weights,
-            poke.poke.wrench_cov[0],
-            config,
-            facing,
-            past_contacts(self.pipeline.results),  # type: ignore[union-attr]
-            past_pushes(self.pipeline.results),  # type: ignore[union-attr]
+            self.models[0], poses, weights, cov, config, facing, past_contacts(results), past_pushes(results)
         )
         msg = NextPoke()
-        msg.header.stamp, msg.header.frame_id = to_time(res.stamp_ns), self.frames[0]
+        msg.header.stamp, msg.header.frame_id = to_time(stamp), self.frames[0]
         points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in ranking.points_ee]
         approaches = [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in ranking.approaches_ee]
         if points:
             msg.point, msg.approach = points[0], approaches[0]
             msg.expected_information = float(ranking.information[0])
             msg.hit_fraction = float(ranking.hit_fraction[0])
-        msg.stop, msg.stop_reason = stop_decision(ranking, self.pipeline.results, config)  # type: ignore[union-attr]
+        msg.stop, msg.stop_reason = stop_decision(ranking, results, config)
         msg.ranked_points, msg.ranked_approaches = points, approaches
         msg.ranked_information = [float(v) for v in ranking.information]
         self.pub_next.publish(msg)
@@ -555,6 +582,7 @@ class EstimatorNode(LifecycleNode):
             f.result()
         assert self.pipeline is not None
         self.pipeline.reset()
+        self._first_poke_due = True
         try:
             self.pub_markers.publish(delete_all())
         except Exception as err:  # inactive: nothing is drawn to clear
