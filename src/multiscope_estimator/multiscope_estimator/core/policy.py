@@ -132,13 +132,14 @@ class PolicyConfig:
     # average, 95 % task success, tool 0.19 cm (running all 8: 95 %, 0.18 cm); 1 mm / 0.5 deg 5.60 pokes, the same
     # success; the cost bound 0.3-1.0 changes nothing. The 4th poke still moves most estimates 2-8 mm, so no rule
     # of this kind stops before the 5th in most trials; the cost per poke is 0.04-0.4 after 2 pokes even 1.1-1.3 cm off.
-    # Retuned after the polish kept to valid grasps with prior-wide starts (the same 20 trials, policy_tuning.jsonl at
-    # f908ae9): 2 mm / 1 deg 5.30 pokes, 95 %; 3 mm / 2 deg 4.80 pokes, 90 %, tool 0.18 cm (adopted: the issue asks
-    # for fewer than 5 pokes at 9 of 10); 2 mm / 2 deg 4.95, 90 %; 3 mm / 1 deg 5.10, 95 %; 5 mm / 2 deg 4.35, 75 %.
+    # Replayed again after the polish kept to valid grasps with prior-wide starts (the same 20 trials,
+    # policy_tuning.jsonl at f908ae9): 2 mm / 1 deg 5.30 pokes, 95 %; 3 mm / 2 deg 4.80 pokes, 90 %, tool 0.18 cm;
+    # 2 mm / 2 deg 4.95, 90 %; 3 mm / 1 deg 5.10, 95 %; 5 mm / 2 deg 4.35, 75 %. 3 mm / 2 deg is the candidate for
+    # fewer than 5 pokes at 9 of 10; not the default until the policy benchmark has been run with it.
     settle_pokes: int = 3
     settle_cost_per_poke: float = 0.6
-    settle_m: float = 3e-3
-    settle_rad: float = float(np.deg2rad(2.0))
+    settle_m: float = 2e-3
+    settle_rad: float = float(np.deg2rad(1.0))
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 
