@@ -149,6 +149,9 @@ class MultiScope:
         self.models = (tool, probe)
         self.config = config
         self.rng = rng
+        # the polish's prior-wide starts draw from a child generator (``spawn`` leaves the parent's stream as it
+        # is): where they fire, the filter's own particles evolve as without them
+        self._global_rng = rng.spawn(1)[0]
         seg_cfg = (config.segmentation_tool, config.segmentation_probe)
         self.segmentations: tuple[Segmentation, ...] = tuple(
             segment_tool(m, c, rng) for m, c in zip(self.models, seg_cfg, strict=True)
@@ -580,7 +583,7 @@ class MultiScope:
             starts.append(np.concatenate([final.poses(0)[best], final.poses(1)[best]]))
 
         def draw_tools(n: int) -> Array:
-            return sample_valid_grasps(self.models[0], n, cfg.prior_tool, cfg.gripper, self.rng)
+            return sample_valid_grasps(self.models[0], n, cfg.prior_tool, cfg.gripper, self._global_rng)
 
         refined = refine_pair(
             self.models[0],
@@ -595,7 +598,7 @@ class MultiScope:
         )
         # valid within the SDF's own accuracy (sigma_gap_m): the polish keeps to valid grasps by a penalty, so it
         # may end a fraction of a millimetre outside, and the filter's mean is far worse then
-        ok = all(
+        ok = refined.cost <= cfg.refine.accept_cost_per_poke * len(self._pokes) and all(
             float(grasp_violation(m, pose[None], cfg.gripper).max()) <= cfg.refine.sigma_gap_m
             for m, pose in zip(self.models, (refined.tool, refined.probe), strict=True)
         )

@@ -95,6 +95,10 @@ class RefineConfig:
             the filter had put no particle in the truth's basin, and the wider starts (+-6 mm, +-6 deg) do not reach it.
             Adopted (same run, "refine_no_global" the same code with 0): tool cm 0.12 / 0.06 / 0.32 / 0.51 -> 0.12 /
             0.05 / 0.14 / 0.55, converged trials 28 -> 34 of 80.
+        accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
+            (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
+            filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
+            polish at 8-18 per poke and 5.6 mm off where the filter's mean is within half its 2.2 mm baseline.
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
@@ -121,6 +125,7 @@ class RefineConfig:
     retry_screen_evaluations: int = 8
     retry_keep: int = 1
     global_starts: int = 8
+    accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
 
@@ -131,9 +136,9 @@ class RefineConfig:
         if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
         if min(self.retry_starts, self.retry_screen_evaluations, self.global_starts) < 0 or self.retry_keep < 1:
-            raise ValueError(
-                "refine retry_starts, retry_screen_evaluations, global_starts must be >= 0, retry_keep >= 1"
-            )
+            raise ValueError("refine retry, screen and global start counts must be >= 0, retry_keep >= 1")
+        if self.accept_cost_per_poke <= 0:
+            raise ValueError("refine accept_cost_per_poke must be > 0")
 
 
 class PokeData(Protocol):
