@@ -251,5 +251,10 @@ def test_prior_particles_are_the_filters_own_initial_draw(wrench: ObjectModel, p
     assert isinstance(first, MultiScope)
     np.testing.assert_array_equal(tool, first.poses[0])
     np.testing.assert_array_equal(probe_poses, first.poses[1])
+    # a filter that cannot be asked (the live node's worker process): the same particles, made again
+    remote: Any = object
+    again = EstimationPipeline(wrench, probe, no_kinematics, PipelineConfig(seed=7), remote).prior_particles()
+    np.testing.assert_array_equal(again[0], tool)
+    np.testing.assert_array_equal(again[1], probe_poses)
     other = EstimationPipeline(wrench, probe, no_kinematics, PipelineConfig(seed=8)).prior_particles()[0]
     assert not np.allclose(other, tool)

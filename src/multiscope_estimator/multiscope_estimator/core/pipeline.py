@@ -113,10 +113,13 @@ class EstimationPipeline:
     def prior_particles(self) -> tuple[Array, Array]:
         """The tool's and the probe's particles before the first poke, (N, 3) each (uniform weights).
 
-        The filter's own initial draw, made again: ``MultiScope`` is deterministic for its seed, and a filter in a
-        worker process (the live node's) cannot be asked. What the first poke is ranked on, live and in simulation.
+        The filter's own initial draw: read from an in-process filter that has not updated yet, else made again
+        (``MultiScope`` is deterministic for its seed; a filter in a worker process, the live node's, cannot be
+        asked). What the first poke is ranked on, live and in simulation.
         """
-        first = MultiScope(*self.models, self.config.filter, np.random.default_rng(self.config.seed))
+        first = self.filter
+        if not isinstance(first, MultiScope) or first.n_actions > 0:
+            first = MultiScope(*self.models, self.config.filter, np.random.default_rng(self.config.seed))
         return first.poses[0], first.poses[1]
 
     @property

@@ -323,16 +323,19 @@ def refine_pair(
     best_x, best_cost = _polish_from(problem, starts, ref, cost_start, config)
     retried = False
     bound = config.retry_cost_per_poke * len(pokes)
-    if rng is not None and config.retry_starts > 0 and best_cost > bound:
-        half = np.array(config.retry_half_width_tool)
-        tools = ref[:3] + rng.uniform(-half, half, size=(config.retry_starts, 3))
+
+    def retry(tools: Array) -> None:
+        """Screen and polish from tool starts ``tools`` (n, 3), the probe at the reference's; keep a lower cost."""
+        nonlocal best_x, best_cost, retried
         more = [np.concatenate([t, ref[3:]]) for t in tools]
         best_x, best_cost = _polish_from(problem, _screen(problem, more, config), best_x, best_cost, config)
         retried = True
+
+    if rng is not None and config.retry_starts > 0 and best_cost > bound:
+        half = np.array(config.retry_half_width_tool)
+        retry(ref[:3] + rng.uniform(-half, half, size=(config.retry_starts, 3)))
     if draw_tools is not None and config.global_starts > 0 and best_cost > bound:
-        more = [np.concatenate([t, ref[3:]]) for t in draw_tools(config.global_starts)]
-        best_x, best_cost = _polish_from(problem, _screen(problem, more, config), best_x, best_cost, config)
-        retried = True
+        retry(draw_tools(config.global_starts))
     best_x = best_x.copy()
     best_x[[2, 5]] = wrap_angle(best_x[[2, 5]])
     return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations, retried)
