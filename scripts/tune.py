@@ -142,6 +142,8 @@ CANDIDATES = {
     # (runs after this line: "default" keeps the polish to valid grasps and, where the wider starts leave the pokes
     # unexplained, polishes from 8 tool starts drawn from the whole prior) the same without the prior-wide starts
     "refine_no_global": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, global_starts=0)),
+    # the polish without the prior-wide pair starts (and so without keeping the last accepted pair)
+    "refine_no_pairs": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, global_pair_starts=0)),
 }
 
 

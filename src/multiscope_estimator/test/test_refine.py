@@ -163,3 +163,33 @@ def test_polish_keeps_to_valid_grasps(wrench: ObjectModel, probe: ObjectModel) -
     kept = refine_pair(wrench, probe, pokes, start, [start], cfg, None, gripper)
     assert grasp_violation(wrench, free.tool[None], gripper).max() > 2e-3
     assert grasp_violation(wrench, kept.tool[None], gripper).max() < 2e-4
+
+
+def test_prior_wide_pairs_where_the_probe_is_wrong_too(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Both objects off (the probe 34 deg, far beyond its tight prior term): tool starts alone leave the pokes
+    unexplained, pairs drawn from both priors find the tool; a previous answer is polished before any draw."""
+    pokes = _pokes(wrench, probe, 5, 1)
+    start = np.concatenate(
+        [TOOL_TRUTH + np.array([0.02, -0.015, np.deg2rad(25.0)]), PROBE_TRUTH + np.array([0.0, 0.0, -0.6])]
+    )
+    gripper, calls = GripperModel(), []
+
+    def tools(n: int) -> np.ndarray:
+        return sample_valid_grasps(wrench, n, PriorRange(), gripper, np.random.default_rng(2))
+
+    def pairs(n: int) -> np.ndarray:
+        calls.append(n)
+        rng = np.random.default_rng(3)
+        probes = sample_valid_grasps(probe, n, PriorRange(half_x=0.01, half_z=0.01), gripper, rng)
+        return np.hstack([tools(n), probes])
+
+    cfg = RefineConfig(global_starts=16, global_pair_starts=16)
+    alone = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper, tools)
+    both = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper, tools, pairs)
+    assert _tool_error(alone.tool)[0] > 5e-3 and alone.cost > 0.6 * len(pokes)
+    assert calls == [16] and _tool_error(both.tool)[0] < 5e-4 and both.cost < alone.cost
+    found = np.concatenate([both.tool, both.probe])
+    again = refine_pair(
+        wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper, tools, pairs, found
+    )
+    assert calls == [16] and _tool_error(again.tool)[0] < 5e-4 and not again.retried

@@ -152,6 +152,7 @@ class MultiScope:
         # the polish's prior-wide starts draw from a child generator (``spawn`` leaves the parent's stream as it
         # is): where they fire, the filter's own particles evolve as without them
         self._global_rng = rng.spawn(1)[0]
+        self._accepted: Array | None = None  # the last update's accepted polished pair (refine_pair's ``previous``)
         seg_cfg = (config.segmentation_tool, config.segmentation_probe)
         self.segmentations: tuple[Segmentation, ...] = tuple(
             segment_tool(m, c, rng) for m, c in zip(self.models, seg_cfg, strict=True)
@@ -585,6 +586,10 @@ class MultiScope:
         def draw_tools(n: int) -> Array:
             return sample_valid_grasps(self.models[0], n, cfg.prior_tool, cfg.gripper, self._global_rng)
 
+        def draw_pairs(n: int) -> Array:
+            probes = sample_valid_grasps(self.models[1], n, cfg.prior_probe, cfg.gripper, self._global_rng)
+            return np.hstack([draw_tools(n), probes])
+
         refined = refine_pair(
             self.models[0],
             self.models[1],
@@ -595,6 +600,8 @@ class MultiScope:
             self.rng,
             cfg.gripper,
             draw_tools,
+            draw_pairs,
+            self._accepted,
         )
         # valid within the SDF's own accuracy (sigma_gap_m): the polish keeps to valid grasps by a penalty, so it
         # may end a fraction of a millimetre outside, and the filter's mean is far worse then
@@ -602,6 +609,8 @@ class MultiScope:
             float(grasp_violation(m, pose[None], cfg.gripper).max()) <= cfg.refine.sigma_gap_m
             for m, pose in zip(self.models, (refined.tool, refined.probe), strict=True)
         )
+        if ok:
+            self._accepted = np.concatenate([refined.tool, refined.probe])
         if ok and cfg.refine.inject:
             worst = int(np.argmin(self.weights))
             self.poses = [p.copy() for p in self.poses]

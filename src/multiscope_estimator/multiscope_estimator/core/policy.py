@@ -134,12 +134,15 @@ class PolicyConfig:
     # of this kind stops before the 5th in most trials; the cost per poke is 0.04-0.4 after 2 pokes even 1.1-1.3 cm off.
     # Replayed again after the polish kept to valid grasps with prior-wide starts (the same 20 trials,
     # policy_tuning.jsonl at f908ae9): 2 mm / 1 deg 5.30 pokes, 95 %; 3 mm / 2 deg 4.80 pokes, 90 %, tool 0.18 cm;
-    # 2 mm / 2 deg 4.95, 90 %; 3 mm / 1 deg 5.10, 95 %; 5 mm / 2 deg 4.35, 75 %. 3 mm / 2 deg is the candidate for
-    # fewer than 5 pokes at 9 of 10; not the default until the policy benchmark has been run with it.
+    # 2 mm / 2 deg 4.95, 90 %; 3 mm / 1 deg 5.10, 95 %; 5 mm / 2 deg 4.35, 75 %. Replayed a third time at 57844a7
+    # (the same 20 trials, the polish's accept bound and child generator): 2 mm / 1 deg 5.30 pokes, 95 %; 3 mm / 2 deg
+    # 4.75, 90 %, tool 0.21 cm; 3 mm / 3 deg 4.55, 90 %; 4 mm / 2 deg 4.40, 80 %. 3 mm / 2 deg adopted: the fewest
+    # pokes that kept 9 of 10 in both replays that included the prior-wide starts, against the target of fewer than
+    # 5 pokes at 9 of 10 (the benchmark judges it on its own seeds).
     settle_pokes: int = 3
     settle_cost_per_poke: float = 0.6
-    settle_m: float = 2e-3
-    settle_rad: float = float(np.deg2rad(1.0))
+    settle_m: float = 3e-3
+    settle_rad: float = float(np.deg2rad(2.0))
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 

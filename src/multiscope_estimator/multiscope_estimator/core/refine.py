@@ -36,6 +36,7 @@ from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.se3 import invert, rotate_vectors, se2_to_matrix, transform_points, wrap_angle
 
 Array = NDArray[np.float64]
+LOOSE_PRIOR = 10.0  # the prior term's widening for the prior-wide pair starts (``_global_pair``)
 
 
 @dataclass(frozen=True)
@@ -95,6 +96,20 @@ class RefineConfig:
             the filter had put no particle in the truth's basin, and the wider starts (+-6 mm, +-6 deg) do not reach it.
             Adopted (same run, "refine_no_global" the same code with 0): tool cm 0.12 / 0.06 / 0.32 / 0.51 -> 0.12 /
             0.05 / 0.14 / 0.55, converged trials 28 -> 34 of 80.
+        global_pair_starts: where the cost is still above the bound after the tool's prior-wide starts, this many
+            pairs (0: none) drawn from both objects' priors (``draw_pairs``), screened and polished on the same
+            contact model with the prior term ``LOOSE_PRIOR`` times looser (the filter's estimate is what is in
+            doubt), the result polished again with the prior term about itself and kept at a lower cost. The last
+            accepted pair (``previous``) is tried before any draw, so an answer found once is kept while it explains
+            the pokes. Why: on tuning seed 1019 (pawl, both filter seeds) the filter held both objects near the edge
+            of their priors, turned 66-79 deg and 71-111 deg the wrong way, from the first poke on, at a polished
+            cost of 485-591 where the truth explains the five pokes at 0.30; the probe's tight prior term
+            (``prior_sigma_probe``) kept every earlier start at the filter's probe. Adopted on sim seeds 1010-1019
+            x filter seeds 1000-1001 (per-trial records of ``multiscope_evaluation.trials.estimate``, the planner's
+            default sequences; "refine_no_pairs" in ``scripts/tune.py`` is the same code without): pawl tool cm
+            0.55 -> 0.12 (median 0.06 -> 0.04), |rotation| 12.8 -> 2.0 deg, probe 0.46 -> 0.34 cm (1019's probe
+            still 1.0-1.1 cm off: its turn about the tip is unobserved, the tool within 0.1 mm); wrench tool cm
+            0.127 -> 0.125, probe 0.20 -> 0.21, task success 20 of 20 either way.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -125,6 +140,7 @@ class RefineConfig:
     retry_screen_evaluations: int = 8
     retry_keep: int = 1
     global_starts: int = 8
+    global_pair_starts: int = 8
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
@@ -135,7 +151,8 @@ class RefineConfig:
             raise ValueError("refine tolerances, the contact radius and tolerance must be > 0, mu >= 0")
         if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
-        if min(self.retry_starts, self.retry_screen_evaluations, self.global_starts) < 0 or self.retry_keep < 1:
+        counts = (self.retry_starts, self.retry_screen_evaluations, self.global_starts, self.global_pair_starts)
+        if min(counts) < 0 or self.retry_keep < 1:
             raise ValueError("refine retry, screen and global start counts must be >= 0, retry_keep >= 1")
         if self.accept_cost_per_poke <= 0:
             raise ValueError("refine accept_cost_per_poke must be > 0")
@@ -297,6 +314,34 @@ def _screen(problem: _Problem, starts: Sequence[Array], config: RefineConfig) ->
     return [x for x, _ in moved[: config.retry_keep]]
 
 
+def _global_pair(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    pokes: Sequence[PokeData],
+    pairs: Array,
+    config: RefineConfig,
+    gripper: GripperModel | None,
+    counted: _Problem,
+) -> tuple[Array, float]:
+    """The best of ``pairs`` (n, 6) polished with a loose prior term, polished again about itself; its cost there.
+
+    The loose term (the tolerances times ``LOOSE_PRIOR``, about the filter's estimate) keeps a start from sliding
+    far along what no poke sees while letting it travel across the prior; the second polish puts the usual term
+    about the result, so its cost is comparable with the other starts' (data plus a prior term about the answer's
+    own reference).
+    """
+    (a, b, c), (d, e, f) = config.prior_sigma_tool, config.prior_sigma_probe
+    k = LOOSE_PRIOR
+    loose = replace(config, prior_sigma_tool=(k * a, k * b, k * c), prior_sigma_probe=(k * d, k * e, k * f))
+    wide = _Problem(tool, probe, pokes, counted.ref, loose, gripper)
+    kept = _screen(wide, list(pairs), loose)
+    x, _ = _polish_from(wide, kept, kept[0], np.inf, loose)
+    tight = _Problem(tool, probe, pokes, x, config, gripper)
+    x, cost = _polish(tight, x, config)
+    counted.evaluations += wide.evaluations + tight.evaluations
+    return x, cost
+
+
 def refine_pair(
     tool: ObjectModel,
     probe: ObjectModel,
@@ -307,6 +352,8 @@ def refine_pair(
     rng: np.random.Generator | None = None,
     gripper: GripperModel | None = None,
     draw_tools: Callable[[int], Array] | None = None,
+    draw_pairs: Callable[[int], Array] | None = None,
+    previous: Array | None = None,
 ) -> Refined:
     """Polish from every start (6,) toward the pokes' contact model with the prior at ``reference`` (6,).
 
@@ -314,7 +361,11 @@ def refine_pair(
     With ``rng``, a final cost above ``retry_cost_per_poke`` per poke (the data are not explained) polishes again
     from ``retry_starts`` tool poses drawn uniformly within ``retry_half_width_tool`` of the reference's (the best
     ``retry_keep`` of them after a short screening pass), and where it is still above, from ``global_starts`` tool
-    poses ``draw_tools(n)`` returns (the prior's valid grasps). With ``gripper``, invalid grasps are penalised.
+    poses ``draw_tools(n)`` returns (the prior's valid grasps), and where it is above still, from
+    ``global_pair_starts`` pairs (n, 6) ``draw_pairs(n)`` returns, polished with the prior term
+    ``LOOSE_PRIOR`` times looser and then about the result. ``previous`` (6,), the last update's accepted pair, is
+    polished about itself first where the cost is above the bound and pair starts are on (an answer found once is
+    not searched for again while it explains the pokes). With ``gripper``, invalid grasps are penalised.
     """
     ref = np.asarray(reference, dtype=np.float64)
     problem = _Problem(tool, probe, pokes, ref, config, gripper)
@@ -331,11 +382,22 @@ def refine_pair(
         best_x, best_cost = _polish_from(problem, _screen(problem, more, config), best_x, best_cost, config)
         retried = True
 
+    if previous is not None and config.global_pair_starts > 0 and best_cost > bound:
+        again = _Problem(tool, probe, pokes, np.asarray(previous, dtype=np.float64), config, gripper)
+        x, cost = _polish(again, again.ref, config)
+        problem.evaluations += again.evaluations
+        if cost < best_cost:
+            best_x, best_cost = x, cost
     if rng is not None and config.retry_starts > 0 and best_cost > bound:
         half = np.array(config.retry_half_width_tool)
         retry(ref[:3] + rng.uniform(-half, half, size=(config.retry_starts, 3)))
     if draw_tools is not None and config.global_starts > 0 and best_cost > bound:
         retry(draw_tools(config.global_starts))
+    if draw_pairs is not None and config.global_pair_starts > 0 and best_cost > bound:
+        x, cost = _global_pair(tool, probe, pokes, draw_pairs(config.global_pair_starts), config, gripper, problem)
+        if cost < best_cost:
+            best_x, best_cost = x, cost
+        retried = True
     best_x = best_x.copy()
     best_x[[2, 5]] = wrap_angle(best_x[[2, 5]])
     return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations, retried)
