@@ -144,6 +144,8 @@ CANDIDATES = {
     "refine_no_global": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, global_starts=0)),
     # the polish without the prior-wide pair starts (and so without keeping the last accepted pair)
     "refine_no_pairs": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, global_pair_starts=0)),
+    # the line tolerance widened by a 5 % contact wrench error (RefineConfig.sigma_line_rel)
+    "refine_line_rel_0.05": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, sigma_line_rel=0.05)),
 }
 
 

@@ -11,7 +11,7 @@ from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps
 from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.refine import RefineConfig, refine_pair
+from multiscope_estimator.core.refine import RefineConfig, _line_sigma, refine_pair
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points
@@ -193,3 +193,14 @@ def test_prior_wide_pairs_where_the_probe_is_wrong_too(wrench: ObjectModel, prob
         wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper, tools, pairs, found
     )
     assert calls == [16] and _tool_error(again.tool)[0] < 5e-4 and not again.retried
+
+
+def test_line_tolerance_follows_the_wrench_error() -> None:
+    """``sigma_line_rel`` adds the line's shift under a relative wrench offset (|T| / |F| times it, both ways) in
+    quadrature; 0 leaves ``sigma_line_m``; a negative share is refused."""
+    wrench = np.array([[0.0, 0.0, -3.0, 0.3, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0, 0.0, 0.0]])  # lever 0.1 m, then 0 m
+    assert np.allclose(_line_sigma(wrench, RefineConfig()), [1e-3, 1e-3])
+    wide = _line_sigma(wrench, RefineConfig(sigma_line_rel=0.05))
+    assert np.isclose(wide[0], np.sqrt(1e-3**2 + 2 * (0.05 * 0.1) ** 2)) and np.isclose(wide[1], 1e-3)
+    with pytest.raises(ValueError, match="sigma_line_rel"):
+        RefineConfig(sigma_line_rel=-0.1)

@@ -52,6 +52,15 @@ class RefineConfig:
             trials 23 -> 40 of 80; probe cm 0.32 -> 0.27 (mean of the four tools).
         sigma_gap_m: tolerance of the gap and the contact candidate's SDF, m (about the SDF grid's accuracy).
         sigma_line_m: tolerance of a contact's distance to a measured line of action, m.
+        sigma_line_rel: the contact wrench's relative error (share of |F| and of |T|; 0: none), added to
+            ``sigma_line_m`` in quadrature per poke and arm as ``sqrt(2) sigma_line_rel |T| / |F|`` (an offset of that
+            share moves the line by about the torque's lever arm times it). Off: a candidate for the wrench noise of
+            the paper's Sec. V-C (a per-poke offset of n % of |F| and |T|) under which the polish's cost at the truth
+            is 9-27 per poke at 5 %. On the 5 % noise wrench trials of sim seeds 1000-1009 (truth at the centre,
+            filter seed = sim seed): 0 (the default) tool 0.30 cm, task success 6 of 10; 0.03 the same; 0.05 (the
+            noise's own level) 0.27 cm, 8 of 10. Not adopted: the estimator is not told the noise (the paper's
+            Sigma_m comes from the static window), and at 0.05 a 10 cm lever arm loosens the line tolerance from 1 to
+            7 mm on noiseless pokes as well; not yet run on them.
         mu / sigma_friction: friction coefficient of the cone, and the tolerance of a violation (share of |f|).
         prior_sigma_tool / prior_sigma_probe: the prior term's tolerances (x m, z m, theta rad) per object.
         sigma_grasp_m: tolerance of a grasp-validity violation, m (a gripper point off the material beyond the
@@ -129,6 +138,7 @@ class RefineConfig:
     enabled: bool = True
     sigma_gap_m: float = 1e-3
     sigma_line_m: float = 1e-3
+    sigma_line_rel: float = 0.0
     mu: float = 0.5
     sigma_friction: float = 0.1
     prior_sigma_tool: tuple[float, float, float] = (1e-2, 1e-2, 0.17)
@@ -155,6 +165,8 @@ class RefineConfig:
         sigmas = (self.sigma_gap_m, self.sigma_line_m, self.sigma_friction, self.sigma_grasp_m, *self.prior_sigma_tool)
         if min(*sigmas, *self.prior_sigma_probe, self.contact_radius_m, self.tolerance) <= 0 or self.mu < 0:
             raise ValueError("refine tolerances, the contact radius and tolerance must be > 0, mu >= 0")
+        if self.sigma_line_rel < 0:
+            raise ValueError("refine sigma_line_rel must be >= 0")
         if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
         counts = (self.retry_starts, self.retry_screen_evaluations, self.global_starts, self.global_pair_starts)
@@ -198,6 +210,12 @@ def _line_distance(points: Array, wrench: Array) -> Array:
     return np.asarray(np.linalg.norm(tau - np.cross(points, f), axis=-1) / max(float(np.linalg.norm(f)), 1e-6))
 
 
+def _line_sigma(wrench_ee: Array, cfg: RefineConfig) -> Array:
+    """Tolerance (2,) of a contact's distance to each arm's line of action (``RefineConfig.sigma_line_rel``), m."""
+    lever = np.linalg.norm(wrench_ee[:, 3:], axis=1) / np.maximum(np.linalg.norm(wrench_ee[:, :3], axis=1), 1e-6)
+    return np.asarray(np.hypot(cfg.sigma_line_m, np.sqrt(2.0) * cfg.sigma_line_rel * lever), dtype=np.float64)
+
+
 class _Problem:
     """Residuals of pose pairs ``x`` = (tool x, z, theta, probe x, z, theta) over the pokes.
 
@@ -219,6 +237,7 @@ class _Problem:
         self.prior = np.array([*cfg.prior_sigma_tool, *cfg.prior_sigma_probe])
         self.samples: list[Array] = []
         self.step = np.array([1e-4, 1e-4, 1e-3, 1e-4, 1e-4, 1e-3])  # finite-difference steps, m and rad
+        self.line_sigma = [_line_sigma(poke.wrench_ee, cfg) for poke in pokes]  # (2,) per poke, m
         self.evaluations = 0
 
     def _placed(self, x: Array, poke: PokeData) -> tuple[Array, Array, Array]:
@@ -240,15 +259,15 @@ class _Problem:
         cfg = self.cfg
         self.evaluations += len(x)
         out = []
-        for poke, pts in zip(self.pokes, self.samples, strict=True):
+        for poke, pts, line_sigma in zip(self.pokes, self.samples, self.line_sigma, strict=True):
             t_T_p, ee_T_tool, ee_T_probe = self._placed(x, poke)
             q = transform_points(t_T_p, pts[None])  # (m, s, 3) in the tool's frame
             d = self.tool.sdf(q)
             q_ee = transform_points(ee_T_tool, q)
             p_ee = transform_points(ee_T_probe, pts[None])
             e = np.square(d / cfg.sigma_gap_m)
-            e += np.square(_line_distance(q_ee, poke.wrench_ee[0]) / cfg.sigma_line_m)
-            e += np.square(_line_distance(p_ee, poke.wrench_ee[1]) / cfg.sigma_line_m)
+            e += np.square(_line_distance(q_ee, poke.wrench_ee[0]) / line_sigma[0])
+            e += np.square(_line_distance(p_ee, poke.wrench_ee[1]) / line_sigma[1])
             normal = rotate_vectors(ee_T_tool, self.tool.sdf.gradient(q))  # outward, tool EE axes
             f = poke.wrench_ee[0][:3]
             f_in = -(normal @ f)
