@@ -60,7 +60,8 @@ class RefineConfig:
             filter seed = sim seed): 0 (the default) tool 0.30 cm, task success 6 of 10; 0.03 the same; 0.05 (the
             noise's own level) 0.27 cm, 8 of 10. Not adopted: the estimator is not told the noise (the paper's
             Sigma_m comes from the static window), and at 0.05 a 10 cm lever arm loosens the line tolerance from 1 to
-            7 mm on noiseless pokes as well; not yet run on them.
+            7 mm on noiseless pokes as well: on sim seeds 1010-1019 x filter seeds 1000-1001 without noise the
+            wrench went 0.125 -> 0.122 cm (20 of 20 either way), the pawl 0.12 -> 0.19 cm, |rotation| 2.0 -> 2.9 deg.
         mu / sigma_friction: friction coefficient of the cone, and the tolerance of a violation (share of |f|).
         prior_sigma_tool / prior_sigma_probe: the prior term's tolerances (x m, z m, theta rad) per object.
         sigma_grasp_m: tolerance of a grasp-validity violation, m (a gripper point off the material beyond the
