@@ -362,10 +362,24 @@ def _global_pair(
     wide = _Problem(tool, probe, pokes, counted.ref, loose, gripper)
     kept = _screen(wide, list(pairs), loose)
     x, _ = _polish_from(wide, kept, kept[0], np.inf, loose)
-    tight = _Problem(tool, probe, pokes, x, config, gripper)
-    x, cost = _polish(tight, x, config)
-    counted.evaluations += wide.evaluations + tight.evaluations
-    return x, cost
+    counted.evaluations += wide.evaluations
+    return _polish_about(tool, probe, pokes, x, config, gripper, counted)
+
+
+def _polish_about(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    pokes: Sequence[PokeData],
+    x: Array,
+    config: RefineConfig,
+    gripper: GripperModel | None,
+    counted: _Problem,
+) -> tuple[Array, float]:
+    """``x`` (6,) polished with the prior term about itself, and its cost there (evaluations counted on ``counted``)."""
+    own = _Problem(tool, probe, pokes, np.asarray(x, dtype=np.float64), config, gripper)
+    result = _polish(own, own.ref, config)
+    counted.evaluations += own.evaluations
+    return result
 
 
 def refine_pair(
@@ -409,9 +423,7 @@ def refine_pair(
         retried = True
 
     if previous is not None and config.global_pair_starts > 0 and best_cost > bound:
-        again = _Problem(tool, probe, pokes, np.asarray(previous, dtype=np.float64), config, gripper)
-        x, cost = _polish(again, again.ref, config)
-        problem.evaluations += again.evaluations
+        x, cost = _polish_about(tool, probe, pokes, previous, config, gripper, problem)
         if cost < best_cost:
             best_x, best_cost = x, cost
     if rng is not None and config.retry_starts > 0 and best_cost > bound:
