@@ -195,6 +195,27 @@ def test_settled_needs_an_explained_estimate_that_stopped_moving() -> None:
     assert settled([first[0], update(0.005, 0.0, 1.0)], two)  # type: ignore[arg-type]
 
 
+def test_the_rankings_stop_waits_for_an_explained_estimate() -> None:
+    """``stop_decision``: the ranking's own stop (the particles tight) holds only where the last polish explains
+    the pokes; an unapplied polish or one above ``settle_cost_per_poke`` per poke vetoes it, and no polish (too
+    few pokes) leaves it as it is."""
+    from types import SimpleNamespace  # noqa: PLC0415
+
+    from multiscope_estimator.core.policy import stop_decision  # noqa: PLC0415
+
+    def update(cost: float, applied: float = 1.0) -> SimpleNamespace:
+        polish = {"cost": cost, "pokes": 3.0, "applied": applied} if cost >= 0 else {}
+        return SimpleNamespace(tool=SimpleNamespace(mean=np.zeros(3)), refinement=polish)
+
+    tight = SimpleNamespace(stop=True, reason="the tool pose is tight")
+    cfg = PolicyConfig(settle_cost_per_poke=0.6, settle_pokes=0)
+    assert stop_decision(tight, [update(1.5)], cfg) == (True, "the tool pose is tight")  # type: ignore[arg-type]
+    vetoed, why = stop_decision(tight, [update(2.7)], cfg)  # type: ignore[arg-type]
+    assert not vetoed and "0.90 per poke" in why
+    assert not stop_decision(tight, [update(0.3, applied=0.0)], cfg)[0]  # type: ignore[arg-type]
+    assert stop_decision(tight, [update(-1.0)], cfg)[0]  # type: ignore[arg-type]
+
+
 def test_the_bayesian_design_is_the_weighted_expectation_of_each_particles_gain(wrench: ObjectModel) -> None:
     """``design_particles``: two modes 3 cm apart, equal weights; each line's score is the mean of its gains with
     either mode alone the one particle used (the other's weight a hair lower or higher, so the lines, built at the

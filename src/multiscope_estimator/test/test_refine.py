@@ -196,11 +196,34 @@ def test_prior_wide_pairs_where_the_probe_is_wrong_too(wrench: ObjectModel, prob
 
 
 def test_line_tolerance_follows_the_wrench_error() -> None:
-    """``sigma_line_rel`` adds the line's shift under a relative wrench offset (|T| / |F| times it, both ways) in
-    quadrature; 0 leaves ``sigma_line_m``; a negative share is refused."""
-    wrench = np.array([[0.0, 0.0, -3.0, 0.3, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0, 0.0, 0.0]])  # lever 0.1 m, then 0 m
-    assert np.allclose(_line_sigma(wrench, RefineConfig()), [1e-3, 1e-3])
-    wide = _line_sigma(wrench, RefineConfig(sigma_line_rel=0.05))
-    assert np.isclose(wide[0], np.sqrt(1e-3**2 + 2 * (0.05 * 0.1) ** 2)) and np.isclose(wide[1], 1e-3)
+    """``_line_sigma`` adds the line's shift under a relative wrench offset in quadrature: sqrt(2) times the share
+    times the lever arm |T| / |F| and the point's distance from the EE together; 0 leaves ``sigma_line_m``; a
+    negative ``sigma_line_rel`` is refused."""
+    tool = np.array([0.0, 0.0, -3.0, 0.3, 0.0, 0.0])  # lever 0.1 m
+    push = np.array([2.0, 0.0, 0.0, 0.0, 0.0, 0.0])  # along the line through the EE: no lever
+    points = np.array([[0.0, 0.1, 0.0], [0.12, 0.0, 0.0]])  # 0.1 m and 0.12 m from the EE
+    assert np.allclose(_line_sigma(tool, points, 1e-3, 0.0), [1e-3, 1e-3])
+    wide = _line_sigma(tool, points[:1], 1e-3, 0.05)
+    assert np.isclose(wide[0], np.sqrt(1e-3**2 + 2 * 0.05**2 * (0.1**2 + 0.1**2)))
+    assert np.isclose(_line_sigma(push, points[1:], 1e-3, 0.05)[0], np.sqrt(1e-3**2 + 2 * (0.05 * 0.12) ** 2))
     with pytest.raises(ValueError, match="sigma_line_rel"):
         RefineConfig(sigma_line_rel=-0.1)
+
+
+def test_the_polish_reads_the_wrench_offset_off_the_pokes(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Pokes with a 5 % per-poke wrench offset (paper Sec. V-C): the polish reads a share near it off them and
+    widens the line tolerance, so the truth explains the pokes at a lower cost; on the clean pokes it reads none."""
+    rng = np.random.default_rng(7)
+    clean = _pokes(wrench, probe, 6, 0)
+    noisy = []
+    for poke in clean:
+        norms = [np.linalg.norm(poke.wrench_ee[:, part], axis=1) for part in (slice(0, 3), slice(3, 6))]
+        size = np.repeat(np.stack(norms, axis=1), 3, axis=1)  # (2, 6): |F| thrice, |T| thrice per arm
+        noisy.append(dataclasses.replace(poke, wrench_ee=poke.wrench_ee + 0.05 * size * rng.normal(size=(2, 6))))
+    truth = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
+    reads = RefineConfig(estimate_line_rel=True)
+    estimated = refine_pair(wrench, probe, noisy, truth, [truth], reads)
+    fixed = refine_pair(wrench, probe, noisy, truth, [truth], RefineConfig(estimate_line_rel=False))
+    assert 0.025 < estimated.line_rel < 0.1 and fixed.line_rel == 0.0
+    assert estimated.cost_start < 0.25 * fixed.cost_start
+    assert refine_pair(wrench, probe, clean, truth, [truth], reads).line_rel < 0.01

@@ -93,7 +93,7 @@ class ActionResult:
     selection: dict[str, Array] = field(default_factory=dict)
     # the polish of the point estimate (``refine.py``): "cost_start", "cost", "evaluations", "seconds", "applied"
     # (1.0 when the means are the polished pair), "retried" (1.0: wider starts were tried), "pokes" (the pokes it
-    # fitted); empty when it did not run
+    # fitted), "wrench_offset_rel" (the relative wrench offset its line tolerance allowed); empty when it did not run
     refinement: dict[str, float] = field(default_factory=dict)
 
 
@@ -623,6 +623,7 @@ class MultiScope:
             "applied": float(ok),
             "retried": float(refined.retried),
             "pokes": float(len(self._pokes)),
+            "wrench_offset_rel": refined.line_rel,
         }
         return (refined if ok else None), info
 

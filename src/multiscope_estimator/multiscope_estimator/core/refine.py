@@ -34,6 +34,7 @@ from scipy.optimize import least_squares
 from multiscope_estimator.core.grasp import GripperModel, grasp_violation
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.se3 import invert, rotate_vectors, se2_to_matrix, transform_points, wrap_angle
+from multiscope_estimator.core.sensor import relative_offset
 
 Array = NDArray[np.float64]
 LOOSE_PRIOR = 10.0  # the prior term's widening for the prior-wide pair starts (``_global_pair``)
@@ -62,6 +63,14 @@ class RefineConfig:
             Sigma_m comes from the static window), and at 0.05 a 10 cm lever arm loosens the line tolerance from 1 to
             7 mm on noiseless pokes as well: on sim seeds 1010-1019 x filter seeds 1000-1001 without noise the
             wrench went 0.125 -> 0.122 cm (20 of 20 either way), the pawl 0.12 -> 0.19 cm, |rotation| 2.0 -> 2.9 deg.
+        estimate_line_rel: the line tolerance's relative offset is estimated from the pokes themselves
+            (``line_offset_share``: the pitch F . T of each arm's wrench beyond its sensor noise, pooled over the pokes
+            used), at least ``sigma_line_rel``: the wrench error the estimator is not told, read off the data.
+            Adopted: on the 5 % noise wrench trials above it read 0.024-0.069 over five pokes (mean 0.044) and gave
+            tool 0.28 cm, task success 8 of 10 (0.30 cm, 6 of 10 without); on every noiseless poke of sim seeds
+            1010-1019 (wrench and pawl, random truth) it is 0 (the sensor floor explains the pitch), so the tolerance
+            stays ``sigma_line_m`` and those estimates are unchanged; the noisy hex-key fixture reads 0.014-0.026 and
+            its polish stays above the accept bound (the filter's mean, 1.1 mm off, as before).
         mu / sigma_friction: friction coefficient of the cone, and the tolerance of a violation (share of |f|).
         prior_sigma_tool / prior_sigma_probe: the prior term's tolerances (x m, z m, theta rad) per object.
         sigma_grasp_m: tolerance of a grasp-validity violation, m (a gripper point off the material beyond the
@@ -140,6 +149,7 @@ class RefineConfig:
     sigma_gap_m: float = 1e-3
     sigma_line_m: float = 1e-3
     sigma_line_rel: float = 0.0
+    estimate_line_rel: bool = False
     mu: float = 0.5
     sigma_friction: float = 0.1
     prior_sigma_tool: tuple[float, float, float] = (1e-2, 1e-2, 0.17)
@@ -180,8 +190,8 @@ class RefineConfig:
 class PokeData(Protocol):
     """What the polish needs of one poke (``multiscope.Poke`` has it).
 
-    Both arms' ``w_T_ee`` (2, 4, 4) and the zeroed wrenches on the held objects about the EE origins in EE axes
-    ``wrench_ee`` (2, 6), N and N m.
+    Both arms' ``w_T_ee`` (2, 4, 4), the zeroed wrenches on the held objects about the EE origins in EE axes
+    ``wrench_ee`` (2, 6), N and N m, and their sensor noise covariances ``wrench_cov`` (2, 6, 6).
     """
 
     @property
@@ -192,10 +202,17 @@ class PokeData(Protocol):
     def wrench_ee(self) -> Array:  # noqa: D102
         ...
 
+    @property
+    def wrench_cov(self) -> Array:  # noqa: D102
+        ...
+
 
 @dataclass(frozen=True)
 class Refined:
-    """The polished pair: tool and probe ``(x, z, theta)``, costs, residual evaluations, wider starts tried."""
+    """The polished pair: tool and probe ``(x, z, theta)``, costs, residual evaluations, wider starts tried.
+
+    ``line_rel``: the relative wrench offset the line tolerance allowed (``line_offset_share``).
+    """
 
     tool: Array
     probe: Array
@@ -203,6 +220,7 @@ class Refined:
     cost_start: float
     evaluations: int
     retried: bool = False
+    line_rel: float = 0.0
 
 
 def _line_distance(points: Array, wrench: Array) -> Array:
@@ -211,10 +229,34 @@ def _line_distance(points: Array, wrench: Array) -> Array:
     return np.asarray(np.linalg.norm(tau - np.cross(points, f), axis=-1) / max(float(np.linalg.norm(f)), 1e-6))
 
 
-def _line_sigma(wrench_ee: Array, cfg: RefineConfig) -> Array:
-    """Tolerance (2,) of a contact's distance to each arm's line of action (``RefineConfig.sigma_line_rel``), m."""
-    lever = np.linalg.norm(wrench_ee[:, 3:], axis=1) / np.maximum(np.linalg.norm(wrench_ee[:, :3], axis=1), 1e-6)
-    return np.asarray(np.hypot(cfg.sigma_line_m, np.sqrt(2.0) * cfg.sigma_line_rel * lever), dtype=np.float64)
+def _line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Array:
+    """Tolerance (...,) of the distance of contact ``points`` (..., 3) to the line of action of ``wrench`` (6,), m.
+
+    ``sigma_m`` and, in quadrature, the line's shift at the point under a relative wrench offset ``rel``
+    (``line_offset_share``): at a point q a torque offset dT and a force offset dF move the line by
+    |dT - q x dF| / |F|, whose two components across F have a mean square of 2 rel^2 (|T|^2 / |F|^2 + |q|^2) under
+    the offset model of ``sensor.relative_offset``: the lever arm |T| / |F| and the point's own distance both count
+    (a push along the probe's axis has no lever, but a force turned by dF swings the line about the EE by |q| dF).
+    """
+    if rel == 0.0:
+        return np.full(points.shape[:-1], sigma_m)
+    lever = float(np.linalg.norm(wrench[3:])) / max(float(np.linalg.norm(wrench[:3])), 1e-6)
+    spread = np.sqrt(2.0) * rel * np.hypot(lever, np.linalg.norm(points, axis=-1))
+    return np.asarray(np.hypot(sigma_m, spread), dtype=np.float64)
+
+
+def line_offset_share(pokes: Sequence[PokeData], config: RefineConfig) -> float:
+    """The relative wrench offset the line tolerance allows.
+
+    ``sigma_line_rel``, or with ``estimate_line_rel`` the larger of it and the pokes' own (``sensor.relative_offset``
+    of both arms' wrenches and orientations).
+    """
+    if not config.estimate_line_rel or not pokes:
+        return config.sigma_line_rel
+    wrenches = np.stack([poke.wrench_ee for poke in pokes])
+    covariances = np.stack([poke.wrench_cov for poke in pokes])
+    rotations = np.stack([poke.w_T_ee[:, :3, :3] for poke in pokes])
+    return max(config.sigma_line_rel, relative_offset(wrenches, covariances, rotations))
 
 
 class _Problem:
@@ -238,7 +280,7 @@ class _Problem:
         self.prior = np.array([*cfg.prior_sigma_tool, *cfg.prior_sigma_probe])
         self.samples: list[Array] = []
         self.step = np.array([1e-4, 1e-4, 1e-3, 1e-4, 1e-4, 1e-3])  # finite-difference steps, m and rad
-        self.line_sigma = [_line_sigma(poke.wrench_ee, cfg) for poke in pokes]  # (2,) per poke, m
+        self.line_rel = line_offset_share(pokes, cfg)
         self.evaluations = 0
 
     def _placed(self, x: Array, poke: PokeData) -> tuple[Array, Array, Array]:
@@ -260,15 +302,17 @@ class _Problem:
         cfg = self.cfg
         self.evaluations += len(x)
         out = []
-        for poke, pts, line_sigma in zip(self.pokes, self.samples, self.line_sigma, strict=True):
+        rel = self.line_rel
+        for poke, pts in zip(self.pokes, self.samples, strict=True):
             t_T_p, ee_T_tool, ee_T_probe = self._placed(x, poke)
             q = transform_points(t_T_p, pts[None])  # (m, s, 3) in the tool's frame
             d = self.tool.sdf(q)
             q_ee = transform_points(ee_T_tool, q)
             p_ee = transform_points(ee_T_probe, pts[None])
             e = np.square(d / cfg.sigma_gap_m)
-            e += np.square(_line_distance(q_ee, poke.wrench_ee[0]) / line_sigma[0])
-            e += np.square(_line_distance(p_ee, poke.wrench_ee[1]) / line_sigma[1])
+            tool_w, probe_w = poke.wrench_ee
+            e += np.square(_line_distance(q_ee, tool_w) / _line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel))
+            e += np.square(_line_distance(p_ee, probe_w) / _line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel))
             normal = rotate_vectors(ee_T_tool, self.tool.sdf.gradient(q))  # outward, tool EE axes
             f = poke.wrench_ee[0][:3]
             f_in = -(normal @ f)
@@ -438,4 +482,4 @@ def refine_pair(
         retried = True
     best_x = best_x.copy()
     best_x[[2, 5]] = wrap_angle(best_x[[2, 5]])
-    return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations, retried)
+    return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations, retried, problem.line_rel)
