@@ -63,14 +63,19 @@ class RefineConfig:
             Sigma_m comes from the static window), and at 0.05 a 10 cm lever arm loosens the line tolerance from 1 to
             7 mm on noiseless pokes as well: on sim seeds 1010-1019 x filter seeds 1000-1001 without noise the
             wrench went 0.125 -> 0.122 cm (20 of 20 either way), the pawl 0.12 -> 0.19 cm, |rotation| 2.0 -> 2.9 deg.
-        estimate_line_rel: the line tolerance's relative offset is estimated from the pokes themselves
-            (``line_offset_share``: the pitch F . T of each arm's wrench beyond its sensor noise, pooled over the pokes
-            used), at least ``sigma_line_rel``: the wrench error the estimator is not told, read off the data.
-            Adopted: on the 5 % noise wrench trials above it read 0.024-0.069 over five pokes (mean 0.044) and gave
-            tool 0.28 cm, task success 8 of 10 (0.30 cm, 6 of 10 without); on every noiseless poke of sim seeds
-            1010-1019 (wrench and pawl, random truth) it is 0 (the sensor floor explains the pitch), so the tolerance
-            stays ``sigma_line_m`` and those estimates are unchanged; the noisy hex-key fixture reads 0.014-0.026 and
-            its polish stays above the accept bound (the filter's mean, 1.1 mm off, as before).
+        estimate_line_rel: the line tolerance's relative offset is read off the pokes themselves
+            (``line_offset_share``: ``sensor.relative_offset``, the two arms' world forces' imbalance and each
+            wrench's pitch F . T beyond the sensor noise, pooled over the pokes used), at least ``sigma_line_rel``:
+            the wrench error the estimator is not told. Noiseless pokes show none (0 on every poke of sim seeds
+            1010-1019, wrench and pawl, random truth: the floor explains both), so the tolerance and the estimates
+            stay as they were there. Adopted on 5 % noise, truth at the centre, sim seeds 1000-1009, filter seed =
+            sim seed (per-trial records, ``/tmp`` scripts, not kept): it read 0.031-0.059 (the truth 0.05) and
+            the polish, accepted in every trial now, gave the wrench 0.11 cm mean (median 0.03), task success 10
+            of 10 (without: 0.30 cm, 6 of 10, the filter's mean reported in all ten) and the hex key 0.09 cm
+            (without: 0.25 cm; better in 10 of 10); the probe 0.29 cm on the hex key (0.31 the filter's), worse
+            on the wrench in 3 of the first 4. The noisy hex-key fixture (``tests/test_bags.py``) is the
+            counter-example: it reads 0.05, and the polish ends 2.1 mm off (0.92 x its baseline) and the probe 3.1
+            mm (1.8 x) in a flat valley where the truth explains the pokes no better (cost 4.86 against 4.77).
         mu / sigma_friction: friction coefficient of the cone, and the tolerance of a violation (share of |f|).
         prior_sigma_tool / prior_sigma_probe: the prior term's tolerances (x m, z m, theta rad) per object.
         sigma_grasp_m: tolerance of a grasp-validity violation, m (a gripper point off the material beyond the
@@ -149,7 +154,7 @@ class RefineConfig:
     sigma_gap_m: float = 1e-3
     sigma_line_m: float = 1e-3
     sigma_line_rel: float = 0.0
-    estimate_line_rel: bool = False
+    estimate_line_rel: bool = True
     mu: float = 0.5
     sigma_friction: float = 0.1
     prior_sigma_tool: tuple[float, float, float] = (1e-2, 1e-2, 0.17)
