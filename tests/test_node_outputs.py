@@ -123,6 +123,8 @@ def test_tf_pose_arrays_markers_and_diagnostics(context: Any, stream: list[tuple
     (status,) = got["pub_diagnostics"][-1].status
     values = {kv.key: kv.value for kv in status.values}
     assert values["pokes processed"] == "2"
+    assert values["polish applied"] in ("True", "False") and float(values["polish cost per poke"]) >= 0.0
+    assert 0.0 <= float(values["wrench offset read (share of |F|, |T|)"]) < 0.5
     assert int(values["received panda_1/joint_states"]) > 100
     assert status.level == status.OK
 

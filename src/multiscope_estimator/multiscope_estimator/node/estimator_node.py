@@ -558,6 +558,11 @@ class EstimatorNode(LifecycleNode):
         values: dict[str, Any] = {"pokes processed": st.pokes_processed, "last update (s)": f"{self.last_duration:.3f}"}
         values.update({f"received {k}": n for k, n in zip(keys, st.received, strict=True)})
         values.update({f"rejected: {r}": reasons[r] for r in st.rejection_reasons})
+        polish = self.pipeline.results[-1].refinement if self.pipeline.results else {}
+        if "pokes" in polish:  # the last polish: is the published pose it, how well it explains the pokes
+            values["polish applied"] = polish["applied"] == 1.0
+            values["polish cost per poke"] = f"{polish['cost'] / max(polish['pokes'], 1.0):.2f}"
+            values["wrench offset read (share of |F|, |T|)"] = f"{polish.get('wrench_offset_rel', 0.0):.3f}"
         error = self.last_error if self.state_code == EstimatorStatus.STATE_ERROR else ""
         diag = diagnostics(
             st.header.stamp,
