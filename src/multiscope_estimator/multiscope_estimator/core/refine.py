@@ -142,8 +142,9 @@ class RefineConfig:
             filter seed = sim seed) the noise alone costs 9-27 per poke, so the filter's mean is reported in all ten
             (tool 0.30 cm, task success 6 of 10); keeping the local polish (the filter's estimate and the wider starts
             about it) at any cost, and far answers only under the bound, gave 0.16 cm and 10 of 10 there, but the
-            noisy hex-key fixture then ended 6.5 mm off (tried at 950f333, not adopted). A line tolerance that
-            follows the contact wrench's own error is what the noisy case needs.
+            noisy hex-key fixture then ended 6.5 mm off (tried at 950f333, not adopted). Those costs were measured
+            with the line tolerance of noiseless pokes; ``estimate_line_rel`` widens it by the error the pokes show,
+            and the truth then explains them at about 1 per poke, under this bound.
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
