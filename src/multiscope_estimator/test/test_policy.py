@@ -195,25 +195,26 @@ def test_settled_needs_an_explained_estimate_that_stopped_moving() -> None:
     assert settled([first[0], update(0.005, 0.0, 1.0)], two)  # type: ignore[arg-type]
 
 
-def test_the_rankings_stop_waits_for_an_explained_estimate() -> None:
-    """``stop_decision``: the ranking's own stop (the particles tight) holds only where the last polish explains
-    the pokes; an unapplied polish or one above ``settle_cost_per_poke`` per poke vetoes it, and no polish (too
-    few pokes) leaves it as it is."""
+def test_only_a_settled_estimate_stops() -> None:
+    """``stop_decision``: the ranking's own stop (the particles tight) stops nothing by itself, its reason kept; a
+    settled estimate stops whatever the ranking says."""
     from types import SimpleNamespace  # noqa: PLC0415
 
     from multiscope_estimator.core.policy import stop_decision  # noqa: PLC0415
 
-    def update(cost: float, applied: float = 1.0) -> SimpleNamespace:
-        polish = {"cost": cost, "pokes": 3.0, "applied": applied} if cost >= 0 else {}
-        return SimpleNamespace(tool=SimpleNamespace(mean=np.zeros(3)), refinement=polish)
+    def update(x: float, cost: float) -> SimpleNamespace:
+        polish = {"cost": cost, "pokes": 3.0, "applied": 1.0}
+        return SimpleNamespace(tool=SimpleNamespace(mean=np.array([x, 0.0, 0.0])), refinement=polish)
 
     tight = SimpleNamespace(stop=True, reason="the tool pose is tight")
-    cfg = PolicyConfig(settle_cost_per_poke=0.6, settle_pokes=0)
-    assert stop_decision(tight, [update(1.5)], cfg) == (True, "the tool pose is tight")  # type: ignore[arg-type]
-    vetoed, why = stop_decision(tight, [update(2.7)], cfg)  # type: ignore[arg-type]
-    assert not vetoed and "0.90 per poke" in why
-    assert not stop_decision(tight, [update(0.3, applied=0.0)], cfg)[0]  # type: ignore[arg-type]
-    assert stop_decision(tight, [update(-1.0)], cfg)[0]  # type: ignore[arg-type]
+    open_ = SimpleNamespace(stop=False, reason="the best candidate is expected to give 1.00 nats")
+    cfg = PolicyConfig(settle_pokes=3, settle_cost_per_poke=0.6, settle_m=1e-3, settle_rad=np.deg2rad(0.5))
+    moving = [update(0.0, 0.3), update(0.01, 0.3), update(0.02, 0.3)]  # 1 cm per poke
+    still = [update(0.0, 0.3), update(0.01, 0.3), update(0.0101, 0.3)]
+    stop, why = stop_decision(tight, moving, cfg)  # type: ignore[arg-type]
+    assert not stop and why.startswith("the tool pose is tight") and "not settled" in why
+    assert not stop_decision(tight, moving[:1], cfg)[0]  # type: ignore[arg-type]
+    assert stop_decision(open_, still, cfg)[0] and stop_decision(tight, still, cfg)[0]  # type: ignore[arg-type]
 
 
 def test_the_bayesian_design_is_the_weighted_expectation_of_each_particles_gain(wrench: ObjectModel) -> None:
@@ -241,25 +242,6 @@ def test_the_bayesian_design_is_the_weighted_expectation_of_each_particles_gain(
     np.testing.assert_allclose(got, expected, rtol=1e-4, atol=1e-6)
     assert np.any(np.abs(np.array([only_a[k] - only_b[k] for k in lines])) > 0.1)  # the modes disagree
     assert np.any(np.abs(np.array([at_mean[k] for k in lines]) - got) > 0.1)  # and the mean is neither
-
-
-def test_the_stop_decision_is_the_rankings_rule_else_settled() -> None:
-    """``stop_decision``: the ranking's own stop and reason first; where it says go on, ``settled``'s reason."""
-    from types import SimpleNamespace  # noqa: PLC0415
-
-    from multiscope_estimator.core.policy import stop_decision  # noqa: PLC0415
-
-    def update(x: float) -> SimpleNamespace:
-        polish = {"cost": 0.3, "pokes": 3.0, "applied": 1.0}
-        return SimpleNamespace(tool=SimpleNamespace(mean=np.array([x, 0.0, 0.0])), refinement=polish)
-
-    calm = [update(0.0), update(0.0), update(0.0005)]
-    cfg = PolicyConfig(settle_pokes=3, settle_cost_per_poke=0.6, settle_m=1e-3)
-    go, halt = SimpleNamespace(stop=False, reason="go on"), SimpleNamespace(stop=True, reason="tight")
-    assert stop_decision(halt, calm, cfg) == (True, "tight")  # type: ignore[arg-type]
-    stop, reason = stop_decision(go, calm, cfg)  # type: ignore[arg-type]
-    assert stop and "explains every poke" in reason
-    assert stop_decision(go, [*calm[:2], update(0.01)], cfg) == (False, "go on")  # type: ignore[arg-type]
 
 
 def test_prior_particles_are_the_filters_own_initial_draw(wrench: ObjectModel, probe: ObjectModel) -> None:

@@ -459,37 +459,24 @@ def settled_step(previous: Array, mean: Array, cost: float, pokes: float, update
     )
 
 
-def unexplained(results: Sequence[ActionResult], config: PolicyConfig) -> str:
-    """Why the last polish leaves the pokes unexplained, or ``""`` where it explains them or did not run.
-
-    Unexplained: not applied, or its cost per poke above ``settle_cost_per_poke``; no polish (too few pokes, or
-    off) gives nothing to judge by.
-    """
-    polish = results[-1].refinement if results else {}
-    if "pokes" not in polish:
-        return ""
-    per_poke = polish["cost"] / max(polish["pokes"], 1.0)
-    if polish.get("applied") == 1.0 and per_poke <= config.settle_cost_per_poke:
-        return ""
-    return f"the polished estimate does not explain the pokes (cost {per_poke:.2f} per poke)"
-
-
 def stop_decision(ranking: Ranking, results: Sequence[ActionResult], config: PolicyConfig) -> tuple[bool, str]:
-    """Whether to stop after ``results`` and why: the ranking's own rule (``_stop``), else ``settled``.
+    """Whether to stop after ``results`` and why: only where the estimate is ``settled``.
 
-    The ranking's rule reads the particles, whose spread ends far narrower than the error, so it does not stop a
-    run whose last polish leaves the pokes unexplained (``unexplained``). Why: in the random-truth benchmark at
-    950f333 two of the four ``auto`` runs that failed the task stopped on it after 3 and 5 pokes at polished costs of
-    0.9 and 4.1 per poke, 1.6 and 1.4 cm off; ``active`` had both within 0.1 cm two pokes later. The replays that
-    tuned ``settled`` (``scripts/tune_stop.py``) assumed no other stop, so the gate also makes them what runs.
+    The ranking's own rule (``_stop``: no candidate expected to help, or the particles tight) reads the particles,
+    whose spread ends far narrower than the error, so it is reported in the reason but stops nothing. Why: in the
+    random-truth policy benchmark at 950f333 two of the four ``auto`` runs that failed the task stopped on it after
+    3 and 5 pokes at polished costs of 0.9 and 4.1 per poke, 1.6 and 1.4 cm off. On tuning seeds 1000-1019 (wrench,
+    ``scripts/tune_policy.py`` at adf50ad, policy_tuning.jsonl) it still stopped four of twenty runs after 2-3 pokes
+    with the pokes explained (0.04-0.5 per poke) and the tool 0.3-0.6 cm off: ``auto`` 4.05 pokes, 80 % task
+    success, where ``settled`` alone (``scripts/tune_stop.py`` on the same run's ``active``) stops after 4.40 pokes
+    at 90 %. ``settled`` was tuned by such replays, which assume no other stop.
     """
-    if ranking.stop:
-        why_not = unexplained(results, config)
-        if why_not:
-            return False, f"{ranking.reason}, but {why_not}"
-        return True, ranking.reason
     done = settled(results, config)
-    return (True, done) if done else (False, ranking.reason)
+    if done:
+        return True, done
+    if ranking.stop:
+        return False, f"{ranking.reason}, but the estimate has not settled"
+    return False, ranking.reason
 
 
 def _stop(std: Array, info: Array, config: PolicyConfig) -> tuple[bool, str]:
