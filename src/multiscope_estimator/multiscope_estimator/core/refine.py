@@ -54,15 +54,16 @@ class RefineConfig:
         sigma_gap_m: tolerance of the gap and the contact candidate's SDF, m (about the SDF grid's accuracy).
         sigma_line_m: tolerance of a contact's distance to a measured line of action, m.
         sigma_line_rel: the contact wrench's relative error (share of |F| and of |T|; 0: none), added to
-            ``sigma_line_m`` in quadrature per poke and arm as ``sqrt(2) sigma_line_rel |T| / |F|`` (an offset of that
-            share moves the line by about the torque's lever arm times it). Off: a candidate for the wrench noise of
-            the paper's Sec. V-C (a per-poke offset of n % of |F| and |T|) under which the polish's cost at the truth
-            is 9-27 per poke at 5 %. On the 5 % noise wrench trials of sim seeds 1000-1009 (truth at the centre,
+            ``sigma_line_m`` in quadrature per candidate point (``_line_sigma``: sqrt(2) times it times the lever arm
+            |T| / |F| and the point's distance from the EE together). The figures below were measured when only the
+            lever arm counted (``sqrt(2) sigma_line_rel |T| / |F|``, before 1965cc3). Off: a candidate for the wrench
+            noise of the paper's Sec. V-C (a per-poke offset of n % of |F| and |T|) under which the polish's cost at the
+            truth is 9-27 per poke at 5 %. On the 5 % noise wrench trials of sim seeds 1000-1009 (truth at the centre,
             filter seed = sim seed): 0 (the default) tool 0.30 cm, task success 6 of 10; 0.03 the same; 0.05 (the
-            noise's own level) 0.27 cm, 8 of 10. Not adopted: the estimator is not told the noise (the paper's
-            Sigma_m comes from the static window), and at 0.05 a 10 cm lever arm loosens the line tolerance from 1 to
-            7 mm on noiseless pokes as well: on sim seeds 1010-1019 x filter seeds 1000-1001 without noise the
-            wrench went 0.125 -> 0.122 cm (20 of 20 either way), the pawl 0.12 -> 0.19 cm, |rotation| 2.0 -> 2.9 deg.
+            noise's own level) 0.27 cm, 8 of 10. Not adopted: the estimator is not told the noise (the paper's Sigma_m
+            comes from the static window), and at 0.05 a 10 cm lever arm loosens the line tolerance from 1 to 7 mm on
+            noiseless pokes as well: on sim seeds 1010-1019 x filter seeds 1000-1001 without noise the wrench went 0.125
+            -> 0.122 cm (20 of 20 either way), the pawl 0.12 -> 0.19 cm, |rotation| 2.0 -> 2.9 deg.
         estimate_line_rel: the line tolerance's relative offset is read off the pokes themselves
             (``line_offset_share``: ``sensor.relative_offset``, the two arms' world forces' imbalance and each
             wrench's pitch F . T beyond the sensor noise, pooled over the pokes used), at least ``sigma_line_rel``:
@@ -244,8 +245,8 @@ def _line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Arr
     the offset model of ``sensor.relative_offset``: the lever arm |T| / |F| and the point's own distance both count
     (a push along the probe's axis has no lever, but a force turned by dF swings the line about the EE by |q| dF).
     """
-    if rel == 0.0:
-        return np.full(points.shape[:-1], sigma_m)
+    if rel == 0.0:  # noiseless: no per-point array on the hot path
+        return np.broadcast_to(np.float64(sigma_m), points.shape[:-1])
     lever = float(np.linalg.norm(wrench[3:])) / max(float(np.linalg.norm(wrench[:3])), 1e-6)
     spread = np.sqrt(2.0) * rel * np.hypot(lever, np.linalg.norm(points, axis=-1))
     return np.asarray(np.hypot(sigma_m, spread), dtype=np.float64)
