@@ -92,6 +92,9 @@ class DemoRow:
     probe_mean: list[float]
     stop: bool = False  # the active policy's stopping rule after this poke
     refine_cost: float | None = None  # the polish's final cost (core/refine.py); None where it did not run
+    # the competing answers' tool poses and costs (ActionResult.answers, refine.answer_starts); empty: not searched
+    tool_answers: list[list[float]] = field(default_factory=list)
+    answer_costs: list[float] = field(default_factory=list)
 
 
 def random_ground_truth(
@@ -311,6 +314,8 @@ def run_sim_demo(
             res.tool.mean.tolist(),
             res.probe.mean.tolist(),
             refine_cost=res.refinement.get("cost"),
+            tool_answers=res.answers[:, :3].tolist(),
+            answer_costs=res.answer_costs.tolist(),
         )
         rows.append(row)
         on_row(row)

@@ -7,11 +7,12 @@ import dataclasses
 import numpy as np
 import pytest
 
+from multiscope_estimator.core.answers import competing_answers
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps
 from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.refine import RefineConfig, _line_sigma, refine_pair
+from multiscope_estimator.core.refine import RefineConfig, _line_sigma, explaining_pairs, refine_pair
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points
@@ -96,6 +97,8 @@ def test_refine_config_refuses_bad_values() -> None:
         RefineConfig(max_evaluations=0)
     with pytest.raises(ValueError, match="retry_keep"):
         RefineConfig(retry_keep=0)
+    with pytest.raises(ValueError, match="answer_min_pokes"):
+        RefineConfig(answer_min_pokes=3, answer_max_pokes=2)
 
 
 def test_wider_starts_where_the_polish_leaves_the_data_unexplained(wrench: ObjectModel, probe: ObjectModel) -> None:
@@ -227,3 +230,63 @@ def test_the_polish_reads_the_wrench_offset_off_the_pokes(wrench: ObjectModel, p
     assert 0.025 < estimated.line_rel < 0.1 and fixed.line_rel == 0.0
     assert estimated.cost_start < 0.25 * fixed.cost_start
     assert refine_pair(wrench, probe, clean, truth, [truth], reads).line_rel < 0.01
+
+
+# competing answers (core/answers.py): the pose pairs the pokes leave possible
+TRUTH = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
+
+
+def test_a_start_near_the_truth_polishes_to_it_and_a_far_one_is_not_an_answer(
+    wrench: ObjectModel, probe: ObjectModel
+) -> None:
+    """Five pokes: a start 3 mm off ends at the truth and explains them; one 2 cm and 30 deg off does not."""
+    pokes = _pokes(wrench, probe, 5, 0)
+    cfg = MultiScopeConfig()
+    near = TRUTH + np.array([0.002, -0.002, np.deg2rad(2.0), 0.0, 0.0, 0.0])
+    far = TRUTH + np.array([0.02, 0.0, np.deg2rad(30.0), 0.0, 0.0, 0.0])
+    pairs, costs = explaining_pairs(wrench, probe, pokes, near, np.stack([near, far]), cfg.refine, cfg.gripper)
+    assert np.linalg.norm(pairs[0, :2] - TOOL_TRUTH[:2]) < 5e-4
+    assert abs(wrap_angle(pairs[0, 2] - TOOL_TRUTH[2])) < np.deg2rad(0.5)
+    bound = cfg.refine.retry_cost_per_poke * len(pokes)
+    assert costs[0] <= bound < costs[1]
+    answers, answer_costs = competing_answers(
+        (wrench, probe), pokes, pairs[0], costs[0], np.stack([near, far]), cfg.refine, cfg.gripper
+    )
+    # the near start merges with the estimate, the far one explains nothing: one answer, the estimate
+    assert len(answers) == 1 and len(answer_costs) == 1
+    np.testing.assert_array_equal(answers[0], pairs[0])
+
+
+def test_kept_answers_explain_the_pokes_and_are_distinct(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Two pokes and prior-wide starts: each kept answer is a valid grasp under the bound, apart from the others."""
+    pokes = _pokes(wrench, probe, 2, 1)
+    cfg = MultiScopeConfig()
+    rc = cfg.refine
+    estimate = refine_pair(wrench, probe, pokes, TRUTH, [TRUTH], rc)
+    rng = np.random.default_rng(5)
+    starts = TRUTH + rng.uniform(-1, 1, (12, 6)) * np.array([0.02, 0.02, 0.5, 0.005, 0.005, 0.3])
+    first = np.concatenate([estimate.tool, estimate.probe])
+    answers, costs = competing_answers((wrench, probe), pokes, first, estimate.cost, starts, rc, cfg.gripper)
+    np.testing.assert_array_equal(answers[0], first)
+    assert np.all(costs[1:] <= rc.retry_cost_per_poke * len(pokes))
+    for i in range(len(answers)):
+        for j in range(i):
+            apart = np.hypot(*(answers[i, :2] - answers[j, :2])) >= rc.answer_merge[0]
+            turned = abs(wrap_angle(answers[i, 2] - answers[j, 2])) >= rc.answer_merge[1]
+            assert apart or turned
+
+
+def test_the_search_is_off_by_default_and_changes_no_estimate(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """``refine.answer_starts`` 0: no answers. On (after the second poke): the reported pair first, and the filter's
+    means and particles after the third poke the same as without (the starts come from their own generator)."""
+    base = dataclasses.replace(MultiScopeConfig(), n_scope_steps=8)
+    on = dataclasses.replace(base, refine=RefineConfig(answer_starts=4, answer_min_pokes=2, answer_max_pokes=2))
+    pokes = _pokes(wrench, probe, 3, 3)
+    plain, searched = (MultiScope(wrench, probe, c, np.random.default_rng(0)) for c in (base, on))
+    a, b = [plain.update(p) for p in pokes], [searched.update(p) for p in pokes]
+    assert all(len(r.answers) == 0 and len(r.answer_costs) == 0 for r in a)
+    assert len(b[1].answers) >= 1 and b[1].refinement["applied"] == 1.0 and len(b[2].answers) == 0
+    np.testing.assert_array_equal(b[1].answers[0], np.concatenate([b[1].tool.mean, b[1].probe.mean]))
+    np.testing.assert_array_equal(a[2].tool.mean, b[2].tool.mean)
+    np.testing.assert_array_equal(a[2].probe.mean, b[2].probe.mean)
+    np.testing.assert_array_equal(plain.poses[0], searched.poses[0])

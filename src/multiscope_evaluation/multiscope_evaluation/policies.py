@@ -30,7 +30,9 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     """One trial ``(tool, policy, sim seed, filter seed)``: a row per poke (errors, estimate, stop decision).
 
     ``policy`` may name the ranking's objective after a colon (``active:design``, tuning), else the default's,
-    and other ``PolicyConfig`` fields after commas (``active:design,novelty_bin=0.1``).
+    and other ``PolicyConfig`` fields after commas (``active:design,novelty_bin=0.1``); a ``DemoSettings`` field
+    there sets how the cell executes (``actions=3``), ``refine.<field>`` the estimator's ``RefineConfig``
+    (``refine.answer_starts=32``). A row carries the competing answers' tool poses and costs where they were searched.
     """
     tool, name, seed, filter_seed = job
     policy, _, spec = name.partition(":")
@@ -49,9 +51,14 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     if fields:
         # a DemoSettings field (how the cell executes a recommendation) is set there; any other is a PolicyConfig's
         values = [(k, _field_value(v)) for k, _, v in (f.partition("=") for f in fields)]
+        # ``refine.<field>``: the estimator's polish (``RefineConfig``)
         demo = {f.name for f in dataclasses.fields(settings)}
         execution: dict[str, Any] = {k: v for k, v in values if k in demo}
-        policy_fields = tuple((k, v) for k, v in values if k not in demo)
+        polish: dict[str, Any] = {k.removeprefix("refine."): v for k, v in values if k.startswith("refine.")}
+        policy_fields = tuple((k, v) for k, v in values if k not in demo and not k.startswith("refine."))
+        if polish:
+            est = settings.estimator
+            execution["estimator"] = dataclasses.replace(est, refine=dataclasses.replace(est.refine, **polish))
         settings = dataclasses.replace(settings, policy_overrides=policy_fields, **execution)  # type: ignore[arg-type]
     rows: list[DemoRow] = []
     run_sim_demo(settings, None, rows.append)
@@ -67,6 +74,7 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
                 "stop": r.stop,
                 "tool_mean": r.tool_mean,
                 "refine_cost": r.refine_cost,
+                **({"tool_answers": r.tool_answers, "answer_costs": r.answer_costs} if r.tool_answers else {}),
             }
         )
     return out

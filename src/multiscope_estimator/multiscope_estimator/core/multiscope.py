@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_estimator.core import losses
+from multiscope_estimator.core.answers import competing_answers
 from multiscope_estimator.core.candidates import Candidates, OppRows
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
@@ -95,6 +96,11 @@ class ActionResult:
     # (1.0 when the means are the polished pair), "retried" (1.0: wider starts were tried), "pokes" (the pokes it
     # fitted), "wrench_offset_rel" (the relative wrench offset its line tolerance allowed); empty when it did not run
     refinement: dict[str, float] = field(default_factory=dict)
+    # the competing answers (``refine.answer_starts``): pose pairs (M, 6: tool x, z, theta, probe x, z, theta) that
+    # explain the pokes (the polish's cost per poke at most its retry bound), the reported estimate first, and their
+    # costs (M,); empty where not searched (the default)
+    answers: Array = field(default_factory=lambda: np.zeros((0, 6)))
+    answer_costs: Array = field(default_factory=lambda: np.zeros(0))
 
 
 def _transpose(tool: list[ClpSet], probe: list[ClpSet]) -> list[list[ClpSet]]:
@@ -152,6 +158,8 @@ class MultiScope:
         # the polish's prior-wide starts draw from a child generator (``spawn`` leaves the parent's stream as it
         # is): where they fire, the filter's own particles evolve as without them
         self._global_rng = rng.spawn(1)[0]
+        # the competing answers' starts (``refine.answer_starts``) from a second child: they change no estimate
+        self._answer_rng = rng.spawn(1)[0]
         self._accepted: Array | None = None  # the last update's accepted polished pair (refine_pair's ``previous``)
         seg_cfg = (config.segmentation_tool, config.segmentation_probe)
         self.segmentations: tuple[Segmentation, ...] = tuple(
@@ -510,6 +518,7 @@ class MultiScope:
             if refined is not None:
                 tool = dataclasses.replace(tool, mean=refined.tool)
                 probe = dataclasses.replace(probe, mean=refined.probe)
+        answers, answer_costs = self._answers(tool.mean, probe.mean, refinement)
         result = ActionResult(
             action_index=self.n_actions,
             stamp_ns=poke.stamp_ns,
@@ -528,9 +537,35 @@ class MultiScope:
             duration_s=time.perf_counter() - t0,
             selection={"ess": np.array(ess), "parents": np.array(parents, dtype=np.int64)},
             refinement=refinement,
+            answers=answers,
+            answer_costs=answer_costs,
         )
         self.n_actions += 1
         return result
+
+    def _answers(self, tool: Array, probe: Array, refinement: dict[str, float]) -> tuple[Array, Array]:
+        """The competing answers (``ActionResult.answers``): the reported pair and the distinct explaining pairs.
+
+        Searched only with ``refine.answer_starts`` > 0, a polish applied, and ``refine.answer_min_pokes`` to
+        ``answer_max_pokes`` pokes; ``answer_starts`` pairs drawn from both
+        priors (valid grasps) are polished and those explaining the pokes kept (``answers.competing_answers``).
+        """
+        cfg = self.config
+        rc = cfg.refine
+        estimate = np.concatenate([tool, probe])
+        if (
+            rc.answer_starts == 0
+            or refinement.get("applied") != 1.0
+            or not rc.answer_min_pokes <= len(self._pokes) <= rc.answer_max_pokes
+        ):
+            return np.zeros((0, 6)), np.zeros(0)
+        starts = np.hstack(
+            [
+                sample_valid_grasps(self.models[0], rc.answer_starts, cfg.prior_tool, cfg.gripper, self._answer_rng),
+                sample_valid_grasps(self.models[1], rc.answer_starts, cfg.prior_probe, cfg.gripper, self._answer_rng),
+            ]
+        )
+        return competing_answers(self.models, self._pokes, estimate, refinement["cost"], starts, rc, cfg.gripper)
 
     def score_pose_pairs(
         self, tool_poses: Array, probe_poses: Array, rng: np.random.Generator, repeats: int = 3

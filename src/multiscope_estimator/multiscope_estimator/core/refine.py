@@ -146,6 +146,13 @@ class RefineConfig:
             noisy hex-key fixture then ended 6.5 mm off (tried at 950f333, not adopted). Those costs were measured
             with the line tolerance of noiseless pokes; ``estimate_line_rel`` widens it by the error the pokes show,
             and the truth then explains them at about 1 per poke, under this bound.
+        answer_starts / answer_min_pokes / answer_max_pokes / answer_merge: the competing answers
+            (``ActionResult.answers``; 0 starts: off, the default): after an update with min..max pokes, this many
+            pairs drawn from both priors are polished (``explaining_pairs``) and those that explain the pokes (cost
+            per poke at most ``retry_cost_per_poke``, valid grasps) kept, one per cell of (m, rad) of the tool pose.
+            A diagnosis, not an estimate: what the pokes cannot yet rule out. It changes no estimate (its own child
+            generator) and costs about 0.3-1 s per start (32 starts: 9-39 s per update on this VM), so it is for
+            offline analysis (``scripts/competing_answers.py``), not the live budget.
         inject: the polished pair also replaces the filter's lowest-weight particle pair (else it is reported only).
             Tried, not adopted (same run, "refine_inject"): tool cm 0.19 / 0.38 / 0.38 / 0.37, task success 20 of
             20, converged 38 of 80: better on the gear and in task success by one trial, worse on the other three.
@@ -178,6 +185,10 @@ class RefineConfig:
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
+    answer_starts: int = 0
+    answer_min_pokes: int = 2
+    answer_max_pokes: int = 2
+    answer_merge: tuple[float, float] = (2e-3, float(np.deg2rad(2.0)))
 
     def __post_init__(self) -> None:
         sigmas = (self.sigma_gap_m, self.sigma_line_m, self.sigma_friction, self.sigma_grasp_m, *self.prior_sigma_tool)
@@ -192,6 +203,14 @@ class RefineConfig:
             raise ValueError("refine retry, screen and global start counts must be >= 0, retry_keep >= 1")
         if self.accept_cost_per_poke <= 0:
             raise ValueError("refine accept_cost_per_poke must be > 0")
+        if (
+            self.answer_starts < 0
+            or not 1 <= self.answer_min_pokes <= self.answer_max_pokes
+            or min(self.answer_merge) <= 0
+        ):
+            raise ValueError(
+                "refine answer_starts >= 0, 1 <= answer_min_pokes <= answer_max_pokes, positive answer_merge required"
+            )
 
 
 class PokeData(Protocol):
@@ -431,6 +450,37 @@ def _polish_about(
     result = _polish(own, own.ref, config)
     counted.evaluations += own.evaluations
     return result
+
+
+def explaining_pairs(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    pokes: Sequence[PokeData],
+    reference: Array,
+    pairs: Array,
+    config: RefineConfig,
+    gripper: GripperModel | None = None,
+) -> tuple[Array, Array]:
+    """Each of ``pairs`` (n, 6) polished as a prior-wide start of ``refine_pair``; the results (n, 6), their costs (n,).
+
+    Each start is polished with the prior term ``LOOSE_PRIOR`` times looser about ``reference`` and then about
+    itself (``_global_pair`` without the screening): the pose pairs the pokes leave possible, one per basin the starts
+    fall into. Angles wrapped. The competing answers of ``MultiScope`` (``ActionResult.answers``).
+    """
+    (a, b, c), (d, e, f) = config.prior_sigma_tool, config.prior_sigma_probe
+    k = LOOSE_PRIOR
+    loose = replace(config, prior_sigma_tool=(k * a, k * b, k * c), prior_sigma_probe=(k * d, k * e, k * f))
+    ref = np.asarray(reference, dtype=np.float64)
+    wide = _Problem(tool, probe, pokes, ref, loose, gripper)
+    out, costs = [], []
+    for start in np.asarray(pairs, dtype=np.float64).reshape(-1, 6):
+        x, _ = _polish(wide, start, loose)
+        x, cost = _polish_about(tool, probe, pokes, x, config, gripper, wide)
+        x = x.copy()
+        x[[2, 5]] = wrap_angle(x[[2, 5]])
+        out.append(x)
+        costs.append(cost)
+    return np.asarray(out, dtype=np.float64).reshape(-1, 6), np.asarray(costs, dtype=np.float64)
 
 
 def refine_pair(
