@@ -113,3 +113,27 @@ def test_a_tuning_candidates_loss_switches_survive_the_trials_loss_row() -> None
     only_c = _config("L_C", no_m).losses
     switches = (only_c.use_c, only_c.use_p, only_c.use_f, only_c.use_gamma, only_c.use_m)
     assert switches == (True, False, False, False, False)
+
+
+def test_competing_answers_are_counted_against_the_truth() -> None:
+    """``answers.summarise`` on hand-made rows: distances from the truth by hand (cm), the estimate first."""
+    from multiscope_evaluation.answers import summarise, table_rows  # noqa: PLC0415
+    from multiscope_evaluation.trials import random_truth_run  # noqa: PLC0415
+
+    truth = np.asarray(random_truth_run("wrench", 1000).truth)
+    at = [
+        truth + np.array([0.005, 0.0, 0.0]),
+        truth + np.array([0.0, 0.0005, 0.1]),
+    ]  # 0.5 cm off (the estimate), 0.05 cm off
+    two = {"seed": 1000, "rows": [{}, {"tool_answers": [list(p) for p in at], "answer_costs": [0.5, 1.0]}]}
+    one = {
+        "seed": 1000,
+        "rows": [{}, {"tool_answers": [list(truth + np.array([0.003, 0.004, 0.0]))], "answer_costs": [0.2]}],
+    }
+    searched_no = {"seed": 1000, "rows": [{}, {}]}
+    (row,) = summarise([two, one, searched_no], 2)
+    assert row["runs"] == 2 and row["with_competing_answer"] == 1
+    assert row["farthest_cm_median"] == pytest.approx(np.hypot(0.5, 0.05))
+    assert row["an_answer_nearer_truth"] == 1 and row["cheapest_answer_nearer_truth"] == 0  # the estimate is cheaper
+    assert row["estimate_cm_mean"] == pytest.approx((0.5 + 0.5) / 2)
+    assert len(table_rows([row])) == 3

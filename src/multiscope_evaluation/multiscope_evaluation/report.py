@@ -275,6 +275,13 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
 
         runs = [json.loads(raw) for raw in policy_tuning.read_text(encoding="utf-8").splitlines() if raw.strip()]
         lines += policy_tuning_section(runs)
+    answers_path = results / "competing_answers.jsonl"
+    if answers_path.exists():
+        from multiscope_evaluation.answers import answers_section  # noqa: PLC0415
+
+        lines += answers_section(
+            [json.loads(raw) for raw in answers_path.read_text(encoding="utf-8").splitlines() if raw.strip()]
+        )
     mesh_path = results / "mesh.json"
     if mesh_path.exists():
         mesh = json.loads(mesh_path.read_text())
