@@ -98,7 +98,8 @@ def answers_section(runs: list[dict[str, Any]]) -> list[str]:
         "pairs are polished on the pokes so far and the distinct ones that explain every poke (the polish's own",
         "bound, valid grasps) kept: other answers the data cannot yet rule out. With a frictional point contact a",
         "poke tells the tool one equation (its surface passes through the contact), so three pokes meet the tool's",
-        "three unknowns exactly and the fourth is the first that can refute a wrong answer.",
+        "three unknowns exactly and the fourth is the first that can refute a wrong answer. *Runs*: those whose",
+        "update was polished (the search runs only then).",
         "",
     ]
     for run in runs:

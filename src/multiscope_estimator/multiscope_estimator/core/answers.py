@@ -4,8 +4,9 @@ Why it exists: with a frictional point contact each poke tells the tool's pose o
 through the contact point (the wrench fixes the line of action, the probe's pose where along it; the friction cone
 leaves the normal free within about 27 deg). The probe's tip is pinned by two pokes, so after three pokes the tool's
 three unknowns meet exactly three equations, and other poses than the truth may explain every poke. On tuning sim
-seeds 1000-1009 (wrench, random truth, the active policy) 9 of 10 runs had such an answer 2-24 mm from the estimate
-after 3 pokes, 2 of 10 after 5 (``scripts/competing_answers.py``, benchmarks/results/competing_answers.jsonl).
+seeds 1000-1009 (wrench, random truth, the active policy, 32 starts; ``scripts/competing_answers.py`` at 608e418,
+benchmarks/results/competing_answers.jsonl) every run searched after 3 pokes had such an answer (9 of 9, the
+farthest a median 7.3 mm from the estimate), 3 of 10 after 4 pokes and 2 of 10 after 5.
 
 Found by polishing pairs drawn from both priors on the same contact model as the estimate
 (``refine.explaining_pairs``); each basin a start falls into is one answer.

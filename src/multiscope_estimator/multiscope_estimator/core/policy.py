@@ -120,6 +120,14 @@ class PolicyConfig:
     # better one (0.88 cm after two pokes against 1.20 with the novelty ordering).
     novelty_bin: float = 0.5
     novelty_after: int = 2  # ... once at least this many earlier pokes were made (before: the score alone)
+    # Tried, not adopted (tuning seeds 1000-1019, wrench, 1 filter seed, on top of 7fbfa24; the code was removed):
+    # ordering candidates first by how well their outcome (stop depth, 2 mm, and normal, 0.3 rad or ignored) tells
+    # the competing answers apart (``core/answers.py``, 32 prior-wide starts; the expected posterior variance of the
+    # tool pose over the answers), then by the design. For the third poke (answers after two): 0.58 cm / 45 % after
+    # 3 pokes against 0.59 / 45 % (16 starts: 0.66 / 35 %); for the fourth (answers after three): 0.23 cm / 80 %
+    # after 4 against 0.19 / 85 %. After two pokes the answers lie on a continuum the starts sample sparsely; after
+    # three the found ones often miss the truth's basin (``scripts/competing_answers.py``). And the search costs
+    # 9-39 s per update, far over the live budget.
     # True: a push against an earlier one counts as alike (|cosine|: the same axis), so after pushes from both sides
     # along one axis the next goes across it; False: the cosine (the opposite direction is the most novel)
     novelty_axis: bool = False
