@@ -11,10 +11,9 @@ by poke count and appends the run, stamped with commit and machine, to ``benchma
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
-from multiscope_estimator.bench.provenance import provenance
+from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_evaluation.answers import answer_runs, summarise, table_rows
 
 FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
@@ -33,11 +32,9 @@ def main() -> int:
     records = answer_runs(args.first, args.sets, args.starts, args.pokes)
     table = summarise(records, args.pokes)
     print("\n".join(table_rows(table)))
-    doc = {**provenance(), "first": args.first, "sets": args.sets, "starts": args.starts, "table": table}
-    doc["runs"] = records
     out = Path("benchmarks/results/competing_answers.jsonl")
-    with out.open("a", encoding="utf-8") as f:
-        f.write(json.dumps(doc) + "\n")
+    fields = {"first": args.first, "sets": args.sets, "starts": args.starts, "table": table, "runs": records}
+    doc = append_stamped(out, fields)
     print(f"appended {out} at {doc['commit']}")
     return 0
 

@@ -12,10 +12,9 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 from pathlib import Path
 
-from multiscope_estimator.bench.provenance import provenance
+from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_evaluation.tuning import run_tuning, tuning_table
 
@@ -170,12 +169,11 @@ def main() -> int:
     )
     print("\n".join(tuning_table(result)))
     planner = {"turn_tool": turn_tool, "flank_every": args.flank_every}
-    doc = {**provenance(), "sets": args.sets, "seeds": args.seeds, **planner, "result": result}
+    fields = {"sets": args.sets, "seeds": args.seeds, **planner, "result": result}
     if args.first_set:
-        doc["first_set"] = args.first_set  # sim seeds 1000 + first_set ... (absent: from 1000)
+        fields["first_set"] = args.first_set  # sim seeds 1000 + first_set ... (absent: from 1000)
     out = Path("benchmarks/results/tuning.jsonl")
-    with out.open("a", encoding="utf-8") as f:
-        f.write(json.dumps(doc) + "\n")
+    doc = append_stamped(out, fields)
     print(f"appended {out} at {doc['commit']}")
     from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
 

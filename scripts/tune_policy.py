@@ -12,10 +12,9 @@ appends the run, stamped with commit and machine, to ``benchmarks/results/policy
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
-from multiscope_estimator.bench.provenance import provenance
+from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_evaluation.policies import run_policy_comparison
 
 FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
@@ -42,10 +41,8 @@ def main() -> int:
         cm = " ".join(f"{v:.2f}" for v in e["tool_trans_cm_mean_by_pokes"])
         ok = " ".join(f"{v:.0%}" for v in e["task_success_rate_by_pokes"])
         print(f"{name:14s} tool cm by pokes: {cm}  success: {ok}")
-    doc = {**provenance(), "first": args.first, "sets": args.sets, "seeds": args.seeds, "result": result}
     out = Path("benchmarks/results/policy_tuning.jsonl")
-    with out.open("a", encoding="utf-8") as f:
-        f.write(json.dumps(doc) + "\n")
+    doc = append_stamped(out, {"first": args.first, "sets": args.sets, "seeds": args.seeds, "result": result})
     print(f"appended {out} at {doc['commit']}")
     return 0
 

@@ -137,3 +137,15 @@ def test_competing_answers_are_counted_against_the_truth() -> None:
     assert row["an_answer_nearer_truth"] == 1 and row["cheapest_answer_nearer_truth"] == 0  # the estimate is cheaper
     assert row["estimate_cm_mean"] == pytest.approx((0.5 + 0.5) / 2)
     assert len(table_rows([row])) == 3
+
+
+def test_a_stamped_record_is_appended_as_one_json_line(tmp_path: Path) -> None:
+    """``append_stamped``: each call adds one line with the commit, machine and date beside the fields."""
+    from multiscope_estimator.bench.provenance import append_stamped  # noqa: PLC0415
+
+    path = tmp_path / "runs.jsonl"
+    first = append_stamped(path, {"sets": 2})
+    append_stamped(path, {"sets": 3, "date": "kept"})
+    lines = [json.loads(raw) for raw in path.read_text(encoding="utf-8").splitlines()]
+    assert [r["sets"] for r in lines] == [2, 3] and lines[0] == first
+    assert {"commit", "machine", "date"} <= set(lines[0]) and lines[1]["date"] == "kept"

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import datetime
+import json
 import os
 import platform
 import subprocess
+from typing import Any
 
 
 def provenance() -> dict[str, str]:
@@ -35,3 +37,14 @@ def provenance() -> dict[str, str]:
         "machine": machine,
         "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     }
+
+
+def append_stamped(path: str | os.PathLike[str], fields: dict[str, Any]) -> dict[str, Any]:
+    """Append ``fields`` stamped with ``provenance()`` as one JSON line to ``path``; returns the stamped record.
+
+    The one home of the tuning scripts' run logs (``benchmarks/results/*.jsonl``, BENCHMARKS.md lists every run).
+    """
+    doc = {**provenance(), **fields}
+    with open(path, "a", encoding="utf-8") as f:
+        f.write(json.dumps(doc) + "\n")
+    return doc
