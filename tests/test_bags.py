@@ -37,18 +37,18 @@ def _errors_and_baseline(name: str) -> tuple[dict[str, float], dict[str, float]]
 
 KNOWN_BAD = pytest.mark.xfail(
     strict=True,
-    reason="issue 13 (open): at the prior centre the probe ends worse than its no-data baseline (it only touches "
-    "with its tip, so its rotation about the tip is unobservable: panda_sim_bridge's observability); strict: the day "
-    "this passes it fails, and the mark goes (the noisy hex key's tool went at 411aefd: 0.46 x its baseline, its probe "
-    "with the polish's wider starts at b78e70d)",
+    reason="a known limit, left by issue 13 (resolved): at the prior centre the probe ends worse than its no-data "
+    "baseline (it only touches with its tip, so its rotation about the tip is unobservable: panda_sim_bridge's "
+    "observability); strict: the day this passes it fails, and the mark goes (the noisy hex key's tool went at "
+    "411aefd: 0.46 x its baseline, its probe with the polish's wider starts at b78e70d)",
 )
 FLAT_NOISY = pytest.mark.xfail(
     strict=True,
-    reason="issue 13 (open): the polish reads the 5 % wrench offset off the pokes (RefineConfig.estimate_line_rel, "
-    "0.05 here) and is accepted, but on this draw its answer sits in a flat valley 2.1 mm off (tool 0.92 x its "
-    "baseline, probe 1.8 x) where the truth explains the pokes no better (cost 4.86 against 4.77); on ten noisy "
-    "hex-key sims (seeds 1000-1009) the same setting took the tool from 0.25 to 0.09 cm; strict: the day this "
-    "passes it fails, and the mark goes",
+    reason="a known limit, left by issue 13 (resolved): the polish reads the 5 % wrench offset off the pokes "
+    "(RefineConfig.estimate_line_rel, 0.05 here) and is accepted, but on this draw its answer sits in a flat valley "
+    "2.1 mm off (tool 0.92 x its baseline, probe 1.8 x) where the truth explains the pokes no better (cost 4.86 "
+    "against 4.77); on ten noisy hex-key sims (seeds 1000-1009) the same setting took the tool from 0.25 to 0.09 cm; "
+    "strict: the day this passes it fails, and the mark goes",
 )
 
 
