@@ -26,14 +26,16 @@ def main() -> int:
     parser.add_argument("--sets", type=int, default=10, help="runs (sim seeds first..)")
     parser.add_argument("--starts", type=int, default=32, help="prior-wide pair starts per update")
     parser.add_argument("--pokes", type=int, default=5, help="pokes per run")
+    parser.add_argument("--keep", type=int, default=0, help="starts polished in full after screening (0: all)")
     args = parser.parse_args()
     if args.first < FIRST_SEED:
         parser.error(f"--first {args.first}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
-    records = answer_runs(args.first, args.sets, args.starts, args.pokes)
+    records = answer_runs(args.first, args.sets, args.starts, args.pokes, keep=args.keep)
     table = summarise(records, args.pokes)
     print("\n".join(table_rows(table)))
     out = Path("benchmarks/results/competing_answers.jsonl")
-    fields = {"first": args.first, "sets": args.sets, "starts": args.starts, "table": table, "runs": records}
+    fields = {"first": args.first, "sets": args.sets, "starts": args.starts, "keep": args.keep, "table": table}
+    fields["runs"] = records
     doc = append_stamped(out, fields)
     print(f"appended {out} at {doc['commit']}")
     return 0

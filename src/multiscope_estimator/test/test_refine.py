@@ -255,6 +255,12 @@ def test_a_start_near_the_truth_polishes_to_it_and_a_far_one_is_not_an_answer(
     # the near start merges with the estimate, the far one explains nothing: one answer, the estimate
     assert len(answers) == 1 and len(answer_costs) == 1
     np.testing.assert_array_equal(answers[0], pairs[0])
+    # screened (``answer_keep`` 1): only the start the short pass takes lower is polished in full, the near one
+    kept, kept_costs = explaining_pairs(
+        wrench, probe, pokes, near, np.stack([far, near]), dataclasses.replace(cfg.refine, answer_keep=1), cfg.gripper
+    )
+    assert len(kept) == 1 and kept_costs[0] <= bound
+    assert np.linalg.norm(kept[0, :2] - TOOL_TRUTH[:2]) < 5e-4
 
 
 def test_kept_answers_explain_the_pokes_and_are_distinct(wrench: ObjectModel, probe: ObjectModel) -> None:

@@ -27,9 +27,15 @@ def _record(job: tuple[str, str, int, int], rows: Any) -> dict[str, Any]:
     return {"seed": job[2], "rows": rows}
 
 
-def answer_runs(first: int, sets: int, starts: int, pokes: int, filter_seed: int = 1000) -> list[dict[str, Any]]:
-    """Per run (sim seeds ``first``..): its seed and ``policy_run`` rows with the competing answers of each update."""
-    search = f"refine.answer_starts={starts},refine.answer_min_pokes=2,refine.answer_max_pokes={pokes}"
+def answer_runs(
+    first: int, sets: int, starts: int, pokes: int, filter_seed: int = 1000, keep: int = 0
+) -> list[dict[str, Any]]:
+    """Per run (sim seeds ``first``..): its seed and ``policy_run`` rows with the competing answers of each update.
+
+    ``keep``: ``RefineConfig.answer_keep`` (0: every start polished in full).
+    """
+    search = f"refine.answer_starts={starts},refine.answer_keep={keep},refine.answer_min_pokes=2,"
+    search += f"refine.answer_max_pokes={pokes}"
     name = f"active:,actions={pokes},{search}"
     jobs = [("wrench", name, s, filter_seed) for s in range(first, first + sets)]
     _, records = run_two_stage(
@@ -105,7 +111,8 @@ def answers_section(runs: list[dict[str, Any]]) -> list[str]:
     for run in runs:
         lines += [
             f"commit `{run['commit']}`, {run['machine']}, {run['date']}; {run['sets']} runs (sim seeds from "
-            f"{run['first']}), {run['starts']} starts per update:",
+            f"{run['first']}), {run['starts']} starts per update"
+            + (f", {run['keep']} polished in full after screening:" if run.get("keep") else ":"),
             "",
             *table_rows(run["table"]),
             "",

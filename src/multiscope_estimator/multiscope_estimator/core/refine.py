@@ -146,10 +146,11 @@ class RefineConfig:
             noisy hex-key fixture then ended 6.5 mm off (tried at 950f333, not adopted). Those costs were measured
             with the line tolerance of noiseless pokes; ``estimate_line_rel`` widens it by the error the pokes show,
             and the truth then explains them at about 1 per poke, under this bound.
-        answer_starts / answer_min_pokes / answer_max_pokes / answer_merge: the competing answers
+        answer_starts / answer_keep / answer_min_pokes / answer_max_pokes / answer_merge: the competing answers
             (``ActionResult.answers``; 0 starts: off, the default): after an update with min..max pokes, this many
             pairs drawn from both priors are polished (``explaining_pairs``) and those that explain the pokes (cost
-            per poke at most ``retry_cost_per_poke``, valid grasps) kept, one per cell of (m, rad) of the tool pose.
+            per poke at most ``retry_cost_per_poke``, valid grasps) kept, one per cell of (m, rad) of the tool pose;
+            ``answer_keep`` > 0 polishes in full only that many of the starts after a short screening pass.
             A diagnosis, not an estimate: what the pokes cannot yet rule out. It changes no estimate (its own child
             generator) and costs about 0.3-1 s per start (32 starts: 9-39 s per update on this VM), so it is for
             offline analysis (``scripts/competing_answers.py``), not the live budget.
@@ -186,6 +187,7 @@ class RefineConfig:
     inject: bool = False
     start_best_pair: bool = False
     answer_starts: int = 0
+    answer_keep: int = 0
     answer_min_pokes: int = 2
     answer_max_pokes: int = 2
     answer_merge: tuple[float, float] = (2e-3, float(np.deg2rad(2.0)))
@@ -204,12 +206,12 @@ class RefineConfig:
         if self.accept_cost_per_poke <= 0:
             raise ValueError("refine accept_cost_per_poke must be > 0")
         if (
-            self.answer_starts < 0
+            min(self.answer_starts, self.answer_keep) < 0
             or not 1 <= self.answer_min_pokes <= self.answer_max_pokes
             or min(self.answer_merge) <= 0
         ):
             raise ValueError(
-                "refine answer_starts >= 0, 1 <= answer_min_pokes <= answer_max_pokes, positive answer_merge required"
+                "refine answer_starts, answer_keep >= 0, 1 <= answer_min_pokes <= answer_max_pokes, answer_merge > 0"
             )
 
 
@@ -410,6 +412,13 @@ def _screen(problem: _Problem, starts: Sequence[Array], config: RefineConfig) ->
     return [x for x, _ in moved[: config.retry_keep]]
 
 
+def _loose(config: RefineConfig) -> RefineConfig:
+    """``config`` with the prior term's tolerances ``LOOSE_PRIOR`` times wider (the prior-wide starts' polish)."""
+    (a, b, c), (d, e, f) = config.prior_sigma_tool, config.prior_sigma_probe
+    k = LOOSE_PRIOR
+    return replace(config, prior_sigma_tool=(k * a, k * b, k * c), prior_sigma_probe=(k * d, k * e, k * f))
+
+
 def _global_pair(
     tool: ObjectModel,
     probe: ObjectModel,
@@ -426,9 +435,7 @@ def _global_pair(
     about the result, so its cost is comparable with the other starts' (data plus a prior term about the answer's
     own reference).
     """
-    (a, b, c), (d, e, f) = config.prior_sigma_tool, config.prior_sigma_probe
-    k = LOOSE_PRIOR
-    loose = replace(config, prior_sigma_tool=(k * a, k * b, k * c), prior_sigma_probe=(k * d, k * e, k * f))
+    loose = _loose(config)
     wide = _Problem(tool, probe, pokes, counted.ref, loose, gripper)
     kept = _screen(wide, list(pairs), loose)
     x, _ = _polish_from(wide, kept, kept[0], np.inf, loose)
@@ -461,19 +468,24 @@ def explaining_pairs(
     config: RefineConfig,
     gripper: GripperModel | None = None,
 ) -> tuple[Array, Array]:
-    """Each of ``pairs`` (n, 6) polished as a prior-wide start of ``refine_pair``; the results (n, 6), their costs (n,).
+    """Each of ``pairs`` (n, 6) polished as a prior-wide start of ``refine_pair``; the results (m, 6), their costs (m,).
 
     Each start is polished with the prior term ``LOOSE_PRIOR`` times looser about ``reference`` and then about
-    itself (``_global_pair`` without the screening): the pose pairs the pokes leave possible, one per basin the starts
-    fall into. Angles wrapped. The competing answers of ``MultiScope`` (``ActionResult.answers``).
+    itself: the pose pairs the pokes leave possible, one per basin the starts fall into. With ``answer_keep`` (0:
+    every start, m = n), each start first gets one short pass (``retry_screen_evaluations``) and only the
+    ``answer_keep`` lowest-cost are polished in full (m = ``answer_keep``), as ``_global_pair`` screens its starts.
+    Angles wrapped. The competing answers of ``MultiScope`` (``ActionResult.answers``).
     """
-    (a, b, c), (d, e, f) = config.prior_sigma_tool, config.prior_sigma_probe
-    k = LOOSE_PRIOR
-    loose = replace(config, prior_sigma_tool=(k * a, k * b, k * c), prior_sigma_probe=(k * d, k * e, k * f))
-    ref = np.asarray(reference, dtype=np.float64)
-    wide = _Problem(tool, probe, pokes, ref, loose, gripper)
+    loose = _loose(config)
+    wide = _Problem(tool, probe, pokes, np.asarray(reference, dtype=np.float64), loose, gripper)
+    starts = np.asarray(pairs, dtype=np.float64).reshape(-1, 6)
+    if 0 < config.answer_keep < len(starts):
+        short = replace(loose, passes=1, max_evaluations=config.retry_screen_evaluations)
+        screened = [_polish(wide, start, short) for start in starts]
+        order = np.argsort([cost for _, cost in screened], kind="stable")[: config.answer_keep]
+        starts = np.stack([screened[i][0] for i in order])
     out, costs = [], []
-    for start in np.asarray(pairs, dtype=np.float64).reshape(-1, 6):
+    for start in starts:
         x, _ = _polish(wide, start, loose)
         x, cost = _polish_about(tool, probe, pokes, x, config, gripper, wide)
         x = x.copy()
