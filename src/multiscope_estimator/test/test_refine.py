@@ -143,7 +143,7 @@ def test_prior_wide_starts_where_the_wider_ones_leave_the_data_unexplained(
         calls.append(n)
         return sample_valid_grasps(wrench, n, PriorRange(), gripper, np.random.default_rng(2))
 
-    cfg = RefineConfig(global_starts=16)
+    cfg = RefineConfig(global_starts=16, retry_keep=1)  # one start kept per screen: the wider ones stay off here
     wider = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper)
     wide = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper, draw)
     assert _tool_error(wider.tool)[0] > 5e-3
@@ -186,7 +186,8 @@ def test_prior_wide_pairs_where_the_probe_is_wrong_too(wrench: ObjectModel, prob
         probes = sample_valid_grasps(probe, n, PriorRange(half_x=0.01, half_z=0.01), gripper, rng)
         return np.hstack([tools(n), probes])
 
-    cfg = RefineConfig(global_starts=16, global_pair_starts=16)
+    cfg = RefineConfig(global_starts=16, global_pair_starts=16, retry_keep=1)  # one kept per screen: the tool
+    # starts alone stay off here (with the default 3 they find this tool; the pairs are for what they do not)
     alone = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper, tools)
     both = refine_pair(wrench, probe, pokes, start, [start], cfg, np.random.default_rng(0), gripper, tools, pairs)
     assert _tool_error(alone.tool)[0] > 5e-3 and alone.cost > 0.6 * len(pokes)

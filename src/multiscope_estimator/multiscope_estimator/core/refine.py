@@ -135,6 +135,13 @@ class RefineConfig:
             0.55 -> 0.12 (median 0.06 -> 0.04), |rotation| 12.8 -> 2.0 deg, probe 0.46 -> 0.34 cm (1019's probe
             still 1.0-1.1 cm off: its turn about the tip is unobserved, the tool within 0.1 mm); wrench tool cm
             0.127 -> 0.125, probe 0.20 -> 0.21, task success 20 of 20 either way.
+            Widened to 32 pairs with ``retry_keep`` 3 (each screened start set polishes its 3 best in full): the
+            competing-answer search (``answer_starts``, 32 starts, 6 kept) found an explaining answer 0.1-0.25 cm off
+            on tuning seed 1006 after 4 pokes, where the polish's 8 pairs (1 kept) stayed 1.9 cm off at cost 17. On
+            sim seeds 1000-1019 (wrench, random truth, the active policy, 1 filter seed; policy_tuning.jsonl at
+            7aec8a0) tool cm / task success after 3, 4, 5 pokes: 0.59 / 45 %, 0.19 / 85 %, 0.03 / 100 % before; 32
+            pairs alone 0.44 / 55 %, 0.28 / 90 %, 0.07 / 100 %; with ``retry_keep`` 3 (adopted) 0.28 / 55 %, 0.10 /
+            90 %, 0.04 / 100 %. They run only where the pokes are not explained.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -180,9 +187,9 @@ class RefineConfig:
     retry_starts: int = 8
     retry_half_width_tool: tuple[float, float, float] = (6e-3, 6e-3, 0.1)
     retry_screen_evaluations: int = 8
-    retry_keep: int = 1
+    retry_keep: int = 3
     global_starts: int = 8
-    global_pair_starts: int = 8
+    global_pair_starts: int = 32
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
