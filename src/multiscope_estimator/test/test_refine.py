@@ -297,3 +297,15 @@ def test_the_search_is_off_by_default_and_changes_no_estimate(wrench: ObjectMode
     np.testing.assert_array_equal(a[2].tool.mean, b[2].tool.mean)
     np.testing.assert_array_equal(a[2].probe.mean, b[2].probe.mean)
     np.testing.assert_array_equal(plain.poses[0], searched.poses[0])
+
+
+def test_a_pair_is_within_valid_grasps_only_where_both_objects_are(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """``grasp.pair_within``: the truth pair passes; the tool 1 cm lower (3 mm through the palm) fails alone."""
+    from multiscope_estimator.core.grasp import pair_within  # noqa: PLC0415
+
+    gripper = GripperModel()
+    assert pair_within((wrench, probe), TRUTH, gripper, 1e-3)
+    lowered = TRUTH - np.array([0.0, 0.01, 0.0, 0.0, 0.0, 0.0])
+    assert grasp_violation(wrench, lowered[None, :3], gripper).max() > 2e-3
+    assert not pair_within((wrench, probe), lowered, gripper, 1e-3)
+    assert pair_within((wrench, probe), lowered, gripper, 1.0)  # any violation passes a loose enough tolerance

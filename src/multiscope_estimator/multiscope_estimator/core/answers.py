@@ -19,7 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.grasp import GripperModel, grasp_violation
+from multiscope_estimator.core.grasp import GripperModel, pair_within
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.refine import PokeData, RefineConfig, explaining_pairs
 from multiscope_estimator.core.se3 import wrap_angle
@@ -49,10 +49,7 @@ def competing_answers(
     for i in np.argsort(costs, kind="stable"):
         if costs[i] > bound:
             break
-        if any(
-            float(grasp_violation(m, pose[None], gripper).max()) > config.sigma_gap_m
-            for m, pose in zip(models, (pairs[i, :3], pairs[i, 3:]), strict=True)
-        ):
+        if not pair_within(models, pairs[i], gripper, config.sigma_gap_m):
             continue
         if not any(
             abs(float(wrap_angle(pairs[i, 2] - k[2]))) < config.answer_merge[1]

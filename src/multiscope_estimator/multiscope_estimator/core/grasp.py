@@ -80,6 +80,19 @@ def grasp_violation(model: ObjectModel, poses: Array, gripper: GripperModel) -> 
     return np.concatenate([np.maximum(0.0, grip - gripper.contact_tolerance), np.maximum(0.0, -palm)], axis=1)
 
 
+def pair_within(models: tuple[ObjectModel, ObjectModel], pair: Array, gripper: GripperModel, tolerance: float) -> bool:
+    """Whether a pose pair (6,: tool x, z, theta, probe x, z, theta) grasps both objects validly within ``tolerance``.
+
+    Each object's largest ``grasp_violation`` at most ``tolerance`` (m): how the estimator accepts a polished pair,
+    a penalty keeping it near but not exactly on the valid set.
+    """
+    pair = np.asarray(pair, dtype=np.float64)
+    return all(
+        float(grasp_violation(m, pose[None], gripper).max()) <= tolerance
+        for m, pose in zip(models, (pair[:3], pair[3:]), strict=True)
+    )
+
+
 @dataclass(frozen=True)
 class PriorRange:
     """Uniform prior box over in-hand poses around ``centre``: half-widths in m, m and rad."""

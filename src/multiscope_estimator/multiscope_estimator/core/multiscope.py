@@ -22,7 +22,7 @@ from multiscope_estimator.core.answers import competing_answers
 from multiscope_estimator.core.candidates import Candidates, OppRows
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
-from multiscope_estimator.core.grasp import grasp_violation, sample_valid_grasps, valid_grasps
+from multiscope_estimator.core.grasp import pair_within, sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.refine import Refined, refine_pair
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
@@ -640,9 +640,8 @@ class MultiScope:
         )
         # valid within the SDF's own accuracy (sigma_gap_m): the polish keeps to valid grasps by a penalty, so it
         # may end a fraction of a millimetre outside, and the filter's mean is far worse then
-        ok = refined.cost <= cfg.refine.accept_cost_per_poke * len(self._pokes) and all(
-            float(grasp_violation(m, pose[None], cfg.gripper).max()) <= cfg.refine.sigma_gap_m
-            for m, pose in zip(self.models, (refined.tool, refined.probe), strict=True)
+        ok = refined.cost <= cfg.refine.accept_cost_per_poke * len(self._pokes) and pair_within(
+            self.models, np.concatenate([refined.tool, refined.probe]), cfg.gripper, cfg.refine.sigma_gap_m
         )
         if ok:
             self._accepted = np.concatenate([refined.tool, refined.probe])

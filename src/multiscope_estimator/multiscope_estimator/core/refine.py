@@ -487,10 +487,7 @@ def explaining_pairs(
     wide = _Problem(tool, probe, pokes, np.asarray(reference, dtype=np.float64), loose, gripper)
     starts = np.asarray(pairs, dtype=np.float64).reshape(-1, 6)
     if 0 < config.answer_keep < len(starts):
-        short = replace(loose, passes=1, max_evaluations=config.retry_screen_evaluations)
-        screened = [_polish(wide, start, short) for start in starts]
-        order = np.argsort([cost for _, cost in screened], kind="stable")[: config.answer_keep]
-        starts = np.stack([screened[i][0] for i in order])
+        starts = np.stack(_screen(wide, list(starts), replace(loose, retry_keep=config.answer_keep)))
     out, costs = [], []
     for start in starts:
         x, _ = _polish(wide, start, loose)
