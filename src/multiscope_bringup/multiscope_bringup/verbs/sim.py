@@ -174,12 +174,14 @@ def run_system(
                 PoseWithCovarianceStamped, f"/multiscope/{obj}/pose", arrived(obj, received), latched
             )
         node.create_subscription(PokeEvent, "/multiscope/poke", arrived("poke"), 10)
-        # the estimator's own wall time of each update (live, beside the simulator), by pokes processed: the last
-        # status at a count is kept (a timer's status may come between an update's end and its duration's record)
+        # the estimator's own wall time of each update (live, beside the simulator), by pokes processed. Only a
+        # status outside UPDATING counts: the 1 Hz timer's status during an update already counts the new poke
+        # (its results are in) but still carries the previous duration, and the update's own status comes only
+        # after its recommendation on /multiscope/next_poke, so waiting for it is waiting for the recommendation
         live_update_s: dict[int, float] = {}
 
         def status(msg: Any) -> None:
-            if msg.pokes_processed > 0:
+            if msg.pokes_processed > 0 and msg.state != EstimatorStatus.STATE_UPDATING:
                 live_update_s[int(msg.pokes_processed) - 1] = float(msg.last_update_duration_s)
 
         node.create_subscription(EstimatorStatus, "/multiscope/status", status, 10)
@@ -239,6 +241,7 @@ def run_system(
                     target = len(arrivals["poke"]) if expected < 0 else expected  # auto: every detected poke
                     done = shown >= target and len(live_update_s) >= shown  # the last update's status too
                     if done or time.monotonic() - exited > 30.0:
+                        time.sleep(0.5)  # what the estimator published last is on its way to the recorder too
                         break
                 time.sleep(0.1)
         finally:
