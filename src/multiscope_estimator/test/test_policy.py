@@ -104,6 +104,35 @@ def test_the_design_objective_goes_where_earlier_pokes_saw_least(wrench: ObjectM
     assert same != 0 and np.linalg.norm(again.points_ee[0] - best) > 0.005
 
 
+def test_the_depth_design_counts_only_where_the_surface_crosses_the_line(wrench: ObjectModel) -> None:
+    """``design_outcome = "depth"``: a poke tells one number, so each line's gain at the mean is the matrix
+    determinant lemma's log(1 + j Lambda0^-1 j / sigma^2) of the depth's own finite-difference gradient j; the
+    wrench's covariance plays no part (it does in ``"wrench"``), and the wrench design, measuring more, never gains
+    less on the same line."""
+    pose = np.array([0.004, -0.002, 0.2])
+    kw: dict[str, Any] = {"design_particles": 0, "novelty_bin": 0.0, "min_hit_fraction": 1e-6}
+    depth, full = PolicyConfig(design_outcome="depth", **kw), PolicyConfig(**kw)
+    got = rank(wrench, pose[None], np.ones(1), COV, depth)
+    assert rank(wrench, pose[None], np.ones(1), 100 * COV, depth).score.tolist() == got.score.tolist()
+    wide = rank(wrench, pose[None], np.ones(1), 100 * COV, full)
+    assert not np.allclose(wide.score, rank(wrench, pose[None], np.ones(1), COV, full).score)
+    steps = np.asarray(depth.design_step)
+    lambda0_inv = np.diag(np.square(depth.design_prior_std))
+    expected = []
+    for p, a in zip(got.points_ee, got.approaches_ee, strict=True):
+        sign = np.tile([[1.0], [-1.0]], (3, 1))  # +step, -step of x, z, theta
+        moved = np.repeat(pose[None], 6, axis=0) + np.repeat(np.diag(steps), 2, axis=0) * sign
+        out, hits = predicted_outcomes(wrench, moved, p[None], a[None], depth)
+        j = (out[0, 0::2, 6] - out[0, 1::2, 6]) / (2 * steps)
+        expected.append(np.log1p(j @ lambda0_inv @ j / depth.depth_sigma_m**2) if hits.all() else 0.0)
+    np.testing.assert_allclose(got.score, expected, rtol=1e-6, atol=1e-9)
+    assert np.count_nonzero(got.score) >= 0.5 * len(got.score)
+    lines = zip(wide.points_ee, wide.approaches_ee, wide.score, strict=True)
+    by_line = {tuple(np.round(np.r_[p, a], 9)): s for p, a, s in lines}
+    for p, a, s in zip(got.points_ee, got.approaches_ee, got.score, strict=True):
+        assert by_line[tuple(np.round(np.r_[p, a], 9))] >= s - 1e-9
+
+
 def test_novelty_orders_by_the_directions_already_pushed(wrench: ObjectModel) -> None:
     """``novelty_bin``: after a push along the best line, the first candidate pushes along another direction."""
     poses = np.zeros((30, 3))

@@ -108,6 +108,13 @@ class PolicyConfig:
     # growing with the information: a contact far from the grasp (rotation seen with a long lever) or on a slanted
     # face (x and z seen at once) scores higher
     design_criterion: str = "d"
+    # "design": what a poke's outcome tells. "wrench": the frictionless outcome model above, the push's wrench (its
+    # direction the inward normal) and the stop depth; "depth": the stop depth along the line alone. The estimator
+    # reads the wrench through a friction cone (MultiScopeConfig.mu 0.5: the normal anywhere within about 27 deg of
+    # the push), so the push's direction, which "wrench" counts as a precise measure of the normal and so of the
+    # rotation, tells it next to nothing; what it uses of the tool is where the surface crosses the line (one
+    # equation per poke, the line of action placing the contact and the depth where along it)
+    design_outcome: str = "wrench"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
     # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
@@ -167,6 +174,8 @@ class PolicyConfig:
             raise ValueError("settle_pokes >= 0 (0: off) and positive settle_cost_per_poke, settle_m, settle_rad")
         if self.design_criterion not in ("a", "d"):
             raise ValueError("design_criterion is 'a' (A-optimal) or 'd' (D-optimal)")
+        if self.design_outcome not in ("wrench", "depth"):
+            raise ValueError("design_outcome is 'wrench' (the frictionless wrench and depth) or 'depth' (the depth)")
         if self.design_particles < 0:
             raise ValueError("design_particles >= 0 required (0: the design at the mean)")
         if not 0 <= self.novelty_bin <= 2 or self.novelty_after < 1:
@@ -333,10 +342,13 @@ def _design_gain(
     perturbed[0::2] += np.tile(np.diag(steps), (m, 1))
     perturbed[1::2] -= np.tile(np.diag(steps), (m, 1))
 
+    used = slice(6, 7) if config.design_outcome == "depth" else slice(0, 7)  # the outcome's measured components
+    r_inv = noise_inv[used, used]  # the noise is block-diagonal (wrench, depth): the depth's block is its own
+
     def fisher(outcomes: Array, hits: Array) -> Array:  # (L, 6, 7) outcomes at one pose's perturbations -> (L, 3, 3)
-        jac = (outcomes[:, 0::2] - outcomes[:, 1::2]).transpose(0, 2, 1) / steps  # (L, 7, 3)
+        jac = (outcomes[:, 0::2, used] - outcomes[:, 1::2, used]).transpose(0, 2, 1) / (2 * steps)  # (L, 7 or 1, 3)
         ok = np.asarray(hits.all(axis=1), dtype=bool)
-        return np.asarray(np.einsum("kai,ab,kbj->kij", jac, noise_inv, jac) * ok[:, None, None], dtype=np.float64)
+        return np.asarray(np.einsum("kai,ab,kbj->kij", jac, r_inv, jac) * ok[:, None, None], dtype=np.float64)
 
     outcomes, hits = predicted_outcomes(tool, perturbed, lines[0], lines[1], config)  # (K, 6M, 7)
     s = np.diag([1.0, 1.0, config.lever_m])
