@@ -111,7 +111,7 @@ def test_the_depth_design_counts_only_where_the_surface_crosses_the_line(wrench:
     less on the same line."""
     pose = np.array([0.004, -0.002, 0.2])
     kw: dict[str, Any] = {"design_particles": 0, "novelty_bin": 0.0, "min_hit_fraction": 1e-6}
-    depth, full = PolicyConfig(design_outcome="depth", **kw), PolicyConfig(**kw)
+    depth, full = PolicyConfig(design_outcome="depth", **kw), PolicyConfig(design_outcome="wrench", **kw)
     got = rank(wrench, pose[None], np.ones(1), COV, depth)
     assert rank(wrench, pose[None], np.ones(1), 100 * COV, depth).score.tolist() == got.score.tolist()
     wide = rank(wrench, pose[None], np.ones(1), 100 * COV, full)

@@ -9,6 +9,9 @@ candidates and particles); the first hit predicts the outcome the estimator woul
   normal at the hit, and its torque about the EE origin;
 - the depth along the line at which the probe stops (the probe arm's kinematics measure it).
 
+The estimator reads a wrench through a friction cone, so of the tool a poke tells it where the surface crosses the
+line, not the normal there: the default design (``design_outcome = "depth"``) counts the depth alone.
+
 A contact more oblique than ``min_incidence_cos`` counts as a miss: the probe would slide off an edge, and such
 outcomes jump between particles (a Gaussian measure of their spread would overrate them).
 
@@ -113,8 +116,14 @@ class PolicyConfig:
     # reads the wrench through a friction cone (MultiScopeConfig.mu 0.5: the normal anywhere within about 27 deg of
     # the push), so the push's direction, which "wrench" counts as a precise measure of the normal and so of the
     # rotation, tells it next to nothing; what it uses of the tool is where the surface crosses the line (one
-    # equation per poke, the line of action placing the contact and the depth where along it)
-    design_outcome: str = "wrench"
+    # equation per poke, the line of action placing the contact and the depth where along it). "depth" adopted on
+    # tuning seeds 1000-1039 (wrench, random truth, 1 filter seed, policy_tuning.jsonl at c5679d4-dirty, both with
+    # the Jacobian's central difference mended), tool cm mean (median) / task success after 2, 3, 4, 5 pokes:
+    # "wrench" 1.14 (0.69) / 9, 0.61 (0.26) / 19, 0.34 (0.07) / 31, 0.17 (0.03) / 37 of 40; "depth" 1.33 (0.97) /
+    # 6, 0.61 (0.32) / 24, 0.34 (0.04) / 33, 0.22 (0.02) / 37 of 40 (after 3 pokes 10 trials gained the task, 5
+    # lost it; the mean after 5 is two trials locked 1.4 and 4.1 cm off). Without the novelty ordering ("depth",
+    # seeds 1000-1019) 0.38 / 55 %, 0.17 / 85 % after 3 and 5 pokes, against 0.29 / 75 %, 0.05 / 100 % with it
+    design_outcome: str = "depth"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
     # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
