@@ -117,12 +117,14 @@ class PolicyConfig:
     # the push), so the push's direction, which "wrench" counts as a precise measure of the normal and so of the
     # rotation, tells it next to nothing; what it uses of the tool is where the surface crosses the line (one
     # equation per poke, the line of action placing the contact and the depth where along it). "depth" adopted on
-    # tuning seeds 1000-1039 (wrench, random truth, 1 filter seed, policy_tuning.jsonl at c5679d4-dirty, both with
-    # the Jacobian's central difference mended), tool cm mean (median) / task success after 2, 3, 4, 5 pokes:
-    # "wrench" 1.14 (0.69) / 9, 0.61 (0.26) / 19, 0.34 (0.07) / 31, 0.17 (0.03) / 37 of 40; "depth" 1.33 (0.97) /
-    # 6, 0.61 (0.32) / 24, 0.34 (0.04) / 33, 0.22 (0.02) / 37 of 40 (after 3 pokes 10 trials gained the task, 5
-    # lost it; the mean after 5 is two trials locked 1.4 and 4.1 cm off). Without the novelty ordering ("depth",
-    # seeds 1000-1019) 0.38 / 55 %, 0.17 / 85 % after 3 and 5 pokes, against 0.29 / 75 %, 0.05 / 100 % with it
+    # tuning seeds 1000-1069 (wrench, random truth, 1 filter seed, policy_tuning.jsonl at c5679d4-dirty and 7d4d713,
+    # both with the Jacobian's central difference mended), tool cm mean (median) / task success after 3, 4, 5 pokes:
+    # "wrench" 0.60 (0.26) / 34, 0.26 (0.04) / 59, 0.15 (0.03) / 65 of 70; "depth" 0.72 (0.32) / 38, 0.35 (0.04) /
+    # 58, 0.22 (0.02) / 65 of 70. The rule, fixed before the last 30 trials were run, kept "depth" on more task
+    # successes after 3-5 pokes together (161 against 158) and no fewer after 5; its means are worse (trials locked
+    # 1-4 cm off weigh them), and so was the policy benchmark at 69619f7 (BENCHMARKS.md), which decides nothing
+    # here. Without the novelty ordering ("depth", seeds 1000-1019) 0.38 cm / 55 % and 0.17 / 85 % after 3 and 5
+    # pokes, against 0.29 / 75 % and 0.05 / 100 % with it
     design_outcome: str = "depth"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
