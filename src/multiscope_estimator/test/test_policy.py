@@ -118,10 +118,10 @@ def test_the_depth_design_counts_only_where_the_surface_crosses_the_line(wrench:
     assert not np.allclose(wide.score, rank(wrench, pose[None], np.ones(1), COV, full).score)
     steps = np.asarray(depth.design_step)
     lambda0_inv = np.diag(np.square(depth.design_prior_std))
+    sign = np.tile([[1.0], [-1.0]], (3, 1))  # +step, -step of x, z, theta
+    moved = np.repeat(pose[None], 6, axis=0) + np.repeat(np.diag(steps), 2, axis=0) * sign
     expected = []
     for p, a in zip(got.points_ee, got.approaches_ee, strict=True):
-        sign = np.tile([[1.0], [-1.0]], (3, 1))  # +step, -step of x, z, theta
-        moved = np.repeat(pose[None], 6, axis=0) + np.repeat(np.diag(steps), 2, axis=0) * sign
         out, hits = predicted_outcomes(wrench, moved, p[None], a[None], depth)
         j = (out[0, 0::2, 6] - out[0, 1::2, 6]) / (2 * steps)
         expected.append(np.log1p(j @ lambda0_inv @ j / depth.depth_sigma_m**2) if hits.all() else 0.0)

@@ -343,8 +343,9 @@ def _design_gain(
     At each of ``poses`` (M, 3), with ``past[m]`` the earlier pokes' lines rebuilt at pose m: Lambda = Lambda_0 +
     sum_past J^T R^-1 J is the linearised information from the prior box and the earlier pokes, and a candidate
     adds its own J^T R^-1 J; the gain is the rise in log det Lambda (``design_criterion = "d"``) or the fall in
-    tr(S Lambda^-1 S), S = diag(1, 1, lever) (``"a"``). J (7 x 3): central differences of the predicted outcome
-    at the pose; a line that misses or slides for any of the perturbed poses gains nothing there.
+    tr(S Lambda^-1 S), S = diag(1, 1, lever) (``"a"``). J (7 x 3; 1 x 3, the depth's row, with ``design_outcome =
+    "depth"``): central differences of the predicted outcome at the pose, R the matching block of the noise; a line
+    that misses or slides for any of the perturbed poses gains nothing there.
     """
     steps = np.asarray(config.design_step, dtype=np.float64)
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
