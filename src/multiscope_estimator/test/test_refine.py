@@ -12,7 +12,7 @@ from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps
 from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.refine import RefineConfig, _line_sigma, explaining_pairs, refine_pair
+from multiscope_estimator.core.refine import RefineConfig, explaining_pairs, line_sigma, refine_pair
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points
@@ -200,16 +200,16 @@ def test_prior_wide_pairs_where_the_probe_is_wrong_too(wrench: ObjectModel, prob
 
 
 def test_line_tolerance_follows_the_wrench_error() -> None:
-    """``_line_sigma`` adds the line's shift under a relative wrench offset in quadrature: sqrt(2) times the share
+    """``line_sigma`` adds the line's shift under a relative wrench offset in quadrature: sqrt(2) times the share
     times the lever arm |T| / |F| and the point's distance from the EE together; 0 leaves ``sigma_line_m``; a
     negative ``sigma_line_rel`` is refused."""
     tool = np.array([0.0, 0.0, -3.0, 0.3, 0.0, 0.0])  # lever 0.1 m
     push = np.array([2.0, 0.0, 0.0, 0.0, 0.0, 0.0])  # along the line through the EE: no lever
     points = np.array([[0.0, 0.1, 0.0], [0.12, 0.0, 0.0]])  # 0.1 m and 0.12 m from the EE
-    assert np.allclose(_line_sigma(tool, points, 1e-3, 0.0), [1e-3, 1e-3])
-    wide = _line_sigma(tool, points[:1], 1e-3, 0.05)
+    assert np.allclose(line_sigma(tool, points, 1e-3, 0.0), [1e-3, 1e-3])
+    wide = line_sigma(tool, points[:1], 1e-3, 0.05)
     assert np.isclose(wide[0], np.sqrt(1e-3**2 + 2 * 0.05**2 * (0.1**2 + 0.1**2)))
-    assert np.isclose(_line_sigma(push, points[1:], 1e-3, 0.05)[0], np.sqrt(1e-3**2 + 2 * (0.05 * 0.12) ** 2))
+    assert np.isclose(line_sigma(push, points[1:], 1e-3, 0.05)[0], np.sqrt(1e-3**2 + 2 * (0.05 * 0.12) ** 2))
     with pytest.raises(ValueError, match="sigma_line_rel"):
         RefineConfig(sigma_line_rel=-0.1)
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,10 +22,11 @@ from multiscope_estimator.core import losses
 from multiscope_estimator.core.answers import competing_answers
 from multiscope_estimator.core.candidates import Candidates, OppRows
 from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.contact_starts import ContactStarts
 from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
 from multiscope_estimator.core.grasp import pair_within, sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.refine import Refined, refine_pair
+from multiscope_estimator.core.refine import PokeData, Refined, refine_pair
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
 from multiscope_estimator.core.se3 import se2_to_matrix, weighted_se2_mean, wrap_angle
 from multiscope_estimator.core.segmentation import Segmentation, init_clps_by_face, init_clps_uniform, segment_tool
@@ -161,6 +163,7 @@ class MultiScope:
         # the competing answers' starts (``refine.answer_starts``) from a second child: they change no estimate
         self._answer_rng = rng.spawn(1)[0]
         self._accepted: Array | None = None  # the last update's accepted polished pair (refine_pair's ``previous``)
+        self._contact_starts: ContactStarts | None = None  # built on the first polish that needs it
         seg_cfg = (config.segmentation_tool, config.segmentation_probe)
         self.segmentations: tuple[Segmentation, ...] = tuple(
             segment_tool(m, c, rng) for m, c in zip(self.models, seg_cfg, strict=True)
@@ -625,6 +628,11 @@ class MultiScope:
             probes = sample_valid_grasps(self.models[1], n, cfg.prior_probe, cfg.gripper, self._global_rng)
             return np.hstack([draw_tools(n), probes])
 
+        def draw_contact(pokes: Sequence[PokeData], probe_ref: Array, line_rel: float) -> Array:
+            if self._contact_starts is None:
+                self._contact_starts = ContactStarts(*self.models, cfg.gripper, cfg.prior_tool, cfg.prior_probe)
+            return self._contact_starts(pokes, probe_ref, line_rel, cfg.refine.sigma_line_m, cfg.refine.mu)
+
         refined = refine_pair(
             self.models[0],
             self.models[1],
@@ -637,6 +645,7 @@ class MultiScope:
             draw_tools,
             draw_pairs,
             self._accepted,
+            draw_contact,
         )
         # valid within the SDF's own accuracy (sigma_gap_m): the polish keeps to valid grasps by a penalty, so it
         # may end a fraction of a millimetre outside, and the filter's mean is far worse then

@@ -54,7 +54,7 @@ class RefineConfig:
         sigma_gap_m: tolerance of the gap and the contact candidate's SDF, m (about the SDF grid's accuracy).
         sigma_line_m: tolerance of a contact's distance to a measured line of action, m.
         sigma_line_rel: the contact wrench's relative error (share of |F| and of |T|; 0: none), added to
-            ``sigma_line_m`` in quadrature per candidate point (``_line_sigma``: sqrt(2) times it times the lever arm
+            ``sigma_line_m`` in quadrature per candidate point (``line_sigma``: sqrt(2) times it times the lever arm
             |T| / |F| and the point's distance from the EE together). The figures below were measured when only the
             lever arm counted (``sqrt(2) sigma_line_rel |T| / |F|``, before 1965cc3). Off: a candidate for the wrench
             noise of the paper's Sec. V-C (a per-poke offset of n % of |F| and |T|) under which the polish's cost at the
@@ -142,6 +142,15 @@ class RefineConfig:
             7aec8a0) tool cm / task success after 3, 4, 5 pokes: 0.59 / 45 %, 0.19 / 85 %, 0.03 / 100 % before; 32
             pairs alone 0.44 / 55 %, 0.28 / 90 %, 0.07 / 100 %; with ``retry_keep`` 3 (adopted) 0.28 / 55 %, 0.10 /
             90 %, 0.04 / 100 %. They run only where the pokes are not explained.
+        contact_starts / contact_cost_per_poke: where the polished cost exceeds ``contact_cost_per_poke`` times the
+            pokes used (below ``retry_cost_per_poke``: a wrong answer may explain a few pokes under that bound), up
+            to this many start pairs (0: none) built from the pokes (``contact_starts.ContactStarts``: the probe's
+            tip on every probe line of action, the tool's outline through the contacts it places) are each polished
+            with the prior term about themselves, before any wider start; a lower cost is kept. Why: on tuning seeds
+            1020, 1034, 1036 and 1039 (wrench, random truth, the active policy) the estimate stayed 1.3-5 cm off
+            after 2-5 pokes at polished costs of 0.24-34, accepted or not, while the truth, polished, explained the
+            pokes at 0.03-0.27 (0.02-0.06 per poke); the prior-wide starts never reached its basin and took 20-30 s
+            per update. From the pokes' own starts the polish found 0.0-0.1 cm there after 4-5 pokes at 1-2 s.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -190,6 +199,8 @@ class RefineConfig:
     retry_keep: int = 3
     global_starts: int = 8
     global_pair_starts: int = 32
+    contact_starts: int = 8
+    contact_cost_per_poke: float = 0.15
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
@@ -207,11 +218,17 @@ class RefineConfig:
             raise ValueError("refine sigma_line_rel must be >= 0")
         if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
-        counts = (self.retry_starts, self.retry_screen_evaluations, self.global_starts, self.global_pair_starts)
+        counts = (
+            self.retry_starts,
+            self.retry_screen_evaluations,
+            self.global_starts,
+            self.global_pair_starts,
+            self.contact_starts,
+        )
         if min(counts) < 0 or self.retry_keep < 1:
             raise ValueError("refine retry, screen and global start counts must be >= 0, retry_keep >= 1")
-        if self.accept_cost_per_poke <= 0:
-            raise ValueError("refine accept_cost_per_poke must be > 0")
+        if self.accept_cost_per_poke <= 0 or self.contact_cost_per_poke < 0:
+            raise ValueError("refine accept_cost_per_poke must be > 0, contact_cost_per_poke >= 0")
         if (
             min(self.answer_starts, self.answer_keep) < 0
             or not 1 <= self.answer_min_pokes <= self.answer_max_pokes
@@ -264,7 +281,7 @@ def _line_distance(points: Array, wrench: Array) -> Array:
     return np.asarray(np.linalg.norm(tau - np.cross(points, f), axis=-1) / max(float(np.linalg.norm(f)), 1e-6))
 
 
-def _line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Array:
+def line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Array:
     """Tolerance (...,) of the distance of contact ``points`` (..., 3) to the line of action of ``wrench`` (6,), m.
 
     ``sigma_m`` and, in quadrature, the line's shift at the point under a relative wrench offset ``rel``
@@ -346,8 +363,8 @@ class _Problem:
             p_ee = transform_points(ee_T_probe, pts[None])
             e = np.square(d / cfg.sigma_gap_m)
             tool_w, probe_w = poke.wrench_ee
-            e += np.square(_line_distance(q_ee, tool_w) / _line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel))
-            e += np.square(_line_distance(p_ee, probe_w) / _line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel))
+            e += np.square(_line_distance(q_ee, tool_w) / line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel))
+            e += np.square(_line_distance(p_ee, probe_w) / line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel))
             normal = rotate_vectors(ee_T_tool, self.tool.sdf.gradient(q))  # outward, tool EE axes
             f = poke.wrench_ee[0][:3]
             f_in = -(normal @ f)
@@ -511,6 +528,7 @@ def refine_pair(
     draw_tools: Callable[[int], Array] | None = None,
     draw_pairs: Callable[[int], Array] | None = None,
     previous: Array | None = None,
+    draw_contact: Callable[[Sequence[PokeData], Array, float], Array] | None = None,
 ) -> Refined:
     """Polish from every start (6,) toward the pokes' contact model with the prior at ``reference`` (6,).
 
@@ -522,7 +540,10 @@ def refine_pair(
     ``global_pair_starts`` pairs (n, 6) ``draw_pairs(n)`` returns, polished with the prior term
     ``LOOSE_PRIOR`` times looser and then about the result. ``previous`` (6,), the last update's accepted pair, is
     polished about itself first where the cost is above the bound and pair starts are on (an answer found once is
-    not searched for again while it explains the pokes). With ``gripper``, invalid grasps are penalised.
+    not searched for again while it explains the pokes). Before the wider starts, where the cost exceeds
+    ``contact_cost_per_poke`` per poke, the first ``contact_starts`` pairs ``draw_contact(pokes, probe reference,
+    line_rel)`` builds from the pokes are each polished about themselves. With ``gripper``, invalid grasps are
+    penalised.
     """
     ref = np.asarray(reference, dtype=np.float64)
     problem = _Problem(tool, probe, pokes, ref, config, gripper)
@@ -543,6 +564,12 @@ def refine_pair(
         x, cost = _polish_about(tool, probe, pokes, previous, config, gripper, problem)
         if cost < best_cost:
             best_x, best_cost = x, cost
+    if draw_contact is not None and config.contact_starts > 0 and best_cost > config.contact_cost_per_poke * len(pokes):
+        for start in draw_contact(pokes, ref[3:], problem.line_rel)[: config.contact_starts]:
+            x, cost = _polish_about(tool, probe, pokes, start, config, gripper, problem)
+            if cost < best_cost:
+                best_x, best_cost = x, cost
+        retried = True
     if rng is not None and config.retry_starts > 0 and best_cost > bound:
         half = np.array(config.retry_half_width_tool)
         retry(ref[:3] + rng.uniform(-half, half, size=(config.retry_starts, 3)))
