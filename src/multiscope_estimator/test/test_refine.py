@@ -9,7 +9,14 @@ import pytest
 
 from multiscope_estimator.core.answers import competing_answers
 from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps
+from multiscope_estimator.core.contact_starts import ContactStarts
+from multiscope_estimator.core.grasp import (
+    GripperModel,
+    PriorRange,
+    grasp_violation,
+    sample_valid_grasps,
+    valid_grasps,
+)
 from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.refine import RefineConfig, explaining_pairs, line_sigma, refine_pair
@@ -309,3 +316,56 @@ def test_a_pair_is_within_valid_grasps_only_where_both_objects_are(wrench: Objec
     assert grasp_violation(wrench, lowered[None, :3], gripper).max() > 2e-3
     assert not pair_within((wrench, probe), lowered, gripper, 1e-3)
     assert pair_within((wrench, probe), lowered, gripper, 1.0)  # any violation passes a loose enough tolerance
+
+
+CORNER_TRUTH = np.array([0.025, -0.02, np.deg2rad(-40.0)])  # near the tool prior's corner, as tuning seed 1036
+
+
+def _corner_starts(wrench: ObjectModel, probe: ObjectModel) -> ContactStarts:
+    cfg = MultiScopeConfig()
+    return ContactStarts(wrench, probe, cfg.gripper, cfg.prior_tool, cfg.prior_probe)
+
+
+def test_starts_built_from_the_pokes_hold_a_truth_at_the_prior_corner(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """From three analytic pokes the pokes' own starts include one within 1 mm and 1 deg of a truth 3.2 cm and 40 deg
+    from the prior's centre (the tool's valid grasp), with the probe's tip where the truth has it; one poke gives none.
+    """
+    assert valid_grasps(wrench, CORNER_TRUTH[None], GripperModel())[0]
+    pokes = _pokes(wrench, probe, 3, 1, CORNER_TRUTH)
+    starts = _corner_starts(wrench, probe)
+    pairs = starts(pokes, np.zeros(3), 0.0, 1e-3, 0.5)
+    assert starts(pokes[:1], np.zeros(3), 0.0, 1e-3, 0.5).shape == (0, 6)
+    trans = np.linalg.norm(pairs[:, :2] - CORNER_TRUTH[:2], axis=1)
+    rot = np.abs(wrap_angle(pairs[:, 2] - CORNER_TRUTH[2]))
+    near = np.flatnonzero((trans < 1e-3) & (rot < np.deg2rad(1.0)))
+    assert len(near) > 0, (trans.min(), np.rad2deg(rot.min()))
+    tip = np.array([0.0, 0.0, PROBE_TIP_OBJ[2]])
+    true_tip = transform_points(se2_to_matrix(PROBE_TRUTH), tip[None])[0]
+    start_tip = transform_points(se2_to_matrix(pairs[near[0], 3:]), tip[None])[0]
+    assert np.linalg.norm(start_tip - true_tip) < 2e-3
+    assert valid_grasps(wrench, pairs[:, :3], GripperModel()).all()
+
+
+def test_the_pokes_own_starts_find_what_the_filter_missed(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """From the prior's centre (3.2 cm and 40 deg off) the local polish stays centimetres off; with the starts the
+    pokes build it ends within 1 mm of the truth, at a lower cost. Started at the truth the pokes are explained and
+    the starts are not built."""
+    pokes = _pokes(wrench, probe, 4, 1, CORNER_TRUTH)
+    starts, calls = _corner_starts(wrench, probe), []
+
+    def draw(p: list[Poke], probe_ref: np.ndarray, line_rel: float) -> np.ndarray:
+        calls.append(len(p))
+        return starts(p, probe_ref, line_rel, 1e-3, 0.5)
+
+    centre = np.concatenate([np.zeros(3), PROBE_TRUTH])
+    cfg, gripper = RefineConfig(), GripperModel()
+    local = refine_pair(wrench, probe, pokes, centre, [centre], cfg, None, gripper)
+    found = refine_pair(wrench, probe, pokes, centre, [centre], cfg, None, gripper, draw_contact=draw)
+    assert np.linalg.norm(local.tool[:2] - CORNER_TRUTH[:2]) > 1e-2
+    assert calls == [4] and found.retried and found.cost < local.cost
+    # within 1 mm and 1.5 deg: polished from the truth itself the model's optimum is 0.4 mm and 0.7 deg away here
+    assert np.linalg.norm(found.tool[:2] - CORNER_TRUTH[:2]) < 1e-3, found.tool
+    assert abs(wrap_angle(found.tool[2] - CORNER_TRUTH[2])) < np.deg2rad(1.5), found.tool
+    truth = np.concatenate([CORNER_TRUTH, PROBE_TRUTH])
+    refine_pair(wrench, probe, pokes, truth, [truth], cfg, None, gripper, draw_contact=draw)
+    assert calls == [4]
