@@ -151,6 +151,14 @@ class RefineConfig:
             after 2-5 pokes at polished costs of 0.24-34, accepted or not, while the truth, polished, explained the
             pokes at 0.03-0.27 (0.02-0.06 per poke); the prior-wide starts never reached its basin and took 20-30 s
             per update. From the pokes' own starts the polish found 0.0-0.1 cm there after 4-5 pokes at 1-2 s.
+            Adopted on sim seeds 1000-1069 (wrench, random truth, the active policy's depth design, 1 filter seed;
+            policy_tuning.jsonl at 1a33234 against c5679d4 and 7d4d713, the same trials without): tool cm mean
+            (median) / task success after 3, 4, 5 pokes 0.72 (0.32) / 54 %, 0.35 (0.04) / 83 %, 0.22 (0.02) / 93 %
+            -> 0.38 (0.21) / 67 %, 0.10 (0.03) / 93 %, 0.08 (0.02) / 96 %.
+        contact_loose: each of those starts is first polished with the prior term ``LOOSE_PRIOR`` times looser
+            about itself (as the prior-wide pairs are): a start's probe angle is the filter's, nearest among the
+            poses that put the tip there, and the tight probe term held all 8 starts of tuning seed 1039 after 4
+            pokes at costs of 0.48-0.59 where the truth, polished, costs 0.09.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -201,6 +209,7 @@ class RefineConfig:
     global_pair_starts: int = 32
     contact_starts: int = 8
     contact_cost_per_poke: float = 0.15
+    contact_loose: bool = False
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
@@ -483,6 +492,24 @@ def _polish_about(
     return result
 
 
+def _polish_contact_start(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    pokes: Sequence[PokeData],
+    start: Array,
+    config: RefineConfig,
+    gripper: GripperModel | None,
+    counted: _Problem,
+) -> tuple[Array, float]:
+    """A start the pokes built (6,) polished about itself, first with the loose prior term where ``contact_loose``."""
+    if config.contact_loose:
+        loose = _loose(config)
+        wide = _Problem(tool, probe, pokes, np.asarray(start, dtype=np.float64), loose, gripper)
+        start, _ = _polish(wide, wide.ref, loose)
+        counted.evaluations += wide.evaluations
+    return _polish_about(tool, probe, pokes, start, config, gripper, counted)
+
+
 def explaining_pairs(
     tool: ObjectModel,
     probe: ObjectModel,
@@ -566,7 +593,7 @@ def refine_pair(
             best_x, best_cost = x, cost
     if draw_contact is not None and config.contact_starts > 0 and best_cost > config.contact_cost_per_poke * len(pokes):
         for start in draw_contact(pokes, ref[3:], problem.line_rel)[: config.contact_starts]:
-            x, cost = _polish_about(tool, probe, pokes, start, config, gripper, problem)
+            x, cost = _polish_contact_start(tool, probe, pokes, start, config, gripper, problem)
             if cost < best_cost:
                 best_x, best_cost = x, cost
         retried = True
