@@ -10,7 +10,8 @@ candidates and particles); the first hit predicts the outcome the estimator woul
 - the depth along the line at which the probe stops (the probe arm's kinematics measure it).
 
 The estimator reads a wrench through a friction cone, so of the tool a poke tells it where the surface crosses the
-line, not the normal there: the default design (``design_outcome = "depth"``) counts the depth alone.
+line, not the normal there: ``design_outcome = "depth"`` counts the depth alone; the default counts both (it did
+better on tuning seeds once the polish searched from the pokes' own starts).
 
 A contact more oblique than ``min_incidence_cos`` counts as a miss: the probe would slide off an edge, and such
 outcomes jump between particles (a Gaussian measure of their spread would overrate them).
@@ -116,16 +117,19 @@ class PolicyConfig:
     # reads the wrench through a friction cone (MultiScopeConfig.mu 0.5: the normal anywhere within about 27 deg of
     # the push), so the push's direction, which "wrench" counts as a precise measure of the normal and so of the
     # rotation, tells it next to nothing; what it uses of the tool is where the surface crosses the line (one
-    # equation per poke, the line of action placing the contact and the depth where along it). "depth" adopted on
-    # tuning seeds 1000-1069 (wrench, random truth, 1 filter seed, policy_tuning.jsonl at c5679d4-dirty and 7d4d713,
-    # both with the Jacobian's central difference mended), tool cm mean (median) / task success after 3, 4, 5 pokes:
-    # "wrench" 0.60 (0.26) / 34, 0.26 (0.04) / 59, 0.15 (0.03) / 65 of 70; "depth" 0.72 (0.32) / 38, 0.35 (0.04) /
-    # 58, 0.22 (0.02) / 65 of 70. The rule, fixed before the last 30 trials were run, kept "depth" on more task
-    # successes after 3-5 pokes together (161 against 158) and no fewer after 5; its means are worse (trials locked
-    # 1-4 cm off weigh them), and so was the policy benchmark at 69619f7 (BENCHMARKS.md), which decides nothing
-    # here. Without the novelty ordering ("depth", seeds 1000-1019) 0.38 cm / 55 % and 0.17 / 85 % after 3 and 5
-    # pokes, against 0.29 / 75 % and 0.05 / 100 % with it
-    design_outcome: str = "depth"
+    # equation per poke, the line of action placing the contact and the depth where along it). "depth" was adopted
+    # on tuning seeds 1000-1069 (wrench, random truth, 1 filter seed, policy_tuning.jsonl at c5679d4-dirty and
+    # 7d4d713), tool cm mean (median) / task success after 3, 4, 5 pokes: "wrench" 0.60 (0.26) / 34, 0.26 (0.04) / 59,
+    # 0.15 (0.03) / 65 of 70; "depth" 0.72 (0.32) / 38, 0.35 (0.04) / 58, 0.22 (0.02) / 65 of 70, by a rule that
+    # counted successes only. With the polish's starts built from the pokes (``RefineConfig.contact_starts``, which
+    # mends the trials locked 1-4 cm off) both were run again on the same 70 trials (policy_tuning.jsonl at 1a33234),
+    # under a rule fixed before the "wrench" run that weighs both: the lower sum of the means after 3-5 pokes, if its
+    # successes after 3-5 pokes together are no fewer than the other's less 2. "wrench" 0.26 (0.18) / 44, 0.08
+    # (0.03) / 67, 0.06 (0.02) / 67 (sum 0.40, 178 successes); "depth" 0.38 (0.21) / 47, 0.10 (0.03) / 65, 0.08
+    # (0.02) / 67 (sum 0.56, 179): "wrench" adopted. Without the novelty ordering ("depth", seeds 1000-1019, before
+    # the pokes' starts) 0.38 cm / 55 % and 0.17 / 85 % after 3 and 5 pokes, against 0.29 / 75 % and 0.05 / 100 %
+    # with it
+    design_outcome: str = "wrench"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
     # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
