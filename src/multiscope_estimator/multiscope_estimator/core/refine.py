@@ -158,7 +158,11 @@ class RefineConfig:
         contact_loose: each of those starts is first polished with the prior term ``LOOSE_PRIOR`` times looser
             about itself (as the prior-wide pairs are): a start's probe angle is the filter's, nearest among the
             poses that put the tip there, and the tight probe term held all 8 starts of tuning seed 1039 after 4
-            pokes at costs of 0.48-0.59 where the truth, polished, costs 0.09.
+            pokes at costs of 0.48-0.59 where the truth, polished, costs 0.09. Adopted on sim seeds 1000-1069
+            (wrench, random truth, the active policy, 1 filter seed; policy_tuning.jsonl at de0b0aa against
+            1a33234-dirty, the same code with it off): tool cm mean (median) / task success after 3, 4, 5 pokes
+            0.26 (0.18) / 44, 0.08 (0.03) / 67, 0.06 (0.02) / 67 of 70 -> 0.24 (0.16) / 47, 0.07 (0.02) / 66, 0.05
+            (0.02) / 67, at about 1.5 times the time of these starts.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -209,7 +213,7 @@ class RefineConfig:
     global_pair_starts: int = 32
     contact_starts: int = 8
     contact_cost_per_poke: float = 0.15
-    contact_loose: bool = False
+    contact_loose: bool = True
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
