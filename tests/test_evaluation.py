@@ -62,7 +62,10 @@ def test_trials_on_a_dask_cluster_equal_trials_in_process() -> None:
 
     assert len(dask_pokes[0].pokes) == len(local_pokes[0].pokes) == 5
     assert [strip(r) for r in dask_records] == [strip(r) for r in local_records]
-    assert dask_records[0]["tool_trans_cm"] != dask_records[1]["tool_trans_cm"]  # the seeds differ, the ways do not
+    # the seeds differ, the ways do not: after the first poke (not polished, ``refine.min_pokes`` 2) the filter's own
+    # mean; the final estimates may agree, as the polish's starts built from the pokes are the same for both seeds
+    first = [r["per_action"][0]["tool_trans_cm"] for r in dask_records]
+    assert first[0] != first[1]
 
 
 @pytest.mark.slow
