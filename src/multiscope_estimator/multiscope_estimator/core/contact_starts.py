@@ -125,6 +125,8 @@ class ContactStarts:
             return np.zeros((0, 6))
         cone_cos = float(np.cos(np.arctan(CONE_SLACK * mu)))
         rows = self.tips(pokes, probe_ref, line_rel, sigma_line_m)
+        if len(rows) == 0:  # no tip on every line: a flank contact, or a probe outside its prior
+            return np.zeros((0, 6))
         rel = np.stack([invert(p.w_T_ee[0]) @ p.w_T_ee[1] for p in pokes])  # (k, 4, 4) tool EE from probe EE
         contacts = transform_points(rel[None], self.tip_ee[rows][:, None, None])[:, :, 0]  # (n, k, 3) tool EE
         force = np.stack([p.wrench_ee[0][[0, 2]] for p in pokes])
@@ -137,8 +139,6 @@ class ContactStarts:
             poses.append(pose)
             scores.append(score)
             owners.append(np.full(len(pose), rows[n]))
-        if not poses:
-            return np.zeros((0, 6))
         pose, score, owner = np.concatenate(poses), np.concatenate(scores), np.concatenate(owners)
         valid = valid_grasps(self.tool, pose, self.gripper) if len(pose) else np.zeros(0, dtype=bool)
         pose, score, owner = pose[valid], score[valid], owner[valid]
