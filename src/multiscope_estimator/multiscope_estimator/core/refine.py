@@ -150,7 +150,9 @@ class RefineConfig:
             1020, 1034, 1036 and 1039 (wrench, random truth, the active policy) the estimate stayed 1.3-5 cm off
             after 2-5 pokes at polished costs of 0.24-34, accepted or not, while the truth, polished, explained the
             pokes at 0.03-0.27 (0.02-0.06 per poke); the prior-wide starts never reached its basin and took 20-30 s
-            per update. From the pokes' own starts the polish found 0.0-0.1 cm there after 4-5 pokes at 1-2 s.
+            per update. From the pokes' own starts the polish ended 0.00-0.05 cm off after 5 pokes in 1034, 1036
+            and 1039 (0.4 cm in 1039 after 4) at 1-4 s per update; 1020 stayed 0.8 cm off, in a flat valley of
+            answers 0.1-0.8 cm off at one cost (the pokes do not tell them apart).
             Adopted on sim seeds 1000-1069 (wrench, random truth, the active policy's depth design, 1 filter seed;
             policy_tuning.jsonl at 1a33234 against c5679d4 and 7d4d713, the same trials without): tool cm mean
             (median) / task success after 3, 4, 5 pokes 0.72 (0.32) / 54 %, 0.35 (0.04) / 83 %, 0.22 (0.02) / 93 %
