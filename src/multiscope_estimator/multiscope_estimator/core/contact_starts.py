@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel, tip_point
-from multiscope_estimator.core.refine import PokeData, line_sigma
+from multiscope_estimator.core.refine import PokeData, line_distance, line_sigma
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 
 Array = NDArray[np.float64]
@@ -108,8 +108,7 @@ class ContactStarts:
         ok = np.ones(len(tips), dtype=bool)
         for poke in pokes:
             w = poke.wrench_ee[1]
-            dist = np.linalg.norm(w[3:] - np.cross(tips, w[:3]), axis=1) / max(float(np.linalg.norm(w[:3])), 1e-6)
-            ok &= dist <= TIP_RADIUS_M + 2.0 * line_sigma(w, tips, sigma_line_m, line_rel)
+            ok &= line_distance(tips, w) <= TIP_RADIUS_M + 2.0 * line_sigma(w, tips, sigma_line_m, line_rel)
         rows = np.flatnonzero(ok)
         turn = np.abs(wrap_angle(self.probe_poses[rows, 2] - probe_ref[2]))
         rows = rows[np.argsort(turn, kind="stable")]

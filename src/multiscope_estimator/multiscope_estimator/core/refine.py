@@ -290,7 +290,7 @@ class Refined:
     line_rel: float = 0.0
 
 
-def _line_distance(points: Array, wrench: Array) -> Array:
+def line_distance(points: Array, wrench: Array) -> Array:
     """Distance (...,) of ``points`` (..., 3) to the line of action of ``wrench`` (6,) in the same frame, m."""
     f, tau = wrench[:3], wrench[3:]
     return np.asarray(np.linalg.norm(tau - np.cross(points, f), axis=-1) / max(float(np.linalg.norm(f)), 1e-6))
@@ -378,8 +378,8 @@ class _Problem:
             p_ee = transform_points(ee_T_probe, pts[None])
             e = np.square(d / cfg.sigma_gap_m)
             tool_w, probe_w = poke.wrench_ee
-            e += np.square(_line_distance(q_ee, tool_w) / line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel))
-            e += np.square(_line_distance(p_ee, probe_w) / line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel))
+            e += np.square(line_distance(q_ee, tool_w) / line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel))
+            e += np.square(line_distance(p_ee, probe_w) / line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel))
             normal = rotate_vectors(ee_T_tool, self.tool.sdf.gradient(q))  # outward, tool EE axes
             f = poke.wrench_ee[0][:3]
             f_in = -(normal @ f)
