@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel, tip_point
 from multiscope_estimator.core.refine import PokeData, line_distance, line_sigma
-from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
+from multiscope_estimator.core.se3 import invert, rot_y, se2_to_matrix, transform_points, wrap_angle
 
 Array = NDArray[np.float64]
 OUTLINE_SPACING_M = 1e-3  # the tool's outline samples (352 on the wrench; its pair table 124k entries)
@@ -62,10 +62,10 @@ def outline_xz(model: ObjectModel, spacing: float = OUTLINE_SPACING_M) -> tuple[
 
 
 def _ee_rotate(theta: Array, vectors: Array) -> Array:
-    """Object-frame (x, z) vectors (n, ..., 2) to EE axes by ``R_y(theta)`` (n,), as ``se3.se2_to_matrix``."""
-    c = np.cos(theta).reshape(-1, *([1] * (vectors.ndim - 2)))
-    s = np.sin(theta).reshape(c.shape)
-    return np.stack([c * vectors[..., 0] + s * vectors[..., 1], -s * vectors[..., 0] + c * vectors[..., 1]], -1)
+    """Object-frame (x, z) vectors (n, ..., 2) to EE axes by ``se3.rot_y(theta)`` (n,), as ``se3.se2_to_matrix``."""
+    rot = rot_y(theta)[:, [0, 2]][:, :, [0, 2]]  # (n, 2, 2): the x-z block of R_y
+    rot = rot.reshape(len(rot), *([1] * (vectors.ndim - 2)), 2, 2)
+    return np.asarray(np.einsum("...ij,...j->...i", rot, vectors), dtype=np.float64)
 
 
 class ContactStarts:
