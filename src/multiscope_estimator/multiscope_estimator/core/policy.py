@@ -168,8 +168,13 @@ class PolicyConfig:
     # (the same 20 trials, the polish's accept bound and child generator): 2 mm / 1 deg 5.30 pokes, 95 %; 3 mm / 2 deg
     # 4.75, 90 %, tool 0.21 cm; 3 mm / 3 deg 4.55, 90 %; 4 mm / 2 deg 4.40, 80 %. 3 mm / 2 deg adopted: the fewest
     # pokes that kept 9 of 10 in both replays that included the prior-wide starts, against the target of fewer than
-    # 5 pokes at 9 of 10 (the benchmark judges it on its own seeds).
-    settle_pokes: int = 3
+    # 5 pokes at 9 of 10 (the benchmark judges it on its own seeds). Replayed on the 70 ``active`` trials of seeds
+    # 1000-1069 at de0b0aa (the pokes' own polish starts; policy_tuning.jsonl line 27): from the 3rd poke, 3.89 pokes,
+    # 90 %, 0.11 cm; from the 4th, 4.36 pokes, 94 %, 0.06 cm (2 of 70 not settled by the 5th). 1-3 mm, 1-2 deg and
+    # 0.15-0.6 per poke gave 90-91 % from the 3rd, 94 % from the 4th. ``settle_pokes`` 4 adopted by a rule written
+    # before the replay: the fewest pokes among rules at >= 93 % and <= 4.5 pokes (the benchmark's 30 trials are noisy
+    # around the 90 % target; the 3rd poke's estimate still misses in 1 trial of 10, see ``contact_starts``).
+    settle_pokes: int = 4
     settle_cost_per_poke: float = 0.6
     settle_m: float = 3e-3
     settle_rad: float = float(np.deg2rad(2.0))
