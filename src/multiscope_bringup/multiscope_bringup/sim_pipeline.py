@@ -157,6 +157,7 @@ class _Chooser:
             stop_decision,
             tip_spread_m,
         )
+        from multiscope_estimator.core.probe_touch import next_lead, past_touches  # noqa: PLC0415
 
         results = self.pipeline.results
         if results:
@@ -200,6 +201,7 @@ class _Chooser:
             self.settings.turn_tool,
             self.settings.line_sweep_m,
             self.settings.line_sweep_first if len(results) >= self.settings.line_sweep_after else 0,
+            next_lead(past_touches(results), cfg.probe_tilts),
         )
         # nothing recommended is reachable: the planner's
         return action or plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)

@@ -13,8 +13,9 @@ at start (``-1``: until the estimator's stopping rule, at most ``MAX_AUTO_POKES`
 ``policy``: how the pokes after the first are chosen. ``spread`` (default) and ``random``: the simulator's own planner
 (novel directions / any reachable poke). ``active``: the estimator's recommendation on ``multiscope/next_poke``
 (``multiscope_msgs/NextPoke``, tool EE frame), executed as a real cell would: the probe moves along the recommended
-line until it touches the true tool (``actions.plan_line_action``); the next recommendation in the ranking when one
-is unreachable, the planner's poke when none arrives within ``recommendation_timeout_s``. The first poke too: the
+line until it touches the true tool (``actions.plan_line_action``), leading with the probe point the recommendation
+names (``probe_lead``; the tip's end where it cannot); the next recommendation in the ranking when one is
+unreachable, the planner's poke when none arrives within ``recommendation_timeout_s``. The first poke too: the
 estimator ranks its prior's particles on the first tool-arm joint state it receives.
 """
 
@@ -363,7 +364,11 @@ class SimNode(Node):
                 points = np.array([[p.x, p.y, p.z] for p in rec.ranked_points]).reshape(-1, 3)
                 approaches = np.array([[a.x, a.y, a.z] for a in rec.ranked_approaches]).reshape(-1, 3)
                 sweep = LINE_SWEEP_FIRST if len(self._done) >= LINE_SWEEP_AFTER else 0
-                action = plan_first_line_action(self.sim, points, approaches, self.turn_tool, LINE_SWEEP_M, sweep)
+                lead = np.array([rec.probe_lead.x, rec.probe_lead.y, rec.probe_lead.z])
+                lead_ee = lead / np.linalg.norm(lead) if np.linalg.norm(lead) > 0.5 else None  # zeros: the default
+                action = plan_first_line_action(
+                    self.sim, points, approaches, self.turn_tool, LINE_SWEEP_M, sweep, lead_ee
+                )
                 if action is not None:
                     self.get_logger().info(f"poke {len(self._done) + 1}: along the estimator's recommended line")
                     return action

@@ -178,6 +178,10 @@ class PolicyConfig:
     settle_cost_per_poke: float = 0.6
     settle_m: float = 3e-3
     settle_rad: float = float(np.deg2rad(2.0))
+    # which part of the probe's rounded tip touches next (``probe_touch.next_tilt``): the turn (rad, the touch's
+    # outward normal from the probe's axis about its y) farthest from the earlier touches, the first on a tie;
+    # (): always the tip's end. Parallel probe lines leave where the tip lies along them free (``probe_touch``).
+    probe_tilts: tuple[float, ...] = (0.0, float(np.deg2rad(30.0)), float(np.deg2rad(-30.0)))
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 
@@ -198,6 +202,8 @@ class PolicyConfig:
             raise ValueError("design_outcome is 'wrench' (the frictionless wrench and depth) or 'depth' (the depth)")
         if self.design_particles < 0:
             raise ValueError("design_particles >= 0 required (0: the design at the mean)")
+        if any(abs(t) > np.deg2rad(60.0) for t in self.probe_tilts):
+            raise ValueError("probe_tilts within +-60 deg of the probe's axis (the rounded tip, not its flank)")
         if not 0 <= self.novelty_bin <= 2 or self.novelty_after < 1:
             raise ValueError("novelty_bin in [0, 2] (a cosine bin width; 0: off) and novelty_after >= 1 required")
 

@@ -46,6 +46,7 @@ from multiscope_estimator.core.policy import (
     rank,
     stop_decision,
 )
+from multiscope_estimator.core.probe_touch import next_lead, past_touches
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
@@ -534,6 +535,9 @@ class EstimatorNode(LifecycleNode):
             msg.point, msg.approach = points[0], approaches[0]
             msg.expected_information = float(ranking.information[0])
             msg.hit_fraction = float(ranking.hit_fraction[0])
+        lead = next_lead(past_touches(results), config.probe_tilts)
+        if lead is not None:
+            msg.probe_lead = Vector3(x=float(lead[0]), y=float(lead[1]), z=float(lead[2]))
         msg.stop, msg.stop_reason = stop_decision(ranking, results, config)
         msg.ranked_points, msg.ranked_approaches = points, approaches
         msg.ranked_information = [float(v) for v in ranking.information]

@@ -164,12 +164,17 @@ def plan_line_action(
     max_ik_error: float = 1e-3,
     min_incidence_cos: float = 0.7,
     q_tool: Array | None = None,
+    lead_ee: Array | None = None,
 ) -> PokeAction:
     """The poke a real cell makes of a recommended line: through ``point_ee`` along ``approach_ee`` (tool EE frame).
 
     The probe moves along the line until it touches, so the contact is where the line meets the true tool, not
     where the estimate believed it; raises ``ActionError`` if the line misses the tool or is unreachable.
     ``q_tool``: the tool presentation to poke it in (``PandaSim.tool_presentations``); None: the tool as it is.
+    ``lead_ee`` (unit, the probe arm's EE frame; ``NextPoke.probe_lead``): the cell holds it along the approach, so
+    the probe leads with its point farthest along it, a point of its rounded tip turned from its end; None: the
+    tip's end, the probe's axis along the push. The probe stays in the arms' plane (turned by pi about the push,
+    not by pi/2, when it leads).
     """
     q = sim.tool_target if q_tool is None else q_tool
     w_T_tool, w_t_ee = sim.tool_pose_at(q), sim.tool_ee_at(q)
@@ -186,12 +191,17 @@ def plan_line_action(
     if -(normal @ direction) < min_incidence_cos:
         raise ActionError("the recommended line meets the tool obliquely (the probe would slide off an edge)")
     best = np.inf
-    for roll in (0.0, np.pi / 2, -np.pi / 2, np.pi):
-        target = sim.probe_target(point, normal, roll, None, w_T_tool)
+    contact, rolls = None, (0.0, np.pi / 2, -np.pi / 2, np.pi)
+    if lead_ee is not None:
+        outward = sim.probe_lead_obj(np.asarray(lead_ee, dtype=np.float64))
+        contact, rolls = (sim.probe_support(outward), outward), (0.0, np.pi)
+    for roll in rolls:
+        target = sim.probe_target(point, normal, roll, contact, w_T_tool)
         q, err = sim.solve_ik(target)
         best = min(best, err)
         if err <= max_ik_error and sim.probe_penetration(target, point, w_T_tool) <= MAX_PENETRATION_M:
-            return PokeAction(point, normal, q, err, np.asarray(sim.probe_tip_obj), q_tool)
+            touch = np.asarray(sim.probe_tip_obj) if contact is None else contact[0]
+            return PokeAction(point, normal, q, err, touch, q_tool)
     raise ActionError(f"the recommended poke is unreachable or passes through the tool (best residual {best:.4f} m)")
 
 
@@ -202,6 +212,7 @@ def plan_first_line_action(
     turn_tool: bool = False,
     sweep_m: tuple[float, ...] = (),
     sweep_first: int = 0,
+    lead_ee: Array | None = None,
 ) -> PokeAction | None:
     """``plan_line_action`` of the first reachable line of a ranking (best first); None when none is.
 
@@ -210,6 +221,7 @@ def plan_first_line_action(
     ``sweep_m``: where one of the first ``sweep_first`` lines misses, the cell tries it again shifted by these
     offsets (m, across the approach in the tool's plane, the EE x-z plane) before the next line, as a guarded move
     that found nothing is retried beside itself: the recommended direction is kept where the estimate is off.
+    ``lead_ee``: ``plan_line_action``'s; where a line cannot be poked so it is poked with the tip's end.
     """
     current = sim.tool_target
     others = [q for q in sim.tool_presentations() if not np.allclose(q, current)] if turn_tool else []
@@ -220,10 +232,11 @@ def plan_first_line_action(
         for offset in offsets:
             shifted = np.asarray(point, dtype=np.float64) + (offset / norm if offset else 0.0) * across
             for q_tool in [None, *others]:
-                try:
-                    return plan_line_action(sim, shifted, np.asarray(approach), q_tool=q_tool)
-                except ActionError:
-                    continue
+                for lead in (lead_ee, None) if lead_ee is not None else (None,):
+                    try:
+                        return plan_line_action(sim, shifted, np.asarray(approach), q_tool=q_tool, lead_ee=lead)
+                    except ActionError:
+                        continue
     return None
 
 

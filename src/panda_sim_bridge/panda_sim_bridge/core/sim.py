@@ -421,6 +421,17 @@ class PandaSim:
         w_T_probe[:3, 3] = point_w - rot @ local_point
         return w_T_probe @ np.linalg.inv(se2_to_matrix(self.in_hand[1]))
 
+    def probe_lead_obj(self, lead_ee: Array) -> Array:
+        """A direction in the probe arm's EE frame (``lead_ee``, unit) in the probe's frame, by its true grasp."""
+        return np.asarray(se2_to_matrix(self.in_hand[1])[:3, :3].T @ lead_ee, dtype=np.float64)
+
+    def probe_support(self, outward: Array) -> Array:
+        """The probe's point (probe frame) furthest along ``outward``: it touches a face whose normal opposes that."""
+        verts = np.asarray(self.meshes[1].vertices, dtype=np.float64)
+        point = verts[int(np.argmax(verts @ np.asarray(outward, dtype=np.float64)))].copy()
+        point[1] = self.probe_tip_obj[1]  # on the probe's mid-plane, as its tip is (the mesh is extruded along y)
+        return np.asarray(point, dtype=np.float64)
+
     def probe_penetration(self, w_T_probe_ee: Array, point_obj: Array, w_T_tool: Array | None = None) -> float:
         """Deepest penetration (m) of the probe into the tool at a probe EE pose, ignoring 3 mm around the contact.
 
