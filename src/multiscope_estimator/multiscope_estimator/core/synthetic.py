@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from multiscope_estimator.core.multiscope import Poke
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import from_rotation_translation, se2_to_matrix
+from multiscope_estimator.core.se3 import from_rotation_translation, rot_y, se2_to_matrix
 
 Array = NDArray[np.float64]
 
@@ -62,15 +62,28 @@ def make_poke(
     force: float = 3.0,
     w_T_ee_tool: Array = W_T_EE_TOOL,
     sigma: tuple[float, float] = (0.01, 0.001),
+    tilt: float | None = None,
+    tip_radius: float = 1e-3,
 ) -> Poke:
-    """The exact zeroed wrenches of both arms for the probe tip pressing ``force`` N into the tool at ``point_obj``."""
+    """The exact zeroed wrenches of both arms for the probe tip pressing ``force`` N into the tool at ``point_obj``.
+
+    ``tilt`` None: the probe's axis along the push, with a random roll about it. A turn (rad): the probe in the tool
+    arm's plane (its y along the tool EE's y), touching with the point of its rounded tip (radius ``tip_radius``,
+    its end at ``probe_tip_obj``) whose outward normal is turned by ``tilt`` from its axis about y.
+    """
     ee_T_tool = se2_to_matrix(tool_pose)
     ee_T_probe = se2_to_matrix(probe_pose)
     w_T_tool = w_T_ee_tool @ ee_T_tool
     contact_w = w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3]
     normal_w = w_T_tool[:3, :3] @ normal_out_obj
-    rot_probe_obj = frame_with_z(-normal_w, rng)  # probe axis pushes into the tool
-    w_T_probe = from_rotation_translation(rot_probe_obj, contact_w - rot_probe_obj @ probe_tip_obj)
+    touch = np.asarray(probe_tip_obj, dtype=np.float64)
+    if tilt is None:
+        rot_probe_obj = frame_with_z(-normal_w, rng)  # probe axis pushes into the tool
+    else:  # in the plane: rot_y(beta - tilt) turns the touch's outward normal onto the inward one, angle beta
+        inward_ee = w_T_ee_tool[:3, :3].T @ -normal_w
+        rot_probe_obj = w_T_ee_tool[:3, :3] @ rot_y(np.arctan2(inward_ee[0], inward_ee[2]) - tilt)
+        touch = touch + tip_radius * np.array([np.sin(tilt), 0.0, np.cos(tilt) - 1.0])
+    w_T_probe = from_rotation_translation(rot_probe_obj, contact_w - rot_probe_obj @ touch)
     w_T_ee_probe = w_T_probe @ np.linalg.inv(ee_T_probe)
     f_tool_w = -force * normal_w
     wrenches = []
