@@ -178,10 +178,14 @@ class PolicyConfig:
     settle_cost_per_poke: float = 0.6
     settle_m: float = 3e-3
     settle_rad: float = float(np.deg2rad(2.0))
-    # which part of the probe's rounded tip touches next (``probe_touch.next_tilt``): the turn (rad, the touch's
-    # outward normal from the probe's axis about its y) farthest from the earlier touches, the first on a tie;
-    # (): always the tip's end. Parallel probe lines leave where the tip lies along them free (``probe_touch``).
-    probe_tilts: tuple[float, ...] = (0.0, float(np.deg2rad(30.0)), float(np.deg2rad(-30.0)))
+    # which point of the probe's rounded tip leads the next poke (``probe_touch.next_lead``): the first touch turned
+    # by the one of these (rad, about the probe EE's y) farthest from the earlier touches, the first on a tie; ():
+    # no preference, the tip's end. Parallel probe lines leave where the tip lies along them free (``probe_touch``).
+    # Off by default: on tuning seeds 1000-1069 (policy_tuning.jsonl at cf06870, ``active``, 5 pokes) 0, +30, -30 deg
+    # gave tool cm 0.28 / 0.07 / 0.05 after 3 / 4 / 5 pokes and 50 / 69 / 69 task successes of 70, against 0.24 /
+    # 0.07 / 0.05 and 47 / 66 / 67 without (de0b0aa); the rule written before the run asked for a lower sum of means
+    # as well, and one trial (1034, 2.9 cm after 3) lifted it. ``probe_tilts=0/0.5236/-0.5236`` turns it on.
+    probe_tilts: tuple[float, ...] = ()
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 

@@ -106,6 +106,9 @@ class EstimatorNode(LifecycleNode):
         # recommend pokes on every side of the tool (the tool arm turns it for the probe to reach, as the simulator
         # does); false: only sides facing the probe arm
         d("recommend_every_side", False)
+        # which point of the probe's tip leads the next poke (NextPoke.probe_lead, core/probe_touch.py): the first
+        # touch turned by 0, +t or -t rad; 0.0: no preference (PolicyConfig.probe_tilts, off by default)
+        d("probe_lead_tilt_rad", 0.0)
         d("tool", "wrench")
         d("probe", "probe")
         d("seed", 0)
@@ -522,7 +525,9 @@ class EstimatorNode(LifecycleNode):
         # towards the probe arm's side, or all round where the tool arm turns the tool for the probe to reach
         every_side = bool(self._param("recommend_every_side"))
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
-        config = PolicyConfig(objective=str(self._param("next_poke_objective")))
+        tilt = float(self._param("probe_lead_tilt_rad"))
+        tilts = (0.0, tilt, -tilt) if tilt else ()
+        config = PolicyConfig(objective=str(self._param("next_poke_objective")), probe_tilts=tilts)
         results = self.pipeline.results
         ranking = rank(
             self.models[0], poses, weights, cov, config, facing, past_contacts(results), past_pushes(results)
