@@ -191,7 +191,8 @@ def plan_line_action(
     if -(normal @ direction) < min_incidence_cos:
         raise ActionError("the recommended line meets the tool obliquely (the probe would slide off an edge)")
     best = np.inf
-    contact, rolls = None, (0.0, np.pi / 2, -np.pi / 2, np.pi)
+    contact: tuple[Array, Array] | None = None
+    rolls: tuple[float, ...] = (0.0, np.pi / 2, -np.pi / 2, np.pi)
     if lead_ee is not None:
         outward = sim.probe_lead_obj(np.asarray(lead_ee, dtype=np.float64))
         contact, rolls = (sim.probe_support(outward), outward), (0.0, np.pi)
