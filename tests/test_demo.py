@@ -238,8 +238,9 @@ def test_active_policy_over_dds_follows_the_estimator(tmp_path: Path) -> None:
         return int(t.sec) * 10**9 + int(t.nanosec)
 
     assert ns(recs[0].header.stamp) < ns(pokes[0].start)  # the first poke's recommendation came before it
-    # which point of the probe's tip leads: no preference by default (the estimator's probe_lead_tilt_rad 0)
-    assert not any((r.probe_lead.x, r.probe_lead.y, r.probe_lead.z) != (0.0, 0.0, 0.0) for r in recs)
+    # which point of the probe's tip leads: no preference before a touch, then a unit direction (probe EE frame)
+    leads = [(r.probe_lead.x, r.probe_lead.y, r.probe_lead.z) for r in recs]
+    assert leads[0] == (0.0, 0.0, 0.0) and all(abs(sum(v * v for v in lead) - 1.0) < 1e-9 for lead in leads[1:])
     assert "poke 1: along the estimator's recommended line" in log
     first = recs[0]
     assert len(first.ranked_points) == len(first.ranked_approaches) == len(first.ranked_information) > 1

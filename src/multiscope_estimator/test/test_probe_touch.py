@@ -29,7 +29,7 @@ def _angle(lead: np.ndarray | None) -> float:
 def test_the_next_touch_is_the_first_turned_farthest_from_the_earlier_ones() -> None:
     """No touch yet: the cell's default; then +30 deg from the first touch, then -30, then the first again."""
     tilts = (0.0, T, -T)
-    assert PolicyConfig().probe_tilts == ()  # off by default
+    assert np.allclose(PolicyConfig().probe_tilts, tilts)  # the default
     a = 0.4
     assert next_lead(np.zeros(0), tilts) is None
     assert np.isclose(_angle(next_lead(np.array([a]), tilts)), a + T)

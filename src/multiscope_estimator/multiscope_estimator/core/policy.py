@@ -174,18 +174,24 @@ class PolicyConfig:
     # 0.15-0.6 per poke gave 90-91 % from the 3rd, 94 % from the 4th. ``settle_pokes`` 4 adopted by a rule written
     # before the replay: the fewest pokes among rules at >= 93 % and <= 4.5 pokes (the benchmark's 30 trials are noisy
     # around the 90 % target; the 3rd poke's estimate still misses in 1 trial of 10, see ``contact_starts``).
-    settle_pokes: int = 4
+    # The same rule on the ``active`` trials of seeds 1070-1139 with the probe's lead (``probe_tilts``, at 76811f1):
+    # from the 3rd poke 2 mm / 2 deg 3.77 pokes, 94 %, 0.12 cm, and 3 mm / 1 deg the same but 0.13 cm; 3 mm / 2 deg
+    # 3.61, 91 %; from the 4th 3 mm / 2 deg 4.19, 99 %, 0.07 cm; the cost bound changed nothing. 3, 2 mm, 2 deg adopted.
+    settle_pokes: int = 3
     settle_cost_per_poke: float = 0.6
-    settle_m: float = 3e-3
+    settle_m: float = 2e-3
     settle_rad: float = float(np.deg2rad(2.0))
     # which point of the probe's rounded tip leads the next poke (``probe_touch.next_lead``): the first touch turned
     # by the one of these (rad, about the probe EE's y) farthest from the earlier touches, the first on a tie; ():
     # no preference, the tip's end. Parallel probe lines leave where the tip lies along them free (``probe_touch``).
-    # Off by default: on tuning seeds 1000-1069 (policy_tuning.jsonl at cf06870, ``active``, 5 pokes) 0, +30, -30 deg
-    # gave tool cm 0.28 / 0.07 / 0.05 after 3 / 4 / 5 pokes and 50 / 69 / 69 task successes of 70, against 0.24 /
-    # 0.07 / 0.05 and 47 / 66 / 67 without (de0b0aa); the rule written before the run asked for a lower sum of means
-    # as well, and one trial (1034, 2.9 cm after 3) lifted it. ``probe_tilts=0/0.5236/-0.5236`` turns it on.
-    probe_tilts: tuple[float, ...] = ()
+    # On tuning seeds 1000-1069 (policy_tuning.jsonl at cf06870, ``active``, 5 pokes) 0, +30, -30 deg gave tool cm
+    # 0.28 / 0.07 / 0.05 after 3 / 4 / 5 pokes and 50 / 69 / 69 task successes of 70, against 0.24 / 0.07 / 0.05 and
+    # 47 / 66 / 67 without (de0b0aa): the rule written before that run asked for a lower sum of means too, and one
+    # trial (1034, 2.9 cm after 3) lifted it. A second rule, written before a run on fresh tuning seeds 1070-1139
+    # (both arms at 76811f1), asked for 3 more successes after 3-5 pokes and a sum of means at most 0.02 cm higher:
+    # 0.22 / 0.08 / 0.06 cm and 60 / 69 / 69 against 0.24 / 0.07 / 0.06 and 49 / 68 / 69 (medians 0.13 / 0.04 / 0.03
+    # against 0.18 / 0.03 / 0.01: the turned touches' fit is a little coarser once the tool is found). Adopted.
+    probe_tilts: tuple[float, ...] = (0.0, float(np.deg2rad(30.0)), float(np.deg2rad(-30.0)))
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 

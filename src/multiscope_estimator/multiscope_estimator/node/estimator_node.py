@@ -107,8 +107,8 @@ class EstimatorNode(LifecycleNode):
         # does); false: only sides facing the probe arm
         d("recommend_every_side", False)
         # which point of the probe's tip leads the next poke (NextPoke.probe_lead, core/probe_touch.py): the first
-        # touch turned by 0, +t or -t rad; 0.0: no preference (PolicyConfig.probe_tilts, off by default)
-        d("probe_lead_tilt_rad", 0.0)
+        # touch turned by 0, +t or -t rad (PolicyConfig.probe_tilts: 30 deg); 0.0: no preference, the tip's end
+        d("probe_lead_tilt_rad", max(PolicyConfig().probe_tilts, default=0.0))
         d("tool", "wrench")
         d("probe", "probe")
         d("seed", 0)
