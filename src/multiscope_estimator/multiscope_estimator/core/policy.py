@@ -50,6 +50,7 @@ from numpy.typing import NDArray
 
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import ObjectModel, tip_point
+from multiscope_estimator.core.probe_touch import tilt_candidates
 from multiscope_estimator.core.se3 import cross, se2_to_matrix, weighted_se2_mean, wrap_angle
 
 Array = NDArray[np.float64]
@@ -191,7 +192,7 @@ class PolicyConfig:
     # (both arms at 76811f1), asked for 3 more successes after 3-5 pokes and a sum of means at most 0.02 cm higher:
     # 0.22 / 0.08 / 0.06 cm and 60 / 69 / 69 against 0.24 / 0.07 / 0.06 and 49 / 68 / 69 (medians 0.13 / 0.04 / 0.03
     # against 0.18 / 0.03 / 0.01: the turned touches' fit is a little coarser once the tool is found). Adopted.
-    probe_tilts: tuple[float, ...] = (0.0, float(np.deg2rad(30.0)), float(np.deg2rad(-30.0)))
+    probe_tilts: tuple[float, ...] = tilt_candidates(float(np.deg2rad(30.0)))
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 

@@ -25,11 +25,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_estimator.core.multiscope import ActionResult
-from multiscope_estimator.core.se3 import wrap_angle
+from multiscope_estimator.core.se3 import rot_y, wrap_angle
 
 Array = NDArray[np.float64]
 
 TIE_RAD = float(np.deg2rad(2.0))  # a later candidate must be this much farther from the earlier touches to win
+
+
+def tilt_candidates(turn: float) -> tuple[float, ...]:
+    """The turns ``next_lead`` chooses from for a turn of ``turn`` rad: (0, +turn, -turn); (): none (0)."""
+    return (0.0, float(turn), -float(turn)) if turn else ()
 
 
 def past_touches(results: Sequence[ActionResult]) -> Array:
@@ -58,4 +63,4 @@ def next_lead(touches: Array, tilts: Sequence[float]) -> Array | None:
     angles = touches[0] + np.asarray(tilts, dtype=np.float64)
     gaps = np.array([np.abs(wrap_angle(a - touches)).min() for a in angles])
     best = float(angles[int(np.flatnonzero(gaps >= gaps.max() - TIE_RAD)[0])])
-    return np.array([np.sin(best), 0.0, np.cos(best)])
+    return np.asarray(rot_y(best)[:, 2], dtype=np.float64)  # the EE's z turned by ``best`` about y

@@ -82,7 +82,7 @@ def make_poke(
     else:  # in the plane: rot_y(beta - tilt) turns the touch's outward normal onto the inward one, angle beta
         inward_ee = w_T_ee_tool[:3, :3].T @ -normal_w
         rot_probe_obj = w_T_ee_tool[:3, :3] @ rot_y(np.arctan2(inward_ee[0], inward_ee[2]) - tilt)
-        touch = touch + tip_radius * np.array([np.sin(tilt), 0.0, np.cos(tilt) - 1.0])
+        touch = touch + tip_radius * (rot_y(tilt)[:, 2] - np.array([0.0, 0.0, 1.0]))  # from the end to the turned point
     w_T_probe = from_rotation_translation(rot_probe_obj, contact_w - rot_probe_obj @ touch)
     w_T_ee_probe = w_T_probe @ np.linalg.inv(ee_T_probe)
     f_tool_w = -force * normal_w

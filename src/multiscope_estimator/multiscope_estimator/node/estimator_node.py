@@ -46,7 +46,7 @@ from multiscope_estimator.core.policy import (
     rank,
     stop_decision,
 )
-from multiscope_estimator.core.probe_touch import next_lead, past_touches
+from multiscope_estimator.core.probe_touch import next_lead, past_touches, tilt_candidates
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
@@ -525,8 +525,7 @@ class EstimatorNode(LifecycleNode):
         # towards the probe arm's side, or all round where the tool arm turns the tool for the probe to reach
         every_side = bool(self._param("recommend_every_side"))
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
-        tilt = float(self._param("probe_lead_tilt_rad"))
-        tilts = (0.0, tilt, -tilt) if tilt else ()
+        tilts = tilt_candidates(float(self._param("probe_lead_tilt_rad")))
         config = PolicyConfig(objective=str(self._param("next_poke_objective")), probe_tilts=tilts)
         results = self.pipeline.results
         ranking = rank(
