@@ -167,6 +167,30 @@ def _namespaced(context: Any, namespace: str) -> Any:
     return EstimatorNode(context=context, namespace=namespace, parameter_overrides=overrides)
 
 
+def test_a_bad_ranking_setting_fails_configure_in_one_line(context: Any) -> None:
+    """A probe lead turned onto the tip's flank (over 60 deg) or an unknown objective: configure fails with the
+    setting named, before any poke is ranked; the default configures."""
+    import rclpy  # noqa: PLC0415
+    from rclpy.lifecycle import TransitionCallbackReturn  # noqa: PLC0415
+
+    for name, value, words in (
+        ("probe_lead_tilt_rad", 1.2, "probe_tilts within +-60 deg"),
+        ("next_poke_objective", "entropy", "objective is 'information', 'pose' or 'design'"),
+    ):
+        node = _namespaced(context, "bad_ranking")
+        try:
+            node.set_parameters([rclpy.parameter.Parameter(name, value=value)])
+            assert node.trigger_configure() == TransitionCallbackReturn.FAILURE
+            assert words in node.last_error and "\n" not in node.last_error
+        finally:
+            node.destroy_node()
+    node = _namespaced(context, "good_ranking")
+    try:
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS, node.last_error
+    finally:
+        node.destroy_node()
+
+
 def test_urdfs_from_latched_robot_descriptions(context: Any) -> None:
     """Empty ``*_arm_urdf``: the arms' robot_description (latched, as robot_state_publisher), or a one-line failure."""
     import rclpy  # noqa: PLC0415

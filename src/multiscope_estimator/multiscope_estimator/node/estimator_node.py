@@ -131,6 +131,7 @@ class EstimatorNode(LifecycleNode):
         d("input_queue_depth", 1000)
         d("update_in_process", True)  # run MultiSCOPE in a worker process (no GIL contention with ingestion)
         self.pipeline: EstimationPipeline | None = None
+        self._policy = PolicyConfig()  # the ranking's settings from the parameters, set at configure
         self._worker = ThreadPoolExecutor(max_workers=1)
         self._pending: list[Future[None]] = []
         self._lock = threading.Lock()
@@ -186,6 +187,11 @@ class EstimatorNode(LifecycleNode):
             self._drain_period = float(self._param("input_drain_period_s"))
             if depth < 1 or not self._drain_period > 0:
                 raise ValueError("input_queue_depth must be >= 1 and input_drain_period_s > 0")
+            # the ranking's settings, refused here (one line, configure fails) rather than at every ranking
+            self._policy = PolicyConfig(
+                objective=str(self._param("next_poke_objective")),
+                probe_tilts=tilt_candidates(float(self._param("probe_lead_tilt_rad"))),
+            )
             self._input_qos = QoSProfile(
                 depth=depth, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST
             )
@@ -525,8 +531,7 @@ class EstimatorNode(LifecycleNode):
         # towards the probe arm's side, or all round where the tool arm turns the tool for the probe to reach
         every_side = bool(self._param("recommend_every_side"))
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
-        tilts = tilt_candidates(float(self._param("probe_lead_tilt_rad")))
-        config = PolicyConfig(objective=str(self._param("next_poke_objective")), probe_tilts=tilts)
+        config = self._policy
         results = self.pipeline.results
         ranking = rank(
             self.models[0], poses, weights, cov, config, facing, past_contacts(results), past_pushes(results)
