@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Tuning of the stopping rule ``settled`` by replaying recorded policy runs (seeds >= 1000 only).
 
-    source scripts/env.sh && python3 scripts/tune_stop.py [--policy active] [--run -1] [--pokes 2 3 4] ...
+    source scripts/env.sh && python3 scripts/tune_stop.py [--policy active] [--run -1 ...] [--pokes 2 3 4] ...
 
 A stopping rule only cuts a run short: the estimates up to the stop are those of the full run. So each rule is
 replayed on a ``scripts/tune_policy.py`` run's per-trial, per-poke tool means, polish costs and task successes
 (``benchmarks/results/policy_tuning.jsonl``) through the estimator's own ``settled_step``: pokes used, task
-success and tool error at the stop, for every combination of the given thresholds. Prints one row per rule.
+success and tool error at the stop, for every combination of the given thresholds. Prints one row per rule, the
+runs pooled (each run's after it), and the rule the decision rule (``--min-success``, ``--max-pokes``) picks.
 """
 
 from __future__ import annotations
@@ -51,31 +52,54 @@ def replay(entry: dict[str, Any], config: PolicyConfig) -> tuple[list[int], list
     return used, ok, cm
 
 
+def _entries(parser: argparse.ArgumentParser, runs: list[int], policies: list[str]) -> list[dict[str, Any]]:
+    """The ``wrench`` entries of the named runs (lines of policy_tuning.jsonl), a policy name per run or one for all."""
+    if len(policies) not in (1, len(runs)):
+        parser.error("give one --policy for every run, or one for all")
+    lines = TUNING.read_text(encoding="utf-8").splitlines()
+    out = []
+    for run, policy in zip(runs, policies * len(runs) if len(policies) == 1 else policies, strict=True):
+        doc = json.loads(lines[run])
+        if doc["first"] < 1000:
+            parser.error(f"run {run} used benchmark seeds (< 1000): tuning never does")
+        entry = doc["result"][policy]["wrench"]
+        if "tool_mean_by_trial_by_pokes" not in entry:
+            parser.error(f"the run at {doc['commit']} did not record what a stopping rule reads")
+        print(f"run {run} at {doc['commit']}, sim seeds {doc['first']}..{doc['first'] + doc['sets'] - 1}, {policy}")
+        out.append(entry)
+    return out
+
+
 def main() -> int:
-    """Replay the rules and print their rows."""
+    """Replay the rules, print their rows (every run pooled, then each run) and the rule the decision rule picks."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--policy", default="active", help="the policy's name in the run")
-    parser.add_argument("--run", type=int, default=-1, help="which line of policy_tuning.jsonl (default: the last)")
+    parser.add_argument("--policy", nargs="+", default=["active"], help="the policy's name in each run (or all)")
+    parser.add_argument("--run", type=int, nargs="+", default=[-1], help="lines of policy_tuning.jsonl (the last)")
     parser.add_argument("--pokes", type=int, nargs="+", default=[2, 3, 4], help="settle_pokes")
     parser.add_argument("--cost", type=float, nargs="+", default=[0.3, 0.6, 1.0], help="settle_cost_per_poke")
     parser.add_argument("--mm", type=float, nargs="+", default=[0.5, 1.0, 2.0], help="settle_m, mm")
     parser.add_argument("--deg", type=float, nargs="+", default=[0.5, 1.0], help="settle_rad, deg")
+    # the decision rule: among rules at >= --min-success and <= --max-pokes (pooled), the fewest pokes; ties to the
+    # higher success, then the smaller thresholds
+    parser.add_argument("--min-success", type=float, default=0.95, help="pooled task success a rule must keep")
+    parser.add_argument("--max-pokes", type=float, default=4.5, help="pooled mean pokes a rule may use")
     args = parser.parse_args()
-    doc = json.loads(TUNING.read_text(encoding="utf-8").splitlines()[args.run])
-    if doc["first"] < 1000:
-        parser.error("the run used benchmark seeds (< 1000): tuning never does")
-    entry = doc["result"][args.policy]["wrench"]
-    if "tool_mean_by_trial_by_pokes" not in entry:
-        parser.error(f"the run at {doc['commit']} did not record what a stopping rule reads")
-    print(f"run at {doc['commit']}, sim seeds {doc['first']}..{doc['first'] + doc['sets'] - 1}, {args.policy}")
+    entries = _entries(parser, args.run, args.policy)
+    kept = []
     for pokes, cost, mm, deg in itertools.product(args.pokes, args.cost, args.mm, args.deg):
         cfg = PolicyConfig(settle_pokes=pokes, settle_cost_per_poke=cost, settle_m=mm / 1e3, settle_rad=np.deg2rad(deg))
-        used, ok, cm = replay(entry, cfg)
+        each = [replay(entry, cfg) for entry in entries]
+        used, ok, cm = ([v for r in each for v in r[i]] for i in range(3))
         rule = f"settle_pokes {pokes} cost/poke {cost:.2f} moved {mm:.1f} mm {deg:.1f} deg"
-        print(
-            f"{rule}: pokes {statistics.fmean(used):.2f} success {statistics.fmean(ok):.0%}"
-            f" tool cm {statistics.fmean(cm):.2f} (median {statistics.median(cm):.2f})"
-        )
+        per_run = "; ".join(f"{statistics.fmean(u):.2f} pokes {statistics.fmean(o):.1%}" for u, o, _ in each)
+        pooled = f"pokes {statistics.fmean(used):.2f} success {statistics.fmean(ok):.1%}"
+        print(f"{rule}: {pooled} tool cm {statistics.fmean(cm):.2f} (median {statistics.median(cm):.2f}) [{per_run}]")
+        if statistics.fmean(ok) >= args.min_success and statistics.fmean(used) <= args.max_pokes:
+            kept.append((round(statistics.fmean(used), 9), -statistics.fmean(ok), mm, deg, cost, pokes, rule))
+    if not kept:
+        print(f"no rule keeps {args.min_success:.0%} within {args.max_pokes} pokes")
+        return 0
+    print(f"chosen (the fewest pokes at >= {args.min_success:.0%} and <= {args.max_pokes} pokes): {min(kept)[-1]}")
     return 0
 
 
