@@ -177,11 +177,16 @@ class PolicyConfig:
     # around the 90 % target; the 3rd poke's estimate still misses in 1 trial of 10, see ``contact_starts``).
     # The same rule on the ``active`` trials of seeds 1070-1139 with the probe's lead (``probe_tilts``, at 76811f1):
     # from the 3rd poke 2 mm / 2 deg 3.77 pokes, 94 %, 0.12 cm, and 3 mm / 1 deg the same but 0.13 cm; 3 mm / 2 deg
-    # 3.61, 91 %; from the 4th 3 mm / 2 deg 4.19, 99 %, 0.07 cm; the cost bound changed nothing. 3, 2 mm, 2 deg adopted.
-    settle_pokes: int = 3
+    # 3.61, 91 %; from the 4th 3 mm / 2 deg 4.19, 99 %, 0.07 cm; the cost bound changed nothing. 3, 2 mm, 2 deg adopted;
+    # the policy benchmark then gave ``auto`` 3.77 pokes at 80 %. Chosen again by a rule written before a run on fresh
+    # seeds 1140-1209 (a332c3c): the fewest pokes at >= 95 % pooled over the three runs with the lead (210 trials:
+    # cf06870, 76811f1 and a332c3c; ``scripts/tune_stop.py --run 28 29 30``), the margin for a 90 % target judged on
+    # 30 trials. From the 3rd poke 2 mm / 2 deg: 3.85 pokes, 91.9 % (90.0 % on the fresh run); from the 4th every
+    # threshold of 2-4 mm and 2-3 deg kept 98.1 % (97.1 % on the fresh run), 4 mm / 3 deg the fewest, 4.15 pokes.
+    settle_pokes: int = 4
     settle_cost_per_poke: float = 0.6
-    settle_m: float = 2e-3
-    settle_rad: float = float(np.deg2rad(2.0))
+    settle_m: float = 4e-3
+    settle_rad: float = float(np.deg2rad(3.0))
     # which point of the probe's rounded tip leads the next poke (``probe_touch.next_lead``): the first touch turned
     # by the one of these (rad, about the probe EE's y) farthest from the earlier touches, the first on a tie; ():
     # no preference, the tip's end. Parallel probe lines leave where the tip lies along them free (``probe_touch``).
