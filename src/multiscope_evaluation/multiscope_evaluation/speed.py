@@ -38,9 +38,11 @@ def _run(
 ) -> list[float]:
     """Update durations (s) of one synthetic run; ``ranked`` (a list) gets the next-poke ranking's after each."""
     rng = np.random.default_rng(seed)
-    pts, nrm = poke_points(tool, n_actions, rng)
+    # pokes a probe held in the plane can make (as the simulated cell's): one through the tool is explained by no pose
+    pts, nrm = poke_points(tool, n_actions, rng, probe=(probe, PROBE_TIP_OBJ))
     est = MultiScope(tool, probe, cfg, rng)
-    pokes = [make_poke(pts[k], nrm[k], np.zeros(3), np.zeros(3), PROBE_TIP_OBJ, rng) for k in range(n_actions)]
+    zero = np.zeros(3)
+    pokes = [make_poke(pts[k], nrm[k], zero, zero, PROBE_TIP_OBJ, rng, tilt=0.0) for k in range(n_actions)]
     durations, results = [], []
     for p in pokes:
         t0 = time.perf_counter()

@@ -29,17 +29,61 @@ def frame_with_z(z_axis: Array, rng: np.random.Generator) -> Array:
     return np.stack([x, np.cross(z, x), z], axis=1)
 
 
+def in_plane_angle(normal_out: Array) -> Array:
+    """The turn about y (...,), rad, of a probe held in the tool's plane pushing along inward normals.
+
+    ``normal_out`` (..., 3): outward normals. The probe's y is along the tool's, as the simulated cell and
+    ``make_poke(tilt=0)`` hold it.
+    """
+    inward = -np.asarray(normal_out, dtype=np.float64)
+    return np.asarray(np.arctan2(inward[..., 0], inward[..., 2]), dtype=np.float64)
+
+
+def probe_clear(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    points_obj: Array,
+    normal_out_obj: Array,
+    probe_tip_obj: Array,
+    tolerance_m: float = 3e-4,
+    stride: int = 8,
+) -> NDArray[np.bool_]:
+    """Whether the probe can touch each of ``points_obj`` (n, 3) without passing through the tool, (n,).
+
+    The probe is held in the plane with its tip's end at the point and its axis along the inward normal; it is clear
+    where no probe surface sample (every ``stride``-th) lies deeper than ``tolerance_m`` in the tool. A poke that
+    fails it cannot be made (the probe's body would pass through the tool, in a
+    slot narrower than the probe or across the jaw in front of the point); its truth explains it badly and the
+    polish then searches the whole prior for an explanation.
+    """
+    local = probe.surface_points[::stride] - np.asarray(probe_tip_obj, dtype=np.float64)
+    rot = rot_y(in_plane_angle(normal_out_obj))
+    out = np.empty(len(points_obj), dtype=bool)
+    for i, (r, point) in enumerate(zip(rot, np.asarray(points_obj, dtype=np.float64), strict=True)):
+        out[i] = float(tool.sdf(local @ r.T + point).min()) >= -tolerance_m
+    return out
+
+
 def poke_points(
-    tool: ObjectModel, n: int, rng: np.random.Generator, min_z: float = 0.01, diverse: bool = True
+    tool: ObjectModel,
+    n: int,
+    rng: np.random.Generator,
+    min_z: float = 0.01,
+    diverse: bool = True,
+    probe: tuple[ObjectModel, Array] | None = None,
 ) -> tuple[Array, Array]:
     """``n`` tool surface points (object frame) on side faces clear of the gripper, and their outward normals.
 
     With ``diverse`` the normals are spread by farthest-point sampling on the unit sphere from a random start, as the
     paper picks actions that are "advantageous" (a poke along a direction already poked adds little information:
-    a shift of both objects along the line of action leaves every wrench unchanged).
+    a shift of both objects along the line of action leaves every wrench unchanged). With ``probe`` (its model and
+    tip), only points it can touch held in the plane (``probe_clear``), among 400 drawn.
     """
     outward = -tool.surface_normals
     ok = np.flatnonzero((np.abs(outward[:, 1]) < 0.3) & (tool.surface_points[:, 2] > min_z))
+    if probe is not None:
+        ok = rng.choice(ok, size=min(len(ok), 400), replace=False)
+        ok = ok[probe_clear(tool, probe[0], tool.surface_points[ok], outward[ok], probe[1])]
     if not diverse:
         idx = rng.choice(ok, size=n, replace=False)
         return tool.surface_points[idx], outward[idx]
@@ -80,8 +124,7 @@ def make_poke(
     if tilt is None:
         rot_probe_obj = frame_with_z(-normal_w, rng)  # probe axis pushes into the tool
     else:  # in the plane: rot_y(beta - tilt) turns the touch's outward normal onto the inward one, angle beta
-        inward_ee = w_T_ee_tool[:3, :3].T @ -normal_w
-        rot_probe_obj = w_T_ee_tool[:3, :3] @ rot_y(np.arctan2(inward_ee[0], inward_ee[2]) - tilt)
+        rot_probe_obj = w_T_ee_tool[:3, :3] @ rot_y(in_plane_angle(w_T_ee_tool[:3, :3].T @ normal_w) - tilt)
         touch = touch + tip_radius * (rot_y(tilt)[:, 2] - np.array([0.0, 0.0, 1.0]))  # from the end to the turned point
     w_T_probe = from_rotation_translation(rot_probe_obj, contact_w - rot_probe_obj @ touch)
     w_T_ee_probe = w_T_probe @ np.linalg.inv(ee_T_probe)
