@@ -106,6 +106,7 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
     result: dict[str, Any] = {
         **provenance(),
         "tool": "wrench",
+        "pokes": "analytic (synthetic.make_poke), the probe held in the plane at points it can touch (probe_clear)",
         "per_action_s_median": statistics.median(per_action),
         "full_run_s_median": statistics.median(sum(r) for r in runs),
         "runs": seeds,
