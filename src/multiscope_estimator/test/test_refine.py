@@ -22,7 +22,7 @@ from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.refine import RefineConfig, explaining_pairs, line_sigma, refine_pair
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
-from multiscope_estimator.core.synthetic import make_poke, poke_points
+from multiscope_estimator.core.synthetic import make_poke, poke_points, probe_depth
 
 TOOL_TRUTH = np.array([0.004, -0.003, np.deg2rad(4.0)])
 PROBE_TRUTH = np.array([0.001, 0.002, np.deg2rad(-2.0)])
@@ -42,7 +42,7 @@ def _pokes(tool: ObjectModel, probe: ObjectModel, n: int, seed: int, tool_truth:
         poke = make_poke(pts[k], nrm[k], tool_truth, PROBE_TRUTH, PROBE_TIP_OBJ, rng)
         w_T_tool = poke.w_T_ee[0] @ se2_to_matrix(tool_truth)
         w_T_probe = poke.w_T_ee[1] @ se2_to_matrix(PROBE_TRUTH)
-        if tool.sdf(transform_points(invert(w_T_tool) @ w_T_probe, probe.surface_points)).min() > -5e-4:
+        if probe_depth(tool, probe, invert(w_T_tool) @ w_T_probe) < 5e-4:
             out.append(poke)
         if len(out) == n:
             return out

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from multiscope_estimator.core.multiscope import Poke
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import from_rotation_translation, rot_y, se2_to_matrix
+from multiscope_estimator.core.se3 import from_rotation_translation, rot_y, se2_to_matrix, transform_points
 
 Array = NDArray[np.float64]
 
@@ -39,6 +39,17 @@ def in_plane_angle(normal_out: Array) -> Array:
     return np.asarray(np.arctan2(inward[..., 0], inward[..., 2]), dtype=np.float64)
 
 
+def probe_depth(tool: ObjectModel, probe: ObjectModel, tool_T_probe: Array, stride: int = 1) -> Array:
+    """How deep the probe's body is in the tool (...,), m (<= 0: out of it), placed by ``tool_T_probe`` (..., 4, 4).
+
+    The deepest of its surface samples (every ``stride``-th) by the tool's SDF. A poke whose probe is in the tool
+    elsewhere than at the touch cannot be made (its body would pass through the tool, in a slot narrower than the
+    probe or across the jaw in front of the point): the truth explains it badly, and the polish then searches the
+    whole prior for an explanation.
+    """
+    return -np.asarray(tool.sdf(transform_points(tool_T_probe, probe.surface_points[::stride])).min(axis=-1))
+
+
 def probe_clear(
     tool: ObjectModel,
     probe: ObjectModel,
@@ -51,17 +62,14 @@ def probe_clear(
     """Whether the probe can touch each of ``points_obj`` (n, 3) without passing through the tool, (n,).
 
     The probe is held in the plane with its tip's end at the point and its axis along the inward normal; it is clear
-    where no probe surface sample (every ``stride``-th) lies deeper than ``tolerance_m`` in the tool. A poke that
-    fails it cannot be made (the probe's body would pass through the tool, in a
-    slot narrower than the probe or across the jaw in front of the point); its truth explains it badly and the
-    polish then searches the whole prior for an explanation.
+    where its ``probe_depth`` (every ``stride``-th sample) is at most ``tolerance_m``.
     """
-    local = probe.surface_points[::stride] - np.asarray(probe_tip_obj, dtype=np.float64)
     rot = rot_y(in_plane_angle(normal_out_obj))
-    out = np.empty(len(points_obj), dtype=bool)
-    for i, (r, point) in enumerate(zip(rot, np.asarray(points_obj, dtype=np.float64), strict=True)):
-        out[i] = float(tool.sdf(local @ r.T + point).min()) >= -tolerance_m
-    return out
+    points = np.asarray(points_obj, dtype=np.float64)
+    tool_T_probe = np.zeros((len(points), 4, 4))
+    tool_T_probe[:, :3, :3], tool_T_probe[:, 3, 3] = rot, 1.0
+    tool_T_probe[:, :3, 3] = points - rot @ np.asarray(probe_tip_obj, dtype=np.float64)
+    return np.asarray(probe_depth(tool, probe, tool_T_probe, stride) <= tolerance_m)
 
 
 def poke_points(
