@@ -26,11 +26,11 @@ def run_analytic_demo(
     rng = np.random.default_rng(seed)
     tool, probe = load_object(tool_name), load_object("probe")
     truth = [np.array(tool_pose), np.array(probe_pose)]
-    pts, nrm = poke_points(tool, n_actions, rng)
+    pts, nrm = poke_points(tool, n_actions, rng, probe=(probe, PROBE_TIP_OBJ))  # pokes a probe can make
     est = MultiScope(tool, probe, MultiScopeConfig(), rng)
     rows = []
     for k in range(n_actions):
-        res = est.update(make_poke(pts[k], nrm[k], truth[0], truth[1], PROBE_TIP_OBJ, rng))
+        res = est.update(make_poke(pts[k], nrm[k], truth[0], truth[1], PROBE_TIP_OBJ, rng, tilt=0.0))
         te, tr, pe, pr = errors_cm_deg(res, truth)
         row = DemoRow(
             k, te, tr, pe, pr, res.duration_s, res.memory_dropped, res.tool.mean.tolist(), res.probe.mean.tolist()
