@@ -152,3 +152,33 @@ def test_a_stamped_record_is_appended_as_one_json_line(tmp_path: Path) -> None:
     lines = [json.loads(raw) for raw in path.read_text(encoding="utf-8").splitlines()]
     assert [r["sets"] for r in lines] == [2, 3] and lines[0] == first
     assert {"commit", "machine", "date"} <= set(lines[0]) and lines[1]["date"] == "kept"
+
+
+def test_a_second_policy_protocol_is_reported_beside_the_headline() -> None:
+    """``policies_section``: the headline (``policies``) first, then ``policies_<sets>x<seeds>`` under its own title,
+    each with its own targets; keys of another shape are not read."""
+    from multiscope_evaluation.policies import MAX_POKES, policies_section  # noqa: PLC0415
+
+    def entry(success: float) -> dict[str, object]:
+        return {"wrench": {"tool_trans_cm_mean_by_pokes": [0.1] * MAX_POKES,
+                           "tool_trans_cm_median_by_pokes": [0.1] * MAX_POKES,
+                           "task_success_rate_by_pokes": [success] * MAX_POKES}}  # fmt: skip
+
+    def meta(sets: int, seeds: int, met: bool) -> dict[str, object]:
+        return {"commit": "abc", "tool": "wrench", "trials": sets, "filter_seeds": seeds,
+                "targets": {"active_9_of_10_within_5": {"best_success_within_5": 0.9, "met": met}}}  # fmt: skip
+
+    doc = {
+        "policies": {"active": entry(0.9)},
+        "policies_meta": meta(10, 3, True),
+        "policies_30x1": {"active": entry(0.8)},
+        "policies_30x1_meta": meta(30, 1, False),
+        "policies_notes": {"active": entry(0.0)},
+    }
+    text = "\n".join(policies_section(doc))
+    head, side = text.split("### Next-poke policies beside the headline: 30 action sets x 1 filter seeds")
+    assert "### Next-poke policies (random truth" in head and "sim seeds 0-9," in head
+    assert "- active_9_of_10_within_5: met" in head and "0.10 (0.10), 90%" in head
+    assert "sim seeds 0-29, 0-9 the accuracy headline's truths" in side and "policies_wrench_30x1.png" in side
+    assert "- active_9_of_10_within_5: **missed**" in side and "0.10 (0.10), 80%" in side
+    assert text.count("### Next-poke policies") == 2

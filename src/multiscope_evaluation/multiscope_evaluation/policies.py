@@ -12,6 +12,7 @@ success are recorded after every poke; ``auto`` is ``active`` with the stopping 
 from __future__ import annotations
 
 import dataclasses
+import re
 import statistics
 from typing import Any
 
@@ -245,20 +246,35 @@ def policy_tuning_section(runs: list[dict[str, Any]]) -> list[str]:
 
 
 def policies_section(doc: dict[str, Any]) -> list[str]:
-    """The BENCHMARKS.md section of ``accuracy.json``'s ``policies`` (written by ``benchmark policies``)."""
-    pol = doc.get("policies")
-    if not pol:
-        return []
-    meta = doc.get("policies_meta", {})
+    """The BENCHMARKS.md section of ``accuracy.json``'s ``policies`` (written by ``benchmark policies``).
+
+    The headline protocol (``policies``: 10 action sets x 3 filter seeds) first, then any other protocol run beside
+    it (``policies_<sets>x<seeds>``, ``benchmark policies --trials N --filter-seeds K``), each judged on its own.
+    """
+    keys = ["policies", *sorted(k for k in doc if re.fullmatch(r"policies_\d+x\d+", k))]
+    lines: list[str] = []
+    for key in keys:
+        if doc.get(key):
+            lines += _protocol_section(doc[key], doc.get(f"{key}_meta", {}), key.removeprefix("policies"))
+    return lines
+
+
+def _protocol_section(pol: dict[str, Any], meta: dict[str, Any], suffix: str) -> list[str]:
+    """One protocol's table and targets; ``suffix`` "" for the headline, else ``_<sets>x<seeds>``."""
     tool = meta.get("tool", "wrench")
+    title = "### Next-poke policies (random truth, issue 15)"
+    if suffix:
+        protocol = f"{meta.get('trials')} action sets x {meta.get('filter_seeds')} filter seeds"
+        title = f"### Next-poke policies beside the headline: {protocol}"
+    sets = int(meta.get("trials", 1))
+    truths = "the accuracy headline's truths" if sets <= 10 else "0-9 the accuracy headline's truths"
     lines = [
-        "### Next-poke policies (random truth, issue 15)",
+        title,
         "",
         f"`./multiscope benchmark policies` at commit `{meta.get('commit')}` on {meta.get('machine')}, "
-        f"{meta.get('date')}; {meta.get('trials')} random-truth action sets (sim seeds 0-{meta.get('trials', 1) - 1},"
-        f" the accuracy headline's truths) x {meta.get('filter_seeds', 1)} filter seeds per policy, the estimator in "
-        "the loop; no-data baseline "
-        f"{meta.get('baseline_cm', float('nan')):.2f} cm. Figure: `benchmarks/results/policies_{tool}.png`.",
+        f"{meta.get('date')}; {sets} random-truth action sets (sim seeds 0-{sets - 1}, {truths}) x "
+        f"{meta.get('filter_seeds', 1)} filter seeds per policy, the estimator in the loop; no-data baseline "
+        f"{meta.get('baseline_cm', float('nan')):.2f} cm. Figure: `benchmarks/results/policies_{tool}{suffix}.png`.",
         "",
         *_by_pokes_rows(pol, tool),
     ]

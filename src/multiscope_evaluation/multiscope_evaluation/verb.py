@@ -32,12 +32,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=None, help="accuracy: LocalCluster processes (default: cores)")
     parser.add_argument("--in-process", action="store_true", help="accuracy: run every trial here, without Dask")
     parser.add_argument("--runs", type=int, default=1, help="load: runs in a row, targets judged on the worst")
+    parser.add_argument(
+        "--filter-seeds",
+        type=int,
+        default=3,
+        help="policies: filter seeds per action set (default 3); with --trials, another protocol than 10 x 3 is "
+        "written beside the headline (accuracy.json policies_<trials>x<seeds>)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the chosen benchmark, print its JSON and write it under ``--out``."""
-    if args.trials < 2:
-        print("multiscope benchmark: error: --trials must be >= 2", file=sys.stderr)
+    if args.trials < 2 or args.filter_seeds < 1:
+        print("multiscope benchmark: error: --trials must be >= 2 and --filter-seeds >= 1", file=sys.stderr)
         return 2
     if args.which == "reliability":
         from multiscope_evaluation.reliability.report import write_reliability_md  # noqa: PLC0415
@@ -125,7 +132,9 @@ def _policies(args: argparse.Namespace) -> int:
     from multiscope_evaluation.trials import random_truth_run  # noqa: PLC0415
 
     trials = 2 if args.quick else args.trials
-    filter_seeds = 1 if args.quick else 3
+    filter_seeds = 1 if args.quick else args.filter_seeds
+    # the headline protocol is 10 action sets x 3 filter seeds; another is kept beside it, under its own key
+    key = "policies" if args.quick or (trials, filter_seeds) == (10, 3) else f"policies_{trials}x{filter_seeds}"
     t0 = time.monotonic()
     pol = run_policy_comparison(
         "wrench",
@@ -149,10 +158,11 @@ def _policies(args: argparse.Namespace) -> int:
     name = "accuracy_quick.json" if args.quick else "accuracy.json"
     path = args.out / name
     doc = json.loads(path.read_text()) if path.exists() else {}
-    doc.update({"policies": pol, "policies_meta": meta})
+    doc.update({key: pol, f"{key}_meta": meta})
     args.out.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-    plot_policies(pol, statistics.fmean(baseline), args.out / f"policies_wrench{'_quick' if args.quick else ''}.png")
+    figure = f"policies_wrench{key.removeprefix('policies')}{'_quick' if args.quick else ''}.png"
+    plot_policies(pol, statistics.fmean(baseline), args.out / figure)
     for policy, entry in pol.items():
         e = entry["wrench"]
         print(f"{policy:7s} tool cm by pokes: {' '.join(f'{v:.2f}' for v in e['tool_trans_cm_mean_by_pokes'])}  "
