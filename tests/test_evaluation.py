@@ -176,8 +176,11 @@ def test_a_second_policy_protocol_is_reported_beside_the_headline() -> None:
         "policies_notes": {"active": entry(0.0)},
     }
     text = "\n".join(policies_section(doc))
-    head, side = text.split("### Next-poke policies beside the headline: 30 action sets x 1 filter seeds")
-    assert "### Next-poke policies (random truth" in head and "sim seeds 0-9," in head
+    head, side = text.split("### Next-poke policies beside the headline: 30 action sets x 1 filter seed\n")
+    assert (
+        "### Next-poke policies (random truth" in head
+        and "sim seeds 0-9, the accuracy headline's truths) x 3 filter seeds" in head
+    )
     assert "- active_9_of_10_within_5: met" in head and "0.10 (0.10), 90%" in head
     assert "sim seeds 0-29, 0-9 the accuracy headline's truths" in side and "policies_wrench_30x1.png" in side
     assert "- active_9_of_10_within_5: **missed**" in side and "0.10 (0.10), 80%" in side

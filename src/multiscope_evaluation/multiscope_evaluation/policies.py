@@ -262,10 +262,11 @@ def policies_section(doc: dict[str, Any]) -> list[str]:
 def _protocol_section(pol: dict[str, Any], meta: dict[str, Any], suffix: str) -> list[str]:
     """One protocol's table and targets; ``suffix`` "" for the headline, else ``_<sets>x<seeds>``."""
     tool = meta.get("tool", "wrench")
+    seeds = int(meta.get("filter_seeds", 1))
+    per = f"{seeds} filter seed{'s' if seeds != 1 else ''}"
     title = "### Next-poke policies (random truth, issue 15)"
     if suffix:
-        protocol = f"{meta.get('trials')} action sets x {meta.get('filter_seeds')} filter seeds"
-        title = f"### Next-poke policies beside the headline: {protocol}"
+        title = f"### Next-poke policies beside the headline: {meta.get('trials')} action sets x {per}"
     sets = int(meta.get("trials", 1))
     truths = "the accuracy headline's truths" if sets <= 10 else "0-9 the accuracy headline's truths"
     lines = [
@@ -273,7 +274,7 @@ def _protocol_section(pol: dict[str, Any], meta: dict[str, Any], suffix: str) ->
         "",
         f"`./multiscope benchmark policies` at commit `{meta.get('commit')}` on {meta.get('machine')}, "
         f"{meta.get('date')}; {sets} random-truth action sets (sim seeds 0-{sets - 1}, {truths}) x "
-        f"{meta.get('filter_seeds', 1)} filter seeds per policy, the estimator in the loop; no-data baseline "
+        f"{per} per policy, the estimator in the loop; no-data baseline "
         f"{meta.get('baseline_cm', float('nan')):.2f} cm. Figure: `benchmarks/results/policies_{tool}{suffix}.png`.",
         "",
         *_by_pokes_rows(pol, tool),
