@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import igl
 import numpy as np
+import pytest
 
 from multiscope_estimator.core.objects import load_object
 from multiscope_estimator.core.se3 import rot_y
@@ -44,3 +45,5 @@ def test_probe_clear_keeps_the_points_a_probe_can_touch() -> None:
     pts, nrm = poke_points(tool, 5, np.random.default_rng(0), probe=(probe, PROBE_TIP_OBJ))
     assert probe_clear(tool, probe, pts, nrm, PROBE_TIP_OBJ).all()
     assert not _probe_inside_tool(pts, nrm, 5e-4).any()
+    with pytest.raises(ValueError, match=r"401 poke points asked of a tool with \d+ side points a probe can touch"):
+        poke_points(tool, 401, np.random.default_rng(0), probe=(probe, PROBE_TIP_OBJ))

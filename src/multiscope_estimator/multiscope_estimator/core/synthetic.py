@@ -92,6 +92,8 @@ def poke_points(
     if probe is not None:
         ok = rng.choice(ok, size=min(len(ok), 400), replace=False)
         ok = ok[probe_clear(tool, probe[0], tool.surface_points[ok], outward[ok], probe[1])]
+    if len(ok) < n:
+        raise ValueError(f"{n} poke points asked of a tool with {len(ok)} side points a probe can touch")
     if not diverse:
         idx = rng.choice(ok, size=n, replace=False)
         return tool.surface_points[idx], outward[idx]
