@@ -60,12 +60,15 @@ def _entries(parser: argparse.ArgumentParser, runs: list[int], policies: list[st
     out = []
     for run, policy in zip(runs, policies * len(runs) if len(policies) == 1 else policies, strict=True):
         doc = json.loads(lines[run])
-        if doc["first"] < 1000:
+        first = doc.get("first", 1000)  # the earliest runs did not record it: they started at 1000
+        if first < 1000:
             parser.error(f"run {run} used benchmark seeds (< 1000): tuning never does")
+        if policy not in doc["result"]:
+            parser.error(f"run {run} has no policy {policy!r}; it has {', '.join(map(repr, doc['result']))}")
         entry = doc["result"][policy]["wrench"]
         if "tool_mean_by_trial_by_pokes" not in entry:
             parser.error(f"the run at {doc['commit']} did not record what a stopping rule reads")
-        print(f"run {run} at {doc['commit']}, sim seeds {doc['first']}..{doc['first'] + doc['sets'] - 1}, {policy}")
+        print(f"run {run} at {doc['commit']}, sim seeds {first}..{first + doc['sets'] - 1}, {policy}")
         out.append(entry)
     return out
 
