@@ -245,6 +245,19 @@ def policy_tuning_section(runs: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+HEADLINE = (10, 3)  # the headline protocol: action sets (sim seeds 0..) x filter seeds
+
+
+def protocol_key(sets: int, filter_seeds: int) -> str:
+    """``accuracy.json``'s key of a protocol's comparison: ``policies`` (the headline), else ``policies_<N>x<K>``."""
+    return "policies" if (sets, filter_seeds) == HEADLINE else f"policies_{sets}x{filter_seeds}"
+
+
+def policy_figure(key: str, tool: str = "wrench") -> str:
+    """The file name of a protocol's figure (``protocol_key``): ``policies_<tool>[_<N>x<K>].png``."""
+    return f"policies_{tool}{key.removeprefix('policies')}.png"
+
+
 def policies_section(doc: dict[str, Any]) -> list[str]:
     """The BENCHMARKS.md section of ``accuracy.json``'s ``policies`` (written by ``benchmark policies``).
 
@@ -255,17 +268,17 @@ def policies_section(doc: dict[str, Any]) -> list[str]:
     lines: list[str] = []
     for key in keys:
         if doc.get(key):
-            lines += _protocol_section(doc[key], doc.get(f"{key}_meta", {}), key.removeprefix("policies"))
+            lines += _protocol_section(doc[key], doc.get(f"{key}_meta", {}), key)
     return lines
 
 
-def _protocol_section(pol: dict[str, Any], meta: dict[str, Any], suffix: str) -> list[str]:
-    """One protocol's table and targets; ``suffix`` "" for the headline, else ``_<sets>x<seeds>``."""
+def _protocol_section(pol: dict[str, Any], meta: dict[str, Any], key: str) -> list[str]:
+    """One protocol's table and targets (``key``: its ``protocol_key``)."""
     tool = meta.get("tool", "wrench")
     seeds = int(meta.get("filter_seeds", 1))
     per = f"{seeds} filter seed{'s' if seeds != 1 else ''}"
     title = "### Next-poke policies (random truth, issue 15)"
-    if suffix:
+    if key != "policies":
         title = f"### Next-poke policies beside the headline: {meta.get('trials')} action sets x {per}"
     sets = int(meta.get("trials", 1))
     truths = "the accuracy headline's truths" if sets <= 10 else "0-9 the accuracy headline's truths"
@@ -275,7 +288,7 @@ def _protocol_section(pol: dict[str, Any], meta: dict[str, Any], suffix: str) ->
         f"`./multiscope benchmark policies` at commit `{meta.get('commit')}` on {meta.get('machine')}, "
         f"{meta.get('date')}; {sets} random-truth action sets (sim seeds 0-{sets - 1}, {truths}) x "
         f"{per} per policy, the estimator in the loop; no-data baseline "
-        f"{meta.get('baseline_cm', float('nan')):.2f} cm. Figure: `benchmarks/results/policies_{tool}{suffix}.png`.",
+        f"{meta.get('baseline_cm', float('nan')):.2f} cm. Figure: `benchmarks/results/{policy_figure(key, tool)}`.",
         "",
         *_by_pokes_rows(pol, tool),
     ]

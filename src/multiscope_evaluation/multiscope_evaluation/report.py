@@ -228,12 +228,12 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
         lines += _table(
             "Action ablation (wrench, one action alone)", "action", acc["action_ablation"], paper.TABLE_II, "Table II"
         )
-        from multiscope_evaluation.policies import policies_section  # noqa: PLC0415
+        from multiscope_evaluation.policies import policies_section, policy_figure  # noqa: PLC0415
 
         lines += policies_section(acc)
         lines += ["### Figures", ""] + [f"![{f}](benchmarks/results/{f})" for f in acc.get("figures", [])] + [""]
         if "policies" in acc:
-            lines += [f"![policies](benchmarks/results/policies_{acc['policies_meta']['tool']}.png)", ""]
+            lines += [f"![policies](benchmarks/results/{policy_figure('policies', acc['policies_meta']['tool'])})", ""]
     for name, title in (("clp_init", "Tool segmentation versus random CLP initialisation (paper Fig. 7)"),):
         path = results / f"{name}.json"
         if path.exists():

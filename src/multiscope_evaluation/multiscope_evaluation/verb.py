@@ -127,14 +127,20 @@ def _policies(args: argparse.Namespace) -> int:
     from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
     from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
     from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
-    from multiscope_evaluation.policies import judge, plot_policies, run_policy_comparison  # noqa: PLC0415
+    from multiscope_evaluation.policies import (  # noqa: PLC0415
+        judge,
+        plot_policies,
+        policy_figure,
+        protocol_key,
+        run_policy_comparison,
+    )
     from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
     from multiscope_evaluation.trials import random_truth_run  # noqa: PLC0415
 
     trials = 2 if args.quick else args.trials
     filter_seeds = 1 if args.quick else args.filter_seeds
-    # the headline protocol is 10 action sets x 3 filter seeds; another is kept beside it, under its own key
-    key = "policies" if args.quick or (trials, filter_seeds) == (10, 3) else f"policies_{trials}x{filter_seeds}"
+    # another protocol than the headline's is kept beside it, under its own key
+    key = "policies" if args.quick else protocol_key(trials, filter_seeds)
     t0 = time.monotonic()
     pol = run_policy_comparison(
         "wrench",
@@ -161,7 +167,7 @@ def _policies(args: argparse.Namespace) -> int:
     doc.update({key: pol, f"{key}_meta": meta})
     args.out.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-    figure = f"policies_wrench{key.removeprefix('policies')}{'_quick' if args.quick else ''}.png"
+    figure = policy_figure(key).replace(".png", "_quick.png" if args.quick else ".png")
     plot_policies(pol, statistics.fmean(baseline), args.out / figure)
     for policy, entry in pol.items():
         e = entry["wrench"]

@@ -65,10 +65,8 @@ def probe_clear(
     where its ``probe_depth`` (every ``stride``-th sample) is at most ``tolerance_m``.
     """
     rot = rot_y(in_plane_angle(normal_out_obj))
-    points = np.asarray(points_obj, dtype=np.float64)
-    tool_T_probe = np.zeros((len(points), 4, 4))
-    tool_T_probe[:, :3, :3], tool_T_probe[:, 3, 3] = rot, 1.0
-    tool_T_probe[:, :3, 3] = points - rot @ np.asarray(probe_tip_obj, dtype=np.float64)
+    tip = rot @ np.asarray(probe_tip_obj, dtype=np.float64)
+    tool_T_probe = from_rotation_translation(rot, np.asarray(points_obj, dtype=np.float64) - tip)
     return np.asarray(probe_depth(tool, probe, tool_T_probe, stride) <= tolerance_m)
 
 
@@ -93,7 +91,8 @@ def poke_points(
         ok = rng.choice(ok, size=min(len(ok), 400), replace=False)
         ok = ok[probe_clear(tool, probe[0], tool.surface_points[ok], outward[ok], probe[1])]
     if len(ok) < n:
-        raise ValueError(f"{n} poke points asked of a tool with {len(ok)} side points a probe can touch")
+        which = "side points a probe can touch" if probe is not None else "side points"
+        raise ValueError(f"{n} poke points asked of a tool with {len(ok)} {which}")
     if not diverse:
         idx = rng.choice(ok, size=n, replace=False)
         return tool.surface_points[idx], outward[idx]
