@@ -154,14 +154,17 @@ class _Chooser:
             past_contacts,
             past_pushes,
             rank,
+            ranking_belief,
             stop_decision,
             tip_spread_m,
         )
         from multiscope_estimator.core.probe_touch import next_lead, past_touches  # noqa: PLC0415
 
         results = self.pipeline.results
+        overrides: dict[str, Any] = dict(self.settings.policy_overrides)
+        cfg = replace(PolicyConfig(objective=self.settings.policy_objective), **overrides)
         if results:
-            poses, weights = results[-1].tool.poses, results[-1].tool.weights
+            poses, weights = ranking_belief(results[-1], cfg)
             probe_poses, probe_weights = results[-1].probe.poses, results[-1].probe.weights
             cov = self.pipeline.pokes[len(results) - 1].poke.wrench_cov[0]
         else:  # the first poke: the prior's particles
@@ -176,8 +179,6 @@ class _Chooser:
             if self.settings.turn_tool
             else facing_ee(self.sim.ee_pose(0), self.sim.object_pose(0)[:3, 3], probe_base)
         )
-        overrides: dict[str, Any] = dict(self.settings.policy_overrides)
-        cfg = replace(PolicyConfig(objective=self.settings.policy_objective), **overrides)
         depth = tip_spread_m(self.pipeline.models[1], probe_poses, probe_weights) if cfg.depth_from_probe else None
         ranking = rank(
             self.pipeline.models[0],

@@ -20,7 +20,7 @@ from multiscope_estimator.core.contact import friction_cone_edges
 from multiscope_estimator.core.cpf import ClpSet, measure
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel, load_object
-from multiscope_estimator.core.policy import PolicyConfig, past_contacts, rank
+from multiscope_estimator.core.policy import PolicyConfig, past_contacts, rank, ranking_belief
 from multiscope_estimator.core.se3 import rotate_vectors, se2_to_matrix, transform_points
 from multiscope_estimator.core.sensor import weight_matrix
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
@@ -51,7 +51,8 @@ def _run(
         if ranked is not None:  # as the estimator node does after each update (every side: the simulated cell's)
             t0 = time.perf_counter()
             res = results[-1]
-            rank(tool, res.tool.poses, res.tool.weights, p.wrench_cov[0], PolicyConfig(), None, past_contacts(results))
+            policy = PolicyConfig()
+            rank(tool, *ranking_belief(res, policy), p.wrench_cov[0], policy, None, past_contacts(results))
             ranked.append(time.perf_counter() - t0)
     return durations
 

@@ -51,7 +51,7 @@ from numpy.typing import NDArray
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import ObjectModel, tip_point
 from multiscope_estimator.core.probe_touch import tilt_candidates
-from multiscope_estimator.core.se3 import cross, se2_to_matrix, weighted_se2_mean, wrap_angle
+from multiscope_estimator.core.se3 import cross, moved_onto, se2_to_matrix, weighted_se2_mean, wrap_angle
 
 Array = NDArray[np.float64]
 
@@ -198,6 +198,14 @@ class PolicyConfig:
     # 0.22 / 0.08 / 0.06 cm and 60 / 69 / 69 against 0.24 / 0.07 / 0.06 and 49 / 68 / 69 (medians 0.13 / 0.04 / 0.03
     # against 0.18 / 0.03 / 0.01: the turned touches' fit is a little coarser once the tool is found). Adopted.
     probe_tilts: tuple[float, ...] = tilt_candidates(float(np.deg2rad(30.0)))
+    # True: the ranking reads the filter's particles moved rigidly onto the reported estimate where the polish was
+    # applied (``ranking_belief``); False: the particles as the filter left them. The filter's particles are not
+    # moved by the polish, and their mean may lie in another answer: on tuning seed 1204 (``active``, 5 pokes) the
+    # polish found the rotation to 0.01 deg after the 2nd poke while the particles' mean stayed 47-73 deg off
+    # through the 5th, so every line ranked after the 2nd poke was built on the wrong pose; the cell's sweeps missed
+    # and it poked the handle's flank by the grasp three times, leaving the estimate 2.8 mm off. On tuning seeds
+    # 1000-1011 the particles' mean lay 0.1-18 mm and up to 7 deg from the polished estimate after 2-5 pokes.
+    at_estimate: bool = True
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
 
@@ -324,6 +332,19 @@ def predicted_outcomes(
     contact_ee = np.einsum("nij,knj->kni", rot, contact_obj) + trans[None]
     outcomes = np.concatenate([force_ee, cross(contact_ee, force_ee), np.where(hits, depth, 0.0)[..., None]], -1)
     return outcomes, hits
+
+
+def ranking_belief(result: ActionResult, config: PolicyConfig) -> tuple[Array, Array]:
+    """The tool particles (N, 3) and weights (N,) that ``rank`` reads after ``result`` (``config.at_estimate``).
+
+    Where the polish was applied, the particles moved rigidly onto the reported estimate (``se3.moved_onto``): the
+    candidates are built on, and the design averaged over, the belief the estimate states, with the filter's
+    spread; else the filter's particles as they are.
+    """
+    poses, weights = result.tool.poses, result.tool.weights
+    if not config.at_estimate or result.refinement.get("applied") != 1.0:
+        return poses, weights
+    return moved_onto(poses, weights / weights.sum(), result.tool.mean), weights
 
 
 def past_contacts(results: Sequence[ActionResult]) -> list[tuple[Array, Array]]:

@@ -154,3 +154,19 @@ def weighted_se2_mean(poses: Array, weights: Array) -> tuple[Array, Array]:
     resid[:, 2] = wrap_angle(resid[:, 2])
     cov = (resid * w[:, None]).T @ resid
     return mean, cov
+
+
+def moved_onto(poses: Array, weights: Array, target: Array) -> Array:
+    """``poses`` (N, 3) moved by the one rigid motion (EE frame) that takes their weighted mean onto ``target`` (3,).
+
+    The motion is ``target`` composed with the inverse of the mean (``weighted_se2_mean``); the spread's shape is
+    kept, and the moved poses' weighted mean is ``target`` (the translation mean is affine, the circular mean
+    turns with the rotation).
+    """
+    mean, _ = weighted_se2_mean(poses, weights)
+    turn = float(wrap_angle(target[2] - mean[2]))
+    rot = rot_y(turn)[[0, 2]][:, [0, 2]]  # the x-z block of the rotation about the EE y axis
+    out = np.empty_like(np.asarray(poses, dtype=np.float64))
+    out[:, :2] = (poses[:, :2] - mean[:2]) @ rot.T + np.asarray(target[:2], dtype=np.float64)
+    out[:, 2] = wrap_angle(poses[:, 2] + turn)
+    return out

@@ -44,6 +44,7 @@ from multiscope_estimator.core.policy import (
     past_contacts,
     past_pushes,
     rank,
+    ranking_belief,
     stop_decision,
 )
 from multiscope_estimator.core.probe_touch import next_lead, past_touches, tilt_candidates
@@ -504,9 +505,8 @@ class EstimatorNode(LifecycleNode):
 
     def _publish_next_poke(self, res: ActionResult, poke: DetectedPoke) -> None:
         """Rank candidate pokes for the tool's particles after ``res`` and publish the recommendation."""
-        self._publish_ranking(
-            res.stamp_ns, poke.poke.w_T_ee[0], res.tool.poses, res.tool.weights, poke.poke.wrench_cov[0]
-        )
+        poses, weights = ranking_belief(res, self._policy)
+        self._publish_ranking(res.stamp_ns, poke.poke.w_T_ee[0], poses, weights, poke.poke.wrench_cov[0])
 
     def _publish_first_poke(self, stamp: int, q_tool: Array) -> None:
         """The recommendation before any poke: the prior's particles, ranked at the tool arm's pose ``q_tool``.
