@@ -290,3 +290,51 @@ def test_prior_particles_are_the_filters_own_initial_draw(wrench: ObjectModel, p
     np.testing.assert_array_equal(again[1], probe_poses)
     other = EstimationPipeline(wrench, probe, no_kinematics, PipelineConfig(seed=8)).prior_particles()[0]
     assert not np.allclose(other, tool)
+
+
+def test_moved_onto_is_one_rigid_motion_onto_the_target() -> None:
+    """``se3.moved_onto``: the moved poses' weighted mean is the target, and every pose is the same matrix product
+    ``target @ inv(mean) @ pose`` (composed here with 4x4 matrices, not the function's 2-D arithmetic)."""
+    from multiscope_estimator.core.se3 import invert, moved_onto, se2_to_matrix, weighted_se2_mean  # noqa: PLC0415
+
+    rng = np.random.default_rng(3)
+    poses = rng.normal([0.004, -0.002, 0.6], [0.003, 0.003, 0.05], (25, 3))
+    w = rng.uniform(0.2, 1.0, 25)
+    w /= w.sum()
+    target = np.array([-0.006, 0.011, -0.55])
+    moved = moved_onto(poses, w, target)
+    np.testing.assert_allclose(weighted_se2_mean(moved, w)[0], target, atol=1e-12)
+    mean = weighted_se2_mean(poses, w)[0]
+    motion = se2_to_matrix(target) @ invert(se2_to_matrix(mean))
+    np.testing.assert_allclose(se2_to_matrix(moved), motion @ se2_to_matrix(poses), atol=1e-12)
+
+
+def test_the_ranking_reads_the_particles_moved_onto_a_polished_estimate(wrench: ObjectModel) -> None:
+    """``ranking_belief``: the filter's particles in another answer (60 deg off) and a polished estimate; the lines
+    are built on the estimate (each candidate point on the tool's surface there), not on the particles' answer.
+    Without a polish applied, or with ``at_estimate`` off, the particles as they are."""
+    from types import SimpleNamespace  # noqa: PLC0415
+
+    from multiscope_estimator.core.policy import ranking_belief  # noqa: PLC0415
+    from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points  # noqa: PLC0415
+
+    rng = np.random.default_rng(5)
+    particles = rng.normal([0.003, 0.006, 0.45], [0.002, 0.002, 0.03], (40, 3))
+    w = np.ones(40) / 40
+    estimate = np.array([-0.004, 0.008, -0.53])
+
+    def result(applied: float) -> SimpleNamespace:
+        tool = SimpleNamespace(poses=particles, weights=w, mean=estimate)
+        return SimpleNamespace(tool=tool, refinement={"applied": applied})
+
+    cfg = PolicyConfig(objective="design", design_particles=10)
+    poses, weights = ranking_belief(result(1.0), cfg)  # type: ignore[arg-type]
+    ranking = rank(wrench, poses, weights, COV, cfg)
+    on_surface = wrench.sdf(transform_points(invert(se2_to_matrix(estimate)), ranking.points_ee[:5]))
+    assert np.all(np.abs(on_surface) < 1e-3)  # the believed surface at the estimate (a candidate is a surface sample)
+    assert ranking.hit_fraction[0] > 0.9
+    for unmoved in (ranking_belief(result(0.0), cfg), ranking_belief(result(1.0), PolicyConfig(at_estimate=False))):
+        assert unmoved[0] is particles  # type: ignore[comparison-overlap]
+    raw = rank(wrench, particles, w, COV, cfg)  # the particles' answer: its lines are off the estimate's surface
+    off = wrench.sdf(transform_points(invert(se2_to_matrix(estimate)), raw.points_ee[:5]))
+    assert np.max(np.abs(off)) > 3e-3
