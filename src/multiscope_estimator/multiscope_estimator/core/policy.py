@@ -206,9 +206,10 @@ class PolicyConfig:
     # and it poked the handle's flank by the grasp three times, leaving the estimate 2.8 mm off. On tuning seeds
     # 1000-1011 the particles' mean lay 0.1-18 mm and up to 7 deg from the polished estimate after 2-5 pokes.
     # Adopted by a rule written before a run on fresh tuning seeds 1210-1279 (both arms at e02f8a7,
-    # policy_tuning.jsonl line 33): at least 3 more task successes after 3-5 pokes together, and a sum of tool means
-    # after 3-5 pokes at most 0.02 cm higher. Tool cm after 3 / 4 / 5 pokes 0.28 / 0.08 / 0.03 (medians 0.12 / 0.03 /
-    # 0.02) and 57 / 68 / 70 successes of 70, against 0.38 / 0.08 / 0.03 (0.15 / 0.03 / 0.02) and 51 / 68 / 70.
+    # policy_tuning.jsonl line 33, ``tune_stop.py --run 32``): at least 3 more task successes after 3-5 pokes
+    # together, and a sum of tool means after 3-5 pokes at most 0.02 cm higher. Tool cm after 3 / 4 / 5 pokes
+    # 0.28 / 0.08 / 0.03 (medians 0.12 / 0.03 / 0.02) and 57 / 68 / 70 successes of 70, against 0.38 / 0.08 / 0.03
+    # (0.15 / 0.03 / 0.02) and 51 / 68 / 70.
     at_estimate: bool = True
     stop_std_m: float = 0.001  # ... nor once the tool's x and z standard deviations are below this
     stop_std_rad: float = float(np.deg2rad(0.5))  # ... and its rotation's
