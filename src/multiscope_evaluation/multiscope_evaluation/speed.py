@@ -44,6 +44,7 @@ def _run(
     zero = np.zeros(3)
     pokes = [make_poke(pts[k], nrm[k], zero, zero, PROBE_TIP_OBJ, rng, tilt=0.0) for k in range(n_actions)]
     durations, results = [], []
+    policy = PolicyConfig()
     for p in pokes:
         t0 = time.perf_counter()
         results.append(est.update(p))
@@ -51,7 +52,6 @@ def _run(
         if ranked is not None:  # as the estimator node does after each update (every side: the simulated cell's)
             t0 = time.perf_counter()
             res = results[-1]
-            policy = PolicyConfig()
             rank(tool, *ranking_belief(res, policy), p.wrench_cov[0], policy, None, past_contacts(results))
             ranked.append(time.perf_counter() - t0)
     return durations

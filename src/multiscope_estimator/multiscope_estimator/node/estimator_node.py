@@ -504,7 +504,7 @@ class EstimatorNode(LifecycleNode):
         self.pub_markers.publish(markers)
 
     def _publish_next_poke(self, res: ActionResult, poke: DetectedPoke) -> None:
-        """Rank candidate pokes for the tool's particles after ``res`` and publish the recommendation."""
+        """Rank candidate pokes after ``res`` (its tool particles, ``ranking_belief``) and publish the best."""
         poses, weights = ranking_belief(res, self._policy)
         self._publish_ranking(res.stamp_ns, poke.poke.w_T_ee[0], poses, weights, poke.poke.wrench_cov[0])
 
