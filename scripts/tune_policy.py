@@ -40,7 +40,8 @@ def main() -> int:
         e = entry["wrench"]
         cm = " ".join(f"{v:.2f}" for v in e["tool_trans_cm_mean_by_pokes"])
         ok = " ".join(f"{v:.0%}" for v in e["task_success_rate_by_pokes"])
-        print(f"{name:14s} tool cm by pokes: {cm}  success: {ok}")
+        probe = " ".join(f"{v:.2f}" for v in e["probe_trans_cm_mean_by_pokes"])
+        print(f"{name:14s} tool cm by pokes: {cm}  success: {ok}  probe cm: {probe}")
     out = Path("benchmarks/results/policy_tuning.jsonl")
     doc = append_stamped(out, {"first": args.first, "sets": args.sets, "seeds": args.seeds, "result": result})
     print(f"appended {out} at {doc['commit']}")

@@ -159,10 +159,11 @@ def test_a_second_policy_protocol_is_reported_beside_the_headline() -> None:
     each with its own targets; keys of another shape are not read."""
     from multiscope_evaluation.policies import MAX_POKES, policies_section  # noqa: PLC0415
 
-    def entry(success: float) -> dict[str, object]:
+    def entry(success: float, probe: bool = False) -> dict[str, object]:
+        kept = {"probe_trans_cm_mean_by_pokes": [0.3] * MAX_POKES, "probe_trans_cm_median_by_pokes": [0.2] * MAX_POKES}
         return {"wrench": {"tool_trans_cm_mean_by_pokes": [0.1] * MAX_POKES,
                            "tool_trans_cm_median_by_pokes": [0.1] * MAX_POKES,
-                           "task_success_rate_by_pokes": [success] * MAX_POKES}}  # fmt: skip
+                           "task_success_rate_by_pokes": [success] * MAX_POKES, **(kept if probe else {})}}  # fmt: skip
 
     def meta(sets: int, seeds: int, met: bool) -> dict[str, object]:
         return {"commit": "abc", "tool": "wrench", "trials": sets, "filter_seeds": seeds,
@@ -171,7 +172,7 @@ def test_a_second_policy_protocol_is_reported_beside_the_headline() -> None:
     doc = {
         "policies": {"active": entry(0.9)},
         "policies_meta": meta(10, 3, True),
-        "policies_30x1": {"active": entry(0.8)},
+        "policies_30x1": {"active": entry(0.8, probe=True)},
         "policies_30x1_meta": meta(30, 1, False),
         "policies_notes": {"active": entry(0.0)},
     }
@@ -183,5 +184,7 @@ def test_a_second_policy_protocol_is_reported_beside_the_headline() -> None:
     )
     assert "- active_9_of_10_within_5: met" in head and "0.10 (0.10), 90%" in head
     assert "sim seeds 0-29, 0-9 the accuracy headline's truths" in side and "policies_wrench_30x1.png" in side
+    # the probe's table where the run kept the probe's errors (not in an older run's)
+    assert "| active | 0.30 (0.20) |" in side and "policy (probe)" not in head
     assert "- active_9_of_10_within_5: **missed**" in side and "0.10 (0.10), 80%" in side
     assert text.count("### Next-poke policies") == 2

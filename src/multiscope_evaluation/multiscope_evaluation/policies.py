@@ -116,12 +116,14 @@ def run_policy_comparison(
     out: dict[str, Any] = {}
     for policy in policies:
         recs = [r["rows"] for r in records if r["policy"] == policy]
-        by_pokes: dict[str, list[Any]] = {"trans": [], "success": [], "median": []}
+        by_pokes: dict[str, list[Any]] = {"trans": [], "success": [], "median": [], "probe": [], "probe_median": []}
         for k in range(MAX_POKES):
             # a trial that stopped (auto) or ran out of reachable pokes keeps its last estimate
             at_k = [rows[min(k, len(rows) - 1)] for rows in recs if rows]
             by_pokes["trans"].append(statistics.fmean(r["tool_trans_cm"] for r in at_k))
             by_pokes["median"].append(statistics.median(r["tool_trans_cm"] for r in at_k))
+            by_pokes["probe"].append(statistics.fmean(r["probe_trans_cm"] for r in at_k))
+            by_pokes["probe_median"].append(statistics.median(r["probe_trans_cm"] for r in at_k))
             if tool == "wrench":
                 by_pokes["success"].append(statistics.fmean(float(r["task_success"]) for r in at_k))
         entry: dict[str, Any] = {
@@ -129,6 +131,9 @@ def run_policy_comparison(
             "tool_trans_cm_mean_by_pokes": by_pokes["trans"],
             "tool_trans_cm_median_by_pokes": by_pokes["median"],
             "task_success_rate_by_pokes": by_pokes["success"],
+            # the probe's in-hand pose is estimated beside the tool's: a policy must not buy the tool with the probe
+            "probe_trans_cm_mean_by_pokes": by_pokes["probe"],
+            "probe_trans_cm_median_by_pokes": by_pokes["probe_median"],
             "tool_trans_cm_by_trial_by_pokes": [[r["tool_trans_cm"] for r in rows] for rows in recs],
             # what a stopping rule reads, per trial and poke (the rule's tuning replays these)
             "tool_mean_by_trial_by_pokes": [[[round(v, 6) for v in r["tool_mean"]] for r in rows] for rows in recs],
@@ -222,6 +227,24 @@ def _by_pokes_rows(pol: dict[str, Any], tool: str) -> list[str]:
     return lines
 
 
+def _probe_rows(pol: dict[str, Any], tool: str) -> list[str]:
+    """Table rows (header first) of policies' probe translation mean (median) cm by pokes; [] where it was not kept."""
+    if not all("probe_trans_cm_mean_by_pokes" in entry[tool] for entry in pol.values()):
+        return []
+    lines = [
+        "| policy (probe) | " + " | ".join(f"{k} poke{'s' if k > 1 else ''}" for k in range(1, MAX_POKES + 1)) + " |",
+        "|---|" + "---|" * MAX_POKES,
+    ]
+    for name, entry in pol.items():
+        e = entry[tool]
+        cells = [
+            f"{m:.2f} ({med:.2f})"
+            for m, med in zip(e["probe_trans_cm_mean_by_pokes"], e["probe_trans_cm_median_by_pokes"], strict=True)
+        ]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def policy_tuning_section(runs: list[dict[str, Any]]) -> list[str]:
     """The BENCHMARKS.md section of ``policy_tuning.jsonl`` (``scripts/tune_policy.py``), oldest run first."""
     if not runs:
@@ -294,6 +317,10 @@ def _protocol_section(pol: dict[str, Any], meta: dict[str, Any], key: str) -> li
     ]
     lines += ["", "Cells: tool translation mean (median) cm, task success. `auto`: `active` with the stopping rule,"]
     lines += ["holding its last estimate after it stopped.", ""]
+    probe = _probe_rows(pol, tool)
+    if probe:
+        lines += ["The probe's in-hand pose, estimated beside the tool's: translation mean (median) cm.", ""]
+        lines += [*probe, ""]
     for name, t in meta.get("targets", {}).items():
         values = ", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}" for k, v in t.items() if k != "met")
         lines.append(f"- {name}: {'met' if t['met'] else '**missed**'} ({values})")

@@ -172,7 +172,8 @@ def _policies(args: argparse.Namespace) -> int:
     for policy, entry in pol.items():
         e = entry["wrench"]
         print(f"{policy:7s} tool cm by pokes: {' '.join(f'{v:.2f}' for v in e['tool_trans_cm_mean_by_pokes'])}  "
-              f"success: {' '.join(f'{v:.0%}' for v in e['task_success_rate_by_pokes'])}")  # fmt: skip
+              f"success: {' '.join(f'{v:.0%}' for v in e['task_success_rate_by_pokes'])}  "
+              f"probe cm: {' '.join(f'{v:.2f}' for v in e['probe_trans_cm_mean_by_pokes'])}")  # fmt: skip
     for name_, t in targets.items():
         print(f"{name_}: {'met' if t['met'] else 'MISSED'} {t}")
     print(f"wrote {path}")
