@@ -154,6 +154,15 @@ class PolicyConfig:
     # True: a push against an earlier one counts as alike (|cosine|: the same axis), so after pushes from both sides
     # along one axis the next goes across it; False: the cosine (the opposite direction is the most novel)
     novelty_axis: bool = False
+    # > 0: an earlier push counts as alike only near its line: its cosine is scaled by exp(-(d / novelty_line_m)^2),
+    # d the distance of the candidate's point from the earlier push's line of action (its estimated contact and
+    # measured direction, ``past_contacts_ee``); a push along the same direction a lever away is novel, since it
+    # tells the rotation about the earlier contacts. 0: the direction alone. Why: on tuning seed 1003 (the paper's
+    # protocol, truth at the prior's centre) every poke from the 3rd on went to the wrench head's rim, whose
+    # contacts leave the rotation about the jaw bottom free; the estimate settled 3.5 mm and 2.7 deg off, while the
+    # design scored the pokes on the handle (60 mm from the head) highest, but in the direction class of an earlier
+    # push on the head
+    novelty_line_m: float = 0.0
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     # ``settled``: stop once, after at least ``settle_pokes`` pokes (0: off), the polished estimate explains every
     # poke (its cost per poke at most ``settle_cost_per_poke``) and the last poke moved it less than
@@ -233,6 +242,8 @@ class PolicyConfig:
             raise ValueError("design_particles >= 0 required (0: the design at the mean)")
         if any(abs(t) > np.deg2rad(60.0) for t in self.probe_tilts):
             raise ValueError("probe_tilts within +-60 deg of the probe's axis (the rounded tip, not its flank)")
+        if self.novelty_line_m < 0:
+            raise ValueError("novelty_line_m >= 0 required (0: the push's direction alone)")
         if not 0 <= self.novelty_bin <= 2 or self.novelty_after < 1:
             raise ValueError("novelty_bin in [0, 2] (a cosine bin width; 0: off) and novelty_after >= 1 required")
 
@@ -368,6 +379,17 @@ def past_pushes(results: Sequence[ActionResult]) -> Array:
     return np.asarray(pushes, dtype=np.float64).reshape(-1, 3)
 
 
+def line_distances(points_ee: Array, contacts_ee: list[tuple[Array, Array]], pushes_ee: Array) -> Array:
+    """Distance (K, P; m) of each candidate point from each earlier push's line of action, EE frame.
+
+    The line of poke p passes through its weighted mean estimated contact (``contacts_ee[p]``: points, weights)
+    along its push direction ``pushes_ee[p]`` (unit): the distance is the point's offset across it.
+    """
+    centres = np.stack([np.asarray(w, dtype=np.float64) @ np.asarray(c) / np.sum(w) for c, w in contacts_ee])
+    offsets = np.asarray(points_ee, dtype=np.float64)[:, None, :] - centres[None]  # (K, P, 3)
+    return np.asarray(np.linalg.norm(np.cross(offsets, np.asarray(pushes_ee)[None]), axis=-1), dtype=np.float64)
+
+
 def past_lines(tool: ObjectModel, mean_pose: Array, contacts_ee: list[tuple[Array, Array]]) -> tuple[Array, Array]:
     """The lines of earlier pokes (points, inward approaches; EE frame) at the mean pose, from their contact estimates.
 
@@ -495,8 +517,13 @@ def rank(
         )
     score = info if objective == "information" else gain
     if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:
-        cosines = approaches @ np.asarray(past_pushes_ee, dtype=np.float64).T
-        similar = (np.abs(cosines) if config.novelty_axis else cosines).max(axis=1)
+        pushes = np.asarray(past_pushes_ee, dtype=np.float64)
+        cosines = approaches @ pushes.T
+        cosines = np.abs(cosines) if config.novelty_axis else cosines
+        if config.novelty_line_m > 0 and past_contacts_ee is not None and len(past_contacts_ee) == len(pushes):
+            far = line_distances(points, past_contacts_ee, pushes) / config.novelty_line_m
+            cosines = cosines * np.exp(-np.square(far))
+        similar = cosines.max(axis=1)
         bins = np.round(similar / config.novelty_bin)
         unproposed = hit_fraction < config.min_hit_fraction
         order = np.lexsort((-score, bins, unproposed))  # the most novel bin first, the best score first within it
