@@ -15,6 +15,7 @@ from multiscope_estimator.core.policy import (
     past_lines,
     past_pushes,
     predicted_outcomes,
+    push_similarity,
     rank,
 )
 
@@ -152,6 +153,61 @@ def test_novelty_orders_by_the_directions_already_pushed(wrench: ObjectModel) ->
     later = PolicyConfig(objective="design", novelty_bin=0.1, novelty_after=2)
     one_push = rank(wrench, poses, np.ones(30), COV, later, None, None, pushed)
     np.testing.assert_array_equal(one_push.points_ee, plain.points_ee)
+
+
+def test_push_similarity_is_the_cosine_scaled_by_the_distance_from_the_push_line() -> None:
+    """``push_similarity`` on lines by hand: one push along +x through (0, 0, 0.05), ``novelty_line_m`` 1 cm."""
+    cfg = PolicyConfig(novelty_line_m=0.01)
+    points = np.array([[0.02, 0, 0.05], [0, 0, 0.06], [0, 0, 0.08], [0.01, 0, 0.05], [0, 0, 0.05]])
+    approaches = np.array([[1.0, 0, 0], [1.0, 0, 0], [1.0, 0, 0], [-1.0, 0, 0], [0, 0, 1.0]])
+    contacts = [(np.array([[0.0, 0, 0.05], [0.0, 0, 0.05]]), np.array([0.5, 0.5]))]
+    got = push_similarity(points, approaches, np.array([[1.0, 0, 0]]), contacts, cfg)
+    # along the line; 1 cm across (exp(-1)); 3 cm across (exp(-9)); the opposite push on the line; across it
+    np.testing.assert_allclose(got, [1.0, np.exp(-1.0), np.exp(-9.0), -1.0, 0.0], atol=1e-12)
+    # the direction alone: off, or without the contacts
+    plain = [1.0, 1.0, 1.0, -1.0, 0.0]
+    np.testing.assert_allclose(push_similarity(points, approaches, np.array([[1.0, 0, 0]]), None, cfg), plain)
+    off = PolicyConfig(novelty_line_m=0.0)
+    np.testing.assert_allclose(push_similarity(points, approaches, np.array([[1.0, 0, 0]]), contacts, off), plain)
+
+
+def test_a_push_along_the_same_direction_a_lever_away_counts_as_novel(wrench: ObjectModel) -> None:
+    """``novelty_line_m``: an earlier push is alike only near its line of action, not along its direction anywhere."""
+    poses = np.zeros((30, 3))
+    plain = rank(wrench, poses, np.ones(30), COV, PolicyConfig(objective="design", novelty_bin=0.0))
+    # the push: the lowest line on the handle pushing along +x, at the point its line touched
+    along_x = np.flatnonzero(plain.approaches_ee[:, 0] > 0.99)
+    first = along_x[np.argmin(plain.points_ee[along_x, 2])]
+    pushed, at = plain.approaches_ee[first][None], plain.points_ee[first]
+    contacts = [(at[None], np.ones(1))]
+    # the lines parallel to the push, with their distance from its line (the offset across the push, by hand)
+    proposed = plain.hit_fraction >= PolicyConfig().min_hit_fraction  # the others are ordered last in any case
+    parallel = proposed & (plain.approaches_ee @ pushed[0] > 0.99)
+    across = plain.points_ee - at
+    across -= np.outer(across @ pushed[0], pushed[0])
+    far = parallel & (np.linalg.norm(across, axis=1) > 0.03)  # the handle's far end and the head: a lever away
+    near = parallel & (np.linalg.norm(across, axis=1) < 0.005)  # the same spot again
+    other = proposed & (plain.approaches_ee @ pushed[0] < 0.7)  # another direction
+    assert far.sum() >= 3 and near.sum() >= 2 and other.any()
+
+    def positions(line_m: float, past: list[tuple[np.ndarray, np.ndarray]] | None) -> np.ndarray:
+        cfg = PolicyConfig(objective="design", novelty_bin=0.5, novelty_after=1, novelty_line_m=line_m)
+        got = rank(wrench, poses, np.ones(30), COV, cfg, None, past, pushed)
+        index = {
+            tuple(np.round(np.r_[p, a], 9)): i
+            for i, (p, a) in enumerate(zip(got.points_ee, got.approaches_ee, strict=True))
+        }
+        return np.array(
+            [index[tuple(np.round(np.r_[p, a], 9))] for p, a in zip(plain.points_ee, plain.approaches_ee, strict=True)]
+        )
+
+    by_line, by_direction = positions(0.01, contacts), positions(0.0, contacts)
+    # a lever away a parallel line is novel: before every line near the push; by direction alone it is a repeat,
+    # after every line pushing along another direction
+    assert by_line[far].max() < by_line[near].min() and by_line[far].min() < by_direction[far].min()
+    assert by_direction[far].min() > by_direction[other].max()
+    # without the earlier contacts the direction alone decides (they feed the design as well: compared without)
+    np.testing.assert_array_equal(positions(0.01, None), positions(0.0, None))
 
 
 def test_past_pushes_are_the_unit_mean_contact_forces() -> None:

@@ -379,6 +379,28 @@ def past_pushes(results: Sequence[ActionResult]) -> Array:
     return np.asarray(pushes, dtype=np.float64).reshape(-1, 3)
 
 
+def push_similarity(
+    points_ee: Array,
+    approaches_ee: Array,
+    pushes_ee: Array,
+    contacts_ee: list[tuple[Array, Array]] | None,
+    config: PolicyConfig,
+) -> Array:
+    """How alike each candidate (K) is to its most alike earlier push (``novelty_bin`` orders by it), in [-1, 1].
+
+    The cosine of the candidate's approach and the push's direction (its absolute value with ``novelty_axis``);
+    with ``novelty_line_m`` > 0 and the earlier pushes' contacts, scaled by exp(-(d / novelty_line_m)^2), d the
+    candidate point's distance from the push's line of action (``line_distances``).
+    """
+    pushes = np.asarray(pushes_ee, dtype=np.float64).reshape(-1, 3)
+    cosines = np.asarray(approaches_ee, dtype=np.float64) @ pushes.T
+    cosines = np.abs(cosines) if config.novelty_axis else cosines
+    if config.novelty_line_m > 0 and contacts_ee is not None and len(contacts_ee) == len(pushes):
+        far = line_distances(points_ee, contacts_ee, pushes) / config.novelty_line_m
+        cosines = cosines * np.exp(-np.square(far))
+    return np.asarray(cosines.max(axis=1), dtype=np.float64)
+
+
 def line_distances(points_ee: Array, contacts_ee: list[tuple[Array, Array]], pushes_ee: Array) -> Array:
     """Distance (K, P; m) of each candidate point from each earlier push's line of action, EE frame.
 
@@ -517,13 +539,7 @@ def rank(
         )
     score = info if objective == "information" else gain
     if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:
-        pushes = np.asarray(past_pushes_ee, dtype=np.float64)
-        cosines = approaches @ pushes.T
-        cosines = np.abs(cosines) if config.novelty_axis else cosines
-        if config.novelty_line_m > 0 and past_contacts_ee is not None and len(past_contacts_ee) == len(pushes):
-            far = line_distances(points, past_contacts_ee, pushes) / config.novelty_line_m
-            cosines = cosines * np.exp(-np.square(far))
-        similar = cosines.max(axis=1)
+        similar = push_similarity(points, approaches, past_pushes_ee, past_contacts_ee, config)
         bins = np.round(similar / config.novelty_bin)
         unproposed = hit_fraction < config.min_hit_fraction
         order = np.lexsort((-score, bins, unproposed))  # the most novel bin first, the best score first within it
