@@ -10,8 +10,9 @@ candidates and particles); the first hit predicts the outcome the estimator woul
 - the depth along the line at which the probe stops (the probe arm's kinematics measure it).
 
 The estimator reads a wrench through a friction cone, so of the tool a poke tells it where the surface crosses the
-line, not the normal there: ``design_outcome = "depth"`` counts the depth alone; the default counts both (it did
-better on tuning seeds once the polish searched from the pokes' own starts).
+line, not the normal there: the design counts the depth alone (``design_outcome = "depth"``, the default);
+``"wrench"`` counts the frictionless wrench too, as if the push measured the normal (see the field's comment for
+the tuning that chose between them).
 
 A contact more oblique than ``min_incidence_cos`` counts as a miss: the probe would slide off an edge, and such
 outcomes jump between particles (a Gaussian measure of their spread would overrate them).
@@ -129,8 +130,17 @@ class PolicyConfig:
     # (0.03) / 67, 0.06 (0.02) / 67 (sum 0.40, 178 successes); "depth" 0.38 (0.21) / 47, 0.10 (0.03) / 65, 0.08
     # (0.02) / 67 (sum 0.56, 179): "wrench" adopted. Without the novelty ordering ("depth", seeds 1000-1019, before
     # the pokes' starts) 0.38 cm / 55 % and 0.17 / 85 % after 3 and 5 pokes, against 0.29 / 75 % and 0.05 / 100 %
-    # with it
-    design_outcome: str = "wrench"
+    # with it. "depth" adopted since, with ``novelty_line_m`` 0.01: "wrench" counts each poke's normal as a second
+    # equation the estimator does not get, so the design thinks the rotation known after two pokes and seeks no
+    # lever (tuning seed 1003, the paper's protocol: every later poke on the wrench head's rim, the rotation about
+    # the jaw bottom left free). By a rule written before a run on fresh tuning seeds 1300-1369 (all three arms at
+    # 7c8f838, policy_tuning.jsonl line 35): at least 3 more task successes after 3-5 pokes together than the
+    # default, a sum of tool means after 3-5 pokes at most 0.02 cm higher, the probe's mean after 5 pokes at most
+    # 0.03 cm higher; of two that pass, the more successes. Tool cm after 3 / 4 / 5 pokes (medians), successes of 70:
+    # "wrench" 0.27 / 0.04 / 0.04 (0.16 / 0.03 / 0.02), 56 / 70 / 70, probe 0.31 cm; "depth" 0.21 / 0.03 / 0.03
+    # (0.09 / 0.02 / 0.02), 62 / 70 / 70, probe 0.30; "depth" with ``novelty_line_m`` 0.01 0.18 / 0.06 / 0.03 (0.09 /
+    # 0.04 / 0.02), 64 / 69 / 70, probe 0.28 (adopted: one success more than "depth" alone)
+    design_outcome: str = "depth"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
     # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
@@ -160,9 +170,9 @@ class PolicyConfig:
     # tells the rotation about the earlier contacts. 0: the direction alone. Why: on tuning seed 1003 (the paper's
     # protocol, truth at the prior's centre) every poke from the 3rd on went to the wrench head's rim, whose
     # contacts leave the rotation about the jaw bottom free; the estimate settled 3.5 mm and 2.7 deg off, while the
-    # design scored the pokes on the handle (60 mm from the head) highest, but in the direction class of an earlier
-    # push on the head
-    novelty_line_m: float = 0.0
+    # design ("depth") scored the pokes on the handle (60 mm from the head) highest, but in the direction class of
+    # an earlier push on the head. 0.01 adopted with ``design_outcome = "depth"`` (the rule and run there)
+    novelty_line_m: float = 0.01
     stop_information: float = 0.25  # nats: below it, another poke is not expected to help
     # ``settled``: stop once, after at least ``settle_pokes`` pokes (0: off), the polished estimate explains every
     # poke (its cost per poke at most ``settle_cost_per_poke``) and the last poke moved it less than
