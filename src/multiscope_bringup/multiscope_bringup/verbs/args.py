@@ -83,7 +83,7 @@ def add_policy_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--policy",
         choices=("active", "spread", "random"),
-        default="spread",
-        help="the estimator's recommendation (active), the planner's novel directions (spread, default: the better "
-        "measured, BENCHMARKS.md) or any reachable poke (random)",
+        default="active",
+        help="the estimator's recommendation (active, default: what a real cell runs, BENCHMARKS.md), the planner's "
+        "novel directions on the true grasp (spread) or any reachable poke (random)",
     )

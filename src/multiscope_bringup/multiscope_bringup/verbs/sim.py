@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
         "tool": args.tool,
         "probe": args.probe,
         "actions": -1 if auto else args.actions,  # sim_node: -1 runs until the estimator's stopping rule
-        "policy": getattr(args, "policy", "spread"),
+        "policy": getattr(args, "policy", "active"),
         "seed": args.seed,
         "noise_percent": float(args.noise),
         "tool_pose": list(gt[0]),
