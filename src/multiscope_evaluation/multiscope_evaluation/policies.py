@@ -208,10 +208,7 @@ def plot_policies(policies: dict[str, Any], baseline_cm: float, path: Any, tool:
 
 def _by_pokes_rows(pol: dict[str, Any], tool: str) -> list[str]:
     """Table rows (header first) of policies' tool translation mean (median) cm and task success after each poke."""
-    lines = [
-        "| policy | " + " | ".join(f"{k} poke{'s' if k > 1 else ''}" for k in range(1, MAX_POKES + 1)) + " |",
-        "|---|" + "---|" * MAX_POKES,
-    ]
+    lines = _pokes_header("policy")
     for name, entry in pol.items():
         e = entry[tool]
         cells = [
@@ -231,18 +228,20 @@ def _probe_rows(pol: dict[str, Any], tool: str) -> list[str]:
     """Table rows (header first) of policies' probe translation mean (median) cm by pokes; [] where it was not kept."""
     if not all("probe_trans_cm_mean_by_pokes" in entry[tool] for entry in pol.values()):
         return []
-    lines = [
-        "| policy (probe) | " + " | ".join(f"{k} poke{'s' if k > 1 else ''}" for k in range(1, MAX_POKES + 1)) + " |",
-        "|---|" + "---|" * MAX_POKES,
-    ]
+    lines = _pokes_header("policy (probe)")
     for name, entry in pol.items():
-        e = entry[tool]
-        cells = [
-            f"{m:.2f} ({med:.2f})"
-            for m, med in zip(e["probe_trans_cm_mean_by_pokes"], e["probe_trans_cm_median_by_pokes"], strict=True)
-        ]
+        means, medians = entry[tool]["probe_trans_cm_mean_by_pokes"], entry[tool]["probe_trans_cm_median_by_pokes"]
+        cells = [f"{m:.2f} ({d:.2f})" for m, d in zip(means, medians, strict=True)]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return lines
+
+
+def _pokes_header(label: str) -> list[str]:
+    """A by-pokes table's header and rule: ``label``, then one column per number of pokes."""
+    return [
+        f"| {label} | " + " | ".join(f"{k} poke{'s' if k > 1 else ''}" for k in range(1, MAX_POKES + 1)) + " |",
+        "|---|" + "---|" * MAX_POKES,
+    ]
 
 
 def policy_tuning_section(runs: list[dict[str, Any]]) -> list[str]:
