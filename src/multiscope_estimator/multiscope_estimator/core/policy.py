@@ -143,7 +143,8 @@ class PolicyConfig:
     design_outcome: str = "depth"
     lever_m: float = 0.1  # "pose": a rotation error counts as the displacement it causes this far from the grasp
     # > 0: candidates are ordered first by novelty, the largest cosine between their approach and an earlier poke's
-    # measured push direction (``past_pushes``), in bins of this width, and by the objective's score within a bin:
+    # measured push direction (``past_pushes``; scaled down away from its line, ``novelty_line_m``), in bins of this
+    # width, and by the objective's score within a bin:
     # the simulator planner's ordering (panda_sim_bridge plan_action), on measured directions, so a wrong estimate
     # cannot make the policy poke along one direction again. 0: the score alone. Tuned on sim seeds 1000-1019
     # (wrench, random truth, 1 filter seed; policy_tuning.jsonl), tool cm / task success after 3, 5, 8 pokes:
@@ -505,8 +506,9 @@ def rank(
     """Rank candidate pokes for the current tool particles (``poses`` (N, 3), ``weights`` (N,)); see the docstring.
 
     ``wrench_cov`` is the tool arm's Sigma_m (6, 6) of the last poke (the noise the next one will likely see).
-    ``past_contacts_ee``: the earlier pokes' estimated tool contacts (``past_lines``), read by ``"design"``;
-    ``past_pushes_ee``: their push directions (``past_pushes``), read where ``novelty_bin > 0``.
+    ``past_contacts_ee``: the earlier pokes' estimated tool contacts (``past_lines``), read by ``"design"`` and by
+    the novelty's line distance (``novelty_line_m``); ``past_pushes_ee``: their push directions (``past_pushes``),
+    read where ``novelty_bin > 0`` (``push_similarity``).
     ``depth_sigma_m``: how well the stop depth along a line is known (the probe's ``tip_spread_m``), at least
     ``config.depth_sigma_m``; None: ``config.depth_sigma_m``.
     """
