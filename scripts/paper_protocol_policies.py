@@ -21,18 +21,10 @@ from typing import Any
 import numpy as np
 
 from multiscope_bringup.sim_pipeline import DemoSettings, run_sim_demo
+from multiscope_evaluation.policies import field_value
 from multiscope_evaluation.task import task_success
 
 FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
-
-
-def _value(text: str) -> int | float | str:
-    for kind in (int, float):
-        try:
-            return kind(text)
-        except ValueError:
-            pass
-    return text
 
 
 def _run(job: tuple[str, int, int, tuple[tuple[str, Any], ...]]) -> tuple[str, int, list[tuple[float, float, bool]]]:
@@ -65,7 +57,7 @@ def main() -> int:
     args = parser.parse_args()
     if args.first < FIRST_SEED:
         parser.error(f"--first {args.first}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
-    overrides = tuple((k, _value(v)) for k, _, v in (s.partition("=") for s in args.set))
+    overrides = tuple((k, field_value(v)) for k, _, v in (s.partition("=") for s in args.set))
     jobs = [(p, s, args.actions, overrides) for s in range(args.first, args.first + args.sets) for p in args.policies]
     with Pool(2) as pool:
         out = pool.map(_run, jobs)

@@ -51,7 +51,7 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
         settings = dataclasses.replace(settings, policy_objective=objective)
     if fields:
         # a DemoSettings field (how the cell executes a recommendation) is set there; any other is a PolicyConfig's
-        values = [(k, _field_value(v)) for k, _, v in (f.partition("=") for f in fields)]
+        values = [(k, field_value(v)) for k, _, v in (f.partition("=") for f in fields)]
         # ``refine.<field>``: the estimator's polish (``RefineConfig``)
         demo = {f.name for f in dataclasses.fields(settings)}
         execution: dict[str, Any] = {k: v for k, v in values if k in demo}
@@ -81,7 +81,7 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
     return out
 
 
-def _field_value(text: str) -> int | float | str | tuple[float, ...]:
+def field_value(text: str) -> int | float | str | tuple[float, ...]:
     """An override from the policy's name: an int, else a float, a tuple of floats (``a/b/c``), else the text."""
     if "/" in text:
         return tuple(float(v) for v in text.split("/"))

@@ -412,14 +412,18 @@ def push_similarity(
     return np.asarray(cosines.max(axis=1), dtype=np.float64)
 
 
+def contact_centres(contacts_ee: list[tuple[Array, Array]]) -> Array:
+    """Each earlier poke's weighted mean estimated contact (P, 3; EE frame) from its points (n, 3) and weights (n,)."""
+    return np.stack([np.asarray(w, dtype=np.float64) @ np.asarray(p) / np.sum(w) for p, w in contacts_ee])
+
+
 def line_distances(points_ee: Array, contacts_ee: list[tuple[Array, Array]], pushes_ee: Array) -> Array:
     """Distance (K, P; m) of each candidate point from each earlier push's line of action, EE frame.
 
     The line of poke p passes through its weighted mean estimated contact (``contacts_ee[p]``: points, weights)
     along its push direction ``pushes_ee[p]`` (unit): the distance is the point's offset across it.
     """
-    centres = np.stack([np.asarray(w, dtype=np.float64) @ np.asarray(c) / np.sum(w) for c, w in contacts_ee])
-    offsets = np.asarray(points_ee, dtype=np.float64)[:, None, :] - centres[None]  # (K, P, 3)
+    offsets = np.asarray(points_ee, dtype=np.float64)[:, None, :] - contact_centres(contacts_ee)[None]  # (K, P, 3)
     return np.asarray(np.linalg.norm(np.cross(offsets, np.asarray(pushes_ee)[None]), axis=-1), dtype=np.float64)
 
 
@@ -434,8 +438,7 @@ def past_lines(tool: ObjectModel, mean_pose: Array, contacts_ee: list[tuple[Arra
         return np.zeros((0, 3)), np.zeros((0, 3))
     m = se2_to_matrix(mean_pose)
     rot, t = m[:3, :3], m[:3, 3]
-    centres = np.stack([np.asarray(w, dtype=np.float64) @ np.asarray(p) / np.sum(w) for p, w in contacts_ee])
-    obj = (centres - t) @ rot  # x_obj = R^T (x_ee - t)
+    obj = (contact_centres(contacts_ee) - t) @ rot  # x_obj = R^T (x_ee - t)
     outward = tool.sdf.gradient(obj)
     on_surface = obj - tool.sdf(obj)[:, None] * outward
     inward = -tool.sdf.gradient(on_surface)
