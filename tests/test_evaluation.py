@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -188,3 +189,28 @@ def test_a_second_policy_protocol_is_reported_beside_the_headline() -> None:
     assert "| active | 0.30 (0.20) |" in side and "policy (probe)" not in head
     assert "- active_9_of_10_within_5: **missed**" in side and "0.10 (0.10), 80%" in side
     assert text.count("### Next-poke policies") == 2
+
+
+@pytest.mark.slow
+def test_the_oracle_pick_executes_the_named_candidate_first(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``pick_poke`` / ``pick_rank`` (``scripts/poke_oracle.py``): at that poke the cell is handed the ranking with
+    the named candidate first and the others after it in their order; at other pokes, the ranking as it is."""
+    import dataclasses  # noqa: PLC0415
+
+    import multiscope_bringup.sim_pipeline as sp  # noqa: PLC0415
+
+    handed: list[np.ndarray] = []
+    real = sp.plan_first_line_action
+
+    def spy(sim: Any, points: np.ndarray, *rest: Any) -> Any:
+        handed.append(np.array(points))
+        return real(sim, points, *rest)
+
+    monkeypatch.setattr(sp, "plan_first_line_action", spy)
+    base = sp.DemoSettings(policy="active", actions=2, seed=1000)
+    sp.run_sim_demo(base, None, lambda r: None)
+    sp.run_sim_demo(dataclasses.replace(base, pick_poke=1, pick_rank=3), None, lambda r: None)
+    first, second, first_picked, second_picked = handed
+    np.testing.assert_array_equal(first_picked, first)  # the first poke is not the picked one: as it was
+    order = [3, *(i for i in range(len(second)) if i != 3)]
+    np.testing.assert_array_equal(second_picked, second[order])

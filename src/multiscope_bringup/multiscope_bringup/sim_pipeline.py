@@ -75,6 +75,11 @@ class DemoSettings:
     filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
     turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
     flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)
+    # active, an experiment (``scripts/poke_oracle.py``): at poke ``pick_poke`` (0-based; -1: never) the cell tries
+    # the ranking's candidate ``pick_rank`` first, then the others in the ranking's order: what another choice of
+    # that one poke would have given
+    pick_poke: int = -1
+    pick_rank: int = 0
 
 
 @dataclass
@@ -195,10 +200,13 @@ class _Chooser:
             rows[-1].stop = stop_decision(ranking, results, cfg)[0]
             if rows[-1].stop and self.settings.auto_stop:
                 return None
+        order = np.arange(len(ranking.points_ee))
+        if k == self.settings.pick_poke and 0 < self.settings.pick_rank < len(order):
+            order = np.r_[self.settings.pick_rank, np.delete(order, self.settings.pick_rank)]
         action = plan_first_line_action(
             self.sim,
-            ranking.points_ee,
-            ranking.approaches_ee,
+            ranking.points_ee[order],
+            ranking.approaches_ee[order],
             self.settings.turn_tool,
             self.settings.line_sweep_m,
             self.settings.line_sweep_first if len(results) >= self.settings.line_sweep_after else 0,

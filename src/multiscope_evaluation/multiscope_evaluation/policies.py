@@ -14,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 import re
 import statistics
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -99,7 +100,7 @@ def _record(job: tuple[str, str, int, int], rows: Any) -> dict[str, Any]:
 
 def run_policy_comparison(
     tool: str = "wrench",
-    seeds: range = range(10),
+    seeds: Sequence[int] = range(10),
     policies: tuple[str, ...] = (*POLICIES, "auto"),
     filter_seeds: range = range(3),
     **runner: Any,

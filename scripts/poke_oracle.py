@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""What another choice of one active poke would give: the ranking's candidates tried, one at a time, at poke K.
+
+    source scripts/env.sh && python3 scripts/poke_oracle.py [--first 1370] [--sets 10] [--poke 3] [--ranks 12]
+    source scripts/env.sh && python3 scripts/poke_oracle.py --seeds 1300,1304 [--poke 3] [--ranks 12]
+
+Each trial (sim seeds ``first``.., random truth, wrench, filter seed 1000) runs ``active`` to poke K once per rank
+j < ``ranks``: the pokes before K as the policy chose them, poke K the ranking's candidate j tried first
+(``DemoSettings.pick_poke`` / ``pick_rank``; j = 0 is the policy itself). Prints, after poke K, task success and tool
+error per rank, and per trial which ranks succeed; "oracle" counts the trials where some rank does (what a perfect
+choice of that one poke among the first ``ranks`` would give). Appends the run, stamped with commit and machine, to
+``benchmarks/results/poke_oracle.jsonl``. Tuning seeds only (>= 1000). About 4 s per run and poke on a 2-core VM.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+from pathlib import Path
+from typing import Any
+
+from multiscope_estimator.bench.provenance import append_stamped
+from multiscope_evaluation.policies import run_policy_comparison
+
+FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
+
+
+def main() -> int:
+    """Run every rank at poke K and print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--first", type=int, default=1370, help=f"first sim seed (>= {FIRST_SEED})")
+    parser.add_argument("--sets", type=int, default=10, help="trials (sim seeds first..)")
+    parser.add_argument("--seeds", default="", help="sim seeds, comma-separated (instead of --first and --sets)")
+    parser.add_argument("--poke", type=int, default=3, help="the poke whose choice is varied (1-based)")
+    parser.add_argument("--ranks", type=int, default=12, help="ranking candidates tried at that poke")
+    args = parser.parse_args()
+    try:
+        listed = [int(v) for v in args.seeds.split(",")] if args.seeds else []
+        seeds = listed or list(range(args.first, args.first + args.sets))
+    except ValueError:
+        parser.error(f"--seeds {args.seeds!r}: integers separated by commas")
+    if min(seeds) < FIRST_SEED:
+        parser.error(f"seed {min(seeds)}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
+    if args.poke < 1 or args.ranks < 1 or args.sets < 1:
+        parser.error("--poke, --ranks and --sets must be >= 1")
+    k = args.poke - 1
+    names = [f"active:,actions={args.poke},pick_poke={k},pick_rank={j}" for j in range(args.ranks)]
+    result = run_policy_comparison("wrench", seeds, tuple(names), filter_seeds=range(FIRST_SEED, FIRST_SEED + 1))
+
+    def at_k(name: str, key: str) -> list[Any]:
+        return [rows[min(k, len(rows) - 1)] for rows in result[name]["wrench"][key]]
+
+    success = {j: [bool(s) for s in at_k(n, "task_success_by_trial_by_pokes")] for j, n in enumerate(names)}
+    cm = {j: [float(c) for c in at_k(n, "tool_trans_cm_by_trial_by_pokes")] for j, n in enumerate(names)}
+    n = len(seeds)
+    print(f"after poke {args.poke}, {n} trials (sim seeds {','.join(map(str, seeds))}), rank j tried first:")
+    for j in range(args.ranks):
+        tag = "  (the policy's own choice)" if j == 0 else ""
+        print(
+            f"  rank {j:2d}: task success {sum(success[j])}/{n}, tool cm mean {statistics.fmean(cm[j]):.2f} "
+            f"(median {statistics.median(cm[j]):.2f}){tag}"
+        )
+    oracle = [any(success[j][i] for j in success) for i in range(n)]
+    best = [min(cm[j][i] for j in cm) for i in range(n)]
+    mean_rank = statistics.fmean(sum(s) for s in success.values())
+    print(f"  a rank drawn at random among the {args.ranks}: {mean_rank:.1f}/{n} on average")
+    best_cm = statistics.fmean(best)
+    print(f"  oracle (the best rank per trial): task success {sum(oracle)}/{n}, tool cm mean {best_cm:.2f}")
+    per_trial = {s: "".join("+" if success[j][i] else "." for j in range(args.ranks)) for i, s in enumerate(seeds)}
+    print("  per trial, ranks 0.. (+: task success):")
+    for s, marks in per_trial.items():
+        print(f"    {s}: {marks}")
+    table = {
+        "success_by_rank": [sum(success[j]) for j in range(args.ranks)],
+        "tool_cm_mean_by_rank": [statistics.fmean(cm[j]) for j in range(args.ranks)],
+        "oracle_success": sum(oracle),
+        "oracle_tool_cm_mean": best_cm,
+        "per_trial": per_trial,
+        "tool_cm_by_rank_by_trial": [cm[j] for j in range(args.ranks)],
+    }
+    out = Path("benchmarks/results/poke_oracle.jsonl")
+    fields = {"seeds": seeds, "poke": args.poke, "ranks": args.ranks, "table": table}
+    doc = append_stamped(out, fields)
+    print(f"appended {out} at {doc['commit']}")
+    return 0
+
+
+if __name__ == "__main__":  # Dask spawns workers: the guard keeps them from running main()
+    raise SystemExit(main())
