@@ -12,6 +12,7 @@ from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfi
 from multiscope_estimator.core.policy import (
     PolicyConfig,
     candidate_lines,
+    laplace_points,
     past_lines,
     past_pushes,
     predicted_outcomes,
@@ -394,3 +395,74 @@ def test_the_ranking_reads_the_particles_moved_onto_a_polished_estimate(wrench: 
     raw = rank(wrench, particles, w, COV, cfg)  # the particles' answer: its lines are off the estimate's surface
     off = wrench.sdf(transform_points(invert(se2_to_matrix(estimate)), raw.points_ee[:5]))
     assert np.max(np.abs(off)) > 3e-3
+
+
+def _depth_noise_inv(cfg: PolicyConfig) -> np.ndarray:
+    noise = np.eye(7)
+    noise[6, 6] = cfg.depth_sigma_m**2
+    return np.asarray(np.linalg.inv(noise))
+
+
+def test_laplace_points_without_pokes_are_the_prior_boxs_standard_deviations_about_the_mean(
+    wrench: ObjectModel,
+) -> None:
+    """No earlier poke: Lambda is the prior box's, diagonal, so the points are the mean and mean +- k std per axis."""
+    cfg = PolicyConfig(design_laplace=0.5)
+    mean = np.array([0.004, -0.002, 0.2])
+    got = laplace_points(wrench, mean, [], _depth_noise_inv(cfg), cfg)
+    std = np.array([0.0173, 0.0173, 0.453])  # PolicyConfig.design_prior_std, by hand
+    expected = np.vstack([mean, mean + 0.5 * np.diag(std), mean - 0.5 * np.diag(std)])
+    key = lambda rows: sorted(map(tuple, np.round(rows, 9)))  # noqa: E731 (the eigenvectors' order and sign are free)
+    assert key(got) == key(expected)
+
+
+def test_a_poke_shrinks_the_laplace_spread_along_what_its_depth_tells(wrench: ObjectModel) -> None:
+    """One earlier poke: Lambda = Lambda0 + j j^T / sigma^2 with j the depth's finite-difference gradient along its
+    line (the rank-one update by hand): the points' spread is that posterior's, and it knows the line's depth."""
+    cfg = PolicyConfig(design_laplace=1.0)
+    mean = np.array([0.004, -0.002, 0.2])
+    points, _ = candidate_lines(wrench, mean, PolicyConfig(n_candidates=20))
+    past = [(points[3][None], np.ones(1))]
+    line_p, line_a = past_lines(wrench, mean, past)
+    steps = np.asarray(cfg.design_step)
+    sign = np.tile([[1.0], [-1.0]], (3, 1))
+    moved = np.repeat(mean[None], 6, axis=0) + np.repeat(np.diag(steps), 2, axis=0) * sign
+    out, hits = predicted_outcomes(wrench, moved, line_p, line_a, cfg)
+    assert hits.all()
+    j = (out[0, 0::2, 6] - out[0, 1::2, 6]) / (2 * steps)
+    lam0 = np.diag(1.0 / np.square(cfg.design_prior_std))
+    cov = np.linalg.inv(lam0 + np.outer(j, j) / cfg.depth_sigma_m**2)
+    got = laplace_points(wrench, mean, past, _depth_noise_inv(cfg), cfg)
+    np.testing.assert_allclose(got[0], mean)
+    offsets = got[1:4] - mean
+    np.testing.assert_allclose(offsets.T @ offsets, cov, rtol=1e-6, atol=1e-12)  # sum of k^2 sigma_i^2 v_i v_i^T
+    np.testing.assert_allclose(got[4:], mean - offsets)
+    # the depth along the poke's line is then known to within its noise, far better than the prior box tells it
+    assert j @ cov @ j < cfg.depth_sigma_m**2 < 0.1 * (j @ np.linalg.inv(lam0) @ j)
+
+
+def test_the_laplace_design_reads_the_pokes_not_the_particles_spread(wrench: ObjectModel) -> None:
+    """``design_laplace``: particles spread about a mean and collapsed onto it rank alike once a poke was made
+    (the points come from the mean and the pokes); the particle design tells them apart."""
+    mean = np.array([0.004, -0.002, 0.2])
+    spread = mean + np.array([[0.004, 0.0, 0.05], [-0.004, 0.0, -0.05], [0.0, 0.003, 0.0], [0.0, -0.003, 0.0]])
+    collapsed = np.repeat(mean[None], 4, axis=0)
+    points, _ = candidate_lines(wrench, mean, PolicyConfig(n_candidates=20))
+    past = [(points[3][None], np.ones(1))]
+    kw: dict[str, Any] = {"min_hit_fraction": 1e-6, "novelty_bin": 0.0}
+    w = np.ones(4)
+    lap, part = PolicyConfig(design_laplace=1.0, **kw), PolicyConfig(**kw)
+
+    def scores(cfg: PolicyConfig, poses: np.ndarray) -> dict[tuple[float, ...], float]:
+        """Score per line, of the lines every particle's pose meets (a line the belief misses is not proposed)."""
+        r = rank(wrench, poses, w, COV, cfg, past_contacts_ee=past)
+        lines = zip(r.points_ee, r.approaches_ee, r.score, r.hit_fraction, strict=True)
+        return {tuple(np.round(np.r_[p, a], 9)): s for p, a, s, h in lines if h == 1.0}
+
+    a, b = scores(lap, spread), scores(lap, collapsed)
+    both = [k for k in a if k in b]
+    assert len(both) >= 0.8 * len(b)
+    np.testing.assert_allclose([a[k] for k in both], [b[k] for k in both], atol=1e-12)
+    assert max(a.values()) > 0
+    c, d = scores(part, spread), scores(part, collapsed)
+    assert not np.allclose([c[k] for k in both if k in c], [d[k] for k in both if k in c])

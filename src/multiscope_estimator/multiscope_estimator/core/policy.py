@@ -108,6 +108,10 @@ class PolicyConfig:
     # fraction; policy_tuning.jsonl at 7a64c7e and 47422ef); without the sweep 1.35 1.05 0.67 0.43 0.41 (two of
     # the 20 trials locked 3-4 cm off, their later pokes all on the handle's flanks), 5 20 50 85 90 %
     design_particles: int = 40
+    # "design", once an earlier poke exists: > 0 averages the gain over ``laplace_points`` (the mean and +- this
+    # many standard deviations along each axis of the linearised posterior of the prior box and the earlier pokes)
+    # instead of the particles; 0: the particles (``design_particles``)
+    design_laplace: float = 0.0
     # "design": "a" (A-optimal) scores the reduction of the lever-weighted pose variance; one poke's linearised
     # information is far above the prior box's, so every reasonable first poke scores nearly the whole prior
     # variance and the ranking is flat. "d" (D-optimal) scores the gain in log det of the information, which keeps
@@ -249,6 +253,8 @@ class PolicyConfig:
             raise ValueError("design_criterion is 'a' (A-optimal) or 'd' (D-optimal)")
         if self.design_outcome not in ("wrench", "depth"):
             raise ValueError("design_outcome is 'wrench' (the frictionless wrench and depth) or 'depth' (the depth)")
+        if self.design_laplace < 0:
+            raise ValueError("design_laplace >= 0 required (0: the particles)")
         if self.design_particles < 0:
             raise ValueError("design_particles >= 0 required (0: the design at the mean)")
         if any(abs(t) > np.deg2rad(60.0) for t in self.probe_tilts):
@@ -445,6 +451,67 @@ def past_lines(tool: ObjectModel, mean_pose: Array, contacts_ee: list[tuple[Arra
     return on_surface @ rot.T + t, inward @ rot.T
 
 
+def _perturbed(poses: Array, config: PolicyConfig) -> Array:
+    """Each pose (M, 3) stepped by +-``design_step`` in x, z and theta: (6M, 3), +step and -step of each in turn."""
+    steps = np.asarray(config.design_step, dtype=np.float64)
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+    perturbed = np.repeat(poses, 6, axis=0)
+    perturbed[0::2] += np.tile(np.diag(steps), (len(poses), 1))
+    perturbed[1::2] -= np.tile(np.diag(steps), (len(poses), 1))
+    return perturbed
+
+
+def _fisher(outcomes: Array, hits: Array, noise_inv: Array, config: PolicyConfig) -> Array:
+    """Linearised information J^T R^-1 J (L, 3, 3) of L lines from their outcomes at one pose's perturbations.
+
+    ``outcomes`` (L, 6, 7) and ``hits`` (L, 6) as ``predicted_outcomes`` gives them at ``_perturbed`` of one pose;
+    J (7 x 3; 1 x 3, the depth's row, with ``design_outcome = "depth"``) by central differences, R the matching
+    block of the noise (block-diagonal: wrench, depth); a line that misses or slides at any perturbation gives none.
+    """
+    steps = np.asarray(config.design_step, dtype=np.float64)
+    used = slice(6, 7) if config.design_outcome == "depth" else slice(0, 7)  # the outcome's measured components
+    jac = (outcomes[:, 0::2, used] - outcomes[:, 1::2, used]).transpose(0, 2, 1) / (2 * steps)  # (L, 7 or 1, 3)
+    ok = np.asarray(hits.all(axis=1), dtype=bool)
+    r_inv = noise_inv[used, used]
+    return np.asarray(np.einsum("kai,ab,kbj->kij", jac, r_inv, jac) * ok[:, None, None], dtype=np.float64)
+
+
+def known_information(
+    tool: ObjectModel, pose: Array, past: tuple[Array, Array], noise_inv: Array, config: PolicyConfig
+) -> Array:
+    """What is known of the tool pose at ``pose`` (3,): Lambda = Lambda_0 + sum_past J^T R^-1 J (3, 3).
+
+    Lambda_0 is the prior box's (``design_prior_std``); ``past`` the earlier pokes' lines rebuilt at ``pose``
+    (``past_lines``), each adding its linearised information (``_fisher``).
+    """
+    known = np.diag(1.0 / np.square(config.design_prior_std))
+    if len(past[0]):
+        outcomes, hits = predicted_outcomes(tool, _perturbed(pose, config), past[0], past[1], config)
+        known = known + _fisher(outcomes, hits, noise_inv, config).sum(0)
+    return np.asarray(known, dtype=np.float64)
+
+
+def laplace_points(
+    tool: ObjectModel,
+    mean: Array,
+    past_contacts_ee: list[tuple[Array, Array]],
+    noise_inv: Array,
+    config: PolicyConfig,
+) -> Array:
+    """The poses the design averages over with ``design_laplace`` = k > 0: (7, 3), the mean and mean +- k sigma_i v_i.
+
+    sigma_i^2, v_i: the eigenvalues and eigenvectors of Lambda^-1 at ``mean`` (``known_information``, the earlier
+    pokes' lines rebuilt there): the linearised posterior of the prior box and the earlier pokes, whose long axes
+    are what the pokes have not yet seen. Its spread is what is still unknown; the filter's particles end far
+    narrower than the error (0.6-0.8 mm wide at errors 4-10 times that) and so do not show it.
+    """
+    lam = known_information(tool, mean, past_lines(tool, mean, past_contacts_ee), noise_inv, config)
+    var, vec = np.linalg.eigh(np.linalg.inv(lam))
+    offsets = config.design_laplace * (vec * np.sqrt(np.maximum(var, 0.0))).T  # row i: k sigma_i v_i
+    mean = np.asarray(mean, dtype=np.float64)
+    return np.asarray(np.vstack([mean, mean + offsets, mean - offsets]), dtype=np.float64)
+
+
 def _design_gain(
     tool: ObjectModel,
     poses: Array,
@@ -455,37 +522,19 @@ def _design_gain(
 ) -> Array:
     """Sequential design (``objective = "design"``): each candidate's gain at each of ``poses``, (M, K).
 
-    At each of ``poses`` (M, 3), with ``past[m]`` the earlier pokes' lines rebuilt at pose m: Lambda = Lambda_0 +
-    sum_past J^T R^-1 J is the linearised information from the prior box and the earlier pokes, and a candidate
-    adds its own J^T R^-1 J; the gain is the rise in log det Lambda (``design_criterion = "d"``) or the fall in
-    tr(S Lambda^-1 S), S = diag(1, 1, lever) (``"a"``). J (7 x 3; 1 x 3, the depth's row, with ``design_outcome =
-    "depth"``): central differences of the predicted outcome at the pose, R the matching block of the noise; a line
-    that misses or slides for any of the perturbed poses gains nothing there.
+    At each of ``poses`` (M, 3), with ``past[m]`` the earlier pokes' lines rebuilt at pose m, Lambda is what is
+    known (``known_information``) and a candidate adds its own J^T R^-1 J (``_fisher``); the gain is the rise in
+    log det Lambda (``design_criterion = "d"``) or the fall in tr(S Lambda^-1 S), S = diag(1, 1, lever) (``"a"``).
     """
-    steps = np.asarray(config.design_step, dtype=np.float64)
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
     m, k = len(poses), len(lines[0])
-    perturbed = np.repeat(poses, 6, axis=0)  # (6M, 3): +step, -step of x, z, theta per pose
-    perturbed[0::2] += np.tile(np.diag(steps), (m, 1))
-    perturbed[1::2] -= np.tile(np.diag(steps), (m, 1))
-
-    used = slice(6, 7) if config.design_outcome == "depth" else slice(0, 7)  # the outcome's measured components
-    r_inv = noise_inv[used, used]  # the noise is block-diagonal (wrench, depth): the depth's block is its own
-
-    def fisher(outcomes: Array, hits: Array) -> Array:  # (L, 6, 7) outcomes at one pose's perturbations -> (L, 3, 3)
-        jac = (outcomes[:, 0::2, used] - outcomes[:, 1::2, used]).transpose(0, 2, 1) / (2 * steps)  # (L, 7 or 1, 3)
-        ok = np.asarray(hits.all(axis=1), dtype=bool)
-        return np.asarray(np.einsum("kai,ab,kbj->kij", jac, r_inv, jac) * ok[:, None, None], dtype=np.float64)
-
-    outcomes, hits = predicted_outcomes(tool, perturbed, lines[0], lines[1], config)  # (K, 6M, 7)
+    outcomes, hits = predicted_outcomes(tool, _perturbed(poses, config), lines[0], lines[1], config)  # (K, 6M, 7)
     s = np.diag([1.0, 1.0, config.lever_m])
     gain = np.zeros((m, k))
     for i in range(m):
         cols = slice(6 * i, 6 * i + 6)
-        known = np.diag(1.0 / np.square(config.design_prior_std))
-        if len(past[i][0]):
-            known = known + fisher(*predicted_outcomes(tool, perturbed[cols], past[i][0], past[i][1], config)).sum(0)
-        added = fisher(outcomes[:, cols], hits[:, cols])
+        known = known_information(tool, poses[i], past[i], noise_inv, config)
+        added = _fisher(outcomes[:, cols], hits[:, cols], noise_inv, config)
         if config.design_criterion == "d":  # log det of the information (S would only add a constant)
             gain[i] = np.linalg.slogdet(known[None] + added)[1] - np.linalg.slogdet(known)[1]
             continue
@@ -548,6 +597,9 @@ def rank(
         at = np.argsort(-w, kind="stable")[: config.design_particles]
         at_poses = poses[at] if config.design_particles else mean[None]
         at_w = w[at] / w[at].sum() if config.design_particles else np.ones(1)
+        if config.design_laplace > 0 and past_contacts_ee:  # the linearised posterior's spread, not the filter's
+            at_poses = laplace_points(tool, mean, past_contacts_ee, noise_inv, config)
+            at_w = np.full(len(at_poses), 1.0 / len(at_poses))
         past = [past_lines(tool, pose, past_contacts_ee or []) for pose in at_poses]
         gain = np.where(hit_fraction >= config.min_hit_fraction, 1.0, 0.0) * (
             at_w @ _design_gain(tool, at_poses, (points, approaches), past, noise_inv, config)
