@@ -15,11 +15,10 @@ choice of that one poke among the first ``ranks`` would give). Appends the run, 
 from __future__ import annotations
 
 import argparse
-import statistics
 from pathlib import Path
-from typing import Any
 
 from multiscope_estimator.bench.provenance import append_stamped
+from multiscope_evaluation.oracle import oracle_table, rank_names, table_rows
 from multiscope_evaluation.policies import run_policy_comparison
 
 FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
@@ -43,41 +42,14 @@ def main() -> int:
         parser.error(f"seed {min(seeds)}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
     if args.poke < 1 or args.ranks < 1 or args.sets < 1:
         parser.error("--poke, --ranks and --sets must be >= 1")
-    k = args.poke - 1
-    names = [f"active:,actions={args.poke},pick_poke={k},pick_rank={j}" for j in range(args.ranks)]
-    result = run_policy_comparison("wrench", seeds, tuple(names), filter_seeds=range(FIRST_SEED, FIRST_SEED + 1))
-
-    def at_k(name: str, key: str) -> list[Any]:
-        return [rows[min(k, len(rows) - 1)] for rows in result[name]["wrench"][key]]
-
-    success = {j: [bool(s) for s in at_k(n, "task_success_by_trial_by_pokes")] for j, n in enumerate(names)}
-    cm = {j: [float(c) for c in at_k(n, "tool_trans_cm_by_trial_by_pokes")] for j, n in enumerate(names)}
-    n = len(seeds)
-    print(f"after poke {args.poke}, {n} trials (sim seeds {','.join(map(str, seeds))}), rank j tried first:")
-    for j in range(args.ranks):
-        tag = "  (the policy's own choice)" if j == 0 else ""
-        print(
-            f"  rank {j:2d}: task success {sum(success[j])}/{n}, tool cm mean {statistics.fmean(cm[j]):.2f} "
-            f"(median {statistics.median(cm[j]):.2f}){tag}"
-        )
-    oracle = [any(success[j][i] for j in success) for i in range(n)]
-    best = [min(cm[j][i] for j in cm) for i in range(n)]
-    mean_rank = statistics.fmean(sum(s) for s in success.values())
-    print(f"  a rank drawn at random among the {args.ranks}: {mean_rank:.1f}/{n} on average")
-    best_cm = statistics.fmean(best)
-    print(f"  oracle (the best rank per trial): task success {sum(oracle)}/{n}, tool cm mean {best_cm:.2f}")
-    per_trial = {s: "".join("+" if success[j][i] else "." for j in range(args.ranks)) for i, s in enumerate(seeds)}
-    print("  per trial, ranks 0.. (+: task success):")
-    for s, marks in per_trial.items():
-        print(f"    {s}: {marks}")
-    table = {
-        "success_by_rank": [sum(success[j]) for j in range(args.ranks)],
-        "tool_cm_mean_by_rank": [statistics.fmean(cm[j]) for j in range(args.ranks)],
-        "oracle_success": sum(oracle),
-        "oracle_tool_cm_mean": best_cm,
-        "per_trial": per_trial,
-        "tool_cm_by_rank_by_trial": [cm[j] for j in range(args.ranks)],
-    }
+    result = run_policy_comparison(
+        "wrench", seeds, tuple(rank_names(args.poke, args.ranks)), filter_seeds=range(FIRST_SEED, FIRST_SEED + 1)
+    )
+    table = oracle_table(result, seeds, args.poke, args.ranks)
+    print(f"after poke {args.poke}, {len(seeds)} trials (sim seeds {', '.join(map(str, seeds))}):")
+    print("\n".join(table_rows(table, len(seeds))))
+    print("per trial, ranks 0.. (+: task success):")
+    print("\n".join(f"  {seed}: {marks}" for seed, marks in table["per_trial"].items()))
     out = Path("benchmarks/results/poke_oracle.jsonl")
     fields = {"seeds": seeds, "poke": args.poke, "ranks": args.ranks, "table": table}
     doc = append_stamped(out, fields)

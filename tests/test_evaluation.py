@@ -214,3 +214,30 @@ def test_the_oracle_pick_executes_the_named_candidate_first(monkeypatch: pytest.
     np.testing.assert_array_equal(first_picked, first)  # the first poke is not the picked one: as it was
     order = [3, *(i for i in range(len(second)) if i != 3)]
     np.testing.assert_array_equal(second_picked, second[order])
+
+
+def test_the_poke_oracle_counts_a_trial_where_any_rank_succeeds() -> None:
+    """``oracle.oracle_table`` on a hand-made comparison of 3 ranks at poke 2 over 2 trials: per rank its successes
+    and mean error after the 2nd poke (a trial that ended after 1 poke keeps its last row), the oracle's by hand."""
+    from multiscope_evaluation.oracle import oracle_section, oracle_table, rank_names  # noqa: PLC0415
+
+    names = rank_names(2, 3)
+    assert names[1] == "active:,actions=2,pick_poke=1,pick_rank=1"
+    rows = {  # per rank: per trial the errors (cm) and task successes after pokes 1, 2
+        names[0]: ([[1.0, 0.5], [1.0, 0.4]], [[False, False], [False, True]]),
+        names[1]: ([[1.0, 0.1], [1.0, 0.6]], [[False, True], [False, False]]),
+        names[2]: ([[1.0, 0.3], [0.9]], [[False, False], [False]]),
+    }
+    result = {
+        n: {"wrench": {"tool_trans_cm_by_trial_by_pokes": cm, "task_success_by_trial_by_pokes": ok}}
+        for n, (cm, ok) in rows.items()
+    }
+    table = oracle_table(result, [1500, 1501], 2, 3)
+    assert table["success_by_rank"] == [1, 1, 0]
+    np.testing.assert_allclose(table["tool_cm_mean_by_rank"], [0.45, 0.35, 0.6])
+    assert table["per_trial"] == {"1500": ".+.", "1501": "+.."}
+    assert table["oracle_success"] == 2  # each trial has a rank that succeeds, though no one rank does in both
+    assert table["oracle_tool_cm_mean"] == pytest.approx((0.1 + 0.4) / 2)
+    run = {"commit": "abc", "machine": "m", "date": "d", "seeds": [1500, 1501], "poke": 2, "ranks": 3, "table": table}
+    text = "\n".join(oracle_section([run]))
+    assert "| oracle (the best per trial) | 2/2 | 0.25 |" in text and "1501: +.." in text

@@ -282,6 +282,13 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
         lines += answers_section(
             [json.loads(raw) for raw in answers_path.read_text(encoding="utf-8").splitlines() if raw.strip()]
         )
+    oracle_path = results / "poke_oracle.jsonl"
+    if oracle_path.exists():
+        from multiscope_evaluation.oracle import oracle_section  # noqa: PLC0415
+
+        lines += oracle_section(
+            [json.loads(raw) for raw in oracle_path.read_text(encoding="utf-8").splitlines() if raw.strip()]
+        )
     mesh_path = results / "mesh.json"
     if mesh_path.exists():
         mesh = json.loads(mesh_path.read_text())
