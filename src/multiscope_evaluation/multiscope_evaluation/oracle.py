@@ -72,7 +72,8 @@ def oracle_section(runs: list[dict[str, Any]]) -> list[str]:
         "",
         "Wrench, random truth, `active` with the estimator in the loop; the pokes before poke K as the policy chose",
         "them, poke K the ranking's candidate j tried first. *Oracle*: the best j per trial (it needs the truth).",
-        "Per trial, ranks 0.. in order: + where that rank gives task success after poke K.",
+        "Per trial, ranks 0.. in order: + where that rank gives task success after poke K. The trials may be chosen",
+        "(those the policy failed, beside others): then the rows compare the ranks, not the policy's success rate.",
         "",
     ]
     for run in runs:
