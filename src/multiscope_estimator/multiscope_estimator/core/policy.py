@@ -110,7 +110,15 @@ class PolicyConfig:
     design_particles: int = 40
     # "design", once an earlier poke exists: > 0 averages the gain over ``laplace_points`` (the mean and +- this
     # many standard deviations along each axis of the linearised posterior of the prior box and the earlier pokes)
-    # instead of the particles; 0: the particles (``design_particles``)
+    # instead of the particles; 0: the particles (``design_particles``). Tried, not adopted: the third poke's choice
+    # is what fails 3-poke trials (``scripts/poke_oracle.py``: the best of the ranking's first 12 candidates gave
+    # task success in all 16 tuning trials tried), and the particles end far narrower than the error. By a rule
+    # written before a run on fresh tuning seeds 1370-1439 (all three arms at eca47cc, policy_tuning.jsonl line 36):
+    # at least 3 more task successes after 3-5 pokes together than the default, a sum of tool means after 3-5 pokes
+    # at most 0.02 cm higher, the probe's mean after 5 pokes at most 0.03 cm higher. Tool cm after 3 / 4 / 5 pokes,
+    # successes of 70: the particles 0.21 / 0.06 / 0.03, 64 / 70 / 70; 1.0 0.20 / 0.05 / 0.03, 59 / 70 / 70; 0.5
+    # 0.18 / 0.06 / 0.04, 58 / 70 / 70. Why was not measured; a guess: the points 1-2 cm out are met by fewer lines,
+    # and averaging over them favours the lines every point meets, not those that tell the truth's answer apart.
     design_laplace: float = 0.0
     # "design": "a" (A-optimal) scores the reduction of the lever-weighted pose variance; one poke's linearised
     # information is far above the prior box's, so every reasonable first poke scores nearly the whole prior
