@@ -77,7 +77,7 @@ class DemoSettings:
     flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)
     # active, an experiment (``scripts/poke_oracle.py``): at poke ``pick_poke`` (0-based; -1: never) the cell tries
     # the ranking's candidate ``pick_rank`` first, then the others in the ranking's order: what another choice of
-    # that one poke would have given
+    # that one poke would have given (a rank outside the ranking, or 0, leaves it as it is)
     pick_poke: int = -1
     pick_rank: int = 0
 
