@@ -41,7 +41,8 @@ def main() -> int:
         cm = " ".join(f"{v:.2f}" for v in e["tool_trans_cm_mean_by_pokes"])
         ok = " ".join(f"{v:.0%}" for v in e["task_success_rate_by_pokes"])
         probe = " ".join(f"{v:.2f}" for v in e["probe_trans_cm_mean_by_pokes"])
-        print(f"{name:14s} tool cm by pokes: {cm}  success: {ok}  probe cm: {probe}")
+        updates = f"update s median {e['update_s_median']:.2f} max {e['update_s_max']:.2f}"
+        print(f"{name:14s} tool cm by pokes: {cm}  success: {ok}  probe cm: {probe}  {updates}")
     out = Path("benchmarks/results/policy_tuning.jsonl")
     doc = append_stamped(out, {"first": args.first, "sets": args.sets, "seeds": args.seeds, "result": result})
     print(f"appended {out} at {doc['commit']}")

@@ -369,3 +369,31 @@ def test_the_pokes_own_starts_find_what_the_filter_missed(wrench: ObjectModel, p
     truth = np.concatenate([CORNER_TRUTH, PROBE_TRUTH])
     refine_pair(wrench, probe, pokes, truth, [truth], cfg, None, gripper, draw_contact=draw)
     assert calls == [4]
+
+
+def test_screened_contact_starts_find_the_same_in_fewer_evaluations(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """Polishing in full only the 2 of the pokes' starts that a short pass takes lowest ends where polishing every
+    start does (the truth 3.2 cm and 40 deg from the prior's centre), in fewer evaluations (762 of 1021); a keep of at
+    least the starts' number is the same run as no screen."""
+    pokes = _pokes(wrench, probe, 4, 1, CORNER_TRUTH)
+    starts = _corner_starts(wrench, probe)
+
+    def draw(p: list[Poke], probe_ref: np.ndarray, line_rel: float) -> np.ndarray:
+        return starts(p, probe_ref, line_rel, 1e-3, 0.5)
+
+    centre = np.concatenate([np.zeros(3), PROBE_TRUTH])
+    gripper = GripperModel()
+
+    def run(keep: int) -> tuple[np.ndarray, int]:
+        cfg = RefineConfig(contact_keep=keep)
+        got = refine_pair(wrench, probe, pokes, centre, [centre], cfg, None, gripper, draw_contact=draw)
+        return np.concatenate([got.tool, got.probe]), got.evaluations
+
+    every, every_evaluations = run(0)
+    screened, screened_evaluations = run(2)
+    assert np.linalg.norm(screened[:2] - CORNER_TRUTH[:2]) < 1e-3, screened
+    assert np.allclose(screened, every, atol=1e-6)
+    assert screened_evaluations < 0.85 * every_evaluations, (screened_evaluations, every_evaluations)
+    assert np.array_equal(run(RefineConfig().contact_starts)[0], every)
+    with pytest.raises(ValueError, match="start counts"):
+        RefineConfig(contact_keep=-1)

@@ -76,6 +76,7 @@ def policy_run(job: tuple[str, str, int, int]) -> list[dict[str, Any]]:
                 "stop": r.stop,
                 "tool_mean": r.tool_mean,
                 "refine_cost": r.refine_cost,
+                "update_s": r.update_s,
                 **({"tool_answers": r.tool_answers, "answer_costs": r.answer_costs} if r.tool_answers else {}),
             }
         )
@@ -110,7 +111,8 @@ def run_policy_comparison(
     Each action set (sim seed) runs with each filter seed, as the accuracy headline's trials (3 by default): the
     filter seed changes the estimate, and with it every later active poke.
     """
-    jobs = [(tool, p, s, f) for p in policies for s in seeds for f in filter_seeds]
+    # the policies interleaved: the arms of a run share the machine's load alike (their update times compare)
+    jobs = [(tool, p, s, f) for s in seeds for f in filter_seeds for p in policies]
     _, records = run_two_stage(
         policy_run, jobs, _record, [(job, i) for i, job in enumerate(jobs)], desc=f"policies ({tool})", **runner
     )
@@ -140,6 +142,10 @@ def run_policy_comparison(
             "tool_mean_by_trial_by_pokes": [[[round(v, 6) for v in r["tool_mean"]] for r in rows] for rows in recs],
             "refine_cost_by_trial_by_pokes": [[r["refine_cost"] for r in rows] for rows in recs],
             "task_success_by_trial_by_pokes": [[r["task_success"] for r in rows] for rows in recs],
+            # the estimator's wall time per update, beside the other trials' workers (compare arms of one run)
+            "update_s_by_trial_by_pokes": [[round(r["update_s"], 3) for r in rows] for rows in recs],
+            "update_s_median": statistics.median(r["update_s"] for rows in recs for r in rows),
+            "update_s_max": max(r["update_s"] for rows in recs for r in rows),
         }
         if policy.startswith("auto"):
             used = [len(rows) for rows in recs]

@@ -165,6 +165,10 @@ class RefineConfig:
             1a33234-dirty, the same code with it off): tool cm mean (median) / task success after 3, 4, 5 pokes
             0.26 (0.18) / 44, 0.08 (0.03) / 67, 0.06 (0.02) / 67 of 70 -> 0.24 (0.16) / 47, 0.07 (0.02) / 66, 0.05
             (0.02) / 67, at about 1.5 times the time of these starts.
+        contact_keep: > 0 polishes in full only this many of those starts, the ones one short pass
+            (``retry_screen_evaluations``, the loose prior term about each) takes lowest; 0: all of them. Why: in the
+            latency benchmark's live runs the slowest update (4.0 s against the 1.5 s budget, seed 1's 2nd poke)
+            spent 1.5 s of its 2.7 s offline in these starts' polish.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -216,6 +220,7 @@ class RefineConfig:
     contact_starts: int = 8
     contact_cost_per_poke: float = 0.15
     contact_loose: bool = True
+    contact_keep: int = 0
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
@@ -239,6 +244,7 @@ class RefineConfig:
             self.global_starts,
             self.global_pair_starts,
             self.contact_starts,
+            self.contact_keep,
         )
         if min(counts) < 0 or self.retry_keep < 1:
             raise ValueError("refine retry, screen and global start counts must be >= 0, retry_keep >= 1")
@@ -516,6 +522,34 @@ def _polish_contact_start(
     return _polish_about(tool, probe, pokes, start, config, gripper, counted)
 
 
+def _screen_contact(
+    tool: ObjectModel,
+    probe: ObjectModel,
+    pokes: Sequence[PokeData],
+    starts: Array,
+    config: RefineConfig,
+    gripper: GripperModel | None,
+    counted: _Problem,
+) -> Array:
+    """The ``contact_keep`` of the pokes' starts (n, 6) that one short loose pass about each takes lowest, unmoved.
+
+    All of them, in their order, where ``contact_keep`` is 0 or not below their number, or the screen is off
+    (``retry_screen_evaluations`` 0). A kept start is returned as
+    built, so its full polish (``_polish_contact_start``) is the one it gets without the screen.
+    """
+    if config.contact_keep == 0 or len(starts) <= config.contact_keep or config.retry_screen_evaluations == 0:
+        return starts
+    loose = _loose(config)
+    short = replace(loose, passes=1, max_evaluations=config.retry_screen_evaluations)
+    costs = []
+    for start in starts:
+        own = _Problem(tool, probe, pokes, np.asarray(start, dtype=np.float64), short, gripper)
+        costs.append(_polish(own, own.ref, short)[1])
+        counted.evaluations += own.evaluations
+    keep = np.argsort(np.array(costs), kind="stable")[: config.contact_keep]
+    return starts[np.sort(keep)]
+
+
 def explaining_pairs(
     tool: ObjectModel,
     probe: ObjectModel,
@@ -598,7 +632,8 @@ def refine_pair(
         if cost < best_cost:
             best_x, best_cost = x, cost
     if draw_contact is not None and config.contact_starts > 0 and best_cost > config.contact_cost_per_poke * len(pokes):
-        for start in draw_contact(pokes, ref[3:], problem.line_rel)[: config.contact_starts]:
+        built = draw_contact(pokes, ref[3:], problem.line_rel)[: config.contact_starts]
+        for start in _screen_contact(tool, probe, pokes, built, config, gripper, problem):
             x, cost = _polish_contact_start(tool, probe, pokes, start, config, gripper, problem)
             if cost < best_cost:
                 best_x, best_cost = x, cost
