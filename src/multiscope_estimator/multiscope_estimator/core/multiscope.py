@@ -163,7 +163,11 @@ class MultiScope:
         # the competing answers' starts (``refine.answer_starts``) from a second child: they change no estimate
         self._answer_rng = rng.spawn(1)[0]
         self._accepted: Array | None = None  # the last update's accepted polished pair (refine_pair's ``previous``)
-        self._contact_starts: ContactStarts | None = None  # built on the first polish that needs it
+        # the polish's starts from the pokes (their outline and grid tables, 0.1-0.3 s) are built with the filter, not
+        # by the first update that needs them: the latency benchmark's slowest live update (the 2nd poke) paid for it
+        self._contact_starts: ContactStarts | None = None
+        if config.refine.enabled and config.refine.contact_starts > 0:
+            self._pokes_starts()
         seg_cfg = (config.segmentation_tool, config.segmentation_probe)
         self.segmentations: tuple[Segmentation, ...] = tuple(
             segment_tool(m, c, rng) for m, c in zip(self.models, seg_cfg, strict=True)
@@ -606,6 +610,13 @@ class MultiScope:
             best_c = np.minimum(best_c, self._score(cand, eps_min, with_memory=False))
         return best, best_c
 
+    def _pokes_starts(self) -> ContactStarts:
+        """The polish's start builder from the pokes (``RefineConfig.contact_starts``), built once."""
+        if self._contact_starts is None:
+            cfg = self.config
+            self._contact_starts = ContactStarts(*self.models, cfg.gripper, cfg.prior_tool, cfg.prior_probe)
+        return self._contact_starts
+
     def _refine(
         self, tool: ObjectEstimate, probe: ObjectEstimate, final: Candidates
     ) -> tuple[Refined | None, dict[str, float]]:
@@ -629,9 +640,7 @@ class MultiScope:
             return np.hstack([draw_tools(n), probes])
 
         def draw_contact(pokes: Sequence[PokeData], probe_ref: Array, line_rel: float) -> Array:
-            if self._contact_starts is None:
-                self._contact_starts = ContactStarts(*self.models, cfg.gripper, cfg.prior_tool, cfg.prior_probe)
-            return self._contact_starts(pokes, probe_ref, line_rel, cfg.refine.sigma_line_m, cfg.refine.mu)
+            return self._pokes_starts()(pokes, probe_ref, line_rel, cfg.refine.sigma_line_m, cfg.refine.mu)
 
         refined = refine_pair(
             self.models[0],
