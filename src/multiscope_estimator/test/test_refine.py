@@ -372,8 +372,8 @@ def test_the_pokes_own_starts_find_what_the_filter_missed(wrench: ObjectModel, p
 
 
 def test_screened_contact_starts_find_the_same_in_fewer_evaluations(wrench: ObjectModel, probe: ObjectModel) -> None:
-    """Polishing in full only the 2 of the pokes' starts that a short pass takes lowest ends where polishing every
-    start does (the truth 3.2 cm and 40 deg from the prior's centre), in fewer evaluations (762 of 1021); a keep of at
+    """Polishing in full only the 2 of 8 pokes' starts that a short pass takes lowest ends where polishing all 8
+    does (the truth 3.2 cm and 40 deg from the prior's centre), in fewer evaluations (762 of 1021); a keep of at
     least the starts' number is the same run as no screen."""
     pokes = _pokes(wrench, probe, 4, 1, CORNER_TRUTH)
     starts = _corner_starts(wrench, probe)
@@ -385,7 +385,7 @@ def test_screened_contact_starts_find_the_same_in_fewer_evaluations(wrench: Obje
     gripper = GripperModel()
 
     def run(keep: int) -> tuple[np.ndarray, int]:
-        cfg = RefineConfig(contact_keep=keep)
+        cfg = RefineConfig(contact_starts=8, contact_keep=keep)
         got = refine_pair(wrench, probe, pokes, centre, [centre], cfg, None, gripper, draw_contact=draw)
         return np.concatenate([got.tool, got.probe]), got.evaluations
 
@@ -394,6 +394,6 @@ def test_screened_contact_starts_find_the_same_in_fewer_evaluations(wrench: Obje
     assert np.linalg.norm(screened[:2] - CORNER_TRUTH[:2]) < 1e-3, screened
     assert np.allclose(screened, every, atol=1e-6)
     assert screened_evaluations < 0.85 * every_evaluations, (screened_evaluations, every_evaluations)
-    assert np.array_equal(run(RefineConfig().contact_starts)[0], every)
+    assert np.array_equal(run(8)[0], every)
     with pytest.raises(ValueError, match="start counts"):
         RefineConfig(contact_keep=-1)

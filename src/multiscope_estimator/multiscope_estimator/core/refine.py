@@ -156,7 +156,17 @@ class RefineConfig:
             Adopted on sim seeds 1000-1069 (wrench, random truth, the active policy's depth design, 1 filter seed;
             policy_tuning.jsonl at 1a33234 against c5679d4 and 7d4d713, the same trials without): tool cm mean
             (median) / task success after 3, 4, 5 pokes 0.72 (0.32) / 54 %, 0.35 (0.04) / 83 %, 0.22 (0.02) / 93 %
-            -> 0.38 (0.21) / 67 %, 0.10 (0.03) / 93 %, 0.08 (0.02) / 96 %.
+            -> 0.38 (0.21) / 67 %, 0.10 (0.03) / 93 %, 0.08 (0.02) / 96 %. Cut from 8 to the draw's first 3 (it
+            orders them best first): in the latency benchmark's live runs the slowest update (seed 1's 2nd poke, 4.0 s
+            against the 1.5 s budget) spent 1.5 s of its 2.7 s offline polishing the 8. By a rule written before a
+            run on fresh tuning seeds 1440-1509 (wrench, random truth, active, 5 pokes, 1 filter seed; all arms at
+            a6ab65d, policy_tuning.jsonl line 37): a candidate's task successes after 3-5 pokes together no fewer than
+            the default's less 2, its sum of tool means after 3-5 pokes at most 0.02 cm higher, its probe mean after 5
+            pokes at most 0.03 cm higher; of two that pass, the lower mean update time. Tool cm after 3 / 4 / 5 pokes
+            (medians), successes of 70, probe cm after 5, mean update s (beside the run's other worker): 8 starts 0.24 /
+            0.07 / 0.03 (0.15 / 0.04 / 0.02), 56 / 69 / 70, 0.27, 3.27 s; 3 starts 0.24 / 0.05 / 0.03 (0.15 / 0.04 /
+            0.02), 56 / 70 / 70, 0.28, 2.87 s (adopted); 8 screened to 3 (``contact_keep``) 0.23 / 0.07 / 0.03, 56 /
+            69 / 70, 0.29, 2.88 s.
         contact_loose: each of those starts is first polished with the prior term ``LOOSE_PRIOR`` times looser
             about itself (as the prior-wide pairs are): a start's probe angle is the filter's, nearest among the
             poses that put the tip there, and the tight probe term held all 8 starts of tuning seed 1039 after 4
@@ -168,7 +178,9 @@ class RefineConfig:
         contact_keep: > 0 polishes in full only this many of those starts, the ones one short pass
             (``retry_screen_evaluations``, the loose prior term about each) takes lowest; 0: all of them. Why: in the
             latency benchmark's live runs the slowest update (4.0 s against the 1.5 s budget, seed 1's 2nd poke)
-            spent 1.5 s of its 2.7 s offline in these starts' polish.
+            spent 1.5 s of its 2.7 s offline in these starts' polish. Tried with the 8 starts of then, not adopted
+            (the run under ``contact_starts``): as accurate as polishing all 8, but no faster than the draw's first 3
+            unscreened, since the screen of 8 costs about what 2 full polishes do.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -217,7 +229,7 @@ class RefineConfig:
     retry_keep: int = 3
     global_starts: int = 8
     global_pair_starts: int = 32
-    contact_starts: int = 8
+    contact_starts: int = 3
     contact_cost_per_poke: float = 0.15
     contact_loose: bool = True
     contact_keep: int = 0
