@@ -546,18 +546,13 @@ def _screen_contact(
     """The ``contact_keep`` of the pokes' starts (n, 6) that one short loose pass about each takes lowest, unmoved.
 
     All of them, in their order, where ``contact_keep`` is 0 or not below their number, or the screen is off
-    (``retry_screen_evaluations`` 0). A kept start is returned as
-    built, so its full polish (``_polish_contact_start``) is the one it gets without the screen.
+    (``retry_screen_evaluations`` 0). A kept start is returned as built, so its full polish
+    (``_polish_contact_start``) is the one it gets without the screen.
     """
     if config.contact_keep == 0 or len(starts) <= config.contact_keep or config.retry_screen_evaluations == 0:
         return starts
-    loose = _loose(config)
-    short = replace(loose, passes=1, max_evaluations=config.retry_screen_evaluations)
-    costs = []
-    for start in starts:
-        own = _Problem(tool, probe, pokes, np.asarray(start, dtype=np.float64), short, gripper)
-        costs.append(_polish(own, own.ref, short)[1])
-        counted.evaluations += own.evaluations
+    short = replace(_loose(config), passes=1, max_evaluations=config.retry_screen_evaluations)
+    costs = [_polish_about(tool, probe, pokes, start, short, gripper, counted)[1] for start in starts]
     keep = np.argsort(np.array(costs), kind="stable")[: config.contact_keep]
     return starts[np.sort(keep)]
 
