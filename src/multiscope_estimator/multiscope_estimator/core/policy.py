@@ -49,6 +49,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from multiscope_estimator.core.lookahead import ambiguity, explaining_curve
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import ObjectModel, tip_point
 from multiscope_estimator.core.probe_touch import tilt_candidates
@@ -120,6 +121,16 @@ class PolicyConfig:
     # 0.18 / 0.06 / 0.04, 58 / 70 / 70. Why was not measured; a guess: the points 1-2 cm out are met by fewer lines,
     # and averaging over them favours the lines every point meets, not those that tell the truth's answer apart.
     design_laplace: float = 0.0
+    # > 0: with exactly this many earlier pokes the candidates are scored by the look-ahead over the tool poses those
+    # pokes leave open (``core/lookahead.py``: a discrete Bayes over the curve of poses whose surface passes through
+    # every earlier contact, each line scored by the expected RMS lever-weighted distance it leaves), not by the
+    # objective; 0: off. Searched over a box of the prior's half-widths (``design_prior_std`` x sqrt 3) about the
+    # estimate, on a grid of ``lookahead_grid`` (m, m, rad), keeping contacts within ``lookahead_cone`` (rad) of the
+    # measured push and at most ``lookahead_points`` poses; the depth's noise as the design's
+    lookahead_at: int = 0
+    lookahead_grid: tuple[float, float, float] = (0.002, 0.002, float(np.deg2rad(3.0)))
+    lookahead_cone: float = float(np.deg2rad(35.0))
+    lookahead_points: int = 60
     # "design": "a" (A-optimal) scores the reduction of the lever-weighted pose variance; one poke's linearised
     # information is far above the prior box's, so every reasonable first poke scores nearly the whole prior
     # variance and the ranking is flat. "d" (D-optimal) scores the gain in log det of the information, which keeps
@@ -263,6 +274,8 @@ class PolicyConfig:
             raise ValueError("design_outcome is 'wrench' (the frictionless wrench and depth) or 'depth' (the depth)")
         if self.design_laplace < 0:
             raise ValueError("design_laplace >= 0 required (0: the particles)")
+        if self.lookahead_at < 0 or self.lookahead_points < 2 or min(self.lookahead_grid) <= 0:
+            raise ValueError("lookahead_at >= 0 (0: off), lookahead_points >= 2 and a positive lookahead_grid required")
         if self.design_particles < 0:
             raise ValueError("design_particles >= 0 required (0: the design at the mean)")
         if any(abs(t) > np.deg2rad(60.0) for t in self.probe_tilts):
@@ -600,7 +613,25 @@ def rank(
         info[c] = 0.5 * logdet * hit_fraction[c] if sign > 0 else 0.0
         if objective == "pose":
             gain[c] = hit_fraction[c] * _pose_variance_reduction(poses, wc, y, spread, noise, config.lever_m)
-    if objective == "design":
+    contacts_past = past_contacts_ee or []
+    pushes = np.zeros((0, 3)) if past_pushes_ee is None else np.asarray(past_pushes_ee, dtype=np.float64)
+    look = 0 < config.lookahead_at == len(contacts_past) == len(pushes)
+    if look:
+        half = tuple(float(v) for v in np.sqrt(3.0) * np.asarray(config.design_prior_std))
+        on_surface, _ = past_lines(tool, mean, contacts_past)
+        curve = explaining_curve(
+            tool,
+            mean,
+            on_surface,
+            pushes,
+            (half[0], half[1], half[2]),
+            config.lookahead_grid,
+            config.lookahead_cone,
+            config.lookahead_points,
+        )
+        curve_outcomes, curve_hits = predicted_outcomes(tool, curve, points, approaches, config)
+        gain = ambiguity(curve_outcomes[..., 6], curve_hits, curve, float(np.sqrt(noise[6, 6])), config.lever_m)
+    elif objective == "design":
         # at the mean, or the expectation over the highest-weighted particles (their weights renormalised)
         at = np.argsort(-w, kind="stable")[: config.design_particles]
         at_poses = poses[at] if config.design_particles else mean[None]
@@ -612,7 +643,7 @@ def rank(
         gain = np.where(hit_fraction >= config.min_hit_fraction, 1.0, 0.0) * (
             at_w @ _design_gain(tool, at_poses, (points, approaches), past, noise_inv, config)
         )
-    score = info if objective == "information" else gain
+    score = info if objective == "information" and not look else gain
     if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:
         similar = push_similarity(points, approaches, past_pushes_ee, past_contacts_ee, config)
         bins = np.round(similar / config.novelty_bin)
