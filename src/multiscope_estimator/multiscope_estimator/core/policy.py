@@ -126,7 +126,17 @@ class PolicyConfig:
     # every earlier contact, each line scored by the expected RMS lever-weighted distance it leaves), not by the
     # objective; 0: off. Searched over a box of the prior's half-widths (``design_prior_std`` x sqrt 3) about the
     # estimate, on a grid of ``lookahead_grid`` (m, m, rad), keeping contacts within ``lookahead_cone`` (rad) of the
-    # measured push and at most ``lookahead_points`` poses; the depth's noise as the design's
+    # measured push and at most ``lookahead_points`` poses; the depth's noise as the design's. Tried for the third
+    # poke, not adopted: by a rule written before a run on fresh tuning seeds 1510-1579 (wrench, random truth,
+    # active, 4 pokes, 1 filter seed; all arms at 6423b2d, policy_tuning.jsonl line 38): at least 3 more task
+    # successes after 3 pokes than the default, no more than 2 fewer after 4, a sum of tool means after 3 and 4 pokes
+    # at most 0.02 cm higher. Tool cm mean (median) after 3 / 4 pokes, successes of 70: the default 0.33 (0.16) /
+    # 0.06, 53 / 70; ``lookahead_at`` 2 0.43 (0.13) / 0.05, 51 / 70; with ``novelty_after`` 3 (the look-ahead
+    # alone at the third poke) 0.54 (0.17) / 0.06, 47 / 68. The look-ahead changed the outcome after 3 pokes of 24
+    # trials, 11 to a success and 13 to a failure: it picks other lines than the design, not better ones, as the
+    # poke oracle found of the ranking's first dozen (``scripts/poke_oracle.py``). Why was not measured; guesses: the
+    # curve is built on the estimated contacts, which after two pokes carry the probe's 0.4 cm error, and its
+    # squared-distance loss favours telling far branches apart over settling the one the truth is on.
     lookahead_at: int = 0
     lookahead_grid: tuple[float, float, float] = (0.002, 0.002, float(np.deg2rad(3.0)))
     lookahead_cone: float = float(np.deg2rad(35.0))
