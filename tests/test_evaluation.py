@@ -191,6 +191,17 @@ def test_a_second_policy_protocol_is_reported_beside_the_headline() -> None:
     assert text.count("### Next-poke policies") == 2
 
 
+def test_an_accuracy_rerun_keeps_every_policy_comparison() -> None:
+    """``policy_entries``: the headline's and every other protocol's comparison and meta, nothing else (the 30 x 1
+    run was once dropped from BENCHMARKS.md by an accuracy rerun that kept only ``policies`` and its meta)."""
+    from multiscope_evaluation.policies import policy_entries  # noqa: PLC0415
+
+    doc = {k: {"k": k} for k in ("policies", "policies_meta", "policies_30x1", "policies_30x1_meta", "records")}
+    doc["policies_notes"] = {}
+    assert set(policy_entries(doc)) == {"policies", "policies_meta", "policies_30x1", "policies_30x1_meta"}
+    assert policy_entries(doc)["policies_30x1"] == {"k": "policies_30x1"}
+
+
 @pytest.mark.slow
 def test_the_oracle_pick_executes_the_named_candidate_first(monkeypatch: pytest.MonkeyPatch) -> None:
     """``pick_poke`` / ``pick_rank`` (``scripts/poke_oracle.py``): at that poke the cell is handed the ranking with

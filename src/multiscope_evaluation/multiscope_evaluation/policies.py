@@ -282,6 +282,14 @@ def protocol_key(sets: int, filter_seeds: int) -> str:
     return "policies" if (sets, filter_seeds) == HEADLINE else f"policies_{sets}x{filter_seeds}"
 
 
+def policy_entries(doc: dict[str, Any]) -> dict[str, Any]:
+    """Every policy comparison of an ``accuracy.json`` and its ``_meta``: the headline's and each other protocol's.
+
+    What ``benchmark accuracy`` carries over from the file it rewrites (the comparisons are their own benchmark).
+    """
+    return {k: v for k, v in doc.items() if re.fullmatch(r"policies(_\d+x\d+)?(_meta)?", k)}
+
+
 def policy_figure(key: str, tool: str = "wrench") -> str:
     """The file name of a protocol's figure (``protocol_key``): ``policies_<tool>[_<N>x<K>].png``."""
     return f"policies_{tool}{key.removeprefix('policies')}.png"

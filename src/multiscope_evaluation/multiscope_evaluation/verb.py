@@ -67,6 +67,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.which == "accuracy":
         from multiscope_evaluation.accuracy import run_accuracy  # noqa: PLC0415
+        from multiscope_evaluation.policies import policy_entries  # noqa: PLC0415
         from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
 
         if args.workers is not None and args.workers < 1:
@@ -84,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
         args.out.mkdir(parents=True, exist_ok=True)
         if (args.out / name).exists():  # the policy comparison is its own benchmark: keep it
             old = json.loads((args.out / name).read_text())
-            doc.update({k: old[k] for k in ("policies", "policies_meta") if k in old})
+            doc.update(policy_entries(old))
         (args.out / name).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
         from multiscope_evaluation.report import accuracy_summary  # noqa: PLC0415
 
