@@ -31,17 +31,27 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import rot_y
+from multiscope_estimator.core.se3 import se2_to_matrix
 
 Array = NDArray[np.float64]
 
 
+def _in_object(poses: Array, points_ee: Array) -> tuple[Array, Array]:
+    """Each pose's rotation (M, 3, 3) and the points (P, 3; EE frame) in each pose's object frame (M, P, 3)."""
+    m = se2_to_matrix(poses)
+    rot, t = m[:, :3, :3], m[:, :3, 3]
+    return rot, np.einsum("mji,mpj->mpi", rot, points_ee[None] - t[:, None])  # x_obj = R^T (x_ee - t)
+
+
+def _distances(tool: ObjectModel, poses: Array, points_ee: Array) -> Array:
+    """Signed distance (M, P) of each point from the tool's surface at each pose."""
+    obj = _in_object(poses, points_ee)[1]
+    return np.asarray(tool.sdf(obj.reshape(-1, 3)).reshape(obj.shape[:2]), dtype=np.float64)
+
+
 def _residuals(tool: ObjectModel, poses: Array, contacts_ee: Array) -> tuple[Array, Array]:
-    """Signed distance (M, P) of each contact from the tool's surface at each pose, and its gradient (M, P, 3; EE)."""
-    rot = rot_y(poses[:, 2])  # (M, 3, 3)
-    t = np.zeros((len(poses), 3))
-    t[:, 0], t[:, 2] = poses[:, 0], poses[:, 1]
-    obj = np.einsum("mji,mpj->mpi", rot, contacts_ee[None] - t[:, None])  # x_obj = R^T (x_ee - t)
+    """``_distances`` of the contacts, and the SDF's gradient there (M, P, 3; EE axes)."""
+    rot, obj = _in_object(poses, contacts_ee)
     dist = tool.sdf(obj.reshape(-1, 3)).reshape(obj.shape[:2])
     grad = tool.sdf.gradient(obj.reshape(-1, 3)).reshape(obj.shape)
     return dist, np.einsum("mij,mpj->mpi", rot, grad)
@@ -52,7 +62,7 @@ def explaining_curve(
     estimate: Array,
     contacts_ee: Array,
     pushes_ee: Array,
-    half_widths: tuple[float, float, float],
+    half_widths: Array,
     grid: tuple[float, float, float],
     cone_rad: float,
     max_points: int,
@@ -65,10 +75,10 @@ def explaining_curve(
     at most ``max_points`` rows, spread evenly over theta.
     """
     est = np.asarray(estimate, dtype=np.float64)
+    half_widths = np.asarray(half_widths, dtype=np.float64)
     axes = [est[i] + np.arange(-half_widths[i], half_widths[i] + 1e-12, grid[i]) for i in range(3)]
     poses = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    dist, _ = _residuals(tool, poses, contacts_ee)
-    poses = poses[np.all(np.abs(dist) < max(grid[0], grid[1]), axis=1)]
+    poses = poses[np.all(np.abs(_distances(tool, poses, contacts_ee)) < max(grid[0], grid[1]), axis=1)]
     for _ in range(4):  # Gauss-Newton in (x, z) at fixed theta: r(t) = sdf(R^T (c - t)), dr/dt = -R grad
         dist, grad = _residuals(tool, poses, contacts_ee)
         jac = -grad[:, :, [0, 2]]  # (M, P, 2)
@@ -78,8 +88,8 @@ def explaining_curve(
     inward = -grad / np.maximum(np.linalg.norm(grad, axis=-1, keepdims=True), 1e-12)
     ok = np.all(np.abs(dist) < 3e-4, axis=1) & np.all(np.sum(inward * pushes_ee[None], -1) >= np.cos(cone_rad), 1)
     for back in (0.003, 0.008):  # outside the tool before each contact, along the push: where the probe came from
-        ok &= np.all(_residuals(tool, poses, contacts_ee - back * pushes_ee)[0] > 0.0, axis=1)
-    ok &= np.all(np.abs(poses - est) <= np.asarray(half_widths) + 1e-9, axis=1)
+        ok &= np.all(_distances(tool, poses, contacts_ee - back * pushes_ee) > 0.0, axis=1)
+    ok &= np.all(np.abs(poses - est) <= half_widths + 1e-9, axis=1)
     poses = poses[ok]
     if len(poses):  # one pose per cell of 1 mm and 1 deg
         _, first = np.unique(np.round(poses / [1e-3, 1e-3, np.deg2rad(1.0)]), axis=0, return_index=True)

@@ -627,14 +627,13 @@ def rank(
     pushes = np.zeros((0, 3)) if past_pushes_ee is None else np.asarray(past_pushes_ee, dtype=np.float64)
     look = 0 < config.lookahead_at == len(contacts_past) == len(pushes)
     if look:
-        half = tuple(float(v) for v in np.sqrt(3.0) * np.asarray(config.design_prior_std))
         on_surface, _ = past_lines(tool, mean, contacts_past)
         curve = explaining_curve(
             tool,
             mean,
             on_surface,
             pushes,
-            (half[0], half[1], half[2]),
+            np.sqrt(3.0) * np.asarray(config.design_prior_std),  # the prior box's half-widths
             config.lookahead_grid,
             config.lookahead_cone,
             config.lookahead_points,
