@@ -275,6 +275,7 @@ def policy_tuning_section(runs: list[dict[str, Any]]) -> list[str]:
 
 
 HEADLINE = (10, 3)  # the headline protocol: action sets (sim seeds 0..) x filter seeds
+OTHER_PROTOCOL = re.compile(r"policies_\d+x\d+")  # ``protocol_key`` of a protocol other than the headline
 
 
 def protocol_key(sets: int, filter_seeds: int) -> str:
@@ -287,7 +288,11 @@ def policy_entries(doc: dict[str, Any]) -> dict[str, Any]:
 
     What ``benchmark accuracy`` carries over from the file it rewrites (the comparisons are their own benchmark).
     """
-    return {k: v for k, v in doc.items() if re.fullmatch(r"policies(_\d+x\d+)?(_meta)?", k)}
+    return {
+        k: v
+        for k, v in doc.items()
+        if (base := k.removesuffix("_meta")) == "policies" or OTHER_PROTOCOL.fullmatch(base)
+    }
 
 
 def policy_figure(key: str, tool: str = "wrench") -> str:
@@ -301,7 +306,7 @@ def policies_section(doc: dict[str, Any]) -> list[str]:
     The headline protocol (``policies``: 10 action sets x 3 filter seeds) first, then any other protocol run beside
     it (``policies_<sets>x<seeds>``, ``benchmark policies --trials N --filter-seeds K``), each judged on its own.
     """
-    keys = ["policies", *sorted(k for k in doc if re.fullmatch(r"policies_\d+x\d+", k))]
+    keys = ["policies", *sorted(k for k in doc if OTHER_PROTOCOL.fullmatch(k))]
     lines: list[str] = []
     for key in keys:
         if doc.get(key):
