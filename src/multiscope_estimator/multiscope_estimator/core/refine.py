@@ -309,9 +309,13 @@ class Refined:
 
 
 def line_distance(points: Array, wrench: Array) -> Array:
-    """Distance (...,) of ``points`` (..., 3) to the line of action of ``wrench`` (6,) in the same frame, m."""
-    f, tau = wrench[:3], wrench[3:]
-    return np.asarray(np.linalg.norm(tau - np.cross(points, f), axis=-1) / max(float(np.linalg.norm(f)), 1e-6))
+    """Distance (...,) of ``points`` (..., 3) to the line of action of ``wrench`` (6,) in the same frame, m.
+
+    A stack of wrenches (..., 1, 6) broadcasts against the points' leading axes: one line per poke.
+    """
+    f, tau = wrench[..., :3], wrench[..., 3:]
+    f_norm = np.maximum(np.sqrt(np.sum(np.square(f), axis=-1)), 1e-6)
+    return np.asarray(np.sqrt(np.sum(np.square(tau - np.cross(points, f)), axis=-1)) / f_norm)
 
 
 def line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Array:
@@ -322,11 +326,13 @@ def line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Arra
     |dT - q x dF| / |F|, whose two components across F have a mean square of 2 rel^2 (|T|^2 / |F|^2 + |q|^2) under
     the offset model of ``sensor.relative_offset``: the lever arm |T| / |F| and the point's own distance both count
     (a push along the probe's axis has no lever, but a force turned by dF swings the line about the EE by |q| dF).
+    A stack of wrenches (..., 1, 6) broadcasts as in ``line_distance``.
     """
     if rel == 0.0:  # noiseless: no per-point array on the hot path
-        return np.broadcast_to(np.float64(sigma_m), points.shape[:-1])
-    lever = float(np.linalg.norm(wrench[3:])) / max(float(np.linalg.norm(wrench[:3])), 1e-6)
-    spread = np.sqrt(2.0) * rel * np.hypot(lever, np.linalg.norm(points, axis=-1))
+        return np.broadcast_to(np.float64(sigma_m), np.broadcast_shapes(points.shape[:-1], wrench.shape[:-1]))
+    f_norm = np.maximum(np.sqrt(np.sum(np.square(wrench[..., :3]), axis=-1)), 1e-6)
+    lever = np.sqrt(np.sum(np.square(wrench[..., 3:]), axis=-1)) / f_norm
+    spread = np.sqrt(2.0) * rel * np.hypot(lever, np.sqrt(np.sum(np.square(points), axis=-1)))
     return np.asarray(np.hypot(sigma_m, spread), dtype=np.float64)
 
 
@@ -347,8 +353,10 @@ def line_offset_share(pokes: Sequence[PokeData], config: RefineConfig) -> float:
 class _Problem:
     """Residuals of pose pairs ``x`` = (tool x, z, theta, probe x, z, theta) over the pokes.
 
-    ``batch`` evaluates m pairs at once (one SDF look-up per poke for all of them), so the finite-difference
-    Jacobian costs about one evaluation instead of seven.
+    ``batch`` evaluates m pairs over all P pokes at once: each pass's probe samples are stacked per poke (padded to
+    the longest, the padding masked), so one SDF look-up covers every pair and poke and the finite-difference
+    Jacobian costs about one evaluation instead of seven. (A loop over the pokes cost 0.35 ms each in NumPy's
+    per-call overhead: 8 ms an evaluation at 24 pokes, most of an update under the 1 kHz load.)
     """
 
     def __init__(
@@ -363,53 +371,64 @@ class _Problem:
         self.tool, self.probe, self.pokes, self.ref, self.cfg = tool, probe, pokes, ref, cfg
         self.gripper = gripper
         self.prior = np.array([*cfg.prior_sigma_tool, *cfg.prior_sigma_probe])
-        self.samples: list[Array] = []
+        self.w_T_ee = np.stack([poke.w_T_ee for poke in pokes]).reshape(-1, 2, 4, 4)  # (P, arm, 4, 4)
+        self.wrench = np.stack([poke.wrench_ee for poke in pokes]).reshape(-1, 2, 6)  # (P, arm, 6)
+        self.samples = np.zeros((len(pokes), 0, 3))  # (P, S, 3) probe frame, padded; ``select`` fills it
+        self.valid = np.zeros((len(pokes), 0), dtype=bool)  # (P, S): which of ``samples`` are real
         self.step = np.array([1e-4, 1e-4, 1e-3, 1e-4, 1e-4, 1e-3])  # finite-difference steps, m and rad
         self.line_rel = line_offset_share(pokes, cfg)
         self.evaluations = 0
 
-    def _placed(self, x: Array, poke: PokeData) -> tuple[Array, Array, Array]:
-        """Per pair (m,): tool-from-probe-object, EE-from-tool-object and EE-from-probe-object transforms."""
+    def _placed(self, x: Array) -> tuple[Array, Array, Array]:
+        """Tool-from-probe-object transforms (m, P) per pair and poke; EE-from-tool and EE-from-probe (m,)."""
         ee_T_tool, ee_T_probe = se2_to_matrix(x[:, :3]), se2_to_matrix(x[:, 3:])
-        w_T_tool = poke.w_T_ee[0] @ ee_T_tool
-        return invert(w_T_tool) @ (poke.w_T_ee[1] @ ee_T_probe), ee_T_tool, ee_T_probe
+        w_T_tool = self.w_T_ee[None, :, 0] @ ee_T_tool[:, None]
+        return invert(w_T_tool) @ (self.w_T_ee[None, :, 1] @ ee_T_probe[:, None]), ee_T_tool, ee_T_probe
 
     def select(self, x: Array) -> None:
         """The probe samples near the contact of each poke at ``x`` (6,): the candidates of the next pass."""
-        self.samples = []
         pts = self.probe.surface_points
-        for poke in self.pokes:
-            d = self.tool.sdf(transform_points(self._placed(x[None], poke)[0][0], pts))
-            self.samples.append(pts[d < d.min() + self.cfg.contact_radius_m])
+        # one look-up per poke: over all P x M samples at once it was 1.5x slower (the look-ups' working set)
+        d = np.array([self.tool.sdf(transform_points(t_T_p, pts)) for t_T_p in self._placed(x[None])[0][0]])
+        d = d.reshape(len(self.pokes), len(pts))  # (P, M), also with no pokes
+        near = d < d.min(axis=1, keepdims=True) + self.cfg.contact_radius_m
+        # row p: poke p's near samples in surface order, then padding (masked by ``valid``)
+        rows, cols = np.nonzero(near)
+        counts = near.sum(axis=1)
+        slots = np.arange(len(rows)) - np.repeat(np.cumsum(counts) - counts, counts)
+        order = np.zeros((len(near), int(counts.max(initial=0))), dtype=np.intp)
+        order[rows, slots] = cols
+        self.valid = np.zeros(order.shape, dtype=bool)
+        self.valid[rows, slots] = True
+        self.samples = pts[order]
 
     def batch(self, x: Array) -> Array:
         """Residuals (m, r) of pairs ``x`` (m, 6)."""
         cfg = self.cfg
         self.evaluations += len(x)
-        out = []
+        t_T_p, ee_T_tool, ee_T_probe = self._placed(x)
+        q = transform_points(t_T_p, self.samples[None])  # (m, P, S, 3) in the tool's frame
+        d = self.tool.sdf(q)
+        q_ee = transform_points(ee_T_tool[:, None], q)
+        p_ee = transform_points(ee_T_probe[:, None], self.samples[None])
+        tool_w, probe_w = self.wrench[:, None, 0], self.wrench[:, None, 1]  # (P, 1, 6): one line per poke
         rel = self.line_rel
-        for poke, pts in zip(self.pokes, self.samples, strict=True):
-            t_T_p, ee_T_tool, ee_T_probe = self._placed(x, poke)
-            q = transform_points(t_T_p, pts[None])  # (m, s, 3) in the tool's frame
-            d = self.tool.sdf(q)
-            q_ee = transform_points(ee_T_tool, q)
-            p_ee = transform_points(ee_T_probe, pts[None])
-            e = np.square(d / cfg.sigma_gap_m)
-            tool_w, probe_w = poke.wrench_ee
-            e += np.square(line_distance(q_ee, tool_w) / line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel))
-            e += np.square(line_distance(p_ee, probe_w) / line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel))
-            normal = rotate_vectors(ee_T_tool, self.tool.sdf.gradient(q))  # outward, tool EE axes
-            f = poke.wrench_ee[0][:3]
-            f_in = -(normal @ f)
-            f_perp = np.linalg.norm(f + f_in[..., None] * normal, axis=-1)
-            violation = np.maximum(0.0, f_perp - cfg.mu * f_in) / max(float(np.linalg.norm(f)), 1e-6)
-            e += np.square(violation / cfg.sigma_friction)
-            d_min = d.min(axis=1)
-            e = np.where(d < d_min[:, None] + 3 * cfg.sigma_gap_m, e, np.inf)
-            out += [d_min / cfg.sigma_gap_m, np.sqrt(e.min(axis=1))]
+        e = np.square(d / cfg.sigma_gap_m)
+        e += np.square(line_distance(q_ee, tool_w) / line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel))
+        e += np.square(line_distance(p_ee, probe_w) / line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel))
+        normal = rotate_vectors(ee_T_tool[:, None], self.tool.sdf.gradient(q))  # outward, tool EE axes
+        f = tool_w[..., :3]  # (P, 1, 3)
+        f_in = -np.sum(normal * f, axis=-1)
+        f_perp = np.sqrt(np.sum(np.square(f + f_in[..., None] * normal), axis=-1))
+        f_norm = np.maximum(np.sqrt(np.sum(np.square(f), axis=-1)), 1e-6)
+        e += np.square(np.maximum(0.0, f_perp - cfg.mu * f_in) / f_norm / cfg.sigma_friction)
+        d = np.where(self.valid, d, np.inf)
+        d_min = d.min(axis=-1, initial=np.inf)
+        e = np.where(d < d_min[..., None] + 3 * cfg.sigma_gap_m, e, np.inf)
+        per_poke = np.stack([d_min / cfg.sigma_gap_m, np.sqrt(e.min(axis=-1, initial=np.inf))], axis=-1)
         dx = x - self.ref
         dx[:, [2, 5]] = wrap_angle(dx[:, [2, 5]])
-        blocks = [np.stack(out, axis=1), dx / self.prior]
+        blocks = [per_poke.reshape(len(x), -1), dx / self.prior]
         if self.gripper is not None:
             for model, pose in ((self.tool, x[:, :3]), (self.probe, x[:, 3:])):
                 blocks.append(grasp_violation(model, pose, self.gripper) / cfg.sigma_grasp_m)
