@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
+from scipy.spatial import cKDTree
 
 from multiscope_estimator.core.errors import GraspError, ModelError
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps, valid_grasps
@@ -220,3 +221,18 @@ def test_grasp_violation_is_the_palm_depth_and_zero_exactly_on_valid_grasps(box:
     valid = valid_grasps(box, poses, gripper)
     assert 0 < valid.sum() < len(valid)
     assert np.array_equal(grasp_violation(box, poses, gripper).max(axis=1) == 0.0, valid)
+
+
+def test_thinned_surface_keeps_one_sample_per_cube_and_covers_the_rest(box: ObjectModel) -> None:
+    """``thinned_surface_points``: a subset of the samples in their order, one per occupied cube of the edge, and
+    every sample within a cube's diagonal of a kept one (the independent answer: a k-d tree over the kept)."""
+    cell = 1.5e-3
+    kept = box.thinned_surface_points(cell)
+    where = {tuple(p): i for i, p in enumerate(box.surface_points)}
+    index = np.array([where[tuple(p)] for p in kept])
+    assert (np.diff(index) > 0).all()  # a subset, in the samples' order
+    cubes = {tuple(c) for c in np.floor(box.surface_points / cell).astype(int)}
+    assert len(kept) == len(cubes) < len(box.surface_points) / 2
+    gap, _ = cKDTree(kept).query(box.surface_points)
+    assert gap.max() <= np.sqrt(3) * cell
+    assert box.thinned_surface_points(cell) is kept  # cached

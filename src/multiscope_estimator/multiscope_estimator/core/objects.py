@@ -73,6 +73,22 @@ class ObjectModel:
         idx = self._tree.query(flat)[1] if table is None else table.lookup(flat, self._tree)
         return self._samples(idx, pts.shape)
 
+    def thinned_surface_points(self, cell_m: float) -> Array:
+        """The surface samples thinned to the first of each cube of edge ``cell_m`` (m) they fall in, in order.
+
+        Cached per edge. A cube grid rather than a stride: every 2nd sample leaves holes of 1.2 mm on the probe,
+        cubes of 0.8 mm keep every sample within 0.95 mm of a kept one at 0.38x the count.
+        """
+        if cell_m not in self._thinned:
+            cells = np.floor(self.surface_points / cell_m).astype(np.int64)
+            first = np.unique(cells, axis=0, return_index=True)[1]
+            self._thinned[cell_m] = self.surface_points[np.sort(first)]
+        return self._thinned[cell_m]
+
+    @cached_property
+    def _thinned(self) -> dict[float, Array]:
+        return {}
+
     def _samples(self, idx: NDArray[np.intp], shape: tuple[int, ...]) -> tuple[Array, Array]:
         return self.surface_points[idx].reshape(shape), self.surface_normals[idx].reshape(shape)
 

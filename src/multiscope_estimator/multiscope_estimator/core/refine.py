@@ -87,6 +87,8 @@ class RefineConfig:
             same trials): tool cm wrench 0.12 -> 0.12, hex key 0.06 -> 0.05, pawl 0.57 -> 0.14, gear 0.69 -> 0.55;
             probe cm 0.20 / 0.37 / 0.46 / 0.32 -> 0.22 / 0.34 / 0.64 / 0.36 (the pawl's probe worse).
         contact_radius_m: probe samples within this of the closest one (at a pass's start) are the candidates.
+        sample_cell_m: the probe's surface samples thinned to one per cube of this edge for the polish
+            (``ObjectModel.thinned_surface_points``; 0: all of them, about 350 candidates per poke on the probe).
         start_best_pair: start from the filter's best pair as well as from its weighted mean. Off: on tuning seeds
             1000-1007 (wrench, final estimates of filter seed 1000) the mean alone gave tool errors 0.04 / 0.30 /
             0.05 / 0.04 / 0.58 / 0.12 / 0.01 / 2.00 cm at 0.29 s, both starts 0.02 / 0.30 / 0.11 / 0.04 / 0.58 /
@@ -217,6 +219,7 @@ class RefineConfig:
     prior_sigma_probe: tuple[float, float, float] = (2e-3, 2e-3, 0.035)
     sigma_grasp_m: float = 1e-4
     contact_radius_m: float = 4e-3
+    sample_cell_m: float = 0.0
     passes: int = 2
     max_evaluations: int = 60
     tolerance: float = 1e-4
@@ -246,8 +249,8 @@ class RefineConfig:
         sigmas = (self.sigma_gap_m, self.sigma_line_m, self.sigma_friction, self.sigma_grasp_m, *self.prior_sigma_tool)
         if min(*sigmas, *self.prior_sigma_probe, self.contact_radius_m, self.tolerance) <= 0 or self.mu < 0:
             raise ValueError("refine tolerances, the contact radius and tolerance must be > 0, mu >= 0")
-        if self.sigma_line_rel < 0:
-            raise ValueError("refine sigma_line_rel must be >= 0")
+        if self.sigma_line_rel < 0 or self.sample_cell_m < 0:
+            raise ValueError("refine sigma_line_rel and sample_cell_m must be >= 0")
         if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
         counts = (
@@ -373,6 +376,8 @@ class _Problem:
         self.prior = np.array([*cfg.prior_sigma_tool, *cfg.prior_sigma_probe])
         self.w_T_ee = np.stack([poke.w_T_ee for poke in pokes]).reshape(-1, 2, 4, 4)  # (P, arm, 4, 4)
         self.wrench = np.stack([poke.wrench_ee for poke in pokes]).reshape(-1, 2, 6)  # (P, arm, 6)
+        cell = cfg.sample_cell_m
+        self.probe_points = probe.thinned_surface_points(cell) if cell > 0 else probe.surface_points
         self.samples = np.zeros((len(pokes), 0, 3))  # (P, S, 3) probe frame, padded; ``select`` fills it
         self.valid = np.zeros((len(pokes), 0), dtype=bool)  # (P, S): which of ``samples`` are real
         self.step = np.array([1e-4, 1e-4, 1e-3, 1e-4, 1e-4, 1e-3])  # finite-difference steps, m and rad
@@ -387,7 +392,7 @@ class _Problem:
 
     def select(self, x: Array) -> None:
         """The probe samples near the contact of each poke at ``x`` (6,): the candidates of the next pass."""
-        pts = self.probe.surface_points
+        pts = self.probe_points
         # one look-up per poke: over all P x M samples at once it was 1.5x slower (the look-ups' working set)
         d = np.array([self.tool.sdf(transform_points(t_T_p, pts)) for t_T_p in self._placed(x[None])[0][0]])
         d = d.reshape(len(self.pokes), len(pts))  # (P, M), also with no pokes
