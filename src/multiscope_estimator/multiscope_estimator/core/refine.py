@@ -358,8 +358,8 @@ class _Problem:
 
     ``batch`` evaluates m pairs over all P pokes at once: each pass's probe samples are stacked per poke (padded to
     the longest, the padding masked), so one SDF look-up covers every pair and poke and the finite-difference
-    Jacobian costs about one evaluation instead of seven. (A loop over the pokes cost 0.35 ms each in NumPy's
-    per-call overhead: 8 ms an evaluation at 24 pokes, most of an update under the 1 kHz load.)
+    Jacobian costs about one evaluation instead of seven. (A loop over the pokes paid NumPy's per-call overhead
+    per poke: at 8 pokes one pair's evaluation took 2x the time, a Jacobian's 1.1-1.4x.)
     """
 
     def __init__(
