@@ -89,6 +89,11 @@ class RefineConfig:
         contact_radius_m: probe samples within this of the closest one (at a pass's start) are the candidates.
         sample_cell_m: the probe's surface samples thinned to one per cube of this edge for the polish
             (``ObjectModel.thinned_surface_points``; 0: all of them, about 350 candidates per poke on the probe).
+            Off: on the load benchmark's bag 0.8 mm took the offline update median 1.50 -> 1.15 s, but by a rule
+            written before the run (8b76e15's message) it failed on fresh sim seeds 1580-1649 (wrench, random truth,
+            active, 4 pokes, 1 filter seed; policy_tuning.jsonl line 39): tool cm after 3 / 4 pokes 0.23 / 0.07 ->
+            0.30 / 0.08 (allowed +0.02), successes of 70 58 / 68 -> 58 / 69, update median 1.06 -> 1.01 s (0.95x,
+            0.85x needed: in the policy runs the ranking and the early, few-poke updates weigh as much).
         start_best_pair: start from the filter's best pair as well as from its weighted mean. Off: on tuning seeds
             1000-1007 (wrench, final estimates of filter seed 1000) the mean alone gave tool errors 0.04 / 0.30 /
             0.05 / 0.04 / 0.58 / 0.12 / 0.01 / 2.00 cm at 0.29 s, both starts 0.02 / 0.30 / 0.11 / 0.04 / 0.58 /
