@@ -59,9 +59,10 @@ class GripperModel:
 def _grasp_sdfs(model: ObjectModel, poses: Array, gripper: GripperModel) -> tuple[Array, Array]:
     """The object's SDF at the gripper points (N, 5) and at the palm points (N, 13) for in-hand poses (N, 3)."""
     obj_T_ee = invert(se2_to_matrix(poses))
-    grip = model.sdf(transform_points(obj_T_ee, gripper.gripper_points_ee()[None]))
-    palm = model.sdf(transform_points(obj_T_ee, gripper.palm_points_ee()[None]))
-    return np.asarray(grip), np.asarray(palm)
+    grip = gripper.gripper_points_ee()
+    # one look-up for both point sets: the polish calls this twice per residual evaluation (per-call overhead)
+    sdf = model.sdf(transform_points(obj_T_ee, np.concatenate([grip, gripper.palm_points_ee()])[None]))
+    return np.asarray(sdf[:, : len(grip)]), np.asarray(sdf[:, len(grip) :])
 
 
 def valid_grasps(model: ObjectModel, poses: Array, gripper: GripperModel) -> NDArray[np.bool_]:
