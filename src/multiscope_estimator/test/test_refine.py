@@ -397,3 +397,25 @@ def test_screened_contact_starts_find_the_same_in_fewer_evaluations(wrench: Obje
     assert np.array_equal(run(8)[0], every)
     with pytest.raises(ValueError, match="start counts"):
         RefineConfig(contact_keep=-1)
+
+
+def test_stacked_residuals_equal_each_poke_alone(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """The polish evaluates all pokes at once, their samples padded to the longest row: each poke's two residuals
+    must equal those of a problem that holds that poke alone (no padding), at pairs around the truth. Fails when
+    the stack's rows are mixed up (one poke's samples against another's wrench)."""
+    from multiscope_estimator.core.refine import _Problem  # noqa: PLC0415  (the residual model itself)
+
+    pokes = _pokes(wrench, probe, 4, 3)
+    cfg = RefineConfig(estimate_line_rel=False, sigma_line_rel=0.05)  # one line tolerance for every problem
+    truth = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
+    rng = np.random.default_rng(5)
+    x = truth + rng.normal(0.0, [1e-3, 1e-3, 0.01, 5e-4, 5e-4, 0.005], size=(5, 6))
+    stacked = _Problem(wrench, probe, pokes, truth, cfg)
+    stacked.select(truth)
+    distinct = [len(np.unique(row, axis=0)) for row in stacked.samples]
+    assert min(distinct) < stacked.samples.shape[1]  # rows of different lengths: the padding is exercised
+    together = stacked.batch(x)
+    for p, poke in enumerate(pokes):
+        alone = _Problem(wrench, probe, [poke], truth, cfg)
+        alone.select(truth)
+        np.testing.assert_allclose(together[:, 2 * p : 2 * p + 2], alone.batch(x)[:, :2], rtol=1e-12, atol=1e-12)

@@ -362,7 +362,7 @@ class _Problem:
     """Residuals of pose pairs ``x`` = (tool x, z, theta, probe x, z, theta) over the pokes.
 
     ``batch`` evaluates m pairs over all P pokes at once: each pass's probe samples are stacked per poke (padded to
-    the longest, the padding masked), so one SDF look-up covers every pair and poke and the finite-difference
+    the longest row with copies), so one SDF look-up covers every pair and poke and the finite-difference
     Jacobian costs about one evaluation instead of seven. (A loop over the pokes paid NumPy's per-call overhead
     per poke: at 8 pokes one pair's evaluation took 2x the time, a Jacobian's 1.1-1.4x.)
     """
@@ -384,7 +384,6 @@ class _Problem:
         cell = cfg.sample_cell_m
         self.probe_points = probe.thinned_surface_points(cell) if cell > 0 else probe.surface_points
         self.samples = np.zeros((len(pokes), 0, 3))  # (P, S, 3) probe frame, padded; ``select`` fills it
-        self.valid = np.zeros((len(pokes), 0), dtype=bool)  # (P, S): which of ``samples`` are real
         self.step = np.array([1e-4, 1e-4, 1e-3, 1e-4, 1e-4, 1e-3])  # finite-difference steps, m and rad
         self.line_rel = line_offset_share(pokes, cfg)
         self.evaluations = 0
@@ -402,14 +401,12 @@ class _Problem:
         d = np.array([self.tool.sdf(transform_points(t_T_p, pts)) for t_T_p in self._placed(x[None])[0][0]])
         d = d.reshape(len(self.pokes), len(pts))  # (P, M), also with no pokes
         near = d < d.min(axis=1, keepdims=True) + self.cfg.contact_radius_m
-        # row p: poke p's near samples in surface order, then padding (masked by ``valid``)
+        # row p: poke p's near samples in surface order, padded with copies of its first (a copy changes no minimum)
         rows, cols = np.nonzero(near)
         counts = near.sum(axis=1)
-        slots = np.arange(len(rows)) - np.repeat(np.cumsum(counts) - counts, counts)
-        order = np.zeros((len(near), int(counts.max(initial=0))), dtype=np.intp)
-        order[rows, slots] = cols
-        self.valid = np.zeros(order.shape, dtype=bool)
-        self.valid[rows, slots] = True
+        starts = np.cumsum(counts) - counts
+        order = np.repeat(cols[starts][:, None], int(counts.max(initial=0)), axis=1)
+        order[rows, np.arange(len(rows)) - np.repeat(starts, counts)] = cols
         self.samples = pts[order]
 
     def batch(self, x: Array) -> Array:
@@ -432,7 +429,6 @@ class _Problem:
         f_perp = np.sqrt(np.sum(np.square(f + f_in[..., None] * normal), axis=-1))
         f_norm = np.maximum(np.sqrt(np.sum(np.square(f), axis=-1)), 1e-6)
         e += np.square(np.maximum(0.0, f_perp - cfg.mu * f_in) / f_norm / cfg.sigma_friction)
-        d = np.where(self.valid, d, np.inf)
         d_min = d.min(axis=-1, initial=np.inf)
         e = np.where(d < d_min[..., None] + 3 * cfg.sigma_gap_m, e, np.inf)
         per_poke = np.stack([d_min / cfg.sigma_gap_m, np.sqrt(e.min(axis=-1, initial=np.inf))], axis=-1)
