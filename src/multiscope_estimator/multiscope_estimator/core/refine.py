@@ -187,7 +187,14 @@ class RefineConfig:
             latency benchmark's live runs the slowest update (4.0 s against the 1.5 s budget, seed 1's 2nd poke)
             spent 1.5 s of its 2.7 s offline in these starts' polish. Tried with the 8 starts of then, not adopted
             (the run under ``contact_starts``): as accurate as polishing all 8, but no faster than the draw's first 3
-            unscreened, since the screen of 8 costs about what 2 full polishes do.
+            unscreened, since the screen of 8 costs about what 2 full polishes do. With the 3 starts, 1 adopted: on
+            the load benchmark's recorded bag (24 pokes) the starts ran at most updates and the screened best was
+            always the one that won, so the estimates stayed bit-identical at 0.69x the polish time. By a rule
+            written before a run on fresh sim seeds 1650-1719 (wrench, random truth, active, 4 pokes, 1 filter seed;
+            both arms at 27823d5, policy_tuning.jsonl line 40): successes after 3 and after 4 pokes each no fewer
+            than the default's less 2, tool means after 3 and 4 each at most 0.02 cm higher. Tool cm mean (median)
+            after 3 / 4 pokes, successes of 70: all 3 polished 0.35 (0.14) / 0.06, 55 / 69; 1 kept 0.28 (0.13) /
+            0.06, 57 / 69; update median 1.88 -> 1.77 s, max 33.9 -> 23.8 s (interleaved, beside a CI run).
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -240,7 +247,7 @@ class RefineConfig:
     contact_starts: int = 3
     contact_cost_per_poke: float = 0.15
     contact_loose: bool = True
-    contact_keep: int = 0
+    contact_keep: int = 1
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
