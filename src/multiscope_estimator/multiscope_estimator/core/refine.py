@@ -33,7 +33,7 @@ from scipy.optimize import least_squares
 
 from multiscope_estimator.core.grasp import GripperModel, grasp_violation
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import invert, rotate_vectors, se2_to_matrix, transform_points, wrap_angle
+from multiscope_estimator.core.se3 import invert, norm3, rotate_vectors, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.sensor import relative_offset
 
 Array = NDArray[np.float64]
@@ -323,14 +323,18 @@ class Refined:
     line_rel: float = 0.0
 
 
+def force_norm(f: Array) -> Array:
+    """|F| (...,) of forces (..., 3), N, clamped at 1e-6 so that dividing by it never divides by zero."""
+    return np.maximum(norm3(f), 1e-6)
+
+
 def line_distance(points: Array, wrench: Array) -> Array:
     """Distance (...,) of ``points`` (..., 3) to the line of action of ``wrench`` (6,) in the same frame, m.
 
     A stack of wrenches (..., 1, 6) broadcasts against the points' leading axes: one line per poke.
     """
     f, tau = wrench[..., :3], wrench[..., 3:]
-    f_norm = np.maximum(np.sqrt(np.sum(np.square(f), axis=-1)), 1e-6)
-    return np.asarray(np.sqrt(np.sum(np.square(tau - np.cross(points, f)), axis=-1)) / f_norm)
+    return norm3(tau - np.cross(points, f)) / force_norm(f)
 
 
 def line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Array:
@@ -345,9 +349,8 @@ def line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Arra
     """
     if rel == 0.0:  # noiseless: no per-point array on the hot path
         return np.broadcast_to(np.float64(sigma_m), np.broadcast_shapes(points.shape[:-1], wrench.shape[:-1]))
-    f_norm = np.maximum(np.sqrt(np.sum(np.square(wrench[..., :3]), axis=-1)), 1e-6)
-    lever = np.sqrt(np.sum(np.square(wrench[..., 3:]), axis=-1)) / f_norm
-    spread = np.sqrt(2.0) * rel * np.hypot(lever, np.sqrt(np.sum(np.square(points), axis=-1)))
+    lever = norm3(wrench[..., 3:]) / force_norm(wrench[..., :3])
+    spread = np.sqrt(2.0) * rel * np.hypot(lever, norm3(points))
     return np.asarray(np.hypot(sigma_m, spread), dtype=np.float64)
 
 
@@ -433,9 +436,8 @@ class _Problem:
         normal = rotate_vectors(ee_T_tool[:, None], self.tool.sdf.gradient(q))  # outward, tool EE axes
         f = tool_w[..., :3]  # (P, 1, 3)
         f_in = -np.sum(normal * f, axis=-1)
-        f_perp = np.sqrt(np.sum(np.square(f + f_in[..., None] * normal), axis=-1))
-        f_norm = np.maximum(np.sqrt(np.sum(np.square(f), axis=-1)), 1e-6)
-        e += np.square(np.maximum(0.0, f_perp - cfg.mu * f_in) / f_norm / cfg.sigma_friction)
+        f_perp = norm3(f + f_in[..., None] * normal)
+        e += np.square(np.maximum(0.0, f_perp - cfg.mu * f_in) / force_norm(f) / cfg.sigma_friction)
         d_min = d.min(axis=-1, initial=np.inf)
         e = np.where(d < d_min[..., None] + 3 * cfg.sigma_gap_m, e, np.inf)
         per_poke = np.stack([d_min / cfg.sigma_gap_m, np.sqrt(e.min(axis=-1, initial=np.inf))], axis=-1)
