@@ -19,7 +19,7 @@ from multiscope_estimator.core.grasp import (
 )
 from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.refine import RefineConfig, explaining_pairs, line_sigma, refine_pair
+from multiscope_estimator.core.refine import RefineConfig, _Problem, explaining_pairs, line_sigma, refine_pair
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points, probe_depth
@@ -206,6 +206,16 @@ def test_prior_wide_pairs_where_the_probe_is_wrong_too(wrench: ObjectModel, prob
     assert calls == [16] and _tool_error(again.tool)[0] < 5e-4 and not again.retried
 
 
+def _offset(pokes: list[Poke], share: float, rng: np.random.Generator) -> list[Poke]:
+    """``pokes`` with the paper's Sec. V-C per-poke offset: each axis of F off by N(0, (share |F|)^2), of T by |T|."""
+    out = []
+    for poke in pokes:
+        norms = [np.linalg.norm(poke.wrench_ee[:, part], axis=1) for part in (slice(0, 3), slice(3, 6))]
+        size = np.repeat(np.stack(norms, axis=1), 3, axis=1)  # (2, 6): |F| thrice, |T| thrice per arm
+        out.append(dataclasses.replace(poke, wrench_ee=poke.wrench_ee + share * size * rng.normal(size=(2, 6))))
+    return out
+
+
 def test_line_tolerance_follows_the_wrench_error() -> None:
     """``line_sigma`` adds the line's shift under a relative wrench offset in quadrature: sqrt(2) times the share
     times the lever arm |T| / |F| and the point's distance from the EE together; 0 leaves ``sigma_line_m``; a
@@ -224,13 +234,8 @@ def test_line_tolerance_follows_the_wrench_error() -> None:
 def test_the_polish_reads_the_wrench_offset_off_the_pokes(wrench: ObjectModel, probe: ObjectModel) -> None:
     """Pokes with a 5 % per-poke wrench offset (paper Sec. V-C): the polish reads a share near it off them and
     widens the line tolerance, so the truth explains the pokes at a lower cost; on the clean pokes it reads none."""
-    rng = np.random.default_rng(7)
     clean = _pokes(wrench, probe, 6, 0)
-    noisy = []
-    for poke in clean:
-        norms = [np.linalg.norm(poke.wrench_ee[:, part], axis=1) for part in (slice(0, 3), slice(3, 6))]
-        size = np.repeat(np.stack(norms, axis=1), 3, axis=1)  # (2, 6): |F| thrice, |T| thrice per arm
-        noisy.append(dataclasses.replace(poke, wrench_ee=poke.wrench_ee + 0.05 * size * rng.normal(size=(2, 6))))
+    noisy = _offset(clean, 0.05, np.random.default_rng(7))
     truth = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
     reads = RefineConfig(estimate_line_rel=True)
     estimated = refine_pair(wrench, probe, noisy, truth, [truth], reads)
@@ -238,6 +243,39 @@ def test_the_polish_reads_the_wrench_offset_off_the_pokes(wrench: ObjectModel, p
     assert 0.025 < estimated.line_rel < 0.1 and fixed.line_rel == 0.0
     assert estimated.cost_start < 0.25 * fixed.cost_start
     assert refine_pair(wrench, probe, clean, truth, [truth], reads).line_rel < 0.01
+
+
+def test_the_offset_explains_its_own_cost_and_starts_no_wider_search(wrench: ObjectModel, probe: ObjectModel) -> None:
+    """``_Problem.noise_cost`` is the cost a wrench offset leaves at the truth: against the mean cost at the truth
+    over 40 offset draws it is 1-1.5 times as high (the residual's pick among the samples near the contact keeps a
+    drawn cost a little lower); 0 on clean pokes. So with ``noise_allowance`` at the truth of noisy pokes the polish
+    starts no prior-wide search, where the per-poke bound alone (``retry_cost_per_poke``, the default) does."""
+    clean = _pokes(wrench, probe, 6, 0)
+    rng = np.random.default_rng(7)
+    fixed = RefineConfig(estimate_line_rel=False, sigma_line_rel=0.05)
+    costs, expected = [], []
+    for _ in range(40):
+        problem = _Problem(wrench, probe, _offset(clean, 0.05, rng), TRUTH, fixed)
+        problem.select(TRUTH)
+        costs.append(problem.cost(TRUTH))
+        expected.append(problem.noise_cost(TRUTH))
+    assert 1.0 < np.mean(expected) / np.mean(costs) < 1.5
+    assert _Problem(wrench, probe, clean, TRUTH, RefineConfig()).noise_cost(TRUTH) == 0.0
+    searched = []
+
+    def draw_pairs(n: int) -> np.ndarray:
+        searched.append(n)
+        return np.tile(TRUTH, (n, 1))
+
+    noisy = _offset(clean, 0.05, np.random.default_rng(3))
+    cfg = RefineConfig(noise_allowance=True)
+    result = refine_pair(wrench, probe, noisy, TRUTH, [TRUTH], cfg, draw_pairs=draw_pairs)
+    assert result.cost > cfg.retry_cost_per_poke * len(noisy)  # the bound alone would search
+    assert searched == [] and result.noise_cost == _Problem(wrench, probe, noisy, TRUTH, cfg).noise_cost(
+        np.concatenate([result.tool, result.probe])
+    )
+    refine_pair(wrench, probe, noisy, TRUTH, [TRUTH], RefineConfig(), draw_pairs=draw_pairs)
+    assert searched == [RefineConfig().global_pair_starts]  # off (the default): the bound alone
 
 
 # competing answers (core/answers.py): the pose pairs the pokes leave possible

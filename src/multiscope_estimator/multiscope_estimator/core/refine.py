@@ -195,6 +195,19 @@ class RefineConfig:
             than the default's less 2, tool means after 3 and 4 each at most 0.02 cm higher. Tool cm mean (median)
             after 3 / 4 pokes, successes of 70: all 3 polished 0.35 (0.14) / 0.06, 55 / 69; 1 kept 0.28 (0.13) /
             0.06, 57 / 69; update median 1.88 -> 1.77 s, max 33.9 -> 23.8 s (interleaved, beside a CI run).
+        noise_allowance: the wider searches' bound (``retry_cost_per_poke`` per poke) is raised by the cost the
+            pokes' wrench offset is expected to leave at the truth (``_Problem.noise_cost``, reported as
+            ``Refined.noise_cost`` either way; 0 on noiseless pokes, where nothing changes). Why: noisy pokes cost
+            about 0.7-1 per poke at the truth, above the bound, so every noisy update runs the retry, tool and
+            prior-wide pair starts: on 5 % and 8 % wrench noise (sim seeds 1000-1009, random truth, wrench, filter
+            seed 1000, 5 pokes) the update median was 12.0 s (p90 21.7 s), the prior-wide pairs most of it. Off: by
+            a rule written before the run (the message of the commit before it), task successes after 3-5 pokes
+            no fewer than the default's less 2 and a sum of tool means after 3-5 pokes at most 0.05 cm higher, it
+            failed on the sum: tool cm after 3 / 4 / 5 pokes 0.337 / 0.306 / 0.205 -> 0.349 / 0.343 / 0.208 (sum
+            0.848 -> 0.900), final successes 19 -> 20 of 20, update median 12.0 -> 2.6 s (both arms beside each
+            other). Under noise the answers lie in flat valleys: on 8 % seed 1004 the prior-wide pairs found, after
+            4 pokes, a basin 0.2 lower in cost (3.38 against 3.58, well within the noise's) that was 0.12 cm off
+            where the other was 0.81.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -248,6 +261,7 @@ class RefineConfig:
     contact_cost_per_poke: float = 0.15
     contact_loose: bool = True
     contact_keep: int = 1
+    noise_allowance: bool = False
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
@@ -311,7 +325,8 @@ class PokeData(Protocol):
 class Refined:
     """The polished pair: tool and probe ``(x, z, theta)``, costs, residual evaluations, wider starts tried.
 
-    ``line_rel``: the relative wrench offset the line tolerance allowed (``line_offset_share``).
+    ``line_rel``: the relative wrench offset the line tolerance allowed (``line_offset_share``); ``noise_cost``:
+    the part of ``cost`` that offset is expected to leave even at the truth (``_Problem.noise_cost``; 0 without one).
     """
 
     tool: Array
@@ -321,6 +336,7 @@ class Refined:
     evaluations: int
     retried: bool = False
     line_rel: float = 0.0
+    noise_cost: float = 0.0
 
 
 def force_norm(f: Array) -> Array:
@@ -419,10 +435,13 @@ class _Problem:
         order[rows, np.arange(len(rows)) - np.repeat(starts, counts)] = cols
         self.samples = pts[order]
 
-    def batch(self, x: Array) -> Array:
-        """Residuals (m, r) of pairs ``x`` (m, 6)."""
+    def _sample_errors(self, x: Array) -> tuple[Array, Array, Array, Array]:
+        """Per pair, poke and candidate sample (m, P, S): the gap d, errors e, and the lines' tolerances.
+
+        d in m; e the squared normalised error (gap, both lines, friction; inf off the contact band); the tolerances
+        of the tool's and the probe's line (m), as ``line_sigma`` gives them.
+        """
         cfg = self.cfg
-        self.evaluations += len(x)
         t_T_p, ee_T_tool, ee_T_probe = self._placed(x)
         q = transform_points(t_T_p, self.samples[None])  # (m, P, S, 3) in the tool's frame
         d = self.tool.sdf(q)
@@ -430,16 +449,25 @@ class _Problem:
         p_ee = transform_points(ee_T_probe[:, None], self.samples[None])
         tool_w, probe_w = self.wrench[:, None, 0], self.wrench[:, None, 1]  # (P, 1, 6): one line per poke
         rel = self.line_rel
+        sigma_tool = line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel)
+        sigma_probe = line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel)
         e = np.square(d / cfg.sigma_gap_m)
-        e += np.square(line_distance(q_ee, tool_w) / line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel))
-        e += np.square(line_distance(p_ee, probe_w) / line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel))
+        e += np.square(line_distance(q_ee, tool_w) / sigma_tool)
+        e += np.square(line_distance(p_ee, probe_w) / sigma_probe)
         normal = rotate_vectors(ee_T_tool[:, None], self.tool.sdf.gradient(q))  # outward, tool EE axes
         f = tool_w[..., :3]  # (P, 1, 3)
         f_in = -np.sum(normal * f, axis=-1)
         f_perp = norm3(f + f_in[..., None] * normal)
         e += np.square(np.maximum(0.0, f_perp - cfg.mu * f_in) / force_norm(f) / cfg.sigma_friction)
         d_min = d.min(axis=-1, initial=np.inf)
-        e = np.where(d < d_min[..., None] + 3 * cfg.sigma_gap_m, e, np.inf)
+        return d, np.where(d < d_min[..., None] + 3 * cfg.sigma_gap_m, e, np.inf), sigma_tool, sigma_probe
+
+    def batch(self, x: Array) -> Array:
+        """Residuals (m, r) of pairs ``x`` (m, 6)."""
+        cfg = self.cfg
+        self.evaluations += len(x)
+        d, e, _, _ = self._sample_errors(x)
+        d_min = d.min(axis=-1, initial=np.inf)
         per_poke = np.stack([d_min / cfg.sigma_gap_m, np.sqrt(e.min(axis=-1, initial=np.inf))], axis=-1)
         dx = x - self.ref
         dx[:, [2, 5]] = wrap_angle(dx[:, [2, 5]])
@@ -448,6 +476,28 @@ class _Problem:
             for model, pose in ((self.tool, x[:, :3]), (self.probe, x[:, 3:])):
                 blocks.append(grasp_violation(model, pose, self.gripper) / cfg.sigma_grasp_m)
         return np.concatenate(blocks, axis=1)
+
+    def noise_cost(self, x: Array) -> float:
+        """The cost the wrench offset ``line_rel`` is expected to leave at the pair ``x`` (6,) if it is the truth.
+
+        Per poke and arm, at the candidate sample the residuals pick at ``x``, half the offset's share of the line
+        tolerance's variance, 1 - (sigma_line_m / line_sigma)^2: ``line_sigma`` is built so that the offset's line
+        shift has that variance, so at the truth the normalised line distance's expected square is that share.
+        At most 1 per poke (both lines all offset); 0 without an offset, as on noiseless pokes. The samples are
+        selected about ``x`` and restored after.
+        """
+        if self.line_rel == 0.0 or not self.pokes:
+            return 0.0
+        kept = self.samples
+        self.select(x)
+        _, e, sigma_tool, sigma_probe = self._sample_errors(np.asarray(x, dtype=np.float64)[None])
+        self.samples = kept
+        pick = np.argmin(e[0], axis=-1)[:, None]  # (P, 1): the sample each poke's residual takes
+        share = [
+            1.0 - np.square(self.cfg.sigma_line_m / np.take_along_axis(s[0], pick, -1))
+            for s in (sigma_tool, sigma_probe)
+        ]
+        return 0.5 * float(np.sum(share[0] + share[1]))
 
     def residuals(self, x: Array) -> Array:
         """Residuals (r,) of one pair (6,)."""
@@ -660,6 +710,8 @@ def refine_pair(
     best_x, best_cost = _polish_from(problem, starts, ref, cost_start, config)
     retried = False
     bound = config.retry_cost_per_poke * len(pokes)
+    if config.noise_allowance:  # what the pokes leave unexplained beyond the cost their wrench offset explains
+        bound += problem.noise_cost(best_x)
 
     def retry(tools: Array) -> None:
         """Screen and polish from tool starts ``tools`` (n, 3), the probe at the reference's; keep a lower cost."""
@@ -691,4 +743,5 @@ def refine_pair(
         retried = True
     best_x = best_x.copy()
     best_x[[2, 5]] = wrap_angle(best_x[[2, 5]])
-    return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations, retried, problem.line_rel)
+    noise = problem.noise_cost(best_x)
+    return Refined(best_x[:3], best_x[3:], best_cost, cost_start, problem.evaluations, retried, problem.line_rel, noise)
