@@ -125,6 +125,7 @@ def test_tf_pose_arrays_markers_and_diagnostics(context: Any, stream: list[tuple
     assert values["pokes processed"] == "2"
     assert values["polish applied"] in ("True", "False") and float(values["polish cost per poke"]) >= 0.0
     assert 0.0 <= float(values["wrench offset read (share of |F|, |T|)"]) < 0.5
+    assert 0.0 <= float(values["polish cost per poke the offset explains"]) <= 1.0
     assert int(values["received panda_1/joint_states"]) > 100
     assert status.level == status.OK
 

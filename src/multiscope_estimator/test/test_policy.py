@@ -258,14 +258,15 @@ def test_tip_spread_is_the_tips_rms_offset_and_ignores_turns_about_the_tip(probe
 
 
 def test_settled_needs_an_explained_estimate_that_stopped_moving() -> None:
-    """``settled``: after settle_pokes updates, a polish cost per poke within the bound and a last step under
-    1 mm and 0.5 deg; any one of them missing (or the rule off) and it is not settled."""
+    """``settled``: after settle_pokes updates, a polish cost per poke within the bound (less what the wrench offset
+    explains) and a last step under 1 mm and 0.5 deg; any one of them missing (or the rule off) and it is not
+    settled."""
     from types import SimpleNamespace  # noqa: PLC0415
 
     from multiscope_estimator.core.policy import settled  # noqa: PLC0415
 
-    def update(x: float, theta: float, cost: float, applied: float = 1.0) -> SimpleNamespace:
-        polish = {"cost": cost, "pokes": 3.0, "applied": applied}
+    def update(x: float, theta: float, cost: float, applied: float = 1.0, noise: float = 0.0) -> SimpleNamespace:
+        polish = {"cost": cost, "pokes": 3.0, "applied": applied, "noise_cost": noise}
         return SimpleNamespace(tool=SimpleNamespace(mean=np.array([x, 0.0, theta])), refinement=polish)
 
     cfg = PolicyConfig(settle_pokes=3, settle_cost_per_poke=0.6, settle_m=1e-3, settle_rad=np.deg2rad(0.5))
@@ -275,6 +276,9 @@ def test_settled_needs_an_explained_estimate_that_stopped_moving() -> None:
     assert not settled([*first, update(0.0125, 0.0, 0.9)], cfg)  # type: ignore[arg-type]  # moved 2.5 mm
     assert not settled([*first, update(0.01, 0.02, 0.9)], cfg)  # type: ignore[arg-type]  # turned 1.1 deg
     assert not settled([*first, update(0.01, 0.0, 3.0)], cfg)  # type: ignore[arg-type]  # 1.0 per poke: unexplained
+    # ... unless the pokes' wrench offset explains the excess (noisy pokes at the truth)
+    assert settled([*first, update(0.01, 0.0, 3.0, noise=2.4)], cfg)  # type: ignore[arg-type]
+    assert not settled([*first, update(0.01, 0.0, 3.0, noise=0.9)], cfg)  # type: ignore[arg-type]
     assert not settled([*first, update(0.01, 0.0, 0.9, 0.0)], cfg)  # type: ignore[arg-type]  # polish not applied
     assert not settled(first, PolicyConfig(settle_pokes=2, settle_cost_per_poke=0.6, settle_m=0.02))  # type: ignore[arg-type]
     two = PolicyConfig(settle_pokes=2, settle_cost_per_poke=0.6, settle_m=0.01)

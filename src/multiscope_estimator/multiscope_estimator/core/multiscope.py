@@ -96,7 +96,8 @@ class ActionResult:
     selection: dict[str, Array] = field(default_factory=dict)
     # the polish of the point estimate (``refine.py``): "cost_start", "cost", "evaluations", "seconds", "applied"
     # (1.0 when the means are the polished pair), "retried" (1.0: wider starts were tried), "pokes" (the pokes it
-    # fitted), "wrench_offset_rel" (the relative wrench offset its line tolerance allowed); empty when it did not run
+    # fitted), "wrench_offset_rel" (the relative wrench offset its line tolerance allowed), "noise_cost" (the part of
+    # "cost" that offset is expected to leave at the truth; 0 without one); empty when it did not run
     refinement: dict[str, float] = field(default_factory=dict)
     # the competing answers (``refine.answer_starts``): pose pairs (M, 6: tool x, z, theta, probe x, z, theta) that
     # explain the pokes (the polish's cost per poke at most its retry bound), the reported estimate first, and their
@@ -676,6 +677,7 @@ class MultiScope:
             "retried": float(refined.retried),
             "pokes": float(len(self._pokes)),
             "wrench_offset_rel": refined.line_rel,
+            "noise_cost": refined.noise_cost,
         }
         return (refined if ok else None), info
 

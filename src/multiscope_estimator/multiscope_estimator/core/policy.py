@@ -686,13 +686,17 @@ def settled(results: Sequence[ActionResult], config: PolicyConfig) -> str:
     if len(results) < 2 or results[-1].refinement.get("applied") != 1.0 or "pokes" not in results[-1].refinement:
         return ""
     polish = results[-1].refinement
-    return settled_step(
-        results[-2].tool.mean, results[-1].tool.mean, polish["cost"], polish["pokes"], len(results), config
-    )
+    cost = polish["cost"] - polish.get("noise_cost", 0.0)
+    return settled_step(results[-2].tool.mean, results[-1].tool.mean, cost, polish["pokes"], len(results), config)
 
 
 def settled_step(previous: Array, mean: Array, cost: float, pokes: float, updates: int, config: PolicyConfig) -> str:
-    """``settled`` of one step: the tool mean before and after the last poke, the polish's cost over ``pokes``."""
+    """``settled`` of one step: the tool mean before and after the last poke, the polish's cost over ``pokes``.
+
+    ``cost``: the polish's cost less the part the pokes' wrench offset explains (``Refined.noise_cost``): noisy
+    pokes leave about 0.5-1 per poke even at the truth, above ``settle_cost_per_poke``, so without it a cell with a
+    real wrench sensor would never be told to stop.
+    """
     if config.settle_pokes < 1 or updates < max(config.settle_pokes, 2):
         return ""
     per_poke = cost / max(pokes, 1.0)
@@ -701,8 +705,8 @@ def settled_step(previous: Array, mean: Array, cost: float, pokes: float, update
     if per_poke > config.settle_cost_per_poke or moved > config.settle_m or turn > config.settle_rad:
         return ""
     return (
-        f"the estimate explains every poke (polished cost {per_poke:.2f} per poke) and the last one moved it"
-        f" {moved * 1e3:.2f} mm and {np.rad2deg(turn):.2f} deg"
+        f"the estimate explains every poke (polished cost {per_poke:.2f} per poke beyond the wrench offset's) and"
+        f" the last one moved it {moved * 1e3:.2f} mm and {np.rad2deg(turn):.2f} deg"
     )
 
 

@@ -576,6 +576,9 @@ class EstimatorNode(LifecycleNode):
             values["polish applied"] = polish["applied"] == 1.0
             values["polish cost per poke"] = f"{polish['cost'] / max(polish['pokes'], 1.0):.2f}"
             values["wrench offset read (share of |F|, |T|)"] = f"{polish.get('wrench_offset_rel', 0.0):.3f}"
+            values["polish cost per poke the offset explains"] = (
+                f"{polish.get('noise_cost', 0.0) / max(polish['pokes'], 1.0):.2f}"
+            )
         error = self.last_error if self.state_code == EstimatorStatus.STATE_ERROR else ""
         diag = diagnostics(
             st.header.stamp,
