@@ -1,4 +1,4 @@
-"""Speed benchmark of the estimator core: one action, a 5-action run, the batched CPF step and scaling.
+"""Speed benchmark of the estimator core: one action, a 5-action run, noisy simulated runs, the CPF step, scaling.
 
 Writes ``speed.json``. Figures are medians of repeated runs in this one process (shared machines are noisy).
 """
@@ -18,7 +18,7 @@ from multiscope_estimator.bench.provenance import provenance
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.contact import friction_cone_edges
 from multiscope_estimator.core.cpf import ClpSet, measure
-from multiscope_estimator.core.multiscope import MultiScope
+from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel, load_object
 from multiscope_estimator.core.policy import PolicyConfig, past_contacts, rank, ranking_belief
 from multiscope_estimator.core.se3 import rotate_vectors, se2_to_matrix, transform_points
@@ -26,6 +26,8 @@ from multiscope_estimator.core.sensor import weight_matrix
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points
 from multiscope_evaluation.runner import progress
+
+NOISE_PERCENT = 8.0  # the accuracy benchmark's noisiest group
 
 
 def _run(
@@ -43,6 +45,11 @@ def _run(
     est = MultiScope(tool, probe, cfg, rng)
     zero = np.zeros(3)
     pokes = [make_poke(pts[k], nrm[k], zero, zero, PROBE_TIP_OBJ, rng, tilt=0.0) for k in range(n_actions)]
+    return _updates(tool, est, pokes, ranked)
+
+
+def _updates(tool: ObjectModel, est: MultiScope, pokes: list[Poke], ranked: list[float] | None) -> list[float]:
+    """Update durations (s) of ``est`` over ``pokes``; ``ranked`` (a list) gets the next-poke ranking's after each."""
     durations, results = [], []
     policy = PolicyConfig()
     for p in pokes:
@@ -55,6 +62,33 @@ def _run(
             rank(tool, *ranking_belief(res, policy), p.wrench_cov[0], policy, None, past_contacts(results))
             ranked.append(time.perf_counter() - t0)
     return durations
+
+
+def noisy_updates(tool: ObjectModel, probe: ObjectModel, cfg: MultiScopeConfig, runs: int) -> dict[str, Any]:
+    """Update plus ranking (s) per poke on the accuracy benchmark's noisiest runs (``noise_8``: 8 % wrench noise).
+
+    Simulated pokes (pybullet, sim seeds 0.., as that group's), estimated with filter seed = sim seed. Noisy pokes
+    are the hardest case of the update: the polish's cost stays above what noiseless pokes leave, and its wider
+    searches run where that is not explained.
+    """
+    from multiscope_evaluation.trials import Run, simulate  # noqa: PLC0415 (pybullet only for this part)
+
+    per_poke: list[float] = []
+    for seed in progress(range(runs), f"speed ({NOISE_PERCENT:g} % wrench noise, simulated)"):
+        simulated = simulate(Run("wrench", noise_percent=NOISE_PERCENT, sim_seed=seed))
+        if isinstance(simulated, str):
+            raise RuntimeError(f"noisy run {seed} could not be planned: {simulated}")
+        ranked: list[float] = []
+        est = MultiScope(tool, probe, cfg, np.random.default_rng(seed))
+        durations = _updates(tool, est, [d.poke for d in simulated.pokes], ranked)
+        per_poke += [d + r for d, r in zip(durations, ranked, strict=True)]
+    return {
+        "noise_percent": NOISE_PERCENT,
+        "runs": runs,
+        "updates": len(per_poke),
+        "update_plus_ranking_s_median": statistics.median(per_poke),
+        "update_plus_ranking_s_max": max(per_poke),
+    }
 
 
 def cpf_speedup(tool: ObjectModel, n_opp: int, n_clp: int, repeats: int) -> dict[str, float]:
@@ -115,18 +149,28 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
         "ranking_candidates": PolicyConfig().n_candidates,
         "update_plus_ranking_s_median": statistics.median(with_ranking),
         "update_plus_ranking_s_max": max(with_ranking),
+        "noisy": noisy_updates(tool, probe, cfg, 1 if quick else 3),  # flat copies below, for BENCHMARKS.md
         "cpf_step": cpf_speedup(tool, cfg.n_opp, 40, 20),
         "scaling": scaling,
     }
+    result["noisy_update_plus_ranking_s_median"] = result["noisy"]["update_plus_ranking_s_median"]
+    result["noisy_update_plus_ranking_s_max"] = result["noisy"]["update_plus_ranking_s_max"]
     at_50 = next(r["per_action_s_median"] for r in scaling if r["n_opp"] == 50 and r["n_clp"] == 20)
     result["targets"] = {
         "per_action_at_defaults_le_1.0_s": {"value": result["per_action_s_median"], "n_opp": cfg.n_opp},
         "per_action_at_50_opps_le_1.5_s": {"value": at_50},
-        "update_plus_ranking_le_1.5_s": {"value": result["update_plus_ranking_s_median"]},
+        # judged under the hardest condition run: the noisier of the analytic and the noisy simulated pokes' medians
+        "update_plus_ranking_le_1.5_s": {
+            "value": max(result["update_plus_ranking_s_median"], result["noisy"]["update_plus_ranking_s_median"]),
+            "noiseless": result["update_plus_ranking_s_median"],
+            "noise_8_percent": result["noisy"]["update_plus_ranking_s_median"],
+        },
     }
     result["targets"]["per_action_at_defaults_le_1.0_s"]["met"] = result["per_action_s_median"] <= 1.0
     result["targets"]["per_action_at_50_opps_le_1.5_s"]["met"] = at_50 <= 1.5
-    result["targets"]["update_plus_ranking_le_1.5_s"]["met"] = result["update_plus_ranking_s_median"] <= 1.5
+    result["targets"]["update_plus_ranking_le_1.5_s"]["met"] = (
+        result["targets"]["update_plus_ranking_le_1.5_s"]["value"] <= 1.5
+    )
     for name, t in result["targets"].items():
         print(f"speed target {name}: {t['value']:.2f} s -> {'met' if t['met'] else 'MISSED'}")
     result["cpf_step_speedup_vs_loop"] = result["cpf_step"]["speedup"]

@@ -694,8 +694,10 @@ def settled_step(previous: Array, mean: Array, cost: float, pokes: float, update
     """``settled`` of one step: the tool mean before and after the last poke, the polish's cost over ``pokes``.
 
     ``cost``: the polish's cost less the part the pokes' wrench offset explains (``Refined.noise_cost``): noisy
-    pokes leave about 0.5-1 per poke even at the truth, above ``settle_cost_per_poke``, so without it a cell with a
-    real wrench sensor would never be told to stop.
+    pokes leave about 0.7-1 per poke even at the truth, above ``settle_cost_per_poke``. Adopted by a rule written
+    before the run (d4ae557's message): ``auto`` on sim seeds 1010-1019 at 5 % wrench noise (random truth, at
+    most 8 pokes) stopped after 4.50 pokes on average against 7.10 with the cost alone (which stopped only 3 of
+    10 runs before the 8th poke), task success at the stop 9 against 10 of 10.
     """
     if config.settle_pokes < 1 or updates < max(config.settle_pokes, 2):
         return ""
