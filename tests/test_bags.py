@@ -47,7 +47,9 @@ FLAT_NOISY = pytest.mark.xfail(
     reason="a known limit, left by issue 13 (resolved): the polish reads the 5 % wrench offset off the pokes "
     "(RefineConfig.estimate_line_rel, 0.05 here) and is accepted, but on this draw its answer sits in a flat valley "
     "2.1 mm off (tool 0.92 x its baseline, probe 1.8 x) where the truth explains the pokes no better (cost 4.86 "
-    "against 4.77); on ten noisy hex-key sims (seeds 1000-1009) the same setting took the tool from 0.25 to 0.09 cm; "
+    "against 4.77); on ten noisy hex-key sims (seeds 1000-1009) the same setting took the tool from 0.25 to 0.09 cm. "
+    "Since RefineConfig.noise_allowance (the search bound raised by the cost the offset explains) no wider search "
+    "runs here, and the tool ends 2.8 mm off (1.25 x), the probe 2.0 mm (1.22 x); "
     "strict: the day this passes it fails, and the mark goes",
 )
 

@@ -248,8 +248,8 @@ def test_the_polish_reads_the_wrench_offset_off_the_pokes(wrench: ObjectModel, p
 def test_the_offset_explains_its_own_cost_and_starts_no_wider_search(wrench: ObjectModel, probe: ObjectModel) -> None:
     """``_Problem.noise_cost`` is the cost a wrench offset leaves at the truth: against the mean cost at the truth
     over 40 offset draws it is 1-1.5 times as high (the residual's pick among the samples near the contact keeps a
-    drawn cost a little lower); 0 on clean pokes. So with ``noise_allowance`` at the truth of noisy pokes the polish
-    starts no prior-wide search, where the per-poke bound alone (``retry_cost_per_poke``, the default) does."""
+    drawn cost a little lower); 0 on clean pokes. So with ``noise_allowance`` (the default) at the truth of noisy
+    pokes the polish starts no prior-wide search, where the per-poke bound alone (``retry_cost_per_poke``) does."""
     clean = _pokes(wrench, probe, 6, 0)
     rng = np.random.default_rng(7)
     fixed = RefineConfig(estimate_line_rel=False, sigma_line_rel=0.05)
@@ -268,14 +268,14 @@ def test_the_offset_explains_its_own_cost_and_starts_no_wider_search(wrench: Obj
         return np.tile(TRUTH, (n, 1))
 
     noisy = _offset(clean, 0.05, np.random.default_rng(3))
-    cfg = RefineConfig(noise_allowance=True)
+    cfg = RefineConfig()  # noise_allowance on
     result = refine_pair(wrench, probe, noisy, TRUTH, [TRUTH], cfg, draw_pairs=draw_pairs)
     assert result.cost > cfg.retry_cost_per_poke * len(noisy)  # the bound alone would search
     assert searched == [] and result.noise_cost == _Problem(wrench, probe, noisy, TRUTH, cfg).noise_cost(
         np.concatenate([result.tool, result.probe])
     )
-    refine_pair(wrench, probe, noisy, TRUTH, [TRUTH], RefineConfig(), draw_pairs=draw_pairs)
-    assert searched == [RefineConfig().global_pair_starts]  # off (the default): the bound alone
+    refine_pair(wrench, probe, noisy, TRUTH, [TRUTH], RefineConfig(noise_allowance=False), draw_pairs=draw_pairs)
+    assert searched == [cfg.global_pair_starts]  # off: the bound alone
 
 
 # competing answers (core/answers.py): the pose pairs the pokes leave possible

@@ -200,14 +200,20 @@ class RefineConfig:
             ``Refined.noise_cost`` either way; 0 on noiseless pokes, where nothing changes). Why: noisy pokes cost
             about 0.7-1 per poke at the truth, above the bound, so every noisy update runs the retry, tool and
             prior-wide pair starts: on 5 % and 8 % wrench noise (sim seeds 1000-1009, random truth, wrench, filter
-            seed 1000, 5 pokes) the update median was 12.0 s (p90 21.7 s), the prior-wide pairs most of it. Off: by
-            a rule written before the run (the message of the commit before it), task successes after 3-5 pokes
-            no fewer than the default's less 2 and a sum of tool means after 3-5 pokes at most 0.05 cm higher, it
-            failed on the sum: tool cm after 3 / 4 / 5 pokes 0.337 / 0.306 / 0.205 -> 0.349 / 0.343 / 0.208 (sum
-            0.848 -> 0.900), final successes 19 -> 20 of 20, update median 12.0 -> 2.6 s (both arms beside each
-            other). Under noise the answers lie in flat valleys: on 8 % seed 1004 the prior-wide pairs found, after
-            4 pokes, a basin 0.2 lower in cost (3.38 against 3.58, well within the noise's) that was 0.12 cm off
-            where the other was 0.81.
+            seed 1000, 5 pokes) the update median was 12.0 s (p90 21.7 s), the prior-wide pairs most of it. By a
+            rule written before the run (c1cbae8's parent), task successes after 3-5 pokes no fewer than the
+            default's less 2 and a sum of tool means after 3-5 pokes at most 0.05 cm higher, it first failed on the
+            sum: tool cm after 3 / 4 / 5 pokes 0.337 / 0.306 / 0.205 -> 0.349 / 0.343 / 0.208 (sum 0.848 -> 0.900),
+            final successes 19 -> 20 of 20, update median 12.0 -> 2.6 s. Stage by stage on those 80 noisy updates
+            the wide searches ran in 62, took 75 % of the polish's time, lowered the cost in 16 by a median of 0.04
+            (the noise's own cost: a median of 3.84) and there moved the tool 0.05 cm further from the truth on
+            average (better in 7, worse in 8): under noise the answers lie in flat valleys, and which basin a search
+            finds is a coin flip. Run again by a rule written before it (efe7291: the same rule on fresh sim seeds
+            1020-1034 at 5 % and 8 %, 30 runs, and the sum rule pooled with the first 20) and adopted: tool cm
+            after 3 / 4 / 5 pokes 0.270 / 0.158 / 0.153 -> 0.250 / 0.147 / 0.126 (medians 0.148 / 0.031 / 0.029 ->
+            0.114 / 0.071 / 0.033), successes 21 / 26 / 29 -> 22 / 27 / 29 of 30; pooled over 50 runs the sum 0.688
+            -> 0.674 cm; update median 10.8 -> 2.6 s, p90 21.2 -> 8.8 s (arms run two or three at a time on the
+            2 cores). The noisy hex-key fixture (``tests/test_bags.py``) ends 2.8 mm off against 2.1 before.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -261,7 +267,7 @@ class RefineConfig:
     contact_cost_per_poke: float = 0.15
     contact_loose: bool = True
     contact_keep: int = 1
-    noise_allowance: bool = False
+    noise_allowance: bool = True
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
