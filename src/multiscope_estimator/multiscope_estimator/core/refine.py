@@ -442,10 +442,10 @@ class _Problem:
         self.samples = pts[order]
 
     def _sample_errors(self, x: Array) -> tuple[Array, Array, Array, Array]:
-        """Per pair, poke and candidate sample (m, P, S): the gap d, errors e, and the lines' tolerances.
+        """Per pair and poke the smallest gap (m, P); per candidate sample (m, P, S) errors e and lines' tolerances.
 
-        d in m; e the squared normalised error (gap, both lines, friction; inf off the contact band); the tolerances
-        of the tool's and the probe's line (m), as ``line_sigma`` gives them.
+        The gap in m; e the squared normalised error (gap, both lines, friction; inf off the contact band); the
+        tolerances of the tool's and the probe's line (m), as ``line_sigma`` gives them.
         """
         cfg = self.cfg
         t_T_p, ee_T_tool, ee_T_probe = self._placed(x)
@@ -466,14 +466,13 @@ class _Problem:
         f_perp = norm3(f + f_in[..., None] * normal)
         e += np.square(np.maximum(0.0, f_perp - cfg.mu * f_in) / force_norm(f) / cfg.sigma_friction)
         d_min = d.min(axis=-1, initial=np.inf)
-        return d, np.where(d < d_min[..., None] + 3 * cfg.sigma_gap_m, e, np.inf), sigma_tool, sigma_probe
+        return d_min, np.where(d < d_min[..., None] + 3 * cfg.sigma_gap_m, e, np.inf), sigma_tool, sigma_probe
 
     def batch(self, x: Array) -> Array:
         """Residuals (m, r) of pairs ``x`` (m, 6)."""
         cfg = self.cfg
         self.evaluations += len(x)
-        d, e, _, _ = self._sample_errors(x)
-        d_min = d.min(axis=-1, initial=np.inf)
+        d_min, e, _, _ = self._sample_errors(x)
         per_poke = np.stack([d_min / cfg.sigma_gap_m, np.sqrt(e.min(axis=-1, initial=np.inf))], axis=-1)
         dx = x - self.ref
         dx[:, [2, 5]] = wrap_angle(dx[:, [2, 5]])
