@@ -214,6 +214,9 @@ class RefineConfig:
             0.114 / 0.071 / 0.033), successes 21 / 26 / 29 -> 22 / 27 / 29 of 30; pooled over 50 runs the sum 0.688
             -> 0.674 cm; update median 10.8 -> 2.6 s, p90 21.2 -> 8.8 s (arms run two or three at a time on the
             2 cores). The noisy hex-key fixture (``tests/test_bags.py``) ends 2.8 mm off against 2.1 before.
+        contact_noise_allowance: ``contact_cost_per_poke``'s bound is raised the same way (by ``noise_cost``).
+            Why: on noisy pokes the truth costs about 0.7-1 per poke, above that bound too, so the pokes' own
+            contact starts run at every noisy update.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -268,6 +271,7 @@ class RefineConfig:
     contact_loose: bool = True
     contact_keep: int = 1
     noise_allowance: bool = True
+    contact_noise_allowance: bool = False
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
@@ -714,9 +718,10 @@ def refine_pair(
     cost_start = problem.cost(ref)
     best_x, best_cost = _polish_from(problem, starts, ref, cost_start, config)
     retried = False
-    bound = config.retry_cost_per_poke * len(pokes)
-    if config.noise_allowance:  # what the pokes leave unexplained beyond the cost their wrench offset explains
-        bound += problem.noise_cost(best_x)
+    # what the pokes leave unexplained beyond the cost their wrench offset explains
+    explained = problem.noise_cost(best_x) if config.noise_allowance or config.contact_noise_allowance else 0.0
+    bound = config.retry_cost_per_poke * len(pokes) + (explained if config.noise_allowance else 0.0)
+    contact_bound = config.contact_cost_per_poke * len(pokes) + (explained if config.contact_noise_allowance else 0.0)
 
     def retry(tools: Array) -> None:
         """Screen and polish from tool starts ``tools`` (n, 3), the probe at the reference's; keep a lower cost."""
@@ -729,7 +734,7 @@ def refine_pair(
         x, cost = _polish_about(tool, probe, pokes, previous, config, gripper, problem)
         if cost < best_cost:
             best_x, best_cost = x, cost
-    if draw_contact is not None and config.contact_starts > 0 and best_cost > config.contact_cost_per_poke * len(pokes):
+    if draw_contact is not None and config.contact_starts > 0 and best_cost > contact_bound:
         built = draw_contact(pokes, ref[3:], problem.line_rel)[: config.contact_starts]
         for start in _screen_contact(tool, probe, pokes, built, config, gripper, problem):
             x, cost = _polish_contact_start(tool, probe, pokes, start, config, gripper, problem)
