@@ -195,6 +195,14 @@ class RefineConfig:
             than the default's less 2, tool means after 3 and 4 each at most 0.02 cm higher. Tool cm mean (median)
             after 3 / 4 pokes, successes of 70: all 3 polished 0.35 (0.14) / 0.06, 55 / 69; 1 kept 0.28 (0.13) /
             0.06, 57 / 69; update median 1.88 -> 1.77 s, max 33.9 -> 23.8 s (interleaved, beside a CI run).
+            Their bound has no noise allowance (``noise_allowance`` raises only the wider searches'), so they run at
+            every noisy update. Raising it by ``noise_cost`` too was tried at 898c587 (``contact_noise_allowance``),
+            not adopted by a rule written before the run (that commit's message: successes after 3-5 pokes together
+            at least the default's less 2, a sum of tool means after 3-5 pokes at most 0.05 cm higher, a lower update
+            median): on fresh sim seeds 1035-1049 at 5 % and 8 % wrench noise (30 runs, ``scripts/tune_noise.py``,
+            noise_tuning.jsonl lines 1-2) tool cm after 3 / 4 / 5 pokes 0.243 / 0.093 / 0.121 -> 0.227 / 0.135 /
+            0.194 (sum 0.458 -> 0.556: fails), successes 81 -> 80, update median 2.14 -> 1.59 s at 5 %, 2.33 ->
+            2.05 s at 8 %. Under noise these starts are what brings the tool in after 4-5 pokes.
         noise_allowance: the wider searches' bound (``retry_cost_per_poke`` per poke) is raised by the cost the
             pokes' wrench offset is expected to leave at the truth (``_Problem.noise_cost``, reported as
             ``Refined.noise_cost`` either way; 0 on noiseless pokes, where nothing changes). Why: noisy pokes cost
@@ -214,9 +222,6 @@ class RefineConfig:
             0.114 / 0.071 / 0.033), successes 21 / 26 / 29 -> 22 / 27 / 29 of 30; pooled over 50 runs the sum 0.688
             -> 0.674 cm; update median 10.8 -> 2.6 s, p90 21.2 -> 8.8 s (arms run two or three at a time on the
             2 cores). The noisy hex-key fixture (``tests/test_bags.py``) ends 2.8 mm off against 2.1 before.
-        contact_noise_allowance: ``contact_cost_per_poke``'s bound is raised the same way (by ``noise_cost``).
-            Why: on noisy pokes the truth costs about 0.7-1 per poke, above that bound too, so the pokes' own
-            contact starts run at every noisy update.
         accept_cost_per_poke: the polished pair replaces the filter's estimate only at a cost per poke up to this
             (about 8 times the retry bound: the pokes plainly unexplained, the fit not to be trusted over the
             filter's mean). Why: the noisy hex-key fixture (5 % wrench noise, ``tests/test_bags.py``) ends with the
@@ -271,7 +276,6 @@ class RefineConfig:
     contact_loose: bool = True
     contact_keep: int = 1
     noise_allowance: bool = True
-    contact_noise_allowance: bool = False
     accept_cost_per_poke: float = 5.0
     inject: bool = False
     start_best_pair: bool = False
@@ -718,10 +722,9 @@ def refine_pair(
     cost_start = problem.cost(ref)
     best_x, best_cost = _polish_from(problem, starts, ref, cost_start, config)
     retried = False
-    # what the pokes leave unexplained beyond the cost their wrench offset explains
-    explained = problem.noise_cost(best_x) if config.noise_allowance or config.contact_noise_allowance else 0.0
-    bound = config.retry_cost_per_poke * len(pokes) + (explained if config.noise_allowance else 0.0)
-    contact_bound = config.contact_cost_per_poke * len(pokes) + (explained if config.contact_noise_allowance else 0.0)
+    bound = config.retry_cost_per_poke * len(pokes)
+    if config.noise_allowance:  # what the pokes leave unexplained beyond the cost their wrench offset explains
+        bound += problem.noise_cost(best_x)
 
     def retry(tools: Array) -> None:
         """Screen and polish from tool starts ``tools`` (n, 3), the probe at the reference's; keep a lower cost."""
@@ -734,7 +737,7 @@ def refine_pair(
         x, cost = _polish_about(tool, probe, pokes, previous, config, gripper, problem)
         if cost < best_cost:
             best_x, best_cost = x, cost
-    if draw_contact is not None and config.contact_starts > 0 and best_cost > contact_bound:
+    if draw_contact is not None and config.contact_starts > 0 and best_cost > config.contact_cost_per_poke * len(pokes):
         built = draw_contact(pokes, ref[3:], problem.line_rel)[: config.contact_starts]
         for start in _screen_contact(tool, probe, pokes, built, config, gripper, problem):
             x, cost = _polish_contact_start(tool, probe, pokes, start, config, gripper, problem)
