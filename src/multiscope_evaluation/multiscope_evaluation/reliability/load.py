@@ -5,7 +5,8 @@ Processes: ``load_publisher`` (the fixture's motion and pokes, looped, deadline 
 publisher's counts against the recorder's (zero loss expected) and the estimator's received counts; the estimator's
 CPU from ``/proc``: the node's process is ingestion (its main thread: callbacks, pairing, FK, poke detection; other
 threads: DDS and the thread waiting on the update), the MultiSCOPE updates run in its worker child process; resident
-memory of both over time; latency per poke.
+memory of both over time; latency per poke; the machine's busy CPU (``/proc/stat``) and the publisher's and the
+recorder's shares of it, which say whether the latency is the update's own time or its wait for a saturated CPU.
 """
 
 from __future__ import annotations
@@ -54,6 +55,13 @@ def _children(pid: int) -> list[int]:
 
 def _process_cpu(pids: list[int]) -> float:
     return sum(sum(_thread_cpu(p).values()) for p in pids if Path(f"/proc/{p}").exists())
+
+
+def _machine_cpu() -> tuple[float, float]:
+    """Busy and elapsed CPU seconds of the whole machine, all cores together (``/proc/stat``; idle and iowait idle)."""
+    ticks = [int(v) for v in Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]]
+    total = sum(ticks[:8])  # user nice system idle iowait irq softirq steal (guest time is inside user)
+    return (total - ticks[3] - ticks[4]) / TICK, total / TICK
 
 
 def _rss_mb(pid: int) -> float:
@@ -128,20 +136,22 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
         kids = _children(est.pid)
         rss = [_rss_mb(est.pid) + sum(_rss_mb(k) for k in kids)]
         cpu0, wall0 = _thread_cpu(est.pid), time.monotonic()
-        kid0 = _process_cpu(kids)
+        kid0, rec0, machine0 = _process_cpu(kids), _process_cpu([rec.pid]), _machine_cpu()
         pub = subprocess.Popen(
             [sys.executable, "-m", "multiscope_evaluation.reliability.load_publisher", "--duration", str(duration_s),
              "--rate-hz", str(rate_hz), "--counts", str(tmp / "sent.json")],
             env=env, stdout=(tmp / "pub.log").open("wb"), stderr=subprocess.STDOUT,
         )  # fmt: skip
+        pub_cpu = 0.0  # sampled while it runs (its /proc entry goes when it exits): the last second is not counted
         with progress(range(0), f"load ({duration_s:.0f} s at {rate_hz:.0f} Hz)", unit="s") as bar:
             bar.total = int(duration_s)
             while pub.poll() is None:
                 time.sleep(1.0)
+                pub_cpu = max(pub_cpu, _process_cpu([pub.pid]))
                 rss.append(_rss_mb(est.pid) + sum(_rss_mb(k) for k in kids))
                 bar.update(1)
         cpu1, wall1 = _thread_cpu(est.pid), time.monotonic()
-        kid1 = _process_cpu(kids)
+        kid1, rec1, machine1 = _process_cpu(kids), _process_cpu([rec.pid]), _machine_cpu()
         time.sleep(3.0)  # the last update
         stop_all((est, rec), timeout_s=30)
         executor.shutdown()
@@ -181,6 +191,12 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
             "ingestion_main_thread": main / wall,
             "other_threads": sum(per_thread.values()) / wall,  # DDS, the thread waiting on the worker
             "multiscope_worker_process": (kid1 - kid0) / wall,
+        },
+        "machine_cpu_cores": {  # is the machine saturated: what every process of the run took, beside the estimator
+            "busy": (machine1[0] - machine0[0]) / wall,
+            "cores": (machine1[1] - machine0[1]) / wall,
+            "load_publisher": pub_cpu / wall,
+            "recorder": (rec1 - rec0) / wall,
         },
         "estimator_rss_mb": {"start": rss[0], "max": max(rss), "end": rss[-1]},
         "estimator_lost": lost_est,
@@ -231,6 +247,13 @@ def run_load_benchmarks(out_dir: Path, runs: int = 1, duration_s: float = 60.0) 
     doc = {**results[-1], "runs": results, "targets": judge(results)}
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "load.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    for run in results:
+        cpu, est = run["machine_cpu_cores"], run["estimator_cpu_cores"]
+        print(
+            f"machine CPU {cpu['busy']:.2f} of {cpu['cores']:.2f} cores busy: publisher {cpu['load_publisher']:.2f}, "
+            f"recorder {cpu['recorder']:.2f}, estimator ingestion {est['ingestion']:.2f}, "
+            f"its worker {est['multiscope_worker_process']:.2f}; latency max {run['latency_s']['max']:.2f} s"
+        )
     for t in doc["targets"].values():
         print(f"{t['what']}: worst of {runs} {t['worst']:.3g} {t['unit']} (target <= {t['target']}): "
               f"{'met' if t['met'] else 'MISSED'}")  # fmt: skip
