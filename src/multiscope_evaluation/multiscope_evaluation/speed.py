@@ -1,4 +1,4 @@
-"""Speed benchmark of the estimator core: one action, a 5-action run, noisy simulated runs, the CPF step, scaling.
+"""Speed benchmark of the estimator core: one action, 8-action runs, noisy simulated runs, the CPF step, scaling.
 
 Writes ``speed.json``. Figures are medians of repeated runs in this one process (shared machines are noisy).
 """
@@ -127,9 +127,14 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
     cfg = MultiScopeConfig()
     seeds = 2 if quick else 5
     ranked: list[float] = []
-    runs = [_run(tool, probe, cfg, s, 5, ranked) for s in progress(range(seeds), "speed (default runs)")]
+    # runs as long as the polish's window (refine.max_pokes, 8: also the most the policy comparison and auto poke):
+    # the update's cost grows with the pokes it polishes over, and the live load benchmark's loop reaches 8
+    n_run = cfg.refine.max_pokes
+    runs = [_run(tool, probe, cfg, s, n_run, ranked) for s in progress(range(seeds), "speed (default runs)")]
     per_action = [d for r in runs for d in r]
     with_ranking = [d + r for d, r in zip(per_action, ranked, strict=True)]
+    by_pokes = [statistics.median(with_ranking[k::n_run]) for k in range(n_run)]
+    late = [v for k in range(5, n_run) for v in with_ranking[k::n_run]]  # after 6.. pokes
     scaling = []
     for n_opp, n_clp in progress([(o, c) for o in (10, 20, 50, 100) for c in (20, 50)], "speed (scaling)"):
         c = MultiScopeConfig(n_opp=n_opp, n_clp_min=n_clp)
@@ -149,6 +154,9 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
         "ranking_candidates": PolicyConfig().n_candidates,
         "update_plus_ranking_s_median": statistics.median(with_ranking),
         "update_plus_ranking_s_max": max(with_ranking),
+        "pokes_per_run": n_run,
+        "update_plus_ranking_s_median_by_pokes": by_pokes,  # index k: the update of the (k + 1)-th poke
+        "update_plus_ranking_s_median_after_6_pokes": statistics.median(late) if late else None,
         "noisy": noisy_updates(tool, probe, cfg, 1 if quick else 3),  # flat copies below, for BENCHMARKS.md
         "cpf_step": cpf_speedup(tool, cfg.n_opp, 40, 20),
         "scaling": scaling,
@@ -159,10 +167,16 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
     result["targets"] = {
         "per_action_at_defaults_le_1.0_s": {"value": result["per_action_s_median"], "n_opp": cfg.n_opp},
         "per_action_at_50_opps_le_1.5_s": {"value": at_50},
-        # judged under the hardest condition run: the noisier of the analytic and the noisy simulated pokes' medians
+        # judged under the hardest condition run: the slowest of the analytic pokes' median, their median from the
+        # 6th poke on (the polish over the most pokes) and the noisy simulated pokes' median
         "update_plus_ranking_le_1.5_s": {
-            "value": max(result["update_plus_ranking_s_median"], result["noisy"]["update_plus_ranking_s_median"]),
+            "value": max(
+                result["update_plus_ranking_s_median"],
+                result["update_plus_ranking_s_median_after_6_pokes"] or 0.0,
+                result["noisy"]["update_plus_ranking_s_median"],
+            ),
             "noiseless": result["update_plus_ranking_s_median"],
+            "noiseless_after_6_pokes": result["update_plus_ranking_s_median_after_6_pokes"],
             "noise_8_percent": result["noisy"]["update_plus_ranking_s_median"],
         },
     }
