@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel, tip_point
 from multiscope_estimator.core.refine import PokeData, line_distance, line_sigma
-from multiscope_estimator.core.se3 import invert, rot_y, se2_to_matrix, transform_points, wrap_angle
+from multiscope_estimator.core.se3 import invert, rot_y_xz, se2_to_matrix, transform_points, wrap_angle
 
 Array = NDArray[np.float64]
 OUTLINE_SPACING_M = 1e-3  # the tool's outline samples (352 on the wrench; its pair table 124k entries)
@@ -43,6 +43,10 @@ SIGMA_CONE = 0.1  # a friction-cone violation's tolerance (share of the force)
 CONE_SLACK = 1.2  # the cone's half-angle is atan(slack * mu): the candidates must not miss the truth
 TIP_RADIUS_M = 1e-3  # the tip point stands for the contact on a rounded tip: the line may miss it by this
 NMS_CELL = (2e-3, 2e-3, np.deg2rad(2.0))  # one candidate per cell of the tool pose (m, m, rad)
+# tips per batch of ``ContactStarts._tool_poses``: about 1.6k outline pairs per tip before the cone test, so a chunk's
+# temporaries stay under about 100 MB. One tip at a time cost 1.4 ms each in NumPy's per-call overhead, and under
+# wrench noise the widened lines keep 800+ tips: 1.2 s of a 2 s update
+TIP_CHUNK = 128
 
 
 def outline_xz(model: ObjectModel, spacing: float = OUTLINE_SPACING_M) -> tuple[Array, Array]:
@@ -61,11 +65,15 @@ def outline_xz(model: ObjectModel, spacing: float = OUTLINE_SPACING_M) -> tuple[
     return points[:, [0, 2]], normals[:, [0, 2]] / np.maximum(np.linalg.norm(normals[:, [0, 2]], axis=1)[:, None], 1e-9)
 
 
-def _ee_rotate(theta: Array, vectors: Array) -> Array:
-    """Object-frame (x, z) vectors (n, ..., 2) to EE axes by ``se3.rot_y(theta)`` (n,), as ``se3.se2_to_matrix``."""
-    rot = rot_y(theta)[:, [0, 2]][:, :, [0, 2]]  # (n, 2, 2): the x-z block of R_y
+def _ee_apply(rot: Array, vectors: Array) -> Array:
+    """Vectors (n, ..., 2) turned by the x-z blocks ``rot`` (n, 2, 2) of ``se3.rot_y`` (``se3.rot_y_xz``)."""
     rot = rot.reshape(len(rot), *([1] * (vectors.ndim - 2)), 2, 2)
     return np.asarray(np.einsum("...ij,...j->...i", rot, vectors), dtype=np.float64)
+
+
+def _ee_rotate(theta: Array, vectors: Array) -> Array:
+    """Object-frame (x, z) vectors (n, ..., 2) to EE axes by ``se3.rot_y(theta)`` (n,), as ``se3.se2_to_matrix``."""
+    return _ee_apply(rot_y_xz(theta), vectors)
 
 
 class ContactStarts:
@@ -132,13 +140,8 @@ class ContactStarts:
         force /= np.maximum(np.linalg.norm(force, axis=1, keepdims=True), 1e-9)  # on the tool, EE (x, z)
         spread = np.linalg.norm(contacts[:, :, None, [0, 2]] - contacts[:, None, :, [0, 2]], axis=-1).mean(axis=0)
         i0, j0 = np.unravel_index(int(np.argmax(spread)), spread.shape)
-        poses, scores, owners = [], [], []
-        for n, c in enumerate(contacts):
-            pose, score = self._tool_poses(c, force, int(i0), int(j0), cone_cos)
-            poses.append(pose)
-            scores.append(score)
-            owners.append(np.full(len(pose), rows[n]))
-        pose, score, owner = np.concatenate(poses), np.concatenate(scores), np.concatenate(owners)
+        pose, score, owner = self._tool_poses(contacts, force, int(i0), int(j0), cone_cos)
+        owner = rows[owner]
         valid = valid_grasps(self.tool, pose, self.gripper) if len(pose) else np.zeros(0, dtype=bool)
         pose, score, owner = pose[valid], score[valid], owner[valid]
         order = np.argsort(score, kind="stable")
@@ -146,32 +149,52 @@ class ContactStarts:
         keep = order[np.sort(first)]
         return np.hstack([pose[keep], self.probe_poses[owner[keep]]])
 
-    def _tool_poses(self, contacts: Array, force: Array, i: int, j: int, cone_cos: float) -> tuple[Array, Array]:
-        """Tool poses (m, 3) putting ``contacts`` (k, 3, tool EE) on the outline, and their scores (m,).
+    def _tool_poses(
+        self, contacts: Array, force: Array, i: int, j: int, cone_cos: float
+    ) -> tuple[Array, Array, NDArray[np.intp]]:
+        """Tool poses (m, 3) putting each tip's ``contacts`` (n, k, 3, tool EE) on the outline, scores, tips (m,).
 
         ``force`` (k, 2): the unit force on the tool per poke (EE x, z); ``cone_cos``: the cosine of the cone's
-        half-angle; ``i``, ``j``: the pokes whose contacts fix the transform.
+        half-angle; ``i``, ``j``: the pokes whose contacts fix the transform. The tips are worked in chunks of
+        ``TIP_CHUNK``, every candidate of a chunk in one pass, in the order of a loop over tips and pairs.
         """
-        c2 = contacts[:, [0, 2]]
-        v = c2[j] - c2[i]
-        d = float(np.linalg.norm(v))
-        lo, hi = np.searchsorted(self.pair_dist, [d - PAIR_TOLERANCE_M, d + PAIR_TOLERANCE_M])
-        a, b = self.pair_a[lo:hi], self.pair_b[lo:hi]
+        parts = [self._chunk_poses(contacts, s, force, i, j, cone_cos) for s in range(0, len(contacts), TIP_CHUNK)]
+        if not parts:
+            return np.zeros((0, 3)), np.zeros(0), np.zeros(0, dtype=np.intp)
+        poses, scores, owners = zip(*parts, strict=True)
+        return np.concatenate(poses), np.concatenate(scores), np.concatenate(owners)
+
+    def _chunk_poses(
+        self, contacts: Array, first: int, force: Array, i: int, j: int, cone_cos: float
+    ) -> tuple[Array, Array, NDArray[np.intp]]:
+        """``_tool_poses`` of the chunk of tips from row ``first``: poses, scores and the tip (row) of each."""
+        c2 = contacts[first : first + TIP_CHUNK, :, [0, 2]]  # (n, k, 2)
+        v = c2[:, j] - c2[:, i]  # (n, 2)
+        d = np.linalg.norm(v, axis=1)
+        lo = np.searchsorted(self.pair_dist, d - PAIR_TOLERANCE_M)
+        hi = np.searchsorted(self.pair_dist, d + PAIR_TOLERANCE_M)
+        counts = hi - lo
+        owner = np.repeat(np.arange(len(c2)), counts)  # the outline pairs of every tip, one after the other
+        pair = lo[owner] + np.arange(len(owner)) - np.repeat(np.cumsum(counts) - counts, counts)
+        a, b = self.pair_a[pair], self.pair_b[pair]
         w = self.points[b] - self.points[a]
         # R_y(theta) turns an (x, z) vector's angle atan2(z, x) by -theta
-        theta = wrap_angle(np.arctan2(w[:, 1], w[:, 0]) - np.arctan2(v[1], v[0]))
-        t = c2[i] - _ee_rotate(theta, self.points[a])
-        cone = (-(_ee_rotate(theta, self.normals[a]) @ force[i]) >= cone_cos) & (
-            -(_ee_rotate(theta, self.normals[b]) @ force[j]) >= cone_cos
+        theta = wrap_angle(np.arctan2(w[:, 1], w[:, 0]) - np.arctan2(v[:, 1], v[:, 0])[owner])
+        rot = rot_y_xz(theta)  # once for the cone test's normals and the survivors' translation
+        cone = (-(_ee_apply(rot, self.normals[a]) @ force[i]) >= cone_cos) & (
+            -(_ee_apply(rot, self.normals[b]) @ force[j]) >= cone_cos
         )
-        pose = np.column_stack([t, theta])[cone]
-        pose = pose[self.prior_tool.contains(pose)]
+        owner, a, theta, rot = owner[cone], a[cone], theta[cone], rot[cone]
+        t = c2[owner, i] - _ee_apply(rot, self.points[a])
+        pose = np.column_stack([t, theta])
+        inside = self.prior_tool.contains(pose)
+        pose, owner = pose[inside], owner[inside] + first
         if len(pose) == 0:
-            return np.zeros((0, 3)), np.zeros(0)
-        q = transform_points(invert(se2_to_matrix(pose)), contacts[None])  # (m, k, 3) in the tool's frame
+            return np.zeros((0, 3)), np.zeros(0), owner
+        q = transform_points(invert(se2_to_matrix(pose)), contacts[owner])  # (m, k, 3) in the tool's frame
         sdf = self.tool.sdf(q)
         normal = _ee_rotate(pose[:, 2], self.tool.sdf.gradient(q)[..., [0, 2]])
         violation = np.maximum(0.0, cone_cos - np.einsum("mkc,kc->mk", -normal, force))
         score = np.sum(np.square(sdf / SIGMA_SURFACE_M) + np.square(violation / SIGMA_CONE), axis=1)
         good = (np.abs(sdf).max(axis=1) < 3 * SIGMA_SURFACE_M) & (violation.max(axis=1) < 2 * SIGMA_CONE)
-        return pose[good], score[good]
+        return pose[good], score[good], owner[good]

@@ -27,6 +27,22 @@ def rot_y(theta: Array | float) -> Array:
     return out
 
 
+def rot_y_xz(theta: Array | float) -> Array:
+    """The x-z blocks (..., 2, 2) of ``rot_y(theta)``, acting on (x, z) vectors (entries as ``rot_y`` sets them).
+
+    Filled directly: slicing the block out of ``rot_y``'s matrices costs twice the time on the 10^6 candidate
+    poses of a noisy update's ``contact_starts.ContactStarts``.
+    """
+    th = np.asarray(theta, dtype=np.float64)
+    c, s = np.cos(th), np.sin(th)
+    out = np.empty((*th.shape, 2, 2))
+    out[..., 0, 0] = c
+    out[..., 0, 1] = s
+    out[..., 1, 0] = -s
+    out[..., 1, 1] = c
+    return out
+
+
 def se2_to_matrix(pose: Array) -> Array:
     """In-hand poses ``(..., 3)`` as ``(x, z, theta)`` to ``ee_T_obj`` matrices ``(..., 4, 4)``."""
     pose = np.asarray(pose, dtype=np.float64)
