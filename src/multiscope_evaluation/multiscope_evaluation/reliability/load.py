@@ -182,6 +182,9 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
         "duration_s": duration_s,
         "rate_hz_per_topic": rate_hz,
         "publisher_wall_s": sent["wall_s"],
+        # the publisher's schedule: its worst lateness and the ticks more than 10 ms late (each one of a burst)
+        "publisher_max_late_s": sent.get("max_late_s"),
+        "publisher_late_ticks": sent.get("late_ticks"),
         "sent": sent["sent"],
         "recorded": {t: recorded.get(t, 0) for t in sent["sent"]},
         "recorder_lost": lost_rec,
@@ -252,7 +255,9 @@ def run_load_benchmarks(out_dir: Path, runs: int = 1, duration_s: float = 60.0) 
         print(
             f"machine CPU {cpu['busy']:.2f} of {cpu['cores']:.2f} cores busy: publisher {cpu['load_publisher']:.2f}, "
             f"recorder {cpu['recorder']:.2f}, estimator ingestion {est['ingestion']:.2f}, "
-            f"its worker {est['multiscope_worker_process']:.2f}; latency max {run['latency_s']['max']:.2f} s"
+            f"its worker {est['multiscope_worker_process']:.2f}; publisher at worst "
+            f"{run['publisher_max_late_s']:.2f} s late ({run['publisher_late_ticks']} ticks over 10 ms); "
+            f"latency max {run['latency_s']['max']:.2f} s"
         )
     for t in doc["targets"].values():
         print(f"{t['what']}: worst of {runs} {t['worst']:.3g} {t['unit']} (target <= {t['target']}): "

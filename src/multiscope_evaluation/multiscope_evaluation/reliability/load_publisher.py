@@ -21,6 +21,9 @@ from multiscope_estimator.node.boundary import stamp_ns, to_time
 from multiscope_evaluation.reliability.streams import ARMS, JS, W, load_stream
 
 BAG = Path(__file__).resolve().parents[4] / "bags" / "wrench_5pokes"
+# a tick this late (s) is counted: the loop then publishes back to back until it is on schedule again, a burst that
+# a subscriber's queue (KEEP_LAST) must hold; a stall of the whole machine shows here first
+LATE_S = 0.01
 
 
 def _tables(bag: Path) -> tuple[list[list[str]], np.ndarray, np.ndarray, list[str]]:
@@ -84,11 +87,15 @@ def main() -> None:
     t0 = time.monotonic()
     stamp0 = time.time_ns()
     zeros = [0.0] * len(names[0])
+    max_late, late_ticks = 0.0, 0  # how far behind its schedule the loop fell (it catches up in a burst)
     for k in range(n):
         target = t0 + k * period
         delay = target - time.monotonic()
         if delay > 0:
             time.sleep(delay)
+        elif -delay > LATE_S:
+            late_ticks += 1
+            max_late = max(max_late, -delay)
         tick = (k // hold) % len(q)
         t_ns = stamp0 + int(k * period * 1e9)
         for i, arm in enumerate(ARMS):
@@ -108,7 +115,8 @@ def main() -> None:
             counts[JS[arm]] += 1
             counts[W[arm]] += 1
     wall = time.monotonic() - t0
-    args.counts.write_text(json.dumps({"sent": counts, "wall_s": wall, "rate_hz": args.rate_hz}), encoding="utf-8")
+    doc = {"sent": counts, "wall_s": wall, "rate_hz": args.rate_hz, "max_late_s": max_late, "late_ticks": late_ticks}
+    args.counts.write_text(json.dumps(doc), encoding="utf-8")
     time.sleep(1.0)  # let the last samples drain before the subscribers are stopped
     node.destroy_node()
     rclpy.utilities.try_shutdown()
