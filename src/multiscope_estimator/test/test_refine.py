@@ -7,6 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from multiscope_estimator.core import contact_starts
 from multiscope_estimator.core.answers import competing_answers
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.contact_starts import ContactStarts
@@ -382,6 +383,23 @@ def test_starts_built_from_the_pokes_hold_a_truth_at_the_prior_corner(wrench: Ob
     start_tip = transform_points(se2_to_matrix(pairs[near[0], 3:]), tip[None])[0]
     assert np.linalg.norm(start_tip - true_tip) < 2e-3
     assert valid_grasps(wrench, pairs[:, :3], GripperModel()).all()
+
+
+def test_starts_are_the_same_worked_tip_by_tip(
+    wrench: ObjectModel, probe: ObjectModel, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """With the probe lines widened as an 8 % wrench offset widens them (line_rel 0.1) more tips are kept than one
+    chunk of ``TIP_CHUNK`` holds; the starts built in chunks are those built one tip at a time, the truth among them.
+    """
+    pokes = _pokes(wrench, probe, 3, 1, CORNER_TRUTH)
+    starts = _corner_starts(wrench, probe)
+    assert len(starts.tips(pokes, np.zeros(3), 0.1, 1e-3)) > 2 * contact_starts.TIP_CHUNK
+    chunked = starts(pokes, np.zeros(3), 0.1, 1e-3, 0.5)
+    monkeypatch.setattr(contact_starts, "TIP_CHUNK", 1)
+    assert np.array_equal(starts(pokes, np.zeros(3), 0.1, 1e-3, 0.5), chunked)
+    trans = np.linalg.norm(chunked[:, :2] - CORNER_TRUTH[:2], axis=1)
+    rot = np.abs(wrap_angle(chunked[:, 2] - CORNER_TRUTH[2]))
+    assert ((trans < 1e-3) & (rot < np.deg2rad(1.0))).any(), (trans.min(), np.rad2deg(rot.min()))
 
 
 def test_the_pokes_own_starts_find_what_the_filter_missed(wrench: ObjectModel, probe: ObjectModel) -> None:
