@@ -183,8 +183,8 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
         "rate_hz_per_topic": rate_hz,
         "publisher_wall_s": sent["wall_s"],
         # the publisher's schedule: its worst lateness and the ticks more than 10 ms late (each one of a burst)
-        "publisher_max_late_s": sent.get("max_late_s"),
-        "publisher_late_ticks": sent.get("late_ticks"),
+        "publisher_max_late_s": sent["max_late_s"],
+        "publisher_late_ticks": sent["late_ticks"],
         "sent": sent["sent"],
         "recorded": {t: recorded.get(t, 0) for t in sent["sent"]},
         "recorder_lost": lost_rec,
