@@ -475,3 +475,35 @@ def test_stacked_residuals_equal_each_poke_alone(wrench: ObjectModel, probe: Obj
         alone = _Problem(wrench, probe, [poke], truth, cfg)
         alone.select(truth)
         np.testing.assert_allclose(together[:, 2 * p : 2 * p + 2], alone.batch(x)[:, :2], rtol=1e-12, atol=1e-12)
+
+
+def test_the_jacobian_reuses_the_residuals_only_at_their_pair_and_samples(
+    wrench: ObjectModel, probe: ObjectModel
+) -> None:
+    """``_Problem.jacobian`` takes the point's own row from the last ``residuals`` where the pair is the same: it must
+    equal the Jacobian of a fresh problem (which evaluates the point in its batch) bit for bit, after a ``residuals``
+    at that pair, at another pair, and after ``select`` moved the samples. Fails when a stale row is reused (seen:
+    the equality after the ``select`` fails when ``select`` keeps the last residuals)."""
+    pokes = _pokes(wrench, probe, 3, 4)
+    truth = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
+    x = truth + np.array([1e-3, -1e-3, 0.02, 5e-4, 0.0, -0.01])
+    y = truth - np.array([6e-3, 3e-3, 0.15, 0.0, 5e-4, 0.0])
+
+    def fresh(at: np.ndarray, selected_at: np.ndarray) -> np.ndarray:
+        problem = _Problem(wrench, probe, pokes, truth, RefineConfig())
+        problem.select(selected_at)
+        return problem.jacobian(at)
+
+    problem = _Problem(wrench, probe, pokes, truth, RefineConfig())
+    problem.select(truth)
+    problem.residuals(x)
+    before = problem.evaluations
+    assert np.array_equal(problem.jacobian(x), fresh(x, truth))
+    assert problem.evaluations - before == 6  # the point itself was not evaluated again
+    problem.residuals(y)
+    assert np.array_equal(problem.jacobian(x), fresh(x, truth))
+    problem.residuals(x)
+    kept = problem.samples
+    problem.select(y)  # other samples: the kept residuals are stale
+    assert kept.shape != problem.samples.shape or not np.array_equal(kept, problem.samples)
+    assert np.array_equal(problem.jacobian(x), fresh(x, y))

@@ -427,6 +427,7 @@ class _Problem:
         self.step = np.array([1e-4, 1e-4, 1e-3, 1e-4, 1e-4, 1e-3])  # finite-difference steps, m and rad
         self.line_rel = line_offset_share(pokes, cfg)
         self.evaluations = 0
+        self._last: tuple[bytes, Array] | None = None  # the last ``residuals``' pair and values (``jacobian``)
 
     def _placed(self, x: Array) -> tuple[Array, Array, Array]:
         """Tool-from-probe-object transforms (m, P) per pair and poke; EE-from-tool and EE-from-probe (m,)."""
@@ -441,6 +442,7 @@ class _Problem:
         d = np.array([self.tool.sdf(transform_points(t_T_p, pts)) for t_T_p in self._placed(x[None])[0][0]])
         d = d.reshape(len(self.pokes), len(pts))  # (P, M), also with no pokes
         near = d < d.min(axis=1, keepdims=True) + self.cfg.contact_radius_m
+        self._last = None  # new samples: new residuals
         # row p: poke p's near samples in surface order, padded with copies of its first (a copy changes no minimum)
         rows, cols = np.nonzero(near)
         counts = near.sum(axis=1)
@@ -513,23 +515,35 @@ class _Problem:
         return 0.5 * float(np.sum(share[0] + share[1]))
 
     def residuals(self, x: Array) -> Array:
-        """Residuals (r,) of one pair (6,)."""
-        return np.asarray(self.batch(x[None])[0], dtype=np.float64)
+        """Residuals (r,) of one pair (6,); kept for a ``jacobian`` at the same pair."""
+        values = np.asarray(self.batch(x[None])[0], dtype=np.float64)
+        self._last = (np.asarray(x, dtype=np.float64).tobytes(), values)
+        return values
 
     def cost(self, x: Array) -> float:
         """0.5 times the sum of squared residuals of one pair (6,)."""
         return 0.5 * float(np.sum(np.square(self.residuals(x))))
 
     def jacobian(self, x: Array) -> Array:
-        """Forward differences of all six parameters in one batch with the point itself."""
-        values = self.batch(np.vstack([x, x + np.diag(self.step)]))
-        return np.asarray((values[1:] - values[0]).T / self.step)
+        """Forward differences of all six parameters in one batch, with the point itself unless just evaluated.
+
+        ``least_squares`` asks for the Jacobian only where it has just evaluated the residuals, so the point's own
+        row is taken from ``residuals`` (each pair's row of ``batch`` is computed independently of the others).
+        """
+        key = np.asarray(x, dtype=np.float64).tobytes()
+        if self._last is not None and self._last[0] == key:
+            at, moved = self._last[1], self.batch(x + np.diag(self.step))
+        else:
+            values = self.batch(np.vstack([x, x + np.diag(self.step)]))
+            at, moved = values[0], values[1:]
+        return np.asarray((moved - at).T / self.step)
 
 
 def _polish(problem: _Problem, start: Array, config: RefineConfig) -> tuple[Array, float]:
     """Least squares from ``start`` (6,) for ``config.passes`` passes; the result and its cost."""
     scale = np.array([1e-3, 1e-3, 1e-2, 1e-3, 1e-3, 1e-2])
     x = np.asarray(start, dtype=np.float64)
+    values = np.zeros(0)
     for _ in range(config.passes):
         problem.select(x)
         sol = least_squares(
@@ -542,8 +556,8 @@ def _polish(problem: _Problem, start: Array, config: RefineConfig) -> tuple[Arra
             xtol=config.tolerance,
             gtol=config.tolerance,
         )
-        x = sol.x
-    return x, problem.cost(x)
+        x, values = sol.x, sol.fun  # the residuals at x, on the last pass's samples: ``problem.cost(x)``'s
+    return x, 0.5 * float(np.sum(np.square(values)))
 
 
 def _polish_from(
