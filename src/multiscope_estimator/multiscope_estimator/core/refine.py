@@ -182,6 +182,11 @@ class RefineConfig:
             1a33234-dirty, the same code with it off): tool cm mean (median) / task success after 3, 4, 5 pokes
             0.26 (0.18) / 44, 0.08 (0.03) / 67, 0.06 (0.02) / 67 of 70 -> 0.24 (0.16) / 47, 0.07 (0.02) / 66, 0.05
             (0.02) / 67, at about 1.5 times the time of these starts.
+        contact_loose_passes: the passes of that loose polish (``passes`` is the full polish's about the result).
+        contact_screen_evaluations: the evaluations of the short pass that screens these starts (``contact_keep``;
+            0: the retry screen's ``retry_screen_evaluations``). Under noise the starts run at every update and
+            their screen and loose polish took 69 % of the polish's residual evaluations (noisy tuning seeds
+            1070-1071, 8 %, 10 updates: 218 of 312 per update); an A/B of 4 evaluations and 1 loose pass follows.
         contact_keep: > 0 polishes in full only this many of those starts, the ones one short pass
             (``retry_screen_evaluations``, the loose prior term about each) takes lowest; 0: all of them. Why: in the
             latency benchmark's live runs the slowest update (4.0 s against the 1.5 s budget, seed 1's 2nd poke)
@@ -274,6 +279,8 @@ class RefineConfig:
     contact_starts: int = 3
     contact_cost_per_poke: float = 0.15
     contact_loose: bool = True
+    contact_loose_passes: int = 2
+    contact_screen_evaluations: int = 0
     contact_keep: int = 1
     noise_allowance: bool = True
     accept_cost_per_poke: float = 5.0
@@ -291,7 +298,7 @@ class RefineConfig:
             raise ValueError("refine tolerances, the contact radius and tolerance must be > 0, mu >= 0")
         if self.sigma_line_rel < 0 or self.sample_cell_m < 0:
             raise ValueError("refine sigma_line_rel and sample_cell_m must be >= 0")
-        if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes) < 1:
+        if min(self.passes, self.max_evaluations, self.max_pokes, self.min_pokes, self.contact_loose_passes) < 1:
             raise ValueError("refine passes, evaluations and poke counts must be >= 1")
         counts = (
             self.retry_starts,
@@ -300,6 +307,7 @@ class RefineConfig:
             self.global_pair_starts,
             self.contact_starts,
             self.contact_keep,
+            self.contact_screen_evaluations,
         )
         if min(counts) < 0 or self.retry_keep < 1:
             raise ValueError("refine retry, screen and global start counts must be >= 0, retry_keep >= 1")
@@ -638,7 +646,7 @@ def _polish_contact_start(
 ) -> tuple[Array, float]:
     """A start the pokes built (6,) polished about itself, first with the loose prior term where ``contact_loose``."""
     if config.contact_loose:
-        loose = _loose(config)
+        loose = replace(_loose(config), passes=config.contact_loose_passes)
         wide = _Problem(tool, probe, pokes, np.asarray(start, dtype=np.float64), loose, gripper)
         start, _ = _polish(wide, wide.ref, loose)
         counted.evaluations += wide.evaluations
@@ -662,7 +670,8 @@ def _screen_contact(
     """
     if config.contact_keep == 0 or len(starts) <= config.contact_keep or config.retry_screen_evaluations == 0:
         return starts
-    short = replace(_loose(config), passes=1, max_evaluations=config.retry_screen_evaluations)
+    evaluations = config.contact_screen_evaluations or config.retry_screen_evaluations
+    short = replace(_loose(config), passes=1, max_evaluations=evaluations)
     costs = [_polish_about(tool, probe, pokes, start, short, gripper, counted)[1] for start in starts]
     keep = np.argsort(np.array(costs), kind="stable")[: config.contact_keep]
     return starts[np.sort(keep)]
