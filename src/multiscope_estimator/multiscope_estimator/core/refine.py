@@ -184,11 +184,20 @@ class RefineConfig:
             (0.02) / 67, at about 1.5 times the time of these starts.
         contact_loose_passes: the passes of that loose polish (``passes`` is the full polish's about the result).
         contact_screen_evaluations: the evaluations of the short pass that screens these starts (``contact_keep``;
-            0: the retry screen's ``retry_screen_evaluations``). Under noise the starts run at every update and
-            their screen and loose polish took 69 % of the polish's residual evaluations (noisy tuning seeds
-            1070-1071, 8 %, 10 updates: 218 of 312 per update); an A/B of 4 evaluations and 1 loose pass follows.
+            0: the retry screen's ``retry_screen_evaluations``). Why: under noise the starts run at every update,
+            and their screen (8 evaluations) and two loose passes took 69 % of the polish's residual evaluations
+            (tuning seeds 1070-1071 at 8 %, 10 updates: 218 of 312 per update). 4 evaluations and 1 loose pass
+            adopted by a rule written before the runs (7da339a's message), both arms side by side. Under noise
+            (fresh sim seeds 1075-1089 at 5 % and 8 %, 30 runs, ``scripts/tune_noise.py``, noise_tuning.jsonl lines
+            3-4): pooled tool cm after 3 / 4 / 5 pokes 0.236 / 0.217 / 0.162 -> 0.255 / 0.186 / 0.177 (sum 0.614 ->
+            0.618, at most 0.05 higher allowed), successes after 3-5 together 85 -> 84 (83 allowed), update median
+            2.91 -> 2.65 s at 5 % and 3.37 -> 2.91 s at 8 % (a lower one required). Noiseless (fresh sim seeds
+            1760-1829, active, 4 pokes, 70 trials, policy_tuning.jsonl line 42): tool cm mean (median) after 3 / 4
+            pokes 0.266 (0.128) / 0.062 -> 0.273 (0.124) / 0.074 (each at most 0.02 higher allowed), successes 55 /
+            69 -> 55 / 69 (each at most 2 fewer allowed); update median 1.72 -> 1.77 s (there the starts run at few
+            updates: no saving is to be had).
         contact_keep: > 0 polishes in full only this many of those starts, the ones one short pass
-            (``retry_screen_evaluations``, the loose prior term about each) takes lowest; 0: all of them. Why: in the
+            (``contact_screen_evaluations``, the loose prior term about each) takes lowest; 0: all of them. Why: in the
             latency benchmark's live runs the slowest update (4.0 s against the 1.5 s budget, seed 1's 2nd poke)
             spent 1.5 s of its 2.7 s offline in these starts' polish. Tried with the 8 starts of then, not adopted
             (the run under ``contact_starts``): as accurate as polishing all 8, but no faster than the draw's first 3
@@ -279,8 +288,8 @@ class RefineConfig:
     contact_starts: int = 3
     contact_cost_per_poke: float = 0.15
     contact_loose: bool = True
-    contact_loose_passes: int = 2
-    contact_screen_evaluations: int = 0
+    contact_loose_passes: int = 1
+    contact_screen_evaluations: int = 4
     contact_keep: int = 1
     noise_allowance: bool = True
     accept_cost_per_poke: float = 5.0
