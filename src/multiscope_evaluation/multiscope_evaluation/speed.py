@@ -28,7 +28,9 @@ from multiscope_estimator.core.synthetic import make_poke, poke_points
 from multiscope_evaluation.runner import progress
 
 NOISE_PERCENT = 8.0  # the accuracy benchmark's noisiest group
-NOISY_RUNS = 5  # noisy runs (sim seeds 0..4 of that group), 5 updates each
+# noisy runs (sim seeds 0.. of that group), 5 updates each; with 3 the median of their 15 updates read 1.50-2.06 s
+# on one VM within an hour, either side of the 1.5 s target
+NOISY_RUNS = 5
 
 
 def _run(
@@ -158,7 +160,6 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
         "pokes_per_run": n_run,
         "update_plus_ranking_s_median_by_pokes": by_pokes,  # index k: the update of the (k + 1)-th poke
         "update_plus_ranking_s_median_after_6_pokes": statistics.median(late) if late else None,
-        # 5 runs (25 updates): with 3 the median of 15 noisy updates read 1.50-2.06 s on one VM within an hour
         "noisy": noisy_updates(tool, probe, cfg, 1 if quick else NOISY_RUNS),  # flat copies below, for BENCHMARKS.md
         "cpf_step": cpf_speedup(tool, cfg.n_opp, 40, 20),
         "scaling": scaling,
