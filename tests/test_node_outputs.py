@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from multiscope_evaluation.reliability.harness import feed, make_node, new_node, outcome, run_stream
-from multiscope_evaluation.reliability.streams import load_stream
+from multiscope_evaluation.reliability.harness import feed, feed_payloads, make_node, new_node, outcome, run_stream
+from multiscope_evaluation.reliability.streams import inject_copies, load_stream, reorder_and_extend_joints
 
 pytestmark = pytest.mark.ros
 BAG = Path(__file__).resolve().parents[1] / "bags" / "wrench_5pokes"
@@ -286,6 +286,31 @@ def test_raw_payloads_decode_and_a_malformed_one_is_counted(context: Any) -> Non
         assert node.reasons == {"malformed_message": 1}
     finally:
         node.destroy_node()
+
+
+@pytest.mark.parametrize("kind", ["every corrupted copy", "joints reordered plus one"])
+def test_payloads_read_in_batches_count_and_estimate_as_messages_fed_one_by_one(
+    context: Any, stream: list[tuple[str, Any]], kind: str
+) -> None:
+    """The live input path (CDR payloads drained in batches, most read as rows of one layout, ``node/intake.py``) and
+    the message callbacks fed one by one give the same estimates, received counts and rejections by reason, on a
+    stream with every corrupted-copy fault of RELIABILITY.md and on one whose joint states the batch must reorder.
+    (Broken once on purpose: rows with a NaN joint fed instead of left to the callback: no `joint_state_not_finite`.)"""
+    dirty = inject_copies(stream, every=13)[0] if kind == "every corrupted copy" else reorder_and_extend_joints(stream)
+    by_message = run_stream(context, dirty)
+    node = make_node(context)
+    try:
+        feed_payloads(node, dirty, chunk=37)
+        got = outcome(node)
+        rows = sum(node.rows_read.values())
+    finally:
+        node.destroy_node()
+    assert got.same_estimates(by_message) and len(got.estimates) == 2
+    assert got.reasons == by_message.reasons and got.received == by_message.received
+    assert sum(got.received.values()) == len(dirty)
+    faults = sum(by_message.reasons.values())
+    assert rows >= len(dirty) - 2 * faults - 100, f"only {rows} of {len(dirty)} payloads read as rows"
+    assert (faults > 9) == (kind == "every corrupted copy")
 
 
 def test_inputs_taken_in_batches_through_dds_give_the_same_estimates(

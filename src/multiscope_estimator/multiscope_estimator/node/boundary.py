@@ -30,27 +30,38 @@ def stamp_ns(msg: Any) -> int:
     return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
 
 
-def joint_positions(msg: Any, expected: list[str]) -> Array:
-    """Positions of a JointState in ``expected`` order (reordered by name; extra joints ignored)."""
-    names = list(msg.name)
-    if len(names) != len(msg.position):
-        raise InputRejectedError("joint_state_malformed", f"{len(names)} names but {len(msg.position)} positions")
+def joint_order(names: list[str] | tuple[str, ...], n_positions: int, expected: list[str]) -> list[int]:
+    """Indices into a JointState's positions of the ``expected`` joints (reordered by name; extra joints ignored)."""
+    if len(names) != n_positions:
+        raise InputRejectedError("joint_state_malformed", f"{len(names)} names but {n_positions} positions")
     index = {n: i for i, n in enumerate(names)}
     missing = [n for n in expected if n not in index]
     if missing:
         raise InputRejectedError("joint_names_missing", f"joint state lacks {missing[:3]}")
-    q = np.asarray(msg.position, dtype=np.float64)[[index[n] for n in expected]]
+    return [index[n] for n in expected]
+
+
+def joint_positions(msg: Any, expected: list[str]) -> Array:
+    """Positions of a JointState in ``expected`` order (reordered by name; extra joints ignored)."""
+    order = joint_order(list(msg.name), len(msg.position), expected)
+    q = np.asarray(msg.position, dtype=np.float64)[order]
     if not np.isfinite(q).all():
         raise InputRejectedError("joint_state_not_finite", "NaN or Inf joint position")
     return q
 
 
+def joint_rows(names: tuple[str, ...], positions: Array, expected: list[str]) -> tuple[Array, NDArray[np.bool_]]:
+    """``joint_positions`` of many joint states sharing ``names``: (n, len(expected)) positions, and accepted rows.
+
+    Raises ``InputRejectedError`` where ``joint_positions`` would reject every row (by their names).
+    """
+    q = positions[:, joint_order(names, positions.shape[1], expected)]
+    return q, np.asarray(np.isfinite(q).all(axis=1), dtype=np.bool_)
+
+
 def wrench_array(msg: Any, expected_frame: str, max_force: float) -> Array:
     """[F; T] of a WrenchStamped in ``expected_frame``; rejects NaN/Inf, other frames and forces above ``max_force``."""
-    if expected_frame and msg.header.frame_id != expected_frame:
-        raise InputRejectedError(
-            "wrench_frame_mismatch", f"wrench in {msg.header.frame_id!r}, expected {expected_frame!r}"
-        )
+    _check_frame(msg.header.frame_id, expected_frame)
     f, t = msg.wrench.force, msg.wrench.torque
     w = np.array([f.x, f.y, f.z, t.x, t.y, t.z], dtype=np.float64)
     for part, values in (("force", w[:3]), ("torque", w[3:])):
@@ -59,6 +70,22 @@ def wrench_array(msg: Any, expected_frame: str, max_force: float) -> Array:
     if np.linalg.norm(w[:3]) > max_force:
         raise InputRejectedError("wrench_spike", f"|F| = {np.linalg.norm(w[:3]):.1f} N above {max_force} N")
     return w
+
+
+def wrench_rows(frame_id: str, wrenches: Array, expected_frame: str, max_force: float) -> NDArray[np.bool_]:
+    """Which rows of (n, 6) wrenches in ``frame_id`` ``wrench_array`` surely accepts.
+
+    A force within a relative 1e-9 of ``max_force`` is left to ``wrench_array`` (its norm may differ in the last
+    bit). Raises ``InputRejectedError`` where ``wrench_array`` would reject every row (by their frame).
+    """
+    _check_frame(frame_id, expected_frame)
+    force = np.linalg.norm(wrenches[:, :3], axis=1)
+    return np.asarray(np.isfinite(wrenches).all(axis=1) & (force < max_force * (1.0 - 1e-9)), dtype=np.bool_)
+
+
+def _check_frame(frame_id: str, expected_frame: str) -> None:
+    if expected_frame and frame_id != expected_frame:
+        raise InputRejectedError("wrench_frame_mismatch", f"wrench in {frame_id!r}, expected {expected_frame!r}")
 
 
 def se2_pose(msg_pose: Any, pose: Array) -> Any:

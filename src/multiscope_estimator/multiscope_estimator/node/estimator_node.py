@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import heapq
 import json
+import operator
 import threading
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -53,14 +54,18 @@ from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import (
     InputRejectedError,
     joint_positions,
+    joint_rows,
     pose_covariance,
     se2_pose,
     stamp_ns,
     to_time,
     wrench_array,
+    wrench_rows,
 )
+from multiscope_estimator.node.cdr import Batch, joint_state_layout, wrench_stamped_layout
 from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
 from multiscope_estimator.node.inbox import RawInbox, RawMessage
+from multiscope_estimator.node.intake import Entry, TopicIntake
 from multiscope_estimator.node.remote_filter import RemoteFilter
 from multiscope_estimator.node.spin import init, spin_until_shutdown
 from multiscope_estimator.node.tf import TF_QOS, tf_message, transform_msg
@@ -143,7 +148,7 @@ class EstimatorNode(LifecycleNode):
         self._warned: set[str] = set()
         self._inbox: RawInbox | None = None
         self._drain_timer: Any = None
-        self._decoders: dict[str, Any] = {}  # topic -> CDR bytes -> message (None: malformed, counted)
+        self._intakes: dict[str, TopicIntake] = {}  # topic -> its drained payloads' feed calls
         self.input_callbacks: dict[str, Any] = {}  # topic -> the callback of decoded messages (fault injection)
         self.raw_callbacks: dict[str, Any] = {}  # topic -> one message's CDR bytes handled at once (fault injection)
         self.last_error = ""
@@ -289,10 +294,29 @@ class EstimatorNode(LifecycleNode):
         inbox = self._inbox = RawInbox(self)
         for i, a in enumerate(self.arms):
             js_topic, w_topic = self.spec.joint_state_topics[i], self.spec.wrench_topics[i]
-            self.input_callbacks[js_topic] = self._js_cb(i, f"{a}/joint_states")
-            self.input_callbacks[w_topic] = self._w_cb(i, f"{a}/wrench")
-            for topic, msg_type, key in ((js_topic, JointState, "joint_states"), (w_topic, WrenchStamped, "wrench")):
-                self._decoders[topic] = self._decoder(msg_type, f"{a}/{key}")
+            feed_js, feed_w = self._js_feed(i), self._w_feed(i)
+            self.input_callbacks[js_topic] = self._js_cb(i, f"{a}/joint_states", feed_js)
+            self.input_callbacks[w_topic] = self._w_cb(i, f"{a}/wrench", feed_w)
+            names, frame, max_force = self.joint_names[i], self.frames[i], self.spec.max_force
+
+            def js_rows(batch: Batch, names: list[str] = names) -> tuple[Array, Any]:
+                return joint_rows(batch.layout.names, batch.values, names)
+
+            def w_rows(batch: Batch, frame: str = frame, max_force: float = max_force) -> tuple[Array, Any]:
+                return batch.values, wrench_rows(batch.layout.frame_id, batch.values, frame, max_force)
+
+            for topic, msg_type, key, parse, rows, feed in (
+                (js_topic, JointState, "joint_states", joint_state_layout, js_rows, feed_js),
+                (w_topic, WrenchStamped, "wrench", wrench_stamped_layout, w_rows, feed_w),
+            ):
+                self._intakes[topic] = TopicIntake(
+                    parse,
+                    rows,
+                    self._decoder(msg_type, f"{a}/{key}"),
+                    self.input_callbacks[topic],
+                    feed,
+                    self._counter(f"{a}/{key}"),
+                )
                 self.raw_callbacks[topic] = self._raw_callback(topic)
                 inbox.add(topic, msg_type, self._input_qos)
         self._drain_timer = self.create_timer(self._drain_period, self._drain)
@@ -301,9 +325,9 @@ class EstimatorNode(LifecycleNode):
     def _decoder(self, msg_type: Any, key: str) -> Any:
         """CDR bytes -> message (rosbags' decoder), or None for a malformed payload (counted).
 
-        rosbags' deserializer instead of rclpy's typed messages: it decodes a JointState in 16 us, a WrenchStamped
-        in 6 us, and the messages it returns are those offline estimation reads from a bag, so live and offline run
-        the very same boundary code.
+        For the payloads a batch read leaves (``node/intake.py``). rosbags' deserializer instead of rclpy's typed
+        messages: it decodes a JointState in 16 us, a WrenchStamped in 6 us, and the messages it returns are those
+        offline estimation reads from a bag, so live and offline run the very same boundary code.
         """
         typename = msg_type.__module__.split(".")[0] + "/msg/" + msg_type.__name__
         deserialize = self._typestore.deserialize_cdr
@@ -322,36 +346,34 @@ class EstimatorNode(LifecycleNode):
         return decode
 
     def _raw_callback(self, topic: str) -> Any:
-        """One message of ``topic`` as CDR bytes, handled at once (what a drain does for each message)."""
-        decode, handle = self._decoders[topic], self.input_callbacks[topic]
+        """One message of ``topic`` as CDR bytes, handled at once (a drain of that message alone)."""
 
         def raw_cb(data: bytes) -> None:
-            msg = decode(data)
-            if msg is not None:
-                handle(msg)
+            self.ingest({topic: [(data, 0)]})
 
         return raw_cb
+
+    @property
+    def rows_read(self) -> dict[str, int]:
+        """Per input topic, the payloads fed as rows of a batch read (the rest were decoded one by one)."""
+        return {topic: intake.rows for topic, intake in self._intakes.items()}
 
     def _drain(self) -> None:
         """Take what every input queued since the last tick and feed it in stamp order (see ``node/inbox.py``)."""
         if self._inbox is not None:
-            self._inbox.drain(self._ingest)
+            self._inbox.drain(self.ingest)
 
-    def _ingest(self, batch: dict[str, list[RawMessage]]) -> None:
-        """Decode a batch and feed it merged by stamp, each topic in its own arrival order.
+    def ingest(self, batch: dict[str, list[RawMessage]]) -> None:
+        """Feed a drained batch (topic -> CDR payloads, in arrival order) merged by stamp (see ``node/intake.py``).
 
         Merged, as one callback per message would have interleaved them: after a pause of the node longer than the
         pairer's patience (20 pairing tolerances), one topic's backlog fed whole before the others' would read as a
         silent stream and its wrenches be rejected as unpaired. ``heapq.merge`` keeps each topic's order, so a stamp
         that goes backwards is still rejected as such.
         """
-        streams = []
-        for topic, messages in batch.items():
-            decode, handle = self._decoders[topic], self.input_callbacks[topic]
-            decoded = (decode(data) for data, _ in messages)
-            streams.append([(stamp_ns(m), handle, m) for m in decoded if m is not None])
-        for _, handle, msg in heapq.merge(*streams, key=lambda e: e[0]):
-            handle(msg)
+        streams: list[list[Entry]] = [self._intakes[topic].entries(messages) for topic, messages in batch.items()]
+        for _, call, args in heapq.merge(*streams, key=operator.itemgetter(0)):
+            call(*args)
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Unsubscribe (outputs stop with the lifecycle publishers)."""
@@ -378,7 +400,35 @@ class EstimatorNode(LifecycleNode):
             self._warned.add(reason)
             self.get_logger().warning(f"rejecting {key}: {detail} (further '{reason}' rejections only counted)")
 
-    def _js_cb(self, arm: int, key: str) -> Any:
+    def _counter(self, key: str) -> Any:
+        def received(n: int) -> None:
+            self.received[key] = self.received.get(key, 0) + n
+
+        return received
+
+    def _js_feed(self, arm: int) -> Any:
+        """(stamp ns, joint positions in URDF order) of ``arm`` -> the pipeline (and the first poke's ranking)."""
+
+        def feed(t_ns: int, q: Array) -> None:
+            assert self.pipeline is not None
+            self._handle(self.pipeline.feed_joint_state(arm, t_ns, q))
+            if arm == 0 and self._first_poke_due and bool(self._param("next_poke")):
+                self._first_poke_due = False
+                with self._lock:  # on the update worker: in order with the updates, off the input path
+                    self._pending.append(self._worker.submit(self._publish_first_poke, t_ns, q))
+
+        return feed
+
+    def _w_feed(self, arm: int) -> Any:
+        """(stamp ns, libfranka wrench) of ``arm`` -> the pipeline."""
+
+        def feed(t_ns: int, w: Array) -> None:
+            assert self.pipeline is not None
+            self._handle(self.pipeline.feed_wrench(arm, t_ns, w))
+
+        return feed
+
+    def _js_cb(self, arm: int, key: str, feed: Any) -> Any:
         def cb(msg: JointState) -> None:
             self._count(key)
             try:
@@ -386,16 +436,11 @@ class EstimatorNode(LifecycleNode):
             except InputRejectedError as rej:
                 self._count(key, rej.reason, str(rej))
                 return
-            assert self.pipeline is not None
-            self._handle(self.pipeline.feed_joint_state(arm, stamp_ns(msg), q))
-            if arm == 0 and self._first_poke_due and bool(self._param("next_poke")):
-                self._first_poke_due = False
-                with self._lock:  # on the update worker: in order with the updates, off the input path
-                    self._pending.append(self._worker.submit(self._publish_first_poke, stamp_ns(msg), q))
+            feed(stamp_ns(msg), q)
 
         return cb
 
-    def _w_cb(self, arm: int, key: str) -> Any:
+    def _w_cb(self, arm: int, key: str, feed: Any) -> Any:
         max_force = self.spec.max_force
 
         def cb(msg: WrenchStamped) -> None:
@@ -405,8 +450,7 @@ class EstimatorNode(LifecycleNode):
             except InputRejectedError as rej:
                 self._count(key, rej.reason, str(rej))
                 return
-            assert self.pipeline is not None
-            self._handle(self.pipeline.feed_wrench(arm, stamp_ns(msg), w))
+            feed(stamp_ns(msg), w)
 
         return cb
 

@@ -70,6 +70,21 @@ def feed(node: Any, stream: Stream) -> None:
         callbacks[topic](msg)
 
 
+def feed_payloads(node: Any, stream: Stream, chunk: int = 40) -> None:
+    """Deliver the messages as CDR payloads, ``chunk`` at a time: the live input path, without DDS.
+
+    Each chunk is grouped by topic, as a drain of the node's subscriptions takes it (``EstimatorNode.ingest``).
+    """
+    from rosbags.typesys import Stores, get_typestore  # noqa: PLC0415
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    for start in range(0, len(stream), chunk):
+        batch: dict[str, list[tuple[bytes, int]]] = {}
+        for topic, msg in stream[start : start + chunk]:
+            batch.setdefault(topic, []).append((bytes(store.serialize_cdr(msg, msg.__msgtype__)), 0))
+        node.ingest(batch)
+
+
 def outcome(node: Any) -> Outcome:
     """Wait for the node's updates, then read what it would publish."""
     assert node.wait_idle(300.0)
