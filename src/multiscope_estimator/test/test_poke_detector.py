@@ -127,3 +127,19 @@ def test_noise_alone_is_never_a_poke() -> None:
     detector = PokeDetector(DetectorConfig())
     assert _run(detector, w, _poses(len(w))) == []
     assert detector.rejected == {}
+
+
+def test_a_window_longer_than_its_first_buffer_is_zeroed_by_exactly_its_samples() -> None:
+    """A 2 s static window at 1 kHz (2,000 samples, twice the detector's first buffer, which must grow and wrap):
+    bias and Sigma_m are those of exactly the samples 20 ms to 2 s before the onset, computed here directly."""
+    rng = np.random.default_rng(3)
+    config = DetectorConfig(static_window_s=2.0)
+    w, on, off = _signal(rng, static_s=4.5, contact_s=0.3, force=2.0)
+    ((_, poke),) = _run(PokeDetector(config), w, _poses(len(w)))
+    window = w[on - 2000 : on - 20 + 1]  # stamps from on - 2 s to on - guard, both ends kept
+    assert poke.static_samples == len(window) == 1981
+    for arm in range(2):
+        np.testing.assert_allclose(poke.poke.wrench_cov[arm], np.cov(window[:, arm], rowvar=False), rtol=1e-9)
+    steady = w[on + round(0.2 * (off - on)) : off]
+    expected = steady.mean(axis=0) - window.mean(axis=0)
+    np.testing.assert_allclose(poke.poke.wrench_ee, expected, atol=1e-12)

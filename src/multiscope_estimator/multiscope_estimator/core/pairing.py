@@ -40,16 +40,18 @@ class _Stream:
         return True
 
     def nearest(self, stamp_ns: int) -> tuple[int, Array] | None:
-        if not self.stamps:
+        """The sample nearest to ``stamp_ns`` (the earlier one of two equally near)."""
+        stamps = self.stamps
+        i = len(stamps)
+        if not i:
             return None
         # stamps increase and queries are near the newest sample: walk back from the end instead of copying the
         # whole buffer on every call (this runs for every 1 kHz sample)
-        stamps = self.stamps
-        i = len(stamps)
         while i > 0 and stamps[i - 1] >= stamp_ns:
             i -= 1
-        best = min((j for j in (i - 1, i) if 0 <= j < len(stamps)), key=lambda j: abs(stamps[j] - stamp_ns))
-        return stamps[best], self.values[best]
+        if i == len(stamps) or (i > 0 and stamp_ns - stamps[i - 1] <= stamps[i] - stamp_ns):
+            i -= 1
+        return stamps[i], self.values[i]
 
     @property
     def latest(self) -> int | None:
@@ -66,6 +68,7 @@ class StreamPairer:
             raise ValueError("pairing tolerance must be > 0 and buffer >= 10")
         self.tolerance_ns = tolerance_ns
         self._streams = {name: _Stream(buffer) for name in self.STREAMS}
+        self._others = [self._streams[s] for s in ("js0", "js1", "w1")]  # the partners of a tool-arm wrench
         self._pending: deque[tuple[int, Array]] = deque()
         self.rejected: dict[str, int] = {}
 
@@ -83,12 +86,14 @@ class StreamPairer:
 
     def _flush(self) -> list[PairedSample]:
         out: list[PairedSample] = []
+        others = self._others
         while self._pending:
             t, w0 = self._pending[0]
-            others = [self._streams[s] for s in ("js0", "js1", "w1")]
-            if any(s.latest is None or s.latest < t for s in others):
+            latest = [s.latest for s in others]
+            known = [x for x in latest if x is not None]
+            if len(known) < len(latest) or min(known) < t:
                 # a partner may still arrive; give up once the newest data is far past t (a silent stream)
-                newest = max((s.latest for s in others if s.latest is not None), default=None)
+                newest = max(known, default=None)
                 if newest is not None and newest - t > 20 * self.tolerance_ns:
                     self._pending.popleft()
                     self._reject("unpaired_wrench")

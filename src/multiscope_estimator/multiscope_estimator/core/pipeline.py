@@ -80,11 +80,11 @@ class EstimationPipeline:
 
     def feed_joint_state(self, arm: int, stamp_ns: int, q: Array) -> list[DetectedPoke]:
         """Joint positions of ``arm`` (0 tool, 1 probe) at ``stamp_ns``."""
-        return self._feed(f"js{arm}", stamp_ns, np.asarray(q, dtype=np.float64))
+        return self._feed(("js0", "js1")[arm], stamp_ns, np.asarray(q, dtype=np.float64))
 
     def feed_wrench(self, arm: int, stamp_ns: int, wrench_franka: Array) -> list[DetectedPoke]:
         """libfranka-convention EE wrench (6,) of ``arm`` at ``stamp_ns``."""
-        return self._feed(f"w{arm}", stamp_ns, np.asarray(wrench_franka, dtype=np.float64))
+        return self._feed(("w0", "w1")[arm], stamp_ns, np.asarray(wrench_franka, dtype=np.float64))
 
     def _feed(self, stream: str, stamp_ns: int, value: Array) -> list[DetectedPoke]:
         latest = self.pairer.latest(stream)
@@ -96,9 +96,8 @@ class EstimationPipeline:
             self.time_jumps += 1
         done = []
         for s in self.pairer.add(stream, stamp_ns, value):
-            w_T_ee = np.stack([self.kinematics[i].fk(s.q[i]) for i in range(2)])
-            wrenches = np.stack([from_franka(s.wrench_franka[i]) for i in range(2)])
-            poke = self.detector.feed(s.stamp_ns, wrenches, w_T_ee)
+            w_T_ee = np.array([self.kinematics[0].fk(s.q[0]), self.kinematics[1].fk(s.q[1])])
+            poke = self.detector.feed(s.stamp_ns, from_franka(np.array(s.wrench_franka)), w_T_ee)
             if poke is not None:
                 self.pokes.append(poke)
                 done.append(poke)

@@ -20,7 +20,7 @@ Wrenches here are in the core's convention (environment on object); convert libf
 
 from __future__ import annotations
 
-from collections import deque
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,12 +73,54 @@ class DetectedPoke:
     static_samples: int
 
 
+def _peak_force(zeroed: Array) -> float:
+    """The larger of the two arms' force magnitudes in a (12,) zeroed sample (``np.linalg.norm``'s very sum)."""
+    f0, f1 = zeroed[0:3], zeroed[6:9]
+    return max(math.sqrt(f0 @ f0), math.sqrt(f1 @ f1))
+
+
+class _Window:
+    """The static window's samples, oldest first, in preallocated arrays: ``_refresh`` reads a slice of them.
+
+    Written by hand (no ring buffer of numpy rows in the libraries at hand hands out contiguous slices): the window
+    was a deque of tuples that every refresh copied into a new array, the largest cost of the detector at 1 kHz.
+    A slice of a C-contiguous array has the layout of that copy, so the statistics are bit for bit the same.
+    """
+
+    def __init__(self, capacity: int = 1024) -> None:
+        self.t = np.zeros(capacity, dtype=np.int64)
+        self.x = np.zeros((capacity, 12))  # both arms' wrenches
+        self.e = np.zeros((capacity, 6))  # both arms' EE positions
+        self.lo = self.hi = 0
+
+    def append(self, stamp_ns: int, x: Array, e: Array) -> None:
+        if self.hi == len(self.t):  # at the end: move the live samples to the front, growing if they fill it
+            n = self.hi - self.lo
+            if 2 * n > len(self.t):
+                self.t = np.concatenate((self.t, self.t))
+                self.x = np.concatenate((self.x, self.x))
+                self.e = np.concatenate((self.e, self.e))
+            for a in (self.t, self.x, self.e):
+                a[:n] = a[self.lo : self.hi].copy()
+            self.lo, self.hi = 0, n
+        self.t[self.hi], self.x[self.hi], self.e[self.hi] = stamp_ns, x, e
+        self.hi += 1
+
+    def drop_older(self, stamp_ns: int, age_ns: float) -> None:
+        """Forget the samples more than ``age_ns`` older than ``stamp_ns``."""
+        while self.lo < self.hi and stamp_ns - int(self.t[self.lo]) > age_ns:
+            self.lo += 1
+
+    def clear(self) -> None:
+        self.lo = self.hi = 0
+
+
 class PokeDetector:
     """Stateful onset/release detector over paired samples (see the module docstring)."""
 
     def __init__(self, config: DetectorConfig) -> None:
         self.config = config
-        self._static: deque[tuple[int, Array, Array]] = deque()  # (stamp, wrenches (12,), EE positions (6,))
+        self._static = _Window()  # stamps, wrenches (12,), EE positions (6,)
         self._contact: list[tuple[int, Array, Array]] = []
         self._bias: Array | None = None
         self._cov: Array | None = None
@@ -110,11 +152,13 @@ class PokeDetector:
         cfg = self.config
         self._armed_at = stamp_ns
         self._armed_bias = self._armed_cov = None
-        window = [(x, e) for t, x, e in self._static if stamp_ns - t >= cfg.guard_s * 1e9]
-        if len(window) < cfg.min_static_samples:
+        win = self._static
+        stamps = win.t[win.lo : win.hi]  # increasing: the samples past the guard are the first ones
+        n = int(np.count_nonzero(stamp_ns - stamps >= cfg.guard_s * 1e9))
+        if n < cfg.min_static_samples:
             return
-        arr = np.array([x for x, _ in window])
-        pos = np.array([e for _, e in window] + [ee_pos]).reshape(-1, 2, 3)
+        arr = win.x[win.lo : win.lo + n]
+        pos = np.concatenate((win.e[win.lo : win.lo + n], ee_pos[None])).reshape(-1, 2, 3)
         moving = np.linalg.norm(pos - pos[0], axis=2).max() > cfg.motion_tolerance
         if moving or max(arr[:, 0:3].std(axis=0).max(), arr[:, 6:9].std(axis=0).max()) > cfg.max_static_std:
             return  # an arm is moving: not armed
@@ -132,23 +176,22 @@ class PokeDetector:
         poses = np.asarray(w_T_ee, dtype=np.float64)
         ee_pos = poses[:, :3, 3].reshape(6)
         if not self._contact:
-            self._static.append((stamp_ns, w, ee_pos))
-            while self._static and stamp_ns - self._static[0][0] > cfg.static_window_s * 1e9:
-                self._static.popleft()
+            self._static.append(stamp_ns, w, ee_pos)
+            self._static.drop_older(stamp_ns, cfg.static_window_s * 1e9)
             stale = self._armed_at is None or stamp_ns - self._armed_at >= cfg.refresh_s * 1e9
             if stale:
                 self._refresh(stamp_ns, ee_pos)
             if self._armed_bias is None:
                 return None
             zeroed = w - self._armed_bias
-            if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) <= cfg.onset_force:
+            if _peak_force(zeroed) <= cfg.onset_force:
                 return None
             if not stale:  # decide onset on fresh statistics
                 self._refresh(stamp_ns, ee_pos)
                 if self._armed_bias is None:
                     return None
                 zeroed = w - self._armed_bias
-                if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) <= cfg.onset_force:
+                if _peak_force(zeroed) <= cfg.onset_force:
                     return None
             self._bias = self._armed_bias
             self._cov = self._armed_cov
@@ -173,7 +216,7 @@ class PokeDetector:
             self._reject("contact_never_released")
             self._end_contact()
             return None
-        if max(np.linalg.norm(zeroed[0:3]), np.linalg.norm(zeroed[6:9])) >= cfg.release_force:
+        if _peak_force(zeroed) >= cfg.release_force:
             return None
         contact = self._contact[:-1]  # the release sample is already below threshold
         self._end_contact()
