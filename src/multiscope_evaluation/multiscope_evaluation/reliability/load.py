@@ -30,16 +30,32 @@ from panda_sim_bridge.core.urdf import urdf_parameters
 TICK = os.sysconf("SC_CLK_TCK")
 
 
-def _thread_cpu(pid: int) -> dict[int, float]:
-    """CPU seconds (user + system) per thread id of ``pid``."""
+def _thread_cpu(pid: int, names: dict[int, str] | None = None) -> dict[int, float]:
+    """CPU seconds (user + system) per thread id of ``pid``; each thread's name into ``names`` (tid -> comm)."""
     out = {}
     for task in Path(f"/proc/{pid}/task").iterdir():
         try:
-            fields = (task / "stat").read_text().rsplit(")", 1)[1].split()
+            head, tail = (task / "stat").read_text().rsplit(")", 1)
         except OSError:
             continue
+        fields = tail.split()
         out[int(task.name)] = (int(fields[11]) + int(fields[12])) / TICK
+        if names is not None:
+            names[int(task.name)] = head.split("(", 1)[1]
     return out
+
+
+def _by_name(cpu: dict[int, float], names: dict[int, str], wall: float) -> dict[str, float]:
+    """Cores per thread name, busiest first."""
+    out: dict[str, float] = {}
+    for tid, seconds in cpu.items():
+        name = names.get(tid, "?")
+        out[name] = out.get(name, 0.0) + seconds / wall
+    return dict(sorted(out.items(), key=lambda kv: -kv[1]))
+
+
+def _top(cores: dict[str, float], n: int = 3) -> str:
+    return ", ".join(f"{name} {c:.2f}" for name, c in list(cores.items())[:n])
 
 
 def _children(pid: int) -> list[int]:
@@ -150,7 +166,8 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
                 pub_cpu = max(pub_cpu, _process_cpu([pub.pid]))
                 rss.append(_rss_mb(est.pid) + sum(_rss_mb(k) for k in kids))
                 bar.update(1)
-        cpu1, wall1 = _thread_cpu(est.pid), time.monotonic()
+        thread_names: dict[int, str] = {}
+        cpu1, wall1 = _thread_cpu(est.pid, thread_names), time.monotonic()
         kid1, rec1, machine1 = _process_cpu(kids), _process_cpu([rec.pid]), _machine_cpu()
         time.sleep(3.0)  # the last update
         stop_all((est, rec), timeout_s=30)
@@ -193,6 +210,8 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
             "ingestion": (main + sum(per_thread.values())) / wall,  # the node's process: every thread
             "ingestion_main_thread": main / wall,
             "other_threads": sum(per_thread.values()) / wall,  # DDS, the thread waiting on the worker
+            # by thread name (the middleware names its threads; Python's share the process name): where it goes
+            "other_threads_by_name": _by_name(per_thread, thread_names, wall),
             "multiscope_worker_process": (kid1 - kid0) / wall,
         },
         "machine_cpu_cores": {  # is the machine saturated: what every process of the run took, beside the estimator
@@ -254,7 +273,8 @@ def run_load_benchmarks(out_dir: Path, runs: int = 1, duration_s: float = 60.0) 
         cpu, est = run["machine_cpu_cores"], run["estimator_cpu_cores"]
         print(
             f"machine CPU {cpu['busy']:.2f} of {cpu['cores']:.2f} cores busy: publisher {cpu['load_publisher']:.2f}, "
-            f"recorder {cpu['recorder']:.2f}, estimator ingestion {est['ingestion']:.2f}, "
+            f"recorder {cpu['recorder']:.2f}, estimator ingestion {est['ingestion']:.2f} "
+            f"(main thread {est['ingestion_main_thread']:.2f}; others {_top(est['other_threads_by_name'])}), "
             f"its worker {est['multiscope_worker_process']:.2f}; publisher at worst "
             f"{run['publisher_max_late_s']:.2f} s late ({run['publisher_late_ticks']} ticks over 10 ms); "
             f"latency max {run['latency_s']['max']:.2f} s"
