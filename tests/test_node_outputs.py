@@ -269,6 +269,31 @@ def test_autostart_false_waits_for_a_lifecycle_manager(tmp_path: Path) -> None:
             ctx.try_shutdown()
 
 
+def _next_pokes(context: Any, stream: list[tuple[str, Any]], in_process: bool) -> list[Any]:
+    node = make_node(context, {"update_in_process": in_process})
+    got: list[Any] = []
+    original = node.pub_next.publish
+    node.pub_next.publish = lambda msg: (got.append(msg), original(msg))
+    try:
+        feed(node, stream)
+        outcome(node)
+    finally:
+        node.destroy_node()
+    return got
+
+
+def test_next_poke_ranked_in_the_worker_process_equals_the_in_process_one(
+    context: Any, stream: list[tuple[str, Any]]
+) -> None:
+    """The ranking runs in the MultiSCOPE worker process (off the 1 kHz inputs' GIL): the first poke's and every
+    later recommendation equal, field for field, those of the node ranking in its own process."""
+    remote, local = _next_pokes(context, stream, True), _next_pokes(context, stream, False)
+    assert len(remote) == len(local) == 3  # before the first poke, after each of the two
+    for a, b in zip(remote, local, strict=True):
+        assert a == b
+    assert len(remote[-1].ranked_points) > 0
+
+
 def test_raw_payloads_decode_and_a_malformed_one_is_counted(context: Any) -> None:
     """Subscriptions take CDR bytes: a valid payload counts as received, a torn one as a 'malformed_message'."""
     from rclpy.serialization import serialize_message  # noqa: PLC0415

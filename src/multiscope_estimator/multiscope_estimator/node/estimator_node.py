@@ -577,9 +577,9 @@ class EstimatorNode(LifecycleNode):
         facing = None if every_side else facing_ee(w_t_ee, w_t_ee[:3, 3], probe_base)
         config = self._policy
         results = self.pipeline.results
-        ranking = rank(
-            self.models[0], poses, weights, cov, config, facing, past_contacts(results), past_pushes(results)
-        )
+        args = (poses, weights, cov, config, facing, past_contacts(results), past_pushes(results))
+        # in the worker process where there is one (off the GIL of the 1 kHz inputs), the same function either way
+        ranking = self._remote.rank(*args) if self._remote is not None else rank(self.models[0], *args)
         msg = NextPoke()
         msg.header.stamp, msg.header.frame_id = to_time(stamp), self.frames[0]
         points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in ranking.points_ee]

@@ -4,8 +4,9 @@ Measured at 2 x 1 kHz (``benchmark load``): with the update on a thread, the nod
 pairing, kinematics, detection) and the update share one interpreter lock and the update took several times its
 idle duration. Here the node's worker thread sends each ``Poke`` to a dedicated process (started with ``spawn``)
 that holds a ``MultiScope`` built from the node's ``EstimatorSpec`` (same models, settings and seed, so the results
-are identical to an in-process filter) and waits, without the GIL, for the ``ActionResult``. Messages are pickled
-over a private pipe between these two processes only; nothing from parameters or bags is unpickled.
+are identical to an in-process filter) and waits, without the GIL, for the ``ActionResult``. The next-poke ranking
+(``policy.rank``, 80 ms a poke on the fixture) runs there too, for the same reason, on the same models. Messages are
+pickled over a private pipe between these two processes only; nothing from parameters or bags is unpickled.
 """
 
 from __future__ import annotations
@@ -16,14 +17,19 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from multiscope_estimator.core.multiscope import ActionResult, Poke
+from multiscope_estimator.core.policy import Ranking
 
 
 def _serve(conn: Connection, spec_json: str) -> None:
-    """Worker process: build the filter, then answer ``("update", poke)`` and ``("reset",)`` until ``("close",)``."""
+    """Worker process: build the filter, then answer requests until ``("close",)``.
+
+    ``("update", poke)``: one filter update; ``("rank", args)``: ``policy.rank`` of the tool; ``("reset",)``.
+    """
     import numpy as np  # noqa: PLC0415
 
     from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
     from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
+    from multiscope_estimator.core.policy import rank  # noqa: PLC0415
     from multiscope_estimator.core.spec import EstimatorSpec  # noqa: PLC0415
 
     try:
@@ -50,6 +56,8 @@ def _serve(conn: Connection, spec_json: str) -> None:
             if msg[0] == "reset":
                 filt = fresh()
                 conn.send(("ok", None))
+            elif msg[0] == "rank":
+                conn.send(("ok", rank(models[0], *msg[1])))
             else:
                 conn.send(("ok", filt.update(msg[1])))
         except Exception as err:  # reported to the node, which counts it; the worker keeps serving
@@ -97,6 +105,11 @@ class RemoteFilter:
         """One MultiSCOPE update in the worker; raises ``RuntimeError`` if it failed there."""
         result: ActionResult = self._call(("update", poke))
         return result
+
+    def rank(self, *args: Any) -> Ranking:
+        """``policy.rank`` of the tool model with ``args`` (after the tool), in the worker."""
+        ranking: Ranking = self._call(("rank", args))
+        return ranking
 
     @property
     def alive(self) -> bool:
