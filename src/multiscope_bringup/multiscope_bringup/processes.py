@@ -50,6 +50,18 @@ def estimator_final_counts(log: Path) -> dict[str, int] | None:
     return None
 
 
+def estimator_longest_pause(log: Path) -> float | None:
+    """The longest pause between input drains estimator_node printed on exit (s), None when it did not get there."""
+    from multiscope_estimator.node.estimator_node import LONGEST_PAUSE_PREFIX  # noqa: PLC0415  (imports rclpy)
+
+    try:
+        lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError:
+        return None
+    found = [line for line in lines if line.startswith(LONGEST_PAUSE_PREFIX)]
+    return float(found[-1][len(LONGEST_PAUSE_PREFIX) :]) if found else None
+
+
 def estimator_counts(log: Path, bag: Path) -> tuple[dict[str, int], str]:
     """The estimator's per-input receive counts and their source: its final line in ``log``, else ``bag``'s status.
 

@@ -88,6 +88,8 @@ POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durabilit
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 OBJECTS = ("tool", "probe")
 FINAL_COUNTS_PREFIX = "multiscope_estimator final input counts: "
+# the longest time between two drains of the input queues: past input_queue_depth / rate, a queue overflowed
+LONGEST_PAUSE_PREFIX = "multiscope_estimator longest pause between input drains (s): "
 STATE_NAMES = {
     EstimatorStatus.STATE_UNCONFIGURED: "unconfigured",
     EstimatorStatus.STATE_WAITING: "waiting for a poke",
@@ -149,6 +151,8 @@ class EstimatorNode(LifecycleNode):
         self._inbox: RawInbox | None = None
         self._drain_timer: Any = None
         self._intakes: dict[str, TopicIntake] = {}  # topic -> its drained payloads' feed calls
+        self._last_drain: float | None = None  # monotonic time of the last drain
+        self.longest_drain_pause_s = 0.0  # the longest time between two drains since activation
         self.input_callbacks: dict[str, Any] = {}  # topic -> the callback of decoded messages (fault injection)
         self.raw_callbacks: dict[str, Any] = {}  # topic -> one message's CDR bytes handled at once (fault injection)
         self.last_error = ""
@@ -319,6 +323,7 @@ class EstimatorNode(LifecycleNode):
                 )
                 self.raw_callbacks[topic] = self._raw_callback(topic)
                 inbox.add(topic, msg_type, self._input_qos)
+        self._last_drain = None
         self._drain_timer = self.create_timer(self._drain_period, self._drain)
         return super().on_activate(state)
 
@@ -361,6 +366,10 @@ class EstimatorNode(LifecycleNode):
     def _drain(self) -> None:
         """Take what every input queued since the last tick and feed it in stamp order (see ``node/inbox.py``)."""
         if self._inbox is not None:
+            now = time.monotonic()
+            if self._last_drain is not None:
+                self.longest_drain_pause_s = max(self.longest_drain_pause_s, now - self._last_drain)
+            self._last_drain = now
             self._inbox.drain(self.ingest)
 
     def ingest(self, batch: dict[str, list[RawMessage]]) -> None:
@@ -700,6 +709,7 @@ def main(args: list[str] | None = None) -> None:
         # the final per-input receive counts, one JSON line: what a supervisor compares with a recording (the last
         # 1 Hz status can be up to a second stale)
         print(FINAL_COUNTS_PREFIX + json.dumps(dict(sorted(node.received.items()))), flush=True)
+        print(f"{LONGEST_PAUSE_PREFIX}{node.longest_drain_pause_s:.4f}", flush=True)
         node.destroy_node()
         try_shutdown()
 

@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.processes import estimator_counts, start_node, stop_all
+from multiscope_bringup.processes import estimator_counts, estimator_longest_pause, start_node, stop_all
 from multiscope_estimator.bench.provenance import provenance
 from multiscope_evaluation.runner import progress
 from panda_sim_bridge.core.urdf import urdf_parameters
@@ -206,6 +206,9 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
         "recorded": {t: recorded.get(t, 0) for t in sent["sent"]},
         "recorder_lost": lost_rec,
         "estimator_received": received,
+        # the node's queues hold input_queue_depth (1000) messages a topic: 1 s at 1 kHz. A loss with a shorter
+        # pause than that happened before them, in the middleware
+        "estimator_longest_drain_pause_s": estimator_longest_pause(tmp / "estimator.log"),
         "estimator_cpu_cores": {
             "ingestion": (main + sum(per_thread.values())) / wall,  # the node's process: every thread
             "ingestion_main_thread": main / wall,
@@ -277,7 +280,8 @@ def run_load_benchmarks(out_dir: Path, runs: int = 1, duration_s: float = 60.0) 
             f"(main thread {est['ingestion_main_thread']:.2f}; others {_top(est['other_threads_by_name'])}), "
             f"its worker {est['multiscope_worker_process']:.2f}; publisher at worst "
             f"{run['publisher_max_late_s']:.2f} s late ({run['publisher_late_ticks']} ticks over 10 ms); "
-            f"latency max {run['latency_s']['max']:.2f} s"
+            f"latency max {run['latency_s']['max']:.2f} s; estimator lost {sum(run['estimator_lost'].values())}, "
+            f"its longest pause between input drains {run['estimator_longest_drain_pause_s']} s"
         )
     for t in doc["targets"].values():
         print(f"{t['what']}: worst of {runs} {t['worst']:.3g} {t['unit']} (target <= {t['target']}): "

@@ -58,6 +58,7 @@ def main() -> None:
     parser.add_argument("--rate-hz", type=float, default=1000.0)
     parser.add_argument("--counts", type=Path, required=True)
     parser.add_argument("--start-delay", type=float, default=2.0, help="discovery time before the first sample")
+    parser.add_argument("--settle", type=float, default=1.0, help="after every subscriber matched, before the first")
     parser.add_argument(
         "--subscribers", type=int, default=2, help="start once every topic has this many (the estimator, the recorder)"
     )
@@ -81,6 +82,11 @@ def main() -> None:
     pubs = (*pubs_js, *pubs_w)
     while time.monotonic() < deadline and min(p.get_subscription_count() for p in pubs) < args.subscribers:
         time.sleep(0.05)
+    # the count is the writer's side of the match; a best-effort reader drops samples of a writer it has not matched
+    # yet itself. At 44197c8 one run of three lost 139-141 messages on each of the estimator's four topics alike
+    # (the recorder none), as a start-up race would; the estimator's longest pause between input drains, logged
+    # since, tells such a loss from a queue overflow (a pause beyond input_queue_depth / rate)
+    time.sleep(args.settle)
     period = 1.0 / args.rate_hz
     n = int(args.duration * args.rate_hz)
     counts = {t: 0 for t in (*JS.values(), *W.values())}
