@@ -36,30 +36,32 @@ def stop_all(procs: Iterable[subprocess.Popen[bytes]], timeout_s: float) -> None
             proc.kill()
 
 
-def estimator_final_counts(log: Path) -> dict[str, int] | None:
-    """The per-input receive counts estimator_node printed on exit (its log), None when it did not get there."""
-    from multiscope_estimator.node.estimator_node import FINAL_COUNTS_PREFIX  # noqa: PLC0415  (imports rclpy)
-
+def _last_printed(log: Path, prefix: str) -> str | None:
+    """What follows ``prefix`` on the last line of ``log`` that starts with it; None if none (or no log)."""
     try:
         lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
     except OSError:
         return None
     for line in reversed(lines):
-        if line.startswith(FINAL_COUNTS_PREFIX):
-            return {str(k): int(v) for k, v in json.loads(line[len(FINAL_COUNTS_PREFIX) :]).items()}
+        if line.startswith(prefix):
+            return line[len(prefix) :]
     return None
+
+
+def estimator_final_counts(log: Path) -> dict[str, int] | None:
+    """The per-input receive counts estimator_node printed on exit (its log), None when it did not get there."""
+    from multiscope_estimator.node.estimator_node import FINAL_COUNTS_PREFIX  # noqa: PLC0415  (imports rclpy)
+
+    text = _last_printed(log, FINAL_COUNTS_PREFIX)
+    return None if text is None else {str(k): int(v) for k, v in json.loads(text).items()}
 
 
 def estimator_longest_pause(log: Path) -> float | None:
     """The longest pause between input drains estimator_node printed on exit (s), None when it did not get there."""
     from multiscope_estimator.node.estimator_node import LONGEST_PAUSE_PREFIX  # noqa: PLC0415  (imports rclpy)
 
-    try:
-        lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
-    except OSError:
-        return None
-    found = [line for line in lines if line.startswith(LONGEST_PAUSE_PREFIX)]
-    return float(found[-1][len(LONGEST_PAUSE_PREFIX) :]) if found else None
+    text = _last_printed(log, LONGEST_PAUSE_PREFIX)
+    return None if text is None else float(text)
 
 
 def estimator_counts(log: Path, bag: Path) -> tuple[dict[str, int], str]:
