@@ -49,7 +49,7 @@ def _capture(node: Any) -> dict[str, list[Any]]:
 
         pub.publish = publish
 
-    for name in ("pub_tf", "pub_markers", "pub_diagnostics"):
+    for name in ("pub_tf", "pub_markers", "pub_diagnostics", "pub_next"):
         wrap(name, getattr(node, name))
     for obj in ("tool", "probe"):
         wrap(f"pose_array_{obj}", node.pub_pose_array[obj])
@@ -271,15 +271,13 @@ def test_autostart_false_waits_for_a_lifecycle_manager(tmp_path: Path) -> None:
 
 def _next_pokes(context: Any, stream: list[tuple[str, Any]], in_process: bool) -> list[Any]:
     node = make_node(context, {"update_in_process": in_process})
-    got: list[Any] = []
-    original = node.pub_next.publish
-    node.pub_next.publish = lambda msg: (got.append(msg), original(msg))
+    got = _capture(node)
     try:
         feed(node, stream)
         outcome(node)
     finally:
         node.destroy_node()
-    return got
+    return got["pub_next"]
 
 
 def test_next_poke_ranked_in_the_worker_process_equals_the_in_process_one(
