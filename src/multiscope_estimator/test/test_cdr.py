@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
+from multiscope_estimator.node.boundary import stamp_ns  # the message path's stamp: the batch must equal it
 from multiscope_estimator.node.cdr import BatchReader, joint_state_layout, wrench_stamped_layout
 
 STORE = get_typestore(Stores.ROS2_JAZZY)
@@ -18,10 +19,6 @@ JS, WS = "sensor_msgs/msg/JointState", "geometry_msgs/msg/WrenchStamped"
 def _header(k: int, frame: str) -> Any:
     stamp = T["builtin_interfaces/msg/Time"](sec=1_700_000_000 + k, nanosec=(k * 123_456_789) % 1_000_000_000)
     return T["std_msgs/msg/Header"](stamp=stamp, frame_id=frame)
-
-
-def _stamp_ns(msg: Any) -> int:
-    return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
 
 
 def joint_state(k: int, names: list[str], frame: str = "", velocity: bool = True, effort: bool = True) -> bytes:
@@ -56,7 +53,7 @@ def _assert_as_rosbags(reader: BatchReader, payloads: list[bytes], typename: str
     assert batch is not None and batch.indices == list(range(len(payloads)))
     for k, data in enumerate(payloads):
         msg = STORE.deserialize_cdr(data, typename)
-        assert batch.stamps_ns[k] == _stamp_ns(msg)
+        assert batch.stamps_ns[k] == stamp_ns(msg)
         assert batch.values[k].tobytes() == _values(msg).tobytes()  # bit for bit
         assert batch.layout.frame_id == msg.header.frame_id
         if typename == JS:
@@ -133,7 +130,7 @@ def test_corrupted_bytes_are_read_only_as_rosbags_decodes_them() -> None:
         except Exception:  # rosbags allows 3 bytes of padding after a message, Fast-CDR pads up to 7
             assert 3 < trailing <= 7
             msg = STORE.deserialize_cdr(payload[: layout.shared[-1][0]], JS)
-        assert batch.stamps_ns[0] == _stamp_ns(msg)
+        assert batch.stamps_ns[0] == stamp_ns(msg)
         assert list(layout.names) == list(msg.name) and layout.frame_id == msg.header.frame_id
         assert batch.values[0].tobytes() == np.asarray(msg.position).tobytes()
     assert read > 1000  # most flips land in values, stamps and padding: still read
