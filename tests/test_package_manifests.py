@@ -15,6 +15,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 KEYS = {
     "numpy": "python3-numpy",
     "scipy": "python3-scipy",
+    "numba": "python3-numba",
     "yaml": "python3-yaml",
     "matplotlib": "python3-matplotlib",
     "sklearn": "python3-sklearn",

@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-trimesh</exec_depend>
   <exec_depend>python3-sklearn</exec_depend>
   <exec_depend>rclpy</exec_depend>

@@ -7,12 +7,13 @@ cone C. The problem is therefore the projection of ``f* = M^-1 G^T W Gamma`` ont
 metric ``M = G^T W G``. The optimum lies in C's interior, in the relative interior of one of its K faces (adjacent
 edge pairs), on one of its K edge rays, or at the apex; each case is an unconstrained least-squares problem of size
 3, 2, 1 or 0, and the optimum is the best feasible candidate. This is exact (equal to NNLS; tested against
-``scipy.optimize.nnls``) and fully vectorised over any leading batch dimensions, with no iteration.
+``scipy.optimize.nnls``), batched over any leading dimensions, with no iteration.
 
-Speed: with one W for the batch, M is a quadratic polynomial in r (assembled by two BLAS products), and in each
-contact's local frame ``[t1 t2 n]`` the cone edges are the same constants for every problem, so all edge and face
-quantities are (N, 9) x (9, K) products rather than N small matrix products.
-Written here because no library solves millions of tiny cone projections in one array program.
+Each problem is solved in its contact's local frame ``F = [t1 t2 n]``, where the cone edges are the same constants
+for every problem: the metric there is ``F^T M F = H^T W H`` with ``H = G F`` (columns ``[a; r x a]`` for the axes
+``a`` of F). Written here because no library solves millions of tiny cone projections (NNLS per problem is 30-40x
+slower); compiled per problem (``core.jit``): as a numpy array program over the batch it spent most of its time in
+interpreter overhead on arrays of a few hundred elements (0.9 ms against 0.15 ms for the filter's 800 problems).
 """
 
 from __future__ import annotations
@@ -23,20 +24,18 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.se3 import cross, norm3, skew
+from multiscope_estimator.core.jit import kernel
+from multiscope_estimator.core.se3 import cross, skew
 
 Array = NDArray[np.float64]
-_SKEW_GENERATORS = skew(np.eye(3))  # (3, 3, 3): skew(e_k)
 
 
 def contact_frames(normals_in: Array) -> Array:
     """Local contact frames ``[t1 t2 n]`` (..., 3, 3) as columns, for unit inward normals ``n`` (..., 3)."""
-    n = np.asarray(normals_in, dtype=np.float64)
-    helper = np.where(np.abs(n[..., :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
-    t1 = cross(n, helper)
-    t1 /= norm3(t1)[..., None]
-    t2 = cross(n, t1)
-    return np.stack([t1, t2, n], axis=-1)
+    n = np.ascontiguousarray(normals_in, dtype=np.float64)
+    rows = np.empty((*n.shape[:-1], 3, 3))
+    _frames_kernel(n.reshape(-1, 3), rows.reshape(-1, 3, 3))
+    return np.swapaxes(rows, -1, -2)
 
 
 def cone_edges_local(mu: float, n_edges: int) -> Array:
@@ -46,20 +45,14 @@ def cone_edges_local(mu: float, n_edges: int) -> Array:
 
 
 @functools.cache
-def _cone_constants(mu: float, n_edges: int) -> tuple[Array, NDArray[np.intp], Array, Array, Array]:
-    """The constants of one linearised cone for ``fit_contact``, computed once.
+def _cone_constants(mu: float, n_edges: int) -> tuple[Array, Array]:
+    """The local edges (K, 3) of one linearised cone and the inward normals of its K faces (k, k+1) (K, 3).
 
-    Edges (K, 3), next-edge index (K,), the edge outer products flattened as (9, K) for ``e_k' M e_k`` and
-    ``e_k' M e_k+1``, and the inward normals of the K faces (K, 3); read-only.
+    Computed once per cone for ``fit_contact`` (private: writeable only because the kernel's signature is).
     """
     eps = cone_edges_local(mu, n_edges)
-    nxt = (np.arange(n_edges) + 1) % n_edges
-    outer_ee = np.ascontiguousarray((eps[:, :, None] * eps[:, None, :]).reshape(n_edges, 9).T)
-    outer_en = np.ascontiguousarray((eps[:, :, None] * eps[nxt][:, None, :]).reshape(n_edges, 9).T)
-    face_normals = cross(eps, eps[nxt])  # point into the cone (towards +z) for counter-clockwise edges
-    for a in (eps, nxt, outer_ee, outer_en, face_normals):
-        a.flags.writeable = False
-    return eps, nxt, outer_ee, outer_en, face_normals
+    face_normals = cross(eps, np.roll(eps, -1, axis=0))  # point into the cone (towards +z): counter-clockwise edges
+    return np.ascontiguousarray(eps), np.ascontiguousarray(face_normals)
 
 
 def friction_cone_edges(normals_in: Array, mu: float, n_edges: int) -> Array:
@@ -92,42 +85,141 @@ class ContactFit:
         return np.asarray(0.5 * self.objective, dtype=np.float64)
 
 
-_POLY_CACHE: dict[bytes, tuple[Array, Array, Array]] = {}
+@kernel("void(float64, float64, float64, float64[:, ::1])")
+def _frame_rows(n0: float, n1: float, n2: float, out: Array) -> None:
+    """Write the rows ``t1``, ``t2`` and ``n`` of the contact frame of the unit normal ``n`` into ``out`` (3, 3).
+
+    ``t1 = n x e_x`` (``n x e_y`` where ``|n_x| >= 0.9``, far from parallel), normalised; ``t2 = n x t1``.
+    """
+    if abs(n0) < 0.9:
+        t0, t1, t2 = 0.0, n2, -n1
+    else:
+        t0, t1, t2 = -n2, 0.0, n0
+    s = np.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+    t0, t1, t2 = t0 / s, t1 / s, t2 / s
+    out[0, 0], out[0, 1], out[0, 2] = t0, t1, t2
+    out[1, 0], out[1, 1], out[1, 2] = n1 * t2 - n2 * t1, n2 * t0 - n0 * t2, n0 * t1 - n1 * t0
+    out[2, 0], out[2, 1], out[2, 2] = n0, n1, n2
 
 
-def _metric_polynomial(weight: Array) -> tuple[Array, Array, Array]:
-    """``M(r) = A + r L + (r (x) r) Q`` for ``M = G^T W G``: A (9,), L (3, 9), Q (9, 9); memoised per W."""
-    key = np.ascontiguousarray(weight, dtype=np.float64).tobytes()
-    hit = _POLY_CACHE.get(key)
-    if hit is not None:
-        return hit
-    w_ff, w_ft, w_tt = weight[:3, :3], weight[:3, 3:], weight[3:, 3:]
-    a = w_ff.reshape(9)
-    ws = np.einsum("ij,kjl->kil", w_ft, _SKEW_GENERATORS)  # w_ft E_k
-    lin = (ws + np.swapaxes(ws, -1, -2)).reshape(3, 9)
-    quad = np.einsum("kji,jm,lmn->klin", _SKEW_GENERATORS, w_tt, _SKEW_GENERATORS).reshape(9, 9)
-    if len(_POLY_CACHE) > 64:  # bounded: one entry per distinct noise covariance
-        _POLY_CACHE.clear()
-    _POLY_CACHE[key] = (a, lin, quad)
-    return a, lin, quad
+@kernel("void(float64[:, ::1], float64[:, :, ::1])")
+def _frames_kernel(normals: Array, out: Array) -> None:
+    """``out[i]`` (3, 3): the frame rows of ``normals[i]`` (``_frame_rows``)."""
+    for i in range(normals.shape[0]):
+        _frame_rows(normals[i, 0], normals[i, 1], normals[i, 2], out[i])
 
 
-def _solve_sym3(m: Array, b: Array) -> Array:
-    """Solve symmetric positive-definite 3x3 systems (N, 3, 3) x = (N, 3) by cofactors (vectorised, no LAPACK call)."""
-    m00, m01, m02 = m[:, 0, 0], m[:, 0, 1], m[:, 0, 2]
-    m11, m12, m22 = m[:, 1, 1], m[:, 1, 2], m[:, 2, 2]
-    c00 = m11 * m22 - m12 * m12
-    c01 = m02 * m12 - m01 * m22
-    c02 = m01 * m12 - m02 * m11
-    c11 = m00 * m22 - m02 * m02
-    c12 = m01 * m02 - m00 * m12
-    c22 = m00 * m11 - m01 * m01
-    det = m00 * c00 + m01 * c01 + m02 * c02
-    b0, b1, b2 = b[:, 0], b[:, 1], b[:, 2]
-    x = np.stack(
-        [c00 * b0 + c01 * b1 + c02 * b2, c01 * b0 + c11 * b1 + c12 * b2, c02 * b0 + c12 * b1 + c22 * b2], axis=1
-    )
-    return np.asarray(x / det[:, None], dtype=np.float64)
+@kernel(
+    "void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[::1], float64, float64[:, ::1], float64[:, ::1],"
+    " float64[::1], float64[:, ::1])"
+)
+def _fit_kernel(
+    points: Array,
+    normals: Array,
+    weight: Array,
+    wg: Array,
+    c: float,
+    eps: Array,
+    face_normals: Array,
+    objective: Array,
+    force: Array,
+) -> None:
+    """Per problem i: the cone projection of the module docstring; writes ``objective[i]`` and ``force[i]`` (EE axes).
+
+    ``wg`` = W Gamma, ``c`` = Gamma^T W Gamma; ``eps`` (K, 3) local cone edges ordered around the cone,
+    ``face_normals`` (K, 3) inward normals of the faces (k, k+1). Candidates are compared in the order apex, edges,
+    faces, interior, the first of equal objectives kept.
+    """
+    n_edges = eps.shape[0]
+    ax = np.empty((3, 3))  # rows t1, t2, n: the local contact frame
+    h = np.empty((3, 6))  # h_j = G a_j = [a_j; r x a_j] for the frame's axes a_j
+    wh = np.empty((3, 6))
+    m = np.empty((3, 3))  # the metric in the local frame: m_jk = h_j^T W h_k (= (F^T G^T W G F)_jk)
+    b = np.empty(3)  # b_j = h_j^T W Gamma (= F^T G^T W Gamma)
+    e_m_e = np.empty(n_edges)
+    e_b = np.empty(n_edges)
+    for i in range(points.shape[0]):
+        _frame_rows(normals[i, 0], normals[i, 1], normals[i, 2], ax)
+        r0, r1, r2 = points[i, 0], points[i, 1], points[i, 2]
+        for j in range(3):
+            a0, a1, a2 = ax[j, 0], ax[j, 1], ax[j, 2]
+            h[j, 0], h[j, 1], h[j, 2] = a0, a1, a2
+            h[j, 3], h[j, 4], h[j, 5] = r1 * a2 - r2 * a1, r2 * a0 - r0 * a2, r0 * a1 - r1 * a0
+            for q in range(6):
+                acc = 0.0
+                for p in range(6):
+                    acc += weight[q, p] * h[j, p]
+                wh[j, q] = acc
+        for j in range(3):
+            acc = 0.0
+            for p in range(6):
+                acc += h[j, p] * wg[p]
+            b[j] = acc
+            for k in range(j, 3):
+                acc = 0.0
+                for p in range(6):
+                    acc += h[j, p] * wh[k, p]
+                m[j, k] = acc
+                m[k, j] = acc
+        best, case, best_k, coef1, coef2 = c, 0, 0, 0.0, 0.0  # case 0 apex, 1 edge, 2 face, 3 interior
+        for k in range(n_edges):
+            e0, e1, e2 = eps[k, 0], eps[k, 1], eps[k, 2]
+            me0 = m[0, 0] * e0 + m[0, 1] * e1 + m[0, 2] * e2
+            me1 = m[1, 0] * e0 + m[1, 1] * e1 + m[1, 2] * e2
+            me2 = m[2, 0] * e0 + m[2, 1] * e1 + m[2, 2] * e2
+            e_m_e[k] = e0 * me0 + e1 * me1 + e2 * me2
+            e_b[k] = e0 * b[0] + e1 * b[1] + e2 * b[2]
+        for k in range(n_edges):  # edge rays: 1 x 1 normal equation
+            t = e_b[k] / e_m_e[k]
+            if t >= 0:  # False for NaN
+                obj = c - e_b[k] * t
+                if obj < best:
+                    best, case, best_k, coef1 = obj, 1, k, t
+        for k in range(n_edges):  # faces (k, k+1): 2 x 2 normal equations
+            kn = (k + 1) % n_edges
+            f0, f1, f2 = eps[kn, 0], eps[kn, 1], eps[kn, 2]
+            mf0 = m[0, 0] * f0 + m[0, 1] * f1 + m[0, 2] * f2
+            mf1 = m[1, 0] * f0 + m[1, 1] * f1 + m[1, 2] * f2
+            mf2 = m[2, 0] * f0 + m[2, 1] * f1 + m[2, 2] * f2
+            e_m_n = eps[k, 0] * mf0 + eps[k, 1] * mf1 + eps[k, 2] * mf2
+            det = e_m_e[k] * e_m_e[kn] - e_m_n * e_m_n
+            if abs(det) > 1e-300:
+                al1 = (e_m_e[kn] * e_b[k] - e_m_n * e_b[kn]) / det
+                al2 = (e_m_e[k] * e_b[kn] - e_m_n * e_b[k]) / det
+                if al1 >= 0 and al2 >= 0:
+                    obj = c - (e_b[k] * al1 + e_b[kn] * al2)
+                    if obj < best:
+                        best, case, best_k, coef1, coef2 = obj, 2, k, al1, al2
+        # interior: the 3 x 3 system by cofactors (symmetric positive definite)
+        m00, m01, m02, m11, m12, m22 = m[0, 0], m[0, 1], m[0, 2], m[1, 1], m[1, 2], m[2, 2]
+        c00, c01, c02 = m11 * m22 - m12 * m12, m02 * m12 - m01 * m22, m01 * m12 - m02 * m11
+        c11, c12, c22 = m00 * m22 - m02 * m02, m01 * m02 - m00 * m12, m00 * m11 - m01 * m01
+        det = m00 * c00 + m01 * c01 + m02 * c02
+        x0 = (c00 * b[0] + c01 * b[1] + c02 * b[2]) / det
+        x1 = (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det
+        x2 = (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det
+        inside = True
+        for k in range(n_edges):
+            if not x0 * face_normals[k, 0] + x1 * face_normals[k, 1] + x2 * face_normals[k, 2] >= 0:
+                inside = False
+                break
+        if inside:
+            obj = c - (b[0] * x0 + b[1] * x1 + b[2] * x2)
+            if obj < best:
+                best, case = obj, 3
+        objective[i] = max(best, 0.0)
+        l0 = l1 = l2 = 0.0  # the force in the local frame
+        if case == 1:
+            l0, l1, l2 = coef1 * eps[best_k, 0], coef1 * eps[best_k, 1], coef1 * eps[best_k, 2]
+        elif case == 2:
+            kn = (best_k + 1) % n_edges
+            l0 = coef1 * eps[best_k, 0] + coef2 * eps[kn, 0]
+            l1 = coef1 * eps[best_k, 1] + coef2 * eps[kn, 1]
+            l2 = coef1 * eps[best_k, 2] + coef2 * eps[kn, 2]
+        elif case == 3:
+            l0, l1, l2 = x0, x1, x2
+        for q in range(3):
+            force[i, q] = l0 * ax[0, q] + l1 * ax[1, q] + l2 * ax[2, q]
 
 
 def fit_contact(points: Array, normals_in: Array, wrench: Array, weight: Array, mu: float, n_edges: int) -> ContactFit:
@@ -146,55 +238,15 @@ def fit_contact(points: Array, normals_in: Array, wrench: Array, weight: Array, 
 
     """
     shape = np.shape(points)[:-1]
-    r = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-    frames = contact_frames(np.asarray(normals_in, dtype=np.float64).reshape(-1, 3))
-    n_prob = len(r)
-    a, lin, quad = _metric_polynomial(weight)
-    M = (a + r @ lin + (r[:, :, None] * r[:, None, :]).reshape(n_prob, 9) @ quad).reshape(n_prob, 3, 3)
-    wg = weight @ wrench  # [u; v]
-    b = wg[:3] + cross(wg[3:], r)  # G^T W Gamma = u + [r]x^T v = u + v x r
-    c = float(wrench @ wg)
-    frames_t = np.swapaxes(frames, -1, -2)
-    m_loc = frames_t @ M @ frames  # the metric in each local contact frame
-    b_loc = (frames_t @ b[:, :, None])[:, :, 0]
-
-    eps, nxt, outer_ee, outer_en, face_normals = _cone_constants(float(mu), int(n_edges))
-    m_flat = m_loc.reshape(n_prob, 9)
-    e_m_e = m_flat @ outer_ee  # (N, K) e_k' M e_k
-    e_m_n = m_flat @ outer_en  # e_k' M e_k+1
-    e_b = b_loc @ eps.T  # (N, K)
-
-    t = e_b / e_m_e  # edge rays
-    obj_edge = c - e_b * t
-    obj_edge[~(t >= 0)] = np.inf  # also where t is NaN
-    a22, b2 = e_m_e[:, nxt], e_b[:, nxt]  # faces (k, k+1): 2 x 2 normal equations
-    det = e_m_e * a22
-    det -= e_m_n * e_m_n
-    safe = np.abs(det) > 1e-300
-    det[~safe] = 1.0
-    al1 = (a22 * e_b - e_m_n * b2) / det
-    al2 = (e_m_e * b2 - e_m_n * e_b) / det
-    obj_face = c - (e_b * al1 + b2 * al2)
-    obj_face[~(safe & (al1 >= 0) & (al2 >= 0))] = np.inf
-    f_star = _solve_sym3(m_loc, b_loc)  # interior
-    inside = (f_star @ face_normals.T >= 0).all(axis=1)
-    obj_in = np.where(inside, c - np.sum(b_loc * f_star, axis=1), np.inf)
-
-    objs = np.concatenate([np.full((n_prob, 1), c), obj_edge, obj_face, obj_in[:, None]], axis=1)
-    best = np.argmin(objs, axis=1)
-    coef = np.zeros((n_prob, n_edges))  # f_loc = coef @ eps for edge and face optima
-    rows = np.arange(n_prob)
-    is_edge = (best >= 1) & (best <= n_edges)
-    k = best[is_edge] - 1
-    coef[rows[is_edge], k] = t[rows[is_edge], k]
-    is_face = (best > n_edges) & (best <= 2 * n_edges)
-    k = best[is_face] - 1 - n_edges
-    coef[rows[is_face], k] = al1[rows[is_face], k]
-    coef[rows[is_face], nxt[k]] += al2[rows[is_face], k]
-    f_loc = np.where((best == 2 * n_edges + 1)[:, None], f_star, coef @ eps)
-    force = (frames @ f_loc[:, :, None])[:, :, 0]
-    best_obj = objs[rows, best]
-    return ContactFit(
-        objective=np.maximum(best_obj, 0.0).reshape(shape),
-        force=force.reshape((*shape, 3)),
-    )
+    r = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
+    normals = np.ascontiguousarray(normals_in, dtype=np.float64).reshape(-1, 3)
+    if normals.shape != r.shape or np.shape(wrench) != (6,) or np.shape(weight) != (6, 6):
+        raise ValueError("fit_contact needs points and normals (..., 3) alike, wrench (6,) and weight (6, 6)")
+    w = np.ascontiguousarray(weight, dtype=np.float64)
+    gamma = np.asarray(wrench, dtype=np.float64)
+    wg = np.ascontiguousarray(w @ gamma)
+    eps, face_normals = _cone_constants(float(mu), int(n_edges))
+    objective = np.empty(len(r))
+    force = np.empty((len(r), 3))
+    _fit_kernel(r, normals, w, wg, float(gamma @ wg), eps, face_normals, objective, force)
+    return ContactFit(objective=objective.reshape(shape), force=force.reshape((*shape, 3)))
