@@ -5,11 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
+from scipy.ndimage import map_coordinates
 from scipy.spatial import cKDTree
 
 from multiscope_estimator.core.errors import GraspError, ModelError
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import SNAP_SPACING, ObjectModel, build_object, load_mesh, load_object
+from multiscope_estimator.core.sdf import SdfGrid
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, weighted_se2_mean
 from multiscope_estimator.core.segmentation import SegmentationConfig, segment_tool
 from multiscope_estimator.core.shapes import BUILTIN_OBJECTS
@@ -30,6 +32,24 @@ def test_sdf_matches_exact_box(box: ObjectModel) -> None:
     assert np.all(np.sign(got[np.abs(exact) > 2e-3]) == np.sign(exact[np.abs(exact) > 2e-3]))
     g = box.sdf.gradient(np.array([[0.025, 0.0, 0.0]]))
     np.testing.assert_allclose(g[0], [1, 0, 0], atol=0.05)
+
+
+def test_sdf_lookup_is_scipy_trilinear_with_the_distance_beyond_the_grid() -> None:
+    rng = np.random.default_rng(4)
+    grid = SdfGrid(origin=np.array([-0.01, 0.02, -0.03]), resolution=2e-3, values=rng.normal(0, 0.01, (7, 2, 12)))
+    upper = grid.origin + grid.resolution * (np.array(grid.values.shape) - 1)
+    pts = rng.uniform(grid.origin - 0.01, upper + 0.01, (4000, 3))  # about half of them beyond the grid's box
+    pts[:100] = grid.origin + grid.resolution * rng.integers(-2, 14, (100, 3))  # on voxel planes and edges
+    idx = (pts - grid.origin) / grid.resolution
+    expected = map_coordinates(grid.values, idx.T, order=1, mode="nearest")
+    expected += np.linalg.norm(pts - np.clip(pts, grid.origin, upper), axis=1)
+    np.testing.assert_allclose(grid(pts), expected, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(grid(pts.reshape(40, 100, 3)), expected.reshape(40, 100), rtol=0, atol=1e-15)
+    grads = [map_coordinates(g, idx.T, order=1, mode="nearest") for g in np.gradient(grid.values, grid.resolution)]
+    g = np.stack(grads, axis=1)
+    np.testing.assert_allclose(grid.gradient(pts), g / np.linalg.norm(g, axis=1, keepdims=True), atol=1e-12)
+    assert np.isnan(grid(np.array([[np.nan, 0.0, 0.0], [0.0, np.inf, 0.0]]))).all()
+    assert grid(np.zeros((0, 3))).shape == (0,)
 
 
 def test_builtins_are_watertight_with_documented_sizes() -> None:

@@ -20,10 +20,9 @@ import igl
 import numpy as np
 import trimesh
 from numpy.typing import NDArray
-from scipy.ndimage import map_coordinates
 
 from multiscope_estimator.core.errors import ModelError
-from multiscope_estimator.core.se3 import norm3
+from multiscope_estimator.core.jit import kernel
 
 Array = NDArray[np.float64]
 # Largest SDF grid built (voxels): 8 M float64 values are 64 MB; the construction's temporaries (grid points,
@@ -45,6 +44,47 @@ def signed_distance(mesh: trimesh.Trimesh, points: Array) -> Array:
             chunk, verts, faces, igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER
         )[0]
     return out
+
+
+@kernel("Tuple((int64, float64, float64))(float64, float64, float64, int64)")
+def _axis(p: float, origin: float, resolution: float, n: int) -> tuple[int, float, float]:
+    """One axis of a lookup: the lower voxel index, the fraction towards the next, and the distance beyond the grid.
+
+    The coordinate is held to the grid (``mode="nearest"`` of scipy.ndimage: the edge value beyond it).
+    """
+    upper = origin + resolution * (n - 1)
+    x = min(max((p - origin) / resolution, 0.0), n - 1.0)
+    base = min(int(np.floor(x)), max(n - 2, 0))
+    return base, x - base, p - min(max(p, origin), upper)
+
+
+@kernel("void(float64[:, :, ::1], float64[::1], float64, float64[:, ::1], float64[::1], boolean)")
+def _trilinear(values: Array, origin: Array, resolution: float, points: Array, out: Array, outside: bool) -> None:
+    """Trilinear ``values`` at ``points`` (N, 3) into ``out`` (N,), the grid's edge values held beyond it.
+
+    As ``scipy.ndimage.map_coordinates(values, (points - origin).T / resolution, order=1, mode="nearest")``; with
+    ``outside``, plus the distance from each point to the grid's box. A compiled loop: map_coordinates' general
+    spline machinery was most of an SDF lookup, and the filter makes thousands of lookups of a few hundred points
+    per poke. A non-finite point gives NaN.
+    """
+    nx, ny, nz = values.shape
+    for i in range(points.shape[0]):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        if not (np.isfinite(px) and np.isfinite(py) and np.isfinite(pz)):
+            out[i] = np.nan
+            continue
+        x0, fx, gx = _axis(px, origin[0], resolution, nx)
+        y0, fy, gy = _axis(py, origin[1], resolution, ny)
+        z0, fz, gz = _axis(pz, origin[2], resolution, nz)
+        x1, y1, z1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1), min(z0 + 1, nz - 1)
+        c00 = values[x0, y0, z0] * (1.0 - fz) + values[x0, y0, z1] * fz
+        c01 = values[x0, y1, z0] * (1.0 - fz) + values[x0, y1, z1] * fz
+        c10 = values[x1, y0, z0] * (1.0 - fz) + values[x1, y0, z1] * fz
+        c11 = values[x1, y1, z0] * (1.0 - fz) + values[x1, y1, z1] * fz
+        c0 = c00 * (1.0 - fy) + c01 * fy
+        c1 = c10 * (1.0 - fy) + c11 * fy
+        value = c0 * (1.0 - fx) + c1 * fx
+        out[i] = value + np.sqrt(gx * gx + gy * gy + gz * gz) if outside else value
 
 
 @dataclass(frozen=True)
@@ -74,23 +114,35 @@ class SdfGrid:
         positive lower bound that keeps growing away from the object.
         """
         pts = np.asarray(points, dtype=np.float64)
-        flat = pts.reshape(-1, 3)
-        idx = (flat - self.origin) / self.resolution
-        vals = map_coordinates(self.values, idx.T, order=1, mode="nearest")
-        clamped = np.clip(flat, self.origin, self.upper)
-        outside = norm3(flat - clamped)
-        return np.asarray((vals + outside).reshape(pts.shape[:-1]), dtype=np.float64)
+        out = np.empty(pts.shape[:-1])
+        flat = np.ascontiguousarray(pts).reshape(-1, 3)
+        _trilinear(self._values, self._origin, self.resolution, flat, out.reshape(-1), True)
+        return out
+
+    @cached_property
+    def _values(self) -> Array:
+        """``values`` as the lookup kernel takes them (C-contiguous float64; the array itself where it is so)."""
+        return np.ascontiguousarray(self.values, dtype=np.float64)
+
+    @cached_property
+    def _origin(self) -> Array:
+        """``origin`` as the lookup kernel takes it."""
+        return np.ascontiguousarray(self.origin, dtype=np.float64)
 
     @cached_property
     def _gradient_grids(self) -> tuple[Array, ...]:
         """The central-difference gradient of ``values`` per axis, computed once (a grid's worth per call before)."""
-        return tuple(np.gradient(self.values, self.resolution))
+        return tuple(np.ascontiguousarray(g) for g in np.gradient(self._values, self.resolution))
 
     def gradient(self, points: Array) -> Array:
         """Unit SDF gradient (outward normal) at ``points`` (..., 3), trilinear over central differences."""
         pts = np.asarray(points, dtype=np.float64)
-        idx = ((pts.reshape(-1, 3) - self.origin) / self.resolution).T
-        g = np.stack([map_coordinates(gc, idx, order=1, mode="nearest") for gc in self._gradient_grids], axis=-1)
+        flat = np.ascontiguousarray(pts).reshape(-1, 3)
+        g = np.empty((len(flat), 3))
+        for axis, grid in enumerate(self._gradient_grids):
+            column = np.empty(len(flat))
+            _trilinear(grid, self._origin, self.resolution, flat, column, False)
+            g[:, axis] = column
         norm = np.linalg.norm(g, axis=-1, keepdims=True)
         return np.asarray((g / np.maximum(norm, 1e-12)).reshape(pts.shape), dtype=np.float64)
 
