@@ -39,6 +39,34 @@ def test_mean_contact_consistency_by_hand() -> None:
     np.testing.assert_allclose(d_f[0], [np.hypot(0.75, 1.5), 0.25], atol=1e-15)
 
 
+def test_pair_losses_and_bounds_equal_the_broadcast_sums() -> None:
+    # the compiled loops against the plain (K, a, b) broadcast of Eqs. 2-3 and the bound's one-side sums
+    rng = np.random.default_rng(7)
+    n_t, n_p, a, b = 5, 4, 9, 6
+    w_t, w_p = rng.random((n_t, a)), rng.random((n_p, b))
+    r_t, f_t = rng.normal(0, 0.01, (n_t, a, 3)), rng.normal(0, 1, (n_t, a, 3))
+    r_p, f_p = rng.normal(0, 0.01, (n_p, b, 3)), rng.normal(0, 1, (n_p, b, 3))
+    ti, pj = np.divmod(np.arange(n_t * n_p), n_p)
+    ww = w_t[ti][:, :, None] * w_p[pj][:, None, :]
+    ex_c = (ww * np.linalg.norm(r_t[ti][:, :, None] - r_p[pj][:, None], axis=-1)).sum(axis=(1, 2))
+    ex_f = (ww * np.linalg.norm(f_t[ti][:, :, None] + f_p[pj][:, None], axis=-1)).sum(axis=(1, 2))
+    l_c, l_f = losses.contact_and_alignment(w_t[ti], r_t[ti], f_t[ti], w_p[pj], r_p[pj], f_p[pj])
+    np.testing.assert_allclose(l_c, ex_c, rtol=1e-13)
+    np.testing.assert_allclose(l_f, ex_f, rtol=1e-13)
+    mean_p = np.einsum("pb,pbi->pi", w_p, r_p) / w_p.sum(axis=1)[:, None]
+    mean_t = np.einsum("ta,tai->ti", w_t, r_t) / w_t.sum(axis=1)[:, None]
+    side_t = np.einsum("ta,tpa->tp", w_t, np.linalg.norm(r_t[:, None] - mean_p[None, :, None], axis=-1))
+    side_p = np.einsum("pb,ptb->pt", w_p, np.linalg.norm(r_p[:, None] - mean_t[None, :, None], axis=-1))
+    expected = np.maximum(side_t * w_p.sum(axis=1)[None], side_p.T * w_t.sum(axis=1)[:, None])
+    lb_c, _ = losses.contact_and_alignment_bounds(w_t, r_t, f_t, w_p, r_p, f_p)
+    np.testing.assert_allclose(lb_c, expected, rtol=1e-13)
+    # views and non-float64 inputs are taken as the numpy version took them
+    half = losses.contact_and_alignment(w_t[ti][:, ::2], r_t[ti][:, ::2], f_t[ti][:, ::2], w_p[pj], r_p[pj], f_p[pj])
+    ww = w_t[ti][:, ::2, None] * w_p[pj][:, None, :]
+    ex = (ww * np.linalg.norm(r_t[ti][:, ::2, None] - r_p[pj][:, None], axis=-1)).sum(axis=(1, 2))
+    np.testing.assert_allclose(half[0], ex, rtol=1e-13)
+
+
 def test_pruning_bounds_never_exceed_the_exact_losses() -> None:
     rng = np.random.default_rng(0)
     n_t, n_p, a, b = 6, 5, 7, 4

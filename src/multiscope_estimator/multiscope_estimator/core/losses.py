@@ -11,11 +11,40 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from multiscope_estimator.core.jit import kernel
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.se3 import invert, norm3, rotate_vectors, transform_points
 
 Array = NDArray[np.float64]
-_CHUNK_ELEMENTS = 4_000_000
+
+
+@kernel(
+    "void(float64[:, ::1], float64[:, :, ::1], float64[:, :, ::1], float64[:, ::1], float64[:, :, ::1],"
+    " float64[:, :, ::1], float64[::1], float64[::1])"
+)
+def _pair_sums(w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: Array, l_c: Array, l_f: Array) -> None:
+    """``l_c[k] = sum_ab w_t[k, a] w_p[k, b] |r_t[k, a] - r_p[k, b]|``, ``l_f[k]`` the same of ``|f_t + f_p|``.
+
+    A compiled double loop: the array program over (K, a, b, 3) temporaries (chunked to bound memory) was a tenth
+    of an update.
+    """
+    for k in range(w_t.shape[0]):
+        s_c = 0.0
+        s_f = 0.0
+        for i in range(w_t.shape[1]):
+            for j in range(w_p.shape[1]):
+                ww = w_t[k, i] * w_p[k, j]
+                dx, dy, dz = r_t[k, i, 0] - r_p[k, j, 0], r_t[k, i, 1] - r_p[k, j, 1], r_t[k, i, 2] - r_p[k, j, 2]
+                s_c += ww * np.sqrt(dx * dx + dy * dy + dz * dz)
+                fx, fy, fz = f_t[k, i, 0] + f_p[k, j, 0], f_t[k, i, 1] + f_p[k, j, 1], f_t[k, i, 2] + f_p[k, j, 2]
+                s_f += ww * np.sqrt(fx * fx + fy * fy + fz * fz)
+        l_c[k] = s_c
+        l_f[k] = s_f
+
+
+def _c(x: Array) -> Array:
+    """``x`` as the kernels take it (C-contiguous float64; ``x`` itself where it is so)."""
+    return np.ascontiguousarray(x, dtype=np.float64)
 
 
 def contact_and_alignment(
@@ -32,23 +61,33 @@ def contact_and_alignment(
         f_p: (K, b, 3) world contact forces on the probe (equal and opposite to the tool's when consistent).
 
     Returns:
-        (K,) ``sum s_t s_p |r_t - r_p|`` and ``sum s_t s_p |f_t + f_p|``, evaluated in chunks of pairs so memory
-        stays bounded.
+        (K,) ``sum s_t s_p |r_t - r_p|`` and ``sum s_t s_p |f_t + f_p|``.
 
     """
-    n_k, n_a = w_t.shape
-    n_b = w_p.shape[1]
-    chunk = max(1, _CHUNK_ELEMENTS // max(1, n_a * n_b))
-    l_c = np.empty(n_k)
-    l_f = np.empty(n_k)
-    for s in range(0, n_k, chunk):
-        e = min(n_k, s + chunk)
-        ww = w_t[s:e, :, None] * w_p[s:e, None, :]
-        dr = norm3(r_t[s:e, :, None, :] - r_p[s:e, None, :, :])
-        df = norm3(f_t[s:e, :, None, :] + f_p[s:e, None, :, :])
-        l_c[s:e] = (ww * dr).sum(axis=(-1, -2))
-        l_f[s:e] = (ww * df).sum(axis=(-1, -2))
+    l_c = np.empty(len(w_t))
+    l_f = np.empty(len(w_t))
+    _pair_sums(_c(w_t), _c(r_t), _c(f_t), _c(w_p), _c(r_p), _c(f_p), l_c, l_f)
     return l_c, l_f
+
+
+@kernel("void(float64[:, ::1], float64[:, :, ::1], float64[:, ::1], float64, float64[:, ::1])")
+def _one_side_kernel(w: Array, x: Array, other_mean: Array, sign: float, out: Array) -> None:
+    """``out[k, j] = sum_a w[k, a] |x[k, a] + sign * other_mean[j]|`` (the bound's sum over one side's CLPs)."""
+    for k in range(w.shape[0]):
+        for j in range(other_mean.shape[0]):
+            m0, m1, m2 = sign * other_mean[j, 0], sign * other_mean[j, 1], sign * other_mean[j, 2]
+            acc = 0.0
+            for i in range(w.shape[1]):
+                d0, d1, d2 = x[k, i, 0] + m0, x[k, i, 1] + m1, x[k, i, 2] + m2
+                acc += w[k, i] * np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            out[k, j] = acc
+
+
+def _one_side(w: Array, x: Array, other_mean: Array, sign: float) -> Array:
+    """(N, a) weights, (N, a, 3) values, (M, 3) means -> (N, M) ``sum_a w_a |x_a + sign * mean|``."""
+    out = np.empty((len(w), len(other_mean)))
+    _one_side_kernel(_c(w), _c(x), _c(other_mean), sign, out)
+    return out
 
 
 def _weighted_means(w: Array, points: Array, forces: Array) -> tuple[Array, Array]:
@@ -87,16 +126,11 @@ def contact_and_alignment_bounds(
     mean_t = _weighted_means(w_t, r_t, f_t)
     mean_p = _weighted_means(w_p, r_p, f_p)
 
-    def one_side(w: Array, x: Array, other_mean: Array, sign: float) -> Array:
-        # (T_or_P, a) weights, (., a, 3) values, (other, 3) means -> (., other) sum_a w_a |x_a + sign * mean|
-        d = norm3(x[:, None, :, :] + sign * other_mean[None, :, None, :])
-        return np.asarray(np.einsum("ka,kja->kj", w, d), dtype=np.float64)
-
     l_c = np.maximum(
-        one_side(w_t, r_t, mean_p[0], -1.0) * wp[None, :], one_side(w_p, r_p, mean_t[0], -1.0).T * wt[:, None]
+        _one_side(w_t, r_t, mean_p[0], -1.0) * wp[None, :], _one_side(w_p, r_p, mean_t[0], -1.0).T * wt[:, None]
     )
     l_f = np.maximum(
-        one_side(w_t, f_t, mean_p[1], 1.0) * wp[None, :], one_side(w_p, f_p, mean_t[1], 1.0).T * wt[:, None]
+        _one_side(w_t, f_t, mean_p[1], 1.0) * wp[None, :], _one_side(w_p, f_p, mean_t[1], 1.0).T * wt[:, None]
     )
     return l_c, l_f
 
