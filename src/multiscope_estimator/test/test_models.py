@@ -13,7 +13,12 @@ from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_viol
 from multiscope_estimator.core.objects import SNAP_SPACING, ObjectModel, build_object, load_mesh, load_object
 from multiscope_estimator.core.sdf import SdfGrid
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, weighted_se2_mean
-from multiscope_estimator.core.segmentation import SegmentationConfig, segment_tool
+from multiscope_estimator.core.segmentation import (
+    SegmentationConfig,
+    init_clp_sets_by_face,
+    init_clps_by_face,
+    segment_tool,
+)
 from multiscope_estimator.core.shapes import BUILTIN_OBJECTS
 
 
@@ -155,6 +160,33 @@ def test_segmentation_separates_wrench_jaw_faces(wrench: ObjectModel) -> None:
     # the two outer handle sides (+x and -x) are separate faces too, and the two flat sides (+y, -y)
     outer = {face_at(-0.007), face_at(0.007)}
     assert len(outer) == 2
+
+
+@pytest.mark.parametrize("n_per_face", [1, 2])
+def test_clp_seed_sets_take_n_per_face_samples_of_every_face_then_a_uniform_top_up(
+    wrench: ObjectModel, n_per_face: int
+) -> None:
+    seg = segment_tool(wrench, SegmentationConfig(), np.random.default_rng(0))
+    n_min = seg.n_faces * n_per_face + 5  # five top-up samples per set
+    rng = np.random.default_rng(3)
+    points, normals = init_clp_sets_by_face(seg, n_per_face, n_min, 300, rng)
+    assert points.shape == normals.shape == (300, n_min, 3)
+    # each sample is a segmentation sample with its own normal
+    index = {p.tobytes(): i for i, p in enumerate(seg.points)}
+    idx = np.array([[index[p.tobytes()] for p in row] for row in points])
+    np.testing.assert_array_equal(normals, seg.normals[idx])
+    faces = np.repeat(np.arange(seg.n_faces), n_per_face)
+    np.testing.assert_array_equal(seg.labels[idx[:, : len(faces)]], np.broadcast_to(faces, (300, len(faces))))
+    # uniform within a face: the largest face's picks spread over it (no sample over 4x its expected count)
+    big = int(np.argmax([len(m) for m in seg.face_members]))
+    picks = idx[:, big * n_per_face : (big + 1) * n_per_face].reshape(-1)
+    assert len(np.unique(picks)) > 0.9 * len(picks)
+    top_up = idx[:, len(faces) :].reshape(-1)
+    assert len(np.unique(seg.labels[top_up])) > seg.n_faces // 2  # over the whole surface, not one face
+    # one set equals the single-set function's draw from the same stream; the sets differ
+    first, _ = init_clps_by_face(seg, n_per_face, n_min, np.random.default_rng(3))
+    np.testing.assert_array_equal(first, points[0])
+    assert not np.array_equal(points[0], points[1])
 
 
 _OPEN_MESH_UNDER_LIMIT = """

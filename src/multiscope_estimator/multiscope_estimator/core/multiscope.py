@@ -29,7 +29,12 @@ from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.refine import PokeData, Refined, refine_pair
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
 from multiscope_estimator.core.se3 import se2_to_matrix, weighted_se2_mean, wrap_angle
-from multiscope_estimator.core.segmentation import Segmentation, init_clps_by_face, init_clps_uniform, segment_tool
+from multiscope_estimator.core.segmentation import (
+    Segmentation,
+    init_clp_sets_by_face,
+    init_clps_uniform,
+    segment_tool,
+)
 from multiscope_estimator.core.sensor import weight_matrix
 
 Array = NDArray[np.float64]
@@ -198,12 +203,11 @@ class MultiScope:
     def _init_clps(self, obj: int, n_opp: int, rng: np.random.Generator | None = None) -> ClpSet:
         cfg = self.config
         rng = self.rng if rng is None else rng
+        if cfg.clp_init == "faces":
+            return ClpSet(*init_clp_sets_by_face(self.segmentations[obj], cfg.n_per_face, cfg.n_clp_min, n_opp, rng))
         pts, nrm = [], []
         for _ in range(n_opp):
-            if cfg.clp_init == "faces":
-                p, n = init_clps_by_face(self.segmentations[obj], cfg.n_per_face, cfg.n_clp_min, rng)
-            else:
-                p, n = init_clps_uniform(self.models[obj], cfg.n_clp_min, rng)
+            p, n = init_clps_uniform(self.models[obj], cfg.n_clp_min, rng)
             pts.append(p)
             nrm.append(n)
         return ClpSet(np.stack(pts), np.stack(nrm))

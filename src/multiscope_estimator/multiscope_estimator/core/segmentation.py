@@ -9,6 +9,7 @@ points on every face, so small faces are represented, or (the paper's baseline) 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -45,7 +46,13 @@ class Segmentation:
     @property
     def n_faces(self) -> int:
         """Number of faces found."""
-        return int(self.labels.max(initial=-1)) + 1
+        return len(self.face_members)
+
+    @cached_property
+    def face_members(self) -> tuple[NDArray[np.intp], ...]:
+        """The sample indices of each face, in sample order (looked up per CLP draw: found once)."""
+        n_faces = int(self.labels.max(initial=-1)) + 1
+        return tuple(np.flatnonzero(self.labels == face) for face in range(n_faces))
 
 
 def segment_tool(model: ObjectModel, config: SegmentationConfig, rng: np.random.Generator) -> Segmentation:
@@ -75,13 +82,35 @@ def init_clps_by_face(seg: Segmentation, n_per_face: int, n_min: int, rng: np.ra
 
     Returns (points, inward normals), each (max(n_faces * n_per_face, n_min), 3).
     """
-    picks: list[NDArray[np.intp]] = []
-    for face in range(seg.n_faces):
-        members = np.flatnonzero(seg.labels == face)
-        picks.append(rng.choice(members, size=n_per_face, replace=len(members) < n_per_face))
-    idx = np.concatenate(picks) if picks else np.zeros(0, dtype=np.intp)
-    if len(idx) < n_min:
-        idx = np.concatenate([idx, rng.choice(len(seg.points), size=n_min - len(idx))])
+    points, normals = init_clp_sets_by_face(seg, n_per_face, n_min, 1, rng)
+    return points[0], normals[0]
+
+
+def init_clp_sets_by_face(
+    seg: Segmentation, n_per_face: int, n_min: int, n_sets: int, rng: np.random.Generator
+) -> tuple[Array, Array]:
+    """``n_sets`` independent seed sets of ``init_clps_by_face`` (one per OPP), drawn set after set.
+
+    Returns (points, inward normals), each (n_sets, max(n_faces * n_per_face, n_min), 3).
+    """
+    n_faces = seg.n_faces
+    extra = max(0, n_min - n_faces * n_per_face)
+    if n_per_face == 1:
+        # one uniform index per face, then the top-up, for every set in one call: row by row, the draws of a
+        # choice of one sample per face (the loop below) in the same order, without its ~15 us per call
+        sizes = np.array([len(m) for m in seg.face_members], dtype=np.int64)
+        high = np.concatenate([sizes, np.full(extra, len(seg.points), dtype=np.int64)])
+        idx = rng.integers(0, np.broadcast_to(high, (n_sets, len(high))))
+        if n_faces:
+            starts = np.cumsum(sizes) - sizes
+            idx[:, :n_faces] = np.concatenate(seg.face_members)[starts + idx[:, :n_faces]]
+    else:
+        rows = []
+        for _ in range(n_sets):
+            picks = [rng.choice(m, size=n_per_face, replace=len(m) < n_per_face) for m in seg.face_members]
+            top_up = [rng.choice(len(seg.points), size=extra)] if extra else []
+            rows.append(np.concatenate([*picks, *top_up]) if picks or top_up else np.zeros(0, dtype=np.intp))
+        idx = np.array(rows, dtype=np.intp).reshape(n_sets, -1)
     return seg.points[idx], seg.normals[idx]
 
 
