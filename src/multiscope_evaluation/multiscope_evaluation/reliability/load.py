@@ -231,10 +231,16 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
         "latency_s": {
             "median": statistics.median(lat) if lat else None,
             "max": (max(lat) if lat else None) if missed == 0 else float("inf"),
+            "by_poke": lat,  # in detection order: whether the slow ones are early, late or spread
         },
         "logs": str(tmp),
     }
     return result
+
+
+def _s(value: float | None) -> str:
+    """A latency for the summary line (n/a where no poke was estimated)."""
+    return "n/a" if value is None else f"{value:.2f}"
 
 
 TARGETS = {  # name: (what, value of a run, bound, unit)
@@ -280,7 +286,8 @@ def run_load_benchmarks(out_dir: Path, runs: int = 1, duration_s: float = 60.0) 
             f"(main thread {est['ingestion_main_thread']:.2f}; others {_top(est['other_threads_by_name'])}), "
             f"its worker {est['multiscope_worker_process']:.2f}; publisher at worst "
             f"{run['publisher_max_late_s']:.2f} s late ({run['publisher_late_ticks']} ticks over 10 ms); "
-            f"latency max {run['latency_s']['max']:.2f} s; estimator lost {sum(run['estimator_lost'].values())}, "
+            f"latency median {_s(run['latency_s']['median'])}, max {_s(run['latency_s']['max'])} s; "
+            f"estimator lost {sum(run['estimator_lost'].values())}, "
             f"its longest pause between input drains {run['estimator_longest_drain_pause_s']} s"
         )
     for t in doc["targets"].values():
