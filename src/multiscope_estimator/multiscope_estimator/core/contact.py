@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.jit import kernel
+from multiscope_estimator.core.jit import contiguous, kernel
 from multiscope_estimator.core.se3 import cross, skew
 
 Array = NDArray[np.float64]
@@ -32,7 +32,7 @@ Array = NDArray[np.float64]
 
 def contact_frames(normals_in: Array) -> Array:
     """Local contact frames ``[t1 t2 n]`` (..., 3, 3) as columns, for unit inward normals ``n`` (..., 3)."""
-    n = np.ascontiguousarray(normals_in, dtype=np.float64)
+    n = contiguous(normals_in)
     rows = np.empty((*n.shape[:-1], 3, 3))
     _frames_kernel(n.reshape(-1, 3), rows.reshape(-1, 3, 3))
     return np.swapaxes(rows, -1, -2)
@@ -52,7 +52,7 @@ def _cone_constants(mu: float, n_edges: int) -> tuple[Array, Array]:
     """
     eps = cone_edges_local(mu, n_edges)
     face_normals = cross(eps, np.roll(eps, -1, axis=0))  # point into the cone (towards +z): counter-clockwise edges
-    return np.ascontiguousarray(eps), np.ascontiguousarray(face_normals)
+    return contiguous(eps), contiguous(face_normals)
 
 
 def friction_cone_edges(normals_in: Array, mu: float, n_edges: int) -> Array:
@@ -238,13 +238,13 @@ def fit_contact(points: Array, normals_in: Array, wrench: Array, weight: Array, 
 
     """
     shape = np.shape(points)[:-1]
-    r = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
-    normals = np.ascontiguousarray(normals_in, dtype=np.float64).reshape(-1, 3)
+    r = contiguous(points).reshape(-1, 3)
+    normals = contiguous(normals_in).reshape(-1, 3)
     if normals.shape != r.shape or np.shape(wrench) != (6,) or np.shape(weight) != (6, 6):
         raise ValueError("fit_contact needs points and normals (..., 3) alike, wrench (6,) and weight (6, 6)")
-    w = np.ascontiguousarray(weight, dtype=np.float64)
+    w = contiguous(weight)
     gamma = np.asarray(wrench, dtype=np.float64)
-    wg = np.ascontiguousarray(w @ gamma)
+    wg = contiguous(w @ gamma)
     eps, face_normals = _cone_constants(float(mu), int(n_edges))
     objective = np.empty(len(r))
     force = np.empty((len(r), 3))

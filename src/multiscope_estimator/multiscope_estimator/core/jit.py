@@ -22,6 +22,8 @@ from collections.abc import Callable
 from typing import TypeVar, cast
 
 import numba
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 F = TypeVar("F", bound=Callable[..., object])
 
@@ -37,3 +39,8 @@ def kernel(signature: str) -> Callable[[F], F]:
         return cast(F, numba.njit(signature, cache=True, nogil=True, error_model="numpy")(fn))
 
     return compile_
+
+
+def contiguous(x: ArrayLike) -> NDArray[np.float64]:
+    """``x`` as a kernel takes it: C-contiguous float64 (``x`` itself where it already is, else a copy)."""
+    return np.ascontiguousarray(x, dtype=np.float64)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.jit import kernel
+from multiscope_estimator.core.jit import contiguous, kernel
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.se3 import invert, norm3, rotate_vectors, transform_points
 
@@ -42,11 +42,6 @@ def _pair_sums(w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: 
         l_f[k] = s_f
 
 
-def _c(x: Array) -> Array:
-    """``x`` as the kernels take it (C-contiguous float64; ``x`` itself where it is so)."""
-    return np.ascontiguousarray(x, dtype=np.float64)
-
-
 def contact_and_alignment(
     w_t: Array, r_t: Array, f_t: Array, w_p: Array, r_p: Array, f_p: Array
 ) -> tuple[Array, Array]:
@@ -66,7 +61,9 @@ def contact_and_alignment(
     """
     l_c = np.empty(len(w_t))
     l_f = np.empty(len(w_t))
-    _pair_sums(_c(w_t), _c(r_t), _c(f_t), _c(w_p), _c(r_p), _c(f_p), l_c, l_f)
+    _pair_sums(
+        contiguous(w_t), contiguous(r_t), contiguous(f_t), contiguous(w_p), contiguous(r_p), contiguous(f_p), l_c, l_f
+    )
     return l_c, l_f
 
 
@@ -86,7 +83,7 @@ def _one_side_kernel(w: Array, x: Array, other_mean: Array, sign: float, out: Ar
 def _one_side(w: Array, x: Array, other_mean: Array, sign: float) -> Array:
     """(N, a) weights, (N, a, 3) values, (M, 3) means -> (N, M) ``sum_a w_a |x_a + sign * mean|``."""
     out = np.empty((len(w), len(other_mean)))
-    _one_side_kernel(_c(w), _c(x), _c(other_mean), sign, out)
+    _one_side_kernel(contiguous(w), contiguous(x), contiguous(other_mean), sign, out)
     return out
 
 

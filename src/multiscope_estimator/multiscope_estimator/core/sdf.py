@@ -22,7 +22,7 @@ import trimesh
 from numpy.typing import NDArray
 
 from multiscope_estimator.core.errors import ModelError
-from multiscope_estimator.core.jit import kernel
+from multiscope_estimator.core.jit import contiguous, kernel
 
 Array = NDArray[np.float64]
 # Largest SDF grid built (voxels): 8 M float64 values are 64 MB; the construction's temporaries (grid points,
@@ -113,36 +113,34 @@ class SdfGrid:
         Outside the grid the value at the nearest grid point plus the distance to the grid box is returned, a
         positive lower bound that keeps growing away from the object.
         """
-        pts = np.asarray(points, dtype=np.float64)
+        pts = contiguous(points)
         out = np.empty(pts.shape[:-1])
-        flat = np.ascontiguousarray(pts).reshape(-1, 3)
-        _trilinear(self._values, self._origin, self.resolution, flat, out.reshape(-1), True)
+        _trilinear(self._values, self._origin, self.resolution, pts.reshape(-1, 3), out.reshape(-1), True)
         return out
 
     @cached_property
     def _values(self) -> Array:
-        """``values`` as the lookup kernel takes them (C-contiguous float64; the array itself where it is so)."""
-        return np.ascontiguousarray(self.values, dtype=np.float64)
+        """``values`` as the lookup kernel takes them (``jit.contiguous``)."""
+        return contiguous(self.values)
 
     @cached_property
     def _origin(self) -> Array:
         """``origin`` as the lookup kernel takes it."""
-        return np.ascontiguousarray(self.origin, dtype=np.float64)
+        return contiguous(self.origin)
 
     @cached_property
     def _gradient_grids(self) -> tuple[Array, ...]:
         """The central-difference gradient of ``values`` per axis, computed once (a grid's worth per call before)."""
-        return tuple(np.ascontiguousarray(g) for g in np.gradient(self._values, self.resolution))
+        return tuple(contiguous(g) for g in np.gradient(self._values, self.resolution))
 
     def gradient(self, points: Array) -> Array:
         """Unit SDF gradient (outward normal) at ``points`` (..., 3), trilinear over central differences."""
-        pts = np.asarray(points, dtype=np.float64)
-        flat = np.ascontiguousarray(pts).reshape(-1, 3)
-        g = np.empty((len(flat), 3))
+        pts = contiguous(points)
+        flat = pts.reshape(-1, 3)
+        by_axis = np.empty((3, len(flat)))  # one contiguous row per gradient grid, written by the kernel
         for axis, grid in enumerate(self._gradient_grids):
-            column = np.empty(len(flat))
-            _trilinear(grid, self._origin, self.resolution, flat, column, False)
-            g[:, axis] = column
+            _trilinear(grid, self._origin, self.resolution, flat, by_axis[axis], False)
+        g = by_axis.T
         norm = np.linalg.norm(g, axis=-1, keepdims=True)
         return np.asarray((g / np.maximum(norm, 1e-12)).reshape(pts.shape), dtype=np.float64)
 
