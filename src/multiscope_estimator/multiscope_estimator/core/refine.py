@@ -31,9 +31,10 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
+from multiscope_estimator.core.contact_errors import contact_errors
 from multiscope_estimator.core.grasp import GripperModel, grasp_violation
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import invert, norm3, rotate_vectors, se2_to_matrix, transform_points, wrap_angle
+from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.sensor import relative_offset
 
 Array = NDArray[np.float64]
@@ -370,37 +371,6 @@ class Refined:
     noise_cost: float = 0.0
 
 
-def force_norm(f: Array) -> Array:
-    """|F| (...,) of forces (..., 3), N, clamped at 1e-6 so that dividing by it never divides by zero."""
-    return np.maximum(norm3(f), 1e-6)
-
-
-def line_distance(points: Array, wrench: Array) -> Array:
-    """Distance (...,) of ``points`` (..., 3) to the line of action of ``wrench`` (6,) in the same frame, m.
-
-    A stack of wrenches (..., 1, 6) broadcasts against the points' leading axes: one line per poke.
-    """
-    f, tau = wrench[..., :3], wrench[..., 3:]
-    return norm3(tau - np.cross(points, f)) / force_norm(f)
-
-
-def line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Array:
-    """Tolerance (...,) of the distance of contact ``points`` (..., 3) to the line of action of ``wrench`` (6,), m.
-
-    ``sigma_m`` and, in quadrature, the line's shift at the point under a relative wrench offset ``rel``
-    (``line_offset_share``): at a point q a torque offset dT and a force offset dF move the line by
-    |dT - q x dF| / |F|, whose two components across F have a mean square of 2 rel^2 (|T|^2 / |F|^2 + |q|^2) under
-    the offset model of ``sensor.relative_offset``: the lever arm |T| / |F| and the point's own distance both count
-    (a push along the probe's axis has no lever, but a force turned by dF swings the line about the EE by |q| dF).
-    A stack of wrenches (..., 1, 6) broadcasts as in ``line_distance``.
-    """
-    if rel == 0.0:  # noiseless: no per-point array on the hot path
-        return np.broadcast_to(np.float64(sigma_m), np.broadcast_shapes(points.shape[:-1], wrench.shape[:-1]))
-    lever = norm3(wrench[..., 3:]) / force_norm(wrench[..., :3])
-    spread = np.sqrt(2.0) * rel * np.hypot(lever, norm3(points))
-    return np.asarray(np.hypot(sigma_m, spread), dtype=np.float64)
-
-
 def line_offset_share(pokes: Sequence[PokeData], config: RefineConfig) -> float:
     """The relative wrench offset the line tolerance allows.
 
@@ -476,22 +446,10 @@ class _Problem:
         """
         cfg = self.cfg
         t_T_p, ee_T_tool, ee_T_probe = self._placed(x)
-        q = transform_points(t_T_p, self.samples[None])  # (m, P, S, 3) in the tool's frame
-        d = self.tool.sdf(q)
-        q_ee = transform_points(ee_T_tool[:, None], q)
-        p_ee = transform_points(ee_T_probe[:, None], self.samples[None])
-        tool_w, probe_w = self.wrench[:, None, 0], self.wrench[:, None, 1]  # (P, 1, 6): one line per poke
-        rel = self.line_rel
-        sigma_tool = line_sigma(tool_w, q_ee, cfg.sigma_line_m, rel)
-        sigma_probe = line_sigma(probe_w, p_ee, cfg.sigma_line_m, rel)
-        e = np.square(d / cfg.sigma_gap_m)
-        e += np.square(line_distance(q_ee, tool_w) / sigma_tool)
-        e += np.square(line_distance(p_ee, probe_w) / sigma_probe)
-        normal = rotate_vectors(ee_T_tool[:, None], self.tool.sdf.gradient(q))  # outward, tool EE axes
-        f = tool_w[..., :3]  # (P, 1, 3)
-        f_in = -np.sum(normal * f, axis=-1)
-        f_perp = norm3(f + f_in[..., None] * normal)
-        e += np.square(np.maximum(0.0, f_perp - cfg.mu * f_in) / force_norm(f) / cfg.sigma_friction)
+        tolerances = (cfg.sigma_gap_m, cfg.sigma_line_m, self.line_rel, cfg.mu, cfg.sigma_friction)
+        d, e, sigma_tool, sigma_probe = contact_errors(
+            self.tool.sdf, t_T_p, ee_T_tool, ee_T_probe, self.samples, self.wrench, tolerances
+        )
         d_min = d.min(axis=-1, initial=np.inf)
         return d_min, np.where(d < d_min[..., None] + 3 * cfg.sigma_gap_m, e, np.inf), sigma_tool, sigma_probe
 

@@ -58,6 +58,20 @@ def _axis(p: float, origin: float, resolution: float, n: int) -> tuple[int, floa
     return base, x - base, p - min(max(p, origin), upper)
 
 
+@kernel("float64(float64[:, :, ::1], int64, int64, int64, float64, float64, float64)")
+def _interpolate(values: Array, x0: int, y0: int, z0: int, fx: float, fy: float, fz: float) -> float:
+    """Trilinear ``values`` in the cell of lower corner (x0, y0, z0) at fractions (fx, fy, fz) towards the next."""
+    nx, ny, nz = values.shape
+    x1, y1, z1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1), min(z0 + 1, nz - 1)
+    c00 = values[x0, y0, z0] * (1.0 - fz) + values[x0, y0, z1] * fz
+    c01 = values[x0, y1, z0] * (1.0 - fz) + values[x0, y1, z1] * fz
+    c10 = values[x1, y0, z0] * (1.0 - fz) + values[x1, y0, z1] * fz
+    c11 = values[x1, y1, z0] * (1.0 - fz) + values[x1, y1, z1] * fz
+    c0 = c00 * (1.0 - fy) + c01 * fy
+    c1 = c10 * (1.0 - fy) + c11 * fy
+    return float(c0 * (1.0 - fx) + c1 * fx)
+
+
 @kernel("void(float64[:, :, ::1], float64[::1], float64, float64[:, ::1], float64[::1], boolean)")
 def _trilinear(values: Array, origin: Array, resolution: float, points: Array, out: Array, outside: bool) -> None:
     """Trilinear ``values`` at ``points`` (N, 3) into ``out`` (N,), the grid's edge values held beyond it.
@@ -76,15 +90,34 @@ def _trilinear(values: Array, origin: Array, resolution: float, points: Array, o
         x0, fx, gx = _axis(px, origin[0], resolution, nx)
         y0, fy, gy = _axis(py, origin[1], resolution, ny)
         z0, fz, gz = _axis(pz, origin[2], resolution, nz)
-        x1, y1, z1 = min(x0 + 1, nx - 1), min(y0 + 1, ny - 1), min(z0 + 1, nz - 1)
-        c00 = values[x0, y0, z0] * (1.0 - fz) + values[x0, y0, z1] * fz
-        c01 = values[x0, y1, z0] * (1.0 - fz) + values[x0, y1, z1] * fz
-        c10 = values[x1, y0, z0] * (1.0 - fz) + values[x1, y0, z1] * fz
-        c11 = values[x1, y1, z0] * (1.0 - fz) + values[x1, y1, z1] * fz
-        c0 = c00 * (1.0 - fy) + c01 * fy
-        c1 = c10 * (1.0 - fy) + c11 * fy
-        value = c0 * (1.0 - fx) + c1 * fx
+        value = _interpolate(values, x0, y0, z0, fx, fy, fz)
         out[i] = value + np.sqrt(gx * gx + gy * gy + gz * gz) if outside else value
+
+
+@kernel(
+    "Tuple((float64, float64, float64, float64))(float64[:, :, ::1], float64[:, :, ::1], float64[:, :, ::1], "
+    "float64[:, :, ::1], float64[::1], float64, float64, float64, float64)"
+)
+def value_and_normal(
+    values: Array, gx: Array, gy: Array, gz: Array, origin: Array, resolution: float, px: float, py: float, pz: float
+) -> tuple[float, float, float, float]:
+    """One point's signed distance (``SdfGrid.__call__``) and unit outward normal (``SdfGrid.gradient``), for kernels.
+
+    ``values`` and the gradient grids ``gx, gy, gz`` as ``SdfGrid.kernel_grids`` gives them; the cell is found once
+    for all four. NaN for a non-finite point.
+    """
+    if not (np.isfinite(px) and np.isfinite(py) and np.isfinite(pz)):
+        return np.nan, np.nan, np.nan, np.nan
+    nx, ny, nz = values.shape
+    x0, fx, ox = _axis(px, origin[0], resolution, nx)
+    y0, fy, oy = _axis(py, origin[1], resolution, ny)
+    z0, fz, oz = _axis(pz, origin[2], resolution, nz)
+    d = _interpolate(values, x0, y0, z0, fx, fy, fz) + np.sqrt(ox * ox + oy * oy + oz * oz)
+    a = _interpolate(gx, x0, y0, z0, fx, fy, fz)
+    b = _interpolate(gy, x0, y0, z0, fx, fy, fz)
+    c = _interpolate(gz, x0, y0, z0, fx, fy, fz)
+    norm = max(np.sqrt(a * a + b * b + c * c), 1e-12)
+    return d, a / norm, b / norm, c / norm
 
 
 @dataclass(frozen=True)
@@ -132,6 +165,11 @@ class SdfGrid:
     def _gradient_grids(self) -> tuple[Array, ...]:
         """The central-difference gradient of ``values`` per axis, computed once (a grid's worth per call before)."""
         return tuple(contiguous(g) for g in np.gradient(self._values, self.resolution))
+
+    def kernel_grids(self) -> tuple[Array, Array, Array, Array, Array]:
+        """``values``, the gradient grids per axis and ``origin`` as kernels take them (``value_and_normal``)."""
+        gx, gy, gz = self._gradient_grids
+        return self._values, gx, gy, gz, self._origin
 
     def gradient(self, points: Array) -> Array:
         """Unit SDF gradient (outward normal) at ``points`` (..., 3), trilinear over central differences."""
