@@ -442,7 +442,7 @@ class _Problem:
         """Per pair and poke the smallest gap (m, P); per candidate sample (m, P, S) errors e and lines' tolerances.
 
         The gap in m; e the squared normalised error (gap, both lines, friction; inf off the contact band); the
-        tolerances of the tool's and the probe's line (m), as ``line_sigma`` gives them.
+        tolerances of the tool's and the probe's line (m), as ``lines.line_sigma`` gives them.
         """
         cfg = self.cfg
         t_T_p, ee_T_tool, ee_T_probe = self._placed(x)
