@@ -23,7 +23,7 @@ from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.objects import load_object
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import PolicyConfig
+from multiscope_estimator.core.policy_config import PolicyConfig
 from multiscope_estimator.core.se3 import wrap_angle
 from panda_sim_bridge.core.actions import (
     FLANK_EVERY,
@@ -154,16 +154,16 @@ class _Chooser:
         if self.settings.policy == "random":
             return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
         from multiscope_estimator.core.policy import (  # noqa: PLC0415
-            PRIOR_WRENCH_COV,
             facing_ee,
             past_contacts,
             past_pushes,
             rank,
             ranking_belief,
-            stop_decision,
             tip_spread_m,
         )
+        from multiscope_estimator.core.policy_config import PRIOR_WRENCH_COV  # noqa: PLC0415
         from multiscope_estimator.core.probe_touch import next_lead, past_touches  # noqa: PLC0415
+        from multiscope_estimator.core.stopping import stop_decision  # noqa: PLC0415
 
         results = self.pipeline.results
         overrides: dict[str, Any] = dict(self.settings.policy_overrides)

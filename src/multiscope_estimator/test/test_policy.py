@@ -6,19 +6,13 @@ from typing import Any
 
 import numpy as np
 
+from multiscope_estimator.core.design import laplace_points, past_lines
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
-from multiscope_estimator.core.policy import (
-    PolicyConfig,
-    candidate_lines,
-    laplace_points,
-    past_lines,
-    past_pushes,
-    predicted_outcomes,
-    push_similarity,
-    rank,
-)
+from multiscope_estimator.core.poke_outcomes import predicted_outcomes
+from multiscope_estimator.core.policy import candidate_lines, past_pushes, push_similarity, rank
+from multiscope_estimator.core.policy_config import PolicyConfig
 
 COV = np.diag([4e-4] * 3 + [2.5e-5] * 3)
 
@@ -263,7 +257,7 @@ def test_settled_needs_an_explained_estimate_that_stopped_moving() -> None:
     settled."""
     from types import SimpleNamespace  # noqa: PLC0415
 
-    from multiscope_estimator.core.policy import settled  # noqa: PLC0415
+    from multiscope_estimator.core.stopping import settled  # noqa: PLC0415
 
     def update(x: float, theta: float, cost: float, applied: float = 1.0, noise: float = 0.0) -> SimpleNamespace:
         polish = {"cost": cost, "pokes": 3.0, "applied": applied, "noise_cost": noise}
@@ -290,7 +284,7 @@ def test_only_a_settled_estimate_stops() -> None:
     settled estimate stops whatever the ranking says."""
     from types import SimpleNamespace  # noqa: PLC0415
 
-    from multiscope_estimator.core.policy import stop_decision  # noqa: PLC0415
+    from multiscope_estimator.core.stopping import stop_decision  # noqa: PLC0415
 
     def update(x: float, cost: float) -> SimpleNamespace:
         polish = {"cost": cost, "pokes": 3.0, "applied": 1.0}

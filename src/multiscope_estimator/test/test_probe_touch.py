@@ -9,7 +9,7 @@ import numpy as np
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.contact_starts import ContactStarts
 from multiscope_estimator.core.objects import ObjectModel, tip_point
-from multiscope_estimator.core.policy import PolicyConfig
+from multiscope_estimator.core.policy_config import PolicyConfig
 from multiscope_estimator.core.probe_touch import next_lead, past_touches
 from multiscope_estimator.core.se3 import se2_to_matrix, transform_points
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ

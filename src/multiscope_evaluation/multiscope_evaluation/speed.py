@@ -20,7 +20,8 @@ from multiscope_estimator.core.contact import friction_cone_edges
 from multiscope_estimator.core.cpf import ClpSet, measure
 from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel, load_object
-from multiscope_estimator.core.policy import PolicyConfig, past_contacts, rank, ranking_belief
+from multiscope_estimator.core.policy import past_contacts, rank, ranking_belief
+from multiscope_estimator.core.policy_config import PolicyConfig
 from multiscope_estimator.core.se3 import rotate_vectors, se2_to_matrix, transform_points
 from multiscope_estimator.core.sensor import weight_matrix
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ

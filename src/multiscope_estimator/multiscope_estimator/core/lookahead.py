@@ -3,14 +3,14 @@
 Why: a poke tells the tool pose one equation, that its surface passes through the contact point (the wrench's
 line of action places it, the probe's pose where along it; the friction cone leaves the normal free within about
 27 deg). After two pokes the tool's three unknowns (x, z, theta) meet two equations, so the poses that explain them
-form curves through the prior box. The linearised design (``policy._design_gain``) sees the curve's tangent at the
+form curves through the prior box. The linearised design (``design.design_gain``) sees the curve's tangent at the
 estimate only; the estimate after two pokes lies 1 cm from the truth on average, and a line that cuts the curve
 steeply there may meet it twice (two poses that predict the same stop depth) or miss the tool further along it.
 On tuning seeds 1300-1369 the design scored the first 12 candidates of a third poke within 20 % of each other while
 the best of them gave task success in every trial the poke oracle tried (``scripts/poke_oracle.py``).
 
 ``explaining_curve`` samples those curves: the estimated contacts of the earlier pokes (EE frame, moved onto the
-surface at the estimate, ``policy.past_lines``) are held fixed, a grid over a prior-sized box about the estimate
+surface at the estimate, ``design.past_lines``) are held fixed, a grid over a prior-sized box about the estimate
 keeps the poses whose surface passes near every contact, and a few Gauss-Newton steps in (x, z) at each kept
 pose's theta put it on the surface. Kept: contacts met within ``lookahead_cone`` of the measured push (the
 friction cone, with slack) and with the tool's outside in front of them along the push (the probe came from there).

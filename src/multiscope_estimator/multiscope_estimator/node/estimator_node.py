@@ -38,19 +38,12 @@ from multiscope_estimator.core.errors import EstimatorError
 from multiscope_estimator.core.multiscope import ActionResult
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import (
-    PRIOR_WRENCH_COV,
-    PolicyConfig,
-    facing_ee,
-    past_contacts,
-    past_pushes,
-    rank,
-    ranking_belief,
-    stop_decision,
-)
+from multiscope_estimator.core.policy import facing_ee, past_contacts, past_pushes, rank, ranking_belief
+from multiscope_estimator.core.policy_config import PRIOR_WRENCH_COV, PolicyConfig
 from multiscope_estimator.core.probe_touch import next_lead, past_touches, tilt_candidates
 from multiscope_estimator.core.se3 import se2_to_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
+from multiscope_estimator.core.stopping import stop_decision
 from multiscope_estimator.node.boundary import (
     InputRejectedError,
     joint_positions,
