@@ -21,7 +21,9 @@ from multiscope_estimator.core.grasp import (
 from multiscope_estimator.core.lines import line_sigma
 from multiscope_estimator.core.multiscope import MultiScope, Poke
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.refine import RefineConfig, _Problem, explaining_pairs, refine_pair
+from multiscope_estimator.core.polish_problem import PolishProblem
+from multiscope_estimator.core.refine import explaining_pairs, refine_pair
+from multiscope_estimator.core.refine_config import RefineConfig
 from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, wrap_angle
 from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.synthetic import make_poke, poke_points, probe_depth
@@ -248,7 +250,7 @@ def test_the_polish_reads_the_wrench_offset_off_the_pokes(wrench: ObjectModel, p
 
 
 def test_the_offset_explains_its_own_cost_and_starts_no_wider_search(wrench: ObjectModel, probe: ObjectModel) -> None:
-    """``_Problem.noise_cost`` is the cost a wrench offset leaves at the truth: against the mean cost at the truth
+    """``PolishProblem.noise_cost`` is the cost a wrench offset leaves at the truth: against the mean cost at the truth
     over 40 offset draws it is 1-1.5 times as high (the residual's pick among the samples near the contact keeps a
     drawn cost a little lower); 0 on clean pokes. So with ``noise_allowance`` (the default) at the truth of noisy
     pokes the polish starts no prior-wide search, where the per-poke bound alone (``retry_cost_per_poke``) does."""
@@ -257,12 +259,12 @@ def test_the_offset_explains_its_own_cost_and_starts_no_wider_search(wrench: Obj
     fixed = RefineConfig(estimate_line_rel=False, sigma_line_rel=0.05)
     costs, expected = [], []
     for _ in range(40):
-        problem = _Problem(wrench, probe, _offset(clean, 0.05, rng), TRUTH, fixed)
+        problem = PolishProblem(wrench, probe, _offset(clean, 0.05, rng), TRUTH, fixed)
         problem.select(TRUTH)
         costs.append(problem.cost(TRUTH))
         expected.append(problem.noise_cost(TRUTH))
     assert 1.0 < np.mean(expected) / np.mean(costs) < 1.5
-    assert _Problem(wrench, probe, clean, TRUTH, RefineConfig()).noise_cost(TRUTH) == 0.0
+    assert PolishProblem(wrench, probe, clean, TRUTH, RefineConfig()).noise_cost(TRUTH) == 0.0
     searched = []
 
     def draw_pairs(n: int) -> np.ndarray:
@@ -273,7 +275,7 @@ def test_the_offset_explains_its_own_cost_and_starts_no_wider_search(wrench: Obj
     cfg = RefineConfig()  # noise_allowance on
     result = refine_pair(wrench, probe, noisy, TRUTH, [TRUTH], cfg, draw_pairs=draw_pairs)
     assert result.cost > cfg.retry_cost_per_poke * len(noisy)  # the bound alone would search
-    assert searched == [] and result.noise_cost == _Problem(wrench, probe, noisy, TRUTH, cfg).noise_cost(
+    assert searched == [] and result.noise_cost == PolishProblem(wrench, probe, noisy, TRUTH, cfg).noise_cost(
         np.concatenate([result.tool, result.probe])
     )
     refine_pair(wrench, probe, noisy, TRUTH, [TRUTH], RefineConfig(noise_allowance=False), draw_pairs=draw_pairs)
@@ -460,20 +462,20 @@ def test_stacked_residuals_equal_each_poke_alone(wrench: ObjectModel, probe: Obj
     """The polish evaluates all pokes at once, their samples padded to the longest row: each poke's two residuals
     must equal those of a problem that holds that poke alone (no padding), at pairs around the truth. Fails when
     the stack's rows are mixed up (one poke's samples against another's wrench)."""
-    from multiscope_estimator.core.refine import _Problem  # noqa: PLC0415  (the residual model itself)
+    from multiscope_estimator.core.polish_problem import PolishProblem  # noqa: PLC0415  (the residual model itself)
 
     pokes = _pokes(wrench, probe, 4, 3)
     cfg = RefineConfig(estimate_line_rel=False, sigma_line_rel=0.05)  # one line tolerance for every problem
     truth = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
     rng = np.random.default_rng(5)
     x = truth + rng.normal(0.0, [1e-3, 1e-3, 0.01, 5e-4, 5e-4, 0.005], size=(5, 6))
-    stacked = _Problem(wrench, probe, pokes, truth, cfg)
+    stacked = PolishProblem(wrench, probe, pokes, truth, cfg)
     stacked.select(truth)
     distinct = [len(np.unique(row, axis=0)) for row in stacked.samples]
     assert min(distinct) < stacked.samples.shape[1]  # rows of different lengths: the padding is exercised
     together = stacked.batch(x)
     for p, poke in enumerate(pokes):
-        alone = _Problem(wrench, probe, [poke], truth, cfg)
+        alone = PolishProblem(wrench, probe, [poke], truth, cfg)
         alone.select(truth)
         np.testing.assert_allclose(together[:, 2 * p : 2 * p + 2], alone.batch(x)[:, :2], rtol=1e-12, atol=1e-12)
 
@@ -481,21 +483,22 @@ def test_stacked_residuals_equal_each_poke_alone(wrench: ObjectModel, probe: Obj
 def test_the_jacobian_reuses_the_residuals_only_at_their_pair_and_samples(
     wrench: ObjectModel, probe: ObjectModel
 ) -> None:
-    """``_Problem.jacobian`` takes the point's own row from the last ``residuals`` where the pair is the same: it must
-    equal the Jacobian of a fresh problem (which evaluates the point in its batch) bit for bit, after a ``residuals``
-    at that pair, at another pair, and after ``select`` moved the samples. Fails when a stale row is reused (seen:
-    the equality after the ``select`` fails when ``select`` keeps the last residuals)."""
+    """``PolishProblem.jacobian`` takes the point's own row from the last ``residuals`` where the pair is the same.
+
+    It must equal the Jacobian of a fresh problem (which evaluates the point in its batch) bit for bit, after a
+    ``residuals`` at that pair, at another pair, and after ``select`` moved the samples. Fails when a stale row is
+    reused (seen: the equality after the ``select`` fails when ``select`` keeps the last residuals)."""
     pokes = _pokes(wrench, probe, 3, 4)
     truth = np.concatenate([TOOL_TRUTH, PROBE_TRUTH])
     x = truth + np.array([1e-3, -1e-3, 0.02, 5e-4, 0.0, -0.01])
     y = truth - np.array([6e-3, 3e-3, 0.15, 0.0, 5e-4, 0.0])
 
     def fresh(at: np.ndarray, selected_at: np.ndarray) -> np.ndarray:
-        problem = _Problem(wrench, probe, pokes, truth, RefineConfig())
+        problem = PolishProblem(wrench, probe, pokes, truth, RefineConfig())
         problem.select(selected_at)
         return problem.jacobian(at)
 
-    problem = _Problem(wrench, probe, pokes, truth, RefineConfig())
+    problem = PolishProblem(wrench, probe, pokes, truth, RefineConfig())
     problem.select(truth)
     problem.residuals(x)
     before = problem.evaluations
@@ -510,7 +513,7 @@ def test_the_jacobian_reuses_the_residuals_only_at_their_pair_and_samples(
     assert np.array_equal(problem.jacobian(x), fresh(x, y))
 
 
-def _numpy_errors(problem: _Problem, x: np.ndarray) -> tuple[np.ndarray, ...]:
+def _numpy_errors(problem: PolishProblem, x: np.ndarray) -> tuple[np.ndarray, ...]:
     """The polish's per-sample SDF, e and line tolerances as plain numpy broadcasts (the compiled kernel's answer)."""
     cfg, sdf = problem.cfg, problem.tool.sdf
     t_T_p, ee_T_tool, ee_T_probe = problem._placed(x)
@@ -550,7 +553,7 @@ def test_compiled_contact_errors_equal_the_numpy_broadcasts(wrench: ObjectModel,
     x = truth + np.random.default_rng(3).normal(0.0, [3e-3, 3e-3, 0.05, 1e-3, 1e-3, 0.02], size=(6, 6))
     x[-1, :2] += 0.5  # the tool half a metre off: every sample beyond the grid
     for rel in (0.0, 0.05):
-        problem = _Problem(wrench, probe, pokes, truth, RefineConfig(estimate_line_rel=False, sigma_line_rel=rel))
+        problem = PolishProblem(wrench, probe, pokes, truth, RefineConfig(estimate_line_rel=False, sigma_line_rel=rel))
         problem.select(truth)
         cfg = problem.cfg
         tolerances = (cfg.sigma_gap_m, cfg.sigma_line_m, problem.line_rel, cfg.mu, cfg.sigma_friction)

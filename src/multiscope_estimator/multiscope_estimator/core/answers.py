@@ -21,7 +21,9 @@ from numpy.typing import NDArray
 
 from multiscope_estimator.core.grasp import GripperModel, pair_within
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.refine import PokeData, RefineConfig, explaining_pairs
+from multiscope_estimator.core.polish_problem import PokeData
+from multiscope_estimator.core.refine import explaining_pairs
+from multiscope_estimator.core.refine_config import RefineConfig
 from multiscope_estimator.core.se3 import wrap_angle
 
 Array = NDArray[np.float64]

@@ -8,7 +8,7 @@ import numpy as np
 
 from multiscope_estimator.core.cpf import CpfConfig
 from multiscope_estimator.core.grasp import GripperModel, PriorRange
-from multiscope_estimator.core.refine import RefineConfig
+from multiscope_estimator.core.refine_config import RefineConfig
 from multiscope_estimator.core.segmentation import SegmentationConfig
 
 

@@ -1,8 +1,8 @@
-"""The polish's per-sample contact errors (``refine._Problem``), one compiled pass over pairs, pokes and samples.
+"""The polish's per-sample contact errors (``PolishProblem``'s), one compiled pass over pairs, pokes and samples.
 
 For pose pair i, poke p and probe sample s (placed in the tool's frame at ``q``): the tool's signed distance
 there, the squared normalised error ``e`` (gap, the contact's distance to both arms' lines of action, the friction
-cone's violation against the tool's normal; ``refine``'s module docstring) and both lines' tolerances. A compiled
+cone's violation against the tool's normal; ``polish_problem``'s docstring) and both lines' tolerances. A compiled
 loop rather than numpy: the polish evaluates a few hundred samples per pair a few hundred times per update, and as
 array programs the transforms, the two SDF lookups and the line terms made a dozen temporaries each time (a third
 of a slow update was there).

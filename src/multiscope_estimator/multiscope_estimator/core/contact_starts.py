@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from multiscope_estimator.core.grasp import GripperModel, PriorRange, valid_grasps
 from multiscope_estimator.core.lines import line_distance, line_sigma
 from multiscope_estimator.core.objects import ObjectModel, tip_point
-from multiscope_estimator.core.refine import PokeData
+from multiscope_estimator.core.polish_problem import PokeData
 from multiscope_estimator.core.se3 import invert, rot_y_xz, se2_to_matrix, transform_points, wrap_angle
 
 Array = NDArray[np.float64]

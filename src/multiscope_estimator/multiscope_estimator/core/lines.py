@@ -79,7 +79,7 @@ def line_sigma(wrench: Array, points: Array, sigma_m: float, rel: float) -> Arra
     """Tolerance (...,) of the distance of contact ``points`` (..., 3) to the line of action of ``wrench`` (6,), m.
 
     ``sigma_m`` and, in quadrature, the line's shift at the point under a relative wrench offset ``rel``
-    (``refine.line_offset_share``): at a point q a torque offset dT and a force offset dF move the line by
+    (``polish_problem.line_offset_share``): at a point q a torque offset dT and a force offset dF move the line by
     |dT - q x dF| / |F|, whose two components across F have a mean square of 2 rel^2 (|T|^2 / |F|^2 + |q|^2) under
     the offset model of ``sensor.relative_offset``: the lever arm |T| / |F| and the point's own distance both count
     (a push along the probe's axis has no lever, but a force turned by dF swings the line about the EE by |q| dF).

@@ -26,7 +26,8 @@ from multiscope_estimator.core.contact_starts import ContactStarts
 from multiscope_estimator.core.cpf import ClpMeasurement, ClpSet, run_cpf
 from multiscope_estimator.core.grasp import pair_within, sample_valid_grasps, valid_grasps
 from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.refine import PokeData, Refined, refine_pair
+from multiscope_estimator.core.polish_problem import PokeData
+from multiscope_estimator.core.refine import Refined, refine_pair
 from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
 from multiscope_estimator.core.se3 import se2_to_matrix, weighted_se2_mean, wrap_angle
 from multiscope_estimator.core.segmentation import (
