@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import Point, PoseArray, PoseWithCovarianceStamped, Vector3, WrenchStamped
+from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped, WrenchStamped
 from numpy.typing import NDArray
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -48,8 +48,6 @@ from multiscope_estimator.node.boundary import (
     InputRejectedError,
     joint_positions,
     joint_rows,
-    pose_covariance,
-    se2_pose,
     stamp_ns,
     to_time,
     wrench_array,
@@ -59,6 +57,7 @@ from multiscope_estimator.node.cdr import Batch, joint_state_layout, wrench_stam
 from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
 from multiscope_estimator.node.inbox import RawInbox, RawMessage
 from multiscope_estimator.node.intake import Entry, TopicIntake
+from multiscope_estimator.node.outputs import contact_particles, estimate_pose, next_poke, particle_cloud, poke_event
 from multiscope_estimator.node.remote_filter import RemoteFilter
 from multiscope_estimator.node.spin import init, spin_until_shutdown
 from multiscope_estimator.node.tf import TF_QOS, tf_message, transform_msg
@@ -71,7 +70,7 @@ from multiscope_estimator.node.visual import (
     mesh_marker,
     pose_array,
 )
-from multiscope_msgs.msg import ContactParticles, EstimatorStatus, NextPoke, Particle, ParticleCloud, PokeEvent
+from multiscope_msgs.msg import ContactParticles, EstimatorStatus, NextPoke, ParticleCloud, PokeEvent
 from tf2_msgs.msg import TFMessage
 
 Array = NDArray[np.float64]
@@ -464,19 +463,8 @@ class EstimatorNode(LifecycleNode):
 
     # ------------------------------------------------------------------------------------------ outputs
     def _publish_poke(self, poke: DetectedPoke) -> None:
-        ev = PokeEvent()
-        ev.header.stamp = to_time(poke.end_ns)
         assert self.pipeline is not None
-        ev.index = len(self.pipeline.pokes) - 1
-        ev.start, ev.end = to_time(poke.start_ns), to_time(poke.end_ns)
-        ev.tool_frame_id, ev.probe_frame_id = self.frames
-        franka = -poke.poke.wrench_ee  # published in the drivers' (libfranka) sign
-        for wmsg, w in ((ev.tool_wrench, franka[0]), (ev.probe_wrench, franka[1])):
-            wmsg.force.x, wmsg.force.y, wmsg.force.z = (float(v) for v in w[:3])
-            wmsg.torque.x, wmsg.torque.y, wmsg.torque.z = (float(v) for v in w[3:])
-        ev.tool_wrench_covariance = [float(v) for v in poke.poke.wrench_cov[0].reshape(36)]
-        ev.probe_wrench_covariance = [float(v) for v in poke.poke.wrench_cov[1].reshape(36)]
-        self.pub_poke.publish(ev)
+        self.pub_poke.publish(poke_event(poke, len(self.pipeline.pokes) - 1, self.frames))
 
     def _update(self, poke: DetectedPoke) -> None:
         assert self.pipeline is not None
@@ -510,30 +498,16 @@ class EstimatorNode(LifecycleNode):
         estimates = (("tool", res.tool), ("probe", res.probe))
         transforms = []
         for k, (obj, est) in enumerate(estimates):
-            pwc = PoseWithCovarianceStamped()
-            pwc.header.stamp, pwc.header.frame_id = stamp, self.frames[k]
-            se2_pose(pwc.pose.pose, est.mean)
-            pwc.pose.covariance = pose_covariance(est.covariance)
-            self.pub_pose[obj].publish(pwc)
+            self.pub_pose[obj].publish(estimate_pose(est, stamp, self.frames[k]))
             transforms.append(transform_msg(se2_to_matrix(est.mean), stamp, self.frames[k], self.child_frames[k]))
         self.pub_tf.publish(tf_message(transforms))
         markers = MarkerArray()
         for k, (obj, est) in enumerate(estimates):
             frame = self.frames[k]
-            cloud = ParticleCloud()
-            cloud.header.stamp, cloud.header.frame_id, cloud.object_id = stamp, frame, obj
-            for pose, w in zip(est.poses, est.weights, strict=True):
-                p = Particle()
-                se2_pose(p.pose, pose)
-                p.weight = float(w)
-                cloud.particles.append(p)
+            cloud = particle_cloud(est, stamp, frame, obj)
             self.pub_cloud[obj].publish(cloud)
             self.pub_pose_array[obj].publish(pose_array(cloud.header, est.poses))
-            contacts = ContactParticles()
-            contacts.header.stamp, contacts.header.frame_id, contacts.object_id = stamp, frame, obj
-            contacts.points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.points_ee]
-            contacts.forces = [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in est.contacts.forces_ee]
-            contacts.weights = [float(w) for w in est.contacts.weights]
+            contacts = contact_particles(est, stamp, frame, obj)
             self.pub_contacts[obj].publish(contacts)
             mesh = self.mesh_markers[k]  # built once at configure (thousands of points): only its stamp changes
             mesh.header.stamp = stamp
@@ -582,21 +556,9 @@ class EstimatorNode(LifecycleNode):
         args = (poses, weights, cov, config, facing, past_contacts(results), past_pushes(results))
         # in the worker process where there is one (off the GIL of the 1 kHz inputs), the same function either way
         ranking = self._remote.rank(*args) if self._remote is not None else rank(self.models[0], *args)
-        msg = NextPoke()
-        msg.header.stamp, msg.header.frame_id = to_time(stamp), self.frames[0]
-        points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in ranking.points_ee]
-        approaches = [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in ranking.approaches_ee]
-        if points:
-            msg.point, msg.approach = points[0], approaches[0]
-            msg.expected_information = float(ranking.information[0])
-            msg.hit_fraction = float(ranking.hit_fraction[0])
         lead = next_lead(past_touches(results), config.probe_tilts)
-        if lead is not None:
-            msg.probe_lead = Vector3(x=float(lead[0]), y=float(lead[1]), z=float(lead[2]))
-        msg.stop, msg.stop_reason = stop_decision(ranking, results, config)
-        msg.ranked_points, msg.ranked_approaches = points, approaches
-        msg.ranked_information = [float(v) for v in ranking.information]
-        self.pub_next.publish(msg)
+        stop = stop_decision(ranking, results, config)
+        self.pub_next.publish(next_poke(ranking, stamp, self.frames[0], lead, stop))
 
     def _publish_status(self) -> None:
         if self.pipeline is None:
