@@ -209,6 +209,10 @@ class PolicyConfig:
     # (both arms at 76811f1), asked for 3 more successes after 3-5 pokes and a sum of means at most 0.02 cm higher:
     # 0.22 / 0.08 / 0.06 cm and 60 / 69 / 69 against 0.24 / 0.07 / 0.06 and 49 / 68 / 69 (medians 0.13 / 0.04 / 0.03
     # against 0.18 / 0.03 / 0.01: the turned touches' fit is a little coarser once the tool is found). Adopted.
+    # Wider turns tried, not adopted, by a rule written before a run on fresh seeds 1950-1989 (40 sets, 4 pokes,
+    # policy_tuning.jsonl line 47): 2 more successes after 3 pokes, the means after 3 and 4 not higher (0.02 cm),
+    # the probe's after 4 at most 0.03 cm higher. Tool cm / successes of 40 after 3 and 4 pokes: 30 deg 0.19 / 36,
+    # 0.06 / 40 (probe 0.39 cm); 45 deg 0.37 / 32, 0.10 / 39; 60 deg 0.20 / 34, 0.06 / 40 (probe 0.49 cm).
     probe_tilts: tuple[float, ...] = tilt_candidates(float(np.deg2rad(30.0)))
     # True: the ranking reads the filter's particles moved rigidly onto the reported estimate where the polish was
     # applied (``ranking_belief``); False: the particles as the filter left them. The filter's particles are not
