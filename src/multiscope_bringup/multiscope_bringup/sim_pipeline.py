@@ -232,12 +232,14 @@ def run_sim_demo(
     on_row: Callable[[DemoRow], None],
     detect_only: list[DetectedPoke] | None = None,
     report: dict[str, Any] | None = None,
+    pipeline_out: list[EstimationPipeline] | None = None,
 ) -> list[DemoRow]:
     """Run the simulated pokes through the estimator; record every topic to ``bag_path`` (rosbag2 MCAP) if given.
 
     With ``detect_only`` (a list), detected pokes are appended to it and the filter is not run (no rows).
     ``report`` (a dict) gets the run's ``observability`` (``panda_sim_bridge.core.observability``, of the pokes
     executed, at the true grasps) and ``sequence_attempts`` (sequences the planner made to avoid a degenerate one).
+    ``pipeline_out`` (a list) gets the run's estimation pipeline, its pokes and results (diagnostics that need them).
     """
     rng = np.random.default_rng(settings.seed)
     sim_rng, plan_rng = (np.random.default_rng(s) for s in rng.integers(2**31, size=2))
@@ -280,6 +282,8 @@ def run_sim_demo(
             filter=settings.estimator, seed=settings.seed if settings.filter_seed is None else settings.filter_seed
         ),
     )
+    if pipeline_out is not None:
+        pipeline_out.append(pipeline)
     truth = [np.array(settings.tool_pose), np.array(settings.probe_pose)]
     rows: list[DemoRow] = []
     recorder = BagRecorder(bag_path) if bag_path is not None else None
