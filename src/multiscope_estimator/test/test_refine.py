@@ -407,8 +407,9 @@ def test_starts_are_the_same_worked_tip_by_tip(
 
 def test_the_pokes_own_starts_find_what_the_filter_missed(wrench: ObjectModel, probe: ObjectModel) -> None:
     """From the prior's centre (3.2 cm and 40 deg off) the local polish stays centimetres off; with the starts the
-    pokes build it ends within 1 mm of the truth, at a lower cost. Started at the truth the pokes are explained and
-    the starts are not built."""
+    pokes build it ends within 1 mm of the truth, at a lower cost. Started at the truth the pokes are explained: with
+    a bound on the cost per poke (``contact_cost_per_poke`` 0.15) the starts are not built; the default (0) builds
+    them at every update."""
     pokes = _pokes(wrench, probe, 4, 1, CORNER_TRUTH)
     starts, calls = _corner_starts(wrench, probe), []
 
@@ -426,8 +427,11 @@ def test_the_pokes_own_starts_find_what_the_filter_missed(wrench: ObjectModel, p
     assert np.linalg.norm(found.tool[:2] - CORNER_TRUTH[:2]) < 1e-3, found.tool
     assert abs(wrap_angle(found.tool[2] - CORNER_TRUTH[2])) < np.deg2rad(1.5), found.tool
     truth = np.concatenate([CORNER_TRUTH, PROBE_TRUTH])
-    refine_pair(wrench, probe, pokes, truth, [truth], cfg, None, gripper, draw_contact=draw)
+    gated = RefineConfig(contact_cost_per_poke=0.15)
+    refine_pair(wrench, probe, pokes, truth, [truth], gated, None, gripper, draw_contact=draw)
     assert calls == [4]
+    refine_pair(wrench, probe, pokes, truth, [truth], cfg, None, gripper, draw_contact=draw)
+    assert calls == [4, 4]
 
 
 def test_screened_contact_starts_find_the_same_in_fewer_evaluations(wrench: ObjectModel, probe: ObjectModel) -> None:

@@ -145,6 +145,17 @@ class RefineConfig:
             0.07 / 0.03 (0.15 / 0.04 / 0.02), 56 / 69 / 70, 0.27, 3.27 s; 3 starts 0.24 / 0.05 / 0.03 (0.15 / 0.04 /
             0.02), 56 / 70 / 70, 0.28, 2.87 s (adopted); 8 screened to 3 (``contact_keep``) 0.23 / 0.07 / 0.03, 56 /
             69 / 70, 0.29, 2.88 s.
+            ``contact_cost_per_poke`` 0 (the starts at every update; was 0.15): after 3 pokes a wrong answer explains
+            the pokes well under 0.15 per poke. ``scripts/truth_basin.py`` on tuning seeds 1990-2009 (3 pokes, at
+            04207ae, truth_basin.jsonl line 1): the truth's basin, polished, was cheaper than the reported estimate in
+            8 of 20 runs, estimates 0.03-1.37 cm off at 0.04-0.11 per poke. Adopted by a rule written before a run on
+            fresh tuning seeds 2030-2069 (wrench, random truth, active, 4 pokes, 1 filter seed; both arms at 943f70f,
+            policy_tuning.jsonl line 49): at least 2 more task successes after 3 pokes, the tool mean after 3 not
+            higher, after 4 at most 1 success fewer and 0.02 cm higher, the probe's mean after 4 at most 0.03 cm
+            higher, the update median at most 1.5x. Tool cm mean (median) after 3 / 4 pokes, successes of 40, probe cm
+            after 4, update median: 0.15 0.226 (0.182) / 0.048, 31 / 40, 0.288, 0.38 s; 0 0.210 (0.126) / 0.035, 34 /
+            40, 0.307, 0.52 s. Under wrench noise they ran at every update already (no noise allowance, below), so the
+            noisy speed is unchanged.
         contact_loose: each of those starts is first polished with the prior term ``LOOSE_PRIOR`` times looser
             about itself (as the prior-wide pairs are): a start's probe angle is the filter's, nearest among the
             poses that put the tip there, and the tight probe term held all 8 starts of tuning seed 1039 after 4
@@ -257,7 +268,7 @@ class RefineConfig:
     global_starts: int = 8
     global_pair_starts: int = 32
     contact_starts: int = 3
-    contact_cost_per_poke: float = 0.15
+    contact_cost_per_poke: float = 0.0
     contact_loose: bool = True
     contact_loose_passes: int = 1
     contact_screen_evaluations: int = 4
