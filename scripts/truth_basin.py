@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from multiscope_bringup.sim_pipeline import run_sim_demo
+from multiscope_bringup.sim_pipeline import pose_errors_cm_deg, run_sim_demo
 from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.polish_problem import PolishProblem
@@ -34,7 +34,8 @@ FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
 
 
 def _cm(x: np.ndarray, truth: np.ndarray) -> float:
-    return 100.0 * float(np.hypot(x[0] - truth[0], x[1] - truth[1]))
+    """The tool's translation error (cm) of a pair (6,) against the true pair (``pose_errors_cm_deg``)."""
+    return pose_errors_cm_deg(x[:3], x[3:], [truth[:3], truth[3:]])[0]
 
 
 def basin_run(seed: int, pokes: int, overrides: tuple[tuple[str, Any], ...]) -> dict[str, Any]:

@@ -280,19 +280,19 @@ def _next_pokes(context: Any, stream: list[tuple[str, Any]], in_process: bool) -
     return got["pub_next"]
 
 
-def _same_fields(a: Any, b: Any, path: str = "") -> list[str]:
+def _differing_fields(a: Any, b: Any, path: str = "") -> list[str]:
     """The fields (dotted paths) where messages ``a`` and ``b`` differ: numbers beyond 1e-12 relative, else any."""
     if hasattr(a, "get_fields_and_field_types"):
         if type(a) is not type(b):
             return [path or "<type>"]
         fields = a.get_fields_and_field_types()
-        return [d for f in fields for d in _same_fields(getattr(a, f), getattr(b, f), f"{path}.{f}")]
+        return [d for f in fields for d in _differing_fields(getattr(a, f), getattr(b, f), f"{path}.{f}")]
     if isinstance(a, float) or isinstance(b, float):
         return [] if np.isclose(a, b, rtol=1e-12, atol=1e-15) else [path]
     if not isinstance(a, str) and hasattr(a, "__len__"):
         if len(a) != len(b):
             return [f"{path} (length)"]
-        return [d for i, (x, y) in enumerate(zip(a, b, strict=True)) for d in _same_fields(x, y, f"{path}[{i}]")]
+        return [d for i, (x, y) in enumerate(zip(a, b, strict=True)) for d in _differing_fields(x, y, f"{path}[{i}]")]
     return [] if a == b else [path]
 
 
@@ -308,7 +308,7 @@ def test_next_poke_ranked_in_the_worker_process_equals_the_in_process_one(
     remote, local = _next_pokes(context, stream, True), _next_pokes(context, stream, False)
     assert len(remote) == len(local) == 3  # before the first poke, after each of the two
     for k, (a, b) in enumerate(zip(remote, local, strict=True)):
-        differ = _same_fields(a, b)
+        differ = _differing_fields(a, b)
         assert not differ, f"recommendation {k} differs in {len(differ)} fields, first {differ[:4]}"
     assert len(remote[-1].ranked_points) > 0
 

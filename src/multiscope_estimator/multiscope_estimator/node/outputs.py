@@ -8,24 +8,17 @@ message definitions document them (the arms' EE frames; ``NextPoke.probe_lead`` 
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import Point, PoseWithCovarianceStamped, Vector3
+from geometry_msgs.msg import PoseWithCovarianceStamped, Vector3
 from numpy.typing import NDArray
 
 from multiscope_estimator.core.multiscope import ObjectEstimate
 from multiscope_estimator.core.poke_detector import DetectedPoke
 from multiscope_estimator.core.policy import Ranking
 from multiscope_estimator.node.boundary import pose_covariance, se2_pose, to_time
+from multiscope_estimator.node.visual import point_list, vector_list
 from multiscope_msgs.msg import ContactParticles, NextPoke, Particle, ParticleCloud, PokeEvent
 
 Array = NDArray[np.float64]
-
-
-def _points(rows: Array) -> list[Point]:
-    return [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in rows]
-
-
-def _vectors(rows: Array) -> list[Vector3]:
-    return [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in rows]
 
 
 def poke_event(poke: DetectedPoke, index: int, frames: tuple[str, str]) -> PokeEvent:
@@ -69,8 +62,8 @@ def contact_particles(est: ObjectEstimate, stamp: object, frame: str, obj: str) 
     """The object's contact particles: points (m), forces (N) and weights, in ``frame``."""
     contacts = ContactParticles()
     contacts.header.stamp, contacts.header.frame_id, contacts.object_id = stamp, frame, obj
-    contacts.points = _points(est.contacts.points_ee)
-    contacts.forces = _vectors(est.contacts.forces_ee)
+    contacts.points = point_list(est.contacts.points_ee)
+    contacts.forces = vector_list(est.contacts.forces_ee)
     contacts.weights = [float(w) for w in est.contacts.weights]
     return contacts
 
@@ -82,7 +75,7 @@ def next_poke(ranking: Ranking, stamp_ns: int, frame: str, lead: Array | None, s
     """
     msg = NextPoke()
     msg.header.stamp, msg.header.frame_id = to_time(stamp_ns), frame
-    points, approaches = _points(ranking.points_ee), _vectors(ranking.approaches_ee)
+    points, approaches = point_list(ranking.points_ee), vector_list(ranking.approaches_ee)
     if points:
         msg.point, msg.approach = points[0], approaches[0]
         msg.expected_information = float(ranking.information[0])

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, Pose, PoseArray
+from geometry_msgs.msg import Point, Pose, PoseArray, Vector3
 from numpy.typing import NDArray
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -24,6 +24,16 @@ ARROW_M_PER_N = 0.01  # arrow length per newton of contact force
 MAX_ARROWS = 20  # the heaviest contact particles drawn per object
 MAX_MARKER_TRIANGLES = 20_000  # meshes above are drawn by their convex hull (a marker message stays small)
 COLOURS = {"tool": (0.9, 0.5, 0.1, 0.8), "probe": (0.2, 0.4, 0.9, 0.8)}
+
+
+def point_list(rows: Array) -> list[Point]:
+    """geometry_msgs/Point of each row (n, 3), m: the points of markers and of the custom outputs."""
+    return [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in rows]
+
+
+def vector_list(rows: Array) -> list[Vector3]:
+    """geometry_msgs/Vector3 of each row (n, 3)."""
+    return [Vector3(x=float(a), y=float(b), z=float(c)) for a, b, c in rows]
 
 
 def pose_array(header: Any, poses: Array) -> PoseArray:
@@ -43,7 +53,7 @@ def mesh_marker(header: Any, ns: str, marker_id: int, vertices: Array, faces: An
     m.scale.x = m.scale.y = m.scale.z = 1.0
     m.color.r, m.color.g, m.color.b, m.color.a = colour
     tri = np.asarray(vertices, dtype=np.float64)[np.asarray(faces).reshape(-1)]
-    m.points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in tri]
+    m.points = point_list(tri)
     return m
 
 
@@ -64,7 +74,7 @@ def contact_arrows(header: Any, ns: str, points: Array, forces: Array, weights: 
         m.pose.orientation.w = 1.0
         tail = points[i]
         head = tail + ARROW_M_PER_N * forces[i]
-        m.points = [Point(x=float(a), y=float(b), z=float(c)) for a, b, c in (tail, head)]
+        m.points = point_list(np.stack([tail, head]))
         m.scale.x, m.scale.y, m.scale.z = 0.001, 0.002, 0.003  # shaft and head diameters, head length (m)
         m.color.r, m.color.g, m.color.b, m.color.a = 0.1, 0.8, 0.2, float(0.3 + 0.7 * weights[i] / max(weights))
         out.append(m)
