@@ -18,6 +18,8 @@ pose; no experimental-design library works on a sphere-traced outcome model.
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -113,6 +115,24 @@ def laplace_points(
     return np.asarray(np.vstack([mean, mean + offsets, mean - offsets]), dtype=np.float64)
 
 
+def followed_logdet(known: Array, added: Array, followers: NDArray[np.intp], later: int) -> Array:
+    """Per candidate (K,) log det of ``known`` (3, 3) plus its ``added`` (K, 3, 3) and the best ``later`` followers'.
+
+    The followers are ``later`` distinct candidates other than itself, from the indices ``followers`` (L,): the most
+    the candidate's poke and that many later ones can know together (a non-myopic D-optimal design). ``later`` 0:
+    the candidate's own. Exhaustive over the followers' combinations (L choose ``later``, with L small), since the
+    best companions of one poke are not the best ones alone (the greedy choice's shortfall).
+    """
+    k = len(added)
+    if later == 0 or len(followers) < later:
+        return np.asarray(np.linalg.slogdet(known[None] + added)[1], dtype=np.float64)
+    combos = np.array(list(itertools.combinations(np.asarray(followers, dtype=np.intp), later)), dtype=np.intp)
+    companions = added[combos].sum(axis=1)  # (C, 3, 3)
+    logdet = np.linalg.slogdet(known[None, None] + added[:, None] + companions[None])[1]  # (K, C)
+    own = (combos[None, :, :] == np.arange(k)[:, None, None]).any(axis=2)  # a follower repeating the candidate
+    return np.asarray(np.where(own, -np.inf, logdet).max(axis=1), dtype=np.float64)
+
+
 def design_gain(
     tool: ObjectModel,
     poses: Array,
@@ -120,12 +140,15 @@ def design_gain(
     past: list[tuple[Array, Array]],
     noise_inv: Array,
     config: PolicyConfig,
+    later: int = 0,
 ) -> Array:
     """Sequential design (``objective = "design"``): each candidate's gain at each of ``poses``, (M, K).
 
     At each of ``poses`` (M, 3), with ``past[m]`` the earlier pokes' lines rebuilt at pose m, Lambda is what is
     known (``known_information``) and a candidate adds its own J^T R^-1 J (``_fisher``); the gain is the rise in
     log det Lambda (``design_criterion = "d"``) or the fall in tr(S Lambda^-1 S), S = diag(1, 1, lever) (``"a"``).
+    ``later`` > 0 (``"d"`` only; ``PolicyConfig.design_horizon``): the rise with the best ``later`` further pokes
+    among the ``design_followers`` candidates of highest own gain at that pose (``followed_logdet``).
     """
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
     m, k = len(poses), len(lines[0])
@@ -137,7 +160,11 @@ def design_gain(
         known = known_information(tool, poses[i], past[i], noise_inv, config)
         added = _fisher(outcomes[:, cols], hits[:, cols], noise_inv, config)
         if config.design_criterion == "d":  # log det of the information (S would only add a constant)
-            gain[i] = np.linalg.slogdet(known[None] + added)[1] - np.linalg.slogdet(known)[1]
+            own = np.linalg.slogdet(known[None] + added)[1]
+            if later > 0:
+                best = np.argsort(-own, kind="stable")[: config.design_followers].astype(np.intp)
+                own = followed_logdet(known, added, best, later)
+            gain[i] = own - np.linalg.slogdet(known)[1]
             continue
         before = np.trace(s @ np.linalg.inv(known) @ s)
         after = np.trace(s @ np.linalg.inv(known[None] + added) @ s, axis1=1, axis2=2)

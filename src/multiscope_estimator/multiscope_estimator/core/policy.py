@@ -245,8 +245,9 @@ def rank(
             at_poses = laplace_points(tool, mean, past_contacts_ee, noise_inv, config)
             at_w = np.full(len(at_poses), 1.0 / len(at_poses))
         past = [past_lines(tool, pose, past_contacts_ee or []) for pose in at_poses]
+        later = max(0, config.design_horizon - len(contacts_past) - 1)  # pokes still to come within the horizon
         gain = np.where(hit_fraction >= config.min_hit_fraction, 1.0, 0.0) * (
-            at_w @ design_gain(tool, at_poses, (points, approaches), past, noise_inv, config)
+            at_w @ design_gain(tool, at_poses, (points, approaches), past, noise_inv, config, later)
         )
     score = info if objective == "information" and not look else gain
     if config.novelty_bin > 0 and past_pushes_ee is not None and len(past_pushes_ee) >= config.novelty_after:

@@ -80,6 +80,13 @@ class PolicyConfig:
     # 0.18 / 0.06 / 0.04, 58 / 70 / 70. Why was not measured; a guess: the points 1-2 cm out are met by fewer lines,
     # and averaging over them favours the lines every point meets, not those that tell the truth's answer apart.
     design_laplace: float = 0.0
+    # "design" with ``design_criterion = "d"``: > 0 plans for this many pokes in all (non-myopic): a candidate scores
+    # the rise in log det it reaches together with the best of the pokes still to come before the horizon, those
+    # chosen among the ``design_followers`` candidates of highest own gain at each pose (``design.followed_logdet``);
+    # with one linearised equation per poke, three pokes' information is the volume their rows span, and the greedy
+    # choice of the single best poke is not the first of the best three. 0: each poke's own gain (greedy).
+    design_horizon: int = 0
+    design_followers: int = 12
     # > 0: with exactly this many earlier pokes the candidates are scored by the look-ahead over the tool poses those
     # pokes leave open (``core/lookahead.py``: a discrete Bayes over the curve of poses whose surface passes through
     # every earlier contact, each line scored by the expected RMS lever-weighted distance it leaves), not by the
@@ -249,6 +256,8 @@ class PolicyConfig:
             raise ValueError("design_laplace >= 0 required (0: the particles)")
         if self.lookahead_at < 0 or self.lookahead_points < 2 or min(self.lookahead_grid) <= 0:
             raise ValueError("lookahead_at >= 0 (0: off), lookahead_points >= 2 and a positive lookahead_grid required")
+        if self.design_horizon < 0 or self.design_followers < 1:
+            raise ValueError("design_horizon >= 0 (0: greedy) and design_followers >= 1 required")
         if self.design_particles < 0:
             raise ValueError("design_particles >= 0 required (0: the design at the mean)")
         if any(abs(t) > np.deg2rad(60.0) for t in self.probe_tilts):
