@@ -5,8 +5,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import pytest
 
-from multiscope_estimator.core.design import laplace_points, past_lines
+from multiscope_estimator.core.design import followed_logdet, laplace_points, past_lines
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import ObjectModel
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
@@ -464,3 +465,42 @@ def test_the_laplace_design_reads_the_pokes_not_the_particles_spread(wrench: Obj
     assert max(a.values()) > 0
     c, d = scores(part, spread), scores(part, collapsed)
     assert not np.allclose([c[k] for k in both if k in c], [d[k] for k in both if k in c])
+
+
+def test_the_horizon_scores_a_poke_by_its_best_companions_not_its_own_gain() -> None:
+    """``followed_logdet`` against a brute force over every pair of distinct followers, on rank-1 informations (one
+    equation per poke, as ``design_outcome = "depth"``): the strongest row alone (5.1 long, between two axes) spans
+    57.6 with its best companions, the three axis rows (4 long) 64 together, so the horizon changes the pick."""
+    rows = np.array([[3.6, 3.6, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0], [0.0, 0.0, 4.0], [1.0, 1.0, 1.0]])
+    added = np.einsum("ki,kj->kij", rows, rows)
+    known = np.eye(3) * 1e-2
+    followers = np.arange(len(rows), dtype=np.intp)
+    got = followed_logdet(known, added, followers, 2)
+    for k in range(len(rows)):
+        others = [j for j in range(len(rows)) if j != k]
+        best = max(
+            np.linalg.slogdet(known + added[k] + added[i] + added[j])[1]
+            for n, i in enumerate(others)
+            for j in others[n + 1 :]
+        )
+        assert got[k] == pytest.approx(best, rel=1e-12)
+    own = followed_logdet(known, added, followers, 0)
+    np.testing.assert_allclose(own, np.linalg.slogdet(known[None] + added)[1])
+    assert np.argmax(own) == 0 and np.argmax(got) != 0  # the strongest row alone is not the start of the best three
+    # fewer followers than later pokes: the candidate's own
+    np.testing.assert_allclose(followed_logdet(known, added, followers[:1], 2), own)
+
+
+def test_the_horizon_is_the_greedy_design_at_its_last_poke(wrench: ObjectModel) -> None:
+    """``design_horizon``: with as many earlier pokes as the horizon leaves none to come, the ranking is the greedy
+    one exactly; before that it differs (the first poke of three)."""
+    rng = np.random.default_rng(3)
+    poses = np.column_stack([rng.uniform(-0.03, 0.03, 80), rng.uniform(-0.03, 0.03, 80), rng.uniform(-0.8, 0.8, 80)])
+    w = np.ones(80)
+    greedy, planned = PolicyConfig(), PolicyConfig(design_horizon=3)
+    first = rank(wrench, poses, w, COV, greedy), rank(wrench, poses, w, COV, planned)
+    assert not np.array_equal(first[0].score, first[1].score)
+    horizon_one = PolicyConfig(design_horizon=1)
+    one = rank(wrench, poses, w, COV, horizon_one)
+    np.testing.assert_array_equal(one.score, first[0].score)
+    np.testing.assert_array_equal(one.points_ee, first[0].points_ee)
