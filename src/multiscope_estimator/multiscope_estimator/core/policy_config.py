@@ -85,6 +85,15 @@ class PolicyConfig:
     # chosen among the ``design_followers`` candidates of highest own gain at each pose (``design.followed_logdet``);
     # with one linearised equation per poke, three pokes' information is the volume their rows span, and the greedy
     # choice of the single best poke is not the first of the best three. 0: each poke's own gain (greedy).
+    # Tried, not adopted: 3, by a rule written before a run on fresh tuning seeds 2070-2109 (40 sets, wrench, random
+    # truth, active, 4 pokes, both arms at 728ef41, policy_tuning.jsonl line 50): >= 2 more task successes after 3
+    # pokes and a mean not higher, after 4 at most 1 success fewer and a mean at most 0.02 cm higher, the probe after
+    # 4 at most 0.03 cm higher, the update median at most 1.5x. Tool cm mean (median) after 3 / 4 pokes, successes
+    # of 40, probe cm after 4: greedy 0.24 (0.09) / 0.09, 33 / 39, 0.33; horizon 3 0.13 (0.09) / 0.04, 37 / 40, 0.36
+    # (the probe 0.034 cm over). Confirmed on fresh seeds 2110-2149 by the same rule (1a1a7ec, line 51): greedy 0.28
+    # (0.14) / 0.07, 35 / 40, 0.28; horizon 3 0.20 (0.09) / 0.05, 31 / 39, 0.37: fails. Over both runs the tool's
+    # means fall (0.26 -> 0.16 cm after 3) but the successes after 3 do not (68 and 68 of 80), and the probe is worse
+    # in both (the design plans the tool's information alone; the pokes it picks see the probe less).
     design_horizon: int = 0
     design_followers: int = 12
     # > 0: with exactly this many earlier pokes the candidates are scored by the look-ahead over the tool poses those
