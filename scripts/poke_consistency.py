@@ -12,9 +12,10 @@ contact (without its first ``DetectorConfig.transient_fraction``, as the detecto
   the last sample before contact), per arm, from that point;
 - ``measured_mm``: the line of action of the wrench the estimator got (the detector's ``Poke``, noise included)
   from the true contact point, per arm in its EE frame;
-- ``predicted_mm``: what the sensor noise alone predicts for it: the RMS line offset of a mean over the contact's
-  samples less its zeroing bias, sqrt(2) sigma_T sqrt(1/n_contact + 1/n_static) / |F| (force noise times the lever
-  not counted), from ``SimConfig.noise_floor`` and the sampling rate.
+- ``predicted_mm``: what the sensor noise alone predicts for it, per arm: the RMS line offset of a mean over the
+  contact's samples less its zeroing bias, sqrt(2 (sigma_T^2 + (sigma_F |r|)^2) (1/n_contact + 1/n_static)) / |F|
+  with r the contact from the EE origin (the force's noise moves the line by its moment), from
+  ``SimConfig.noise_floor`` and the sampling rate.
 
 The sim is instrumented for the run by wrapping ``PandaSim.step_control`` (restored after). Prints a row per poke
 and appends the run, stamped, to ``benchmarks/results/poke_consistency.jsonl``. About 10 s per run.
@@ -89,13 +90,14 @@ def instrumented(contacts: list[dict[str, Any]]) -> Iterator[None]:
         names["poke_geometry"] = geometry
 
 
-def predicted_line_mm(force_n: float) -> float:
+def predicted_line_mm(force_n: float, lever_m: float) -> float:
     """The RMS line offset (mm) the sensor noise floor alone gives a detector's poke (see the docstring)."""
     sim, timing, det = SimConfig(), PokeTiming(), DetectorConfig()
     n_contact = timing.contact * (1.0 - det.transient_fraction) * sim.control_rate
     n_static = (det.static_window_s - det.guard_s) * sim.control_rate
-    sigma_t = sim.noise_floor[1]
-    return float(np.sqrt(2.0) * sigma_t * np.sqrt(1.0 / n_contact + 1.0 / n_static) / force_n * 1e3)
+    sigma_f, sigma_t = sim.noise_floor
+    moment = sigma_t**2 + (sigma_f * lever_m) ** 2
+    return float(np.sqrt(2.0 * moment * (1.0 / n_contact + 1.0 / n_static)) / force_n * 1e3)
 
 
 def consistency_run(seed: int, pokes: int) -> list[dict[str, Any]]:
@@ -112,9 +114,8 @@ def consistency_run(seed: int, pokes: int) -> list[dict[str, Any]]:
         steps = contact["steps"][int(len(contact["steps"]) * skip) :]
         tip, tool_line, probe_line = (float(np.mean([s[j] for s in steps])) for j in range(3))
         point_w, poke = steps[-1][3], detected.poke
-        measured = [
-            line_offset(poke.wrench_ee[i], np.linalg.solve(poke.w_T_ee[i], np.append(point_w, 1.0))[:3]) for i in (0, 1)
-        ]
+        contact_ee = [np.linalg.solve(poke.w_T_ee[i], np.append(point_w, 1.0))[:3] for i in (0, 1)]
+        measured = [line_offset(poke.wrench_ee[i], contact_ee[i]) for i in (0, 1)]
         force = float(np.linalg.norm(poke.wrench_ee[0, :3]))
         rows.append(
             {
@@ -123,7 +124,7 @@ def consistency_run(seed: int, pokes: int) -> list[dict[str, Any]]:
                 "tip_um": tip * 1e6,
                 "sensed_um": [tool_line * 1e6, probe_line * 1e6],
                 "measured_mm": [m * 1e3 for m in measured],
-                "predicted_mm": predicted_line_mm(force),
+                "predicted_mm": [predicted_line_mm(force, float(np.linalg.norm(r))) for r in contact_ee],
             }
         )
     return rows
@@ -146,7 +147,7 @@ def main() -> int:
                 f"seed {seed} poke {row['poke']}: probe tip {row['tip_um']:.1f} um from the force; noise-free sensed"
                 f" lines {row['sensed_um'][0]:.1f} / {row['sensed_um'][1]:.1f} um; measured lines (tool / probe arm)"
                 f" {row['measured_mm'][0]:.3f} / {row['measured_mm'][1]:.3f} mm, the noise predicts"
-                f" {row['predicted_mm']:.3f} mm RMS",
+                f" {row['predicted_mm'][0]:.3f} / {row['predicted_mm'][1]:.3f} mm RMS",
                 flush=True,
             )
     measured = np.array([r["measured_mm"] for r in rows]).ravel()
@@ -155,7 +156,7 @@ def main() -> int:
         "tip_um_max": max(r["tip_um"] for r in rows),
         "sensed_um_max": max(max(r["sensed_um"]) for r in rows),
         "measured_mm_rms": float(np.sqrt(np.mean(np.square(measured)))),
-        "predicted_mm_rms": float(np.sqrt(np.mean([r["predicted_mm"] ** 2 for r in rows]))),
+        "predicted_mm_rms": float(np.sqrt(np.mean(np.square([r["predicted_mm"] for r in rows])))),
     }
     s = summary
     print(
