@@ -15,21 +15,19 @@ from pathlib import Path
 
 from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_evaluation.answers import answer_runs, summarise, table_rows
-
-FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
+from multiscope_evaluation.seeds import add_first_seed, check_first_seed
 
 
 def main() -> int:
     """Run the active policy with the competing-answer search and print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--first", type=int, default=FIRST_SEED, help=f"first sim seed (>= {FIRST_SEED})")
+    add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=10, help="runs (sim seeds first..)")
     parser.add_argument("--starts", type=int, default=32, help="prior-wide pair starts per update")
     parser.add_argument("--pokes", type=int, default=5, help="pokes per run")
     parser.add_argument("--keep", type=int, default=0, help="starts polished in full after screening (0: all)")
     args = parser.parse_args()
-    if args.first < FIRST_SEED:
-        parser.error(f"--first {args.first}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
+    check_first_seed(parser, args.first)
     records = answer_runs(args.first, args.sets, args.starts, args.pokes, keep=args.keep)
     table = summarise(records, args.pokes)
     print("\n".join(table_rows(table)))

@@ -22,9 +22,8 @@ import numpy as np
 
 from multiscope_bringup.sim_pipeline import DemoSettings, run_sim_demo
 from multiscope_evaluation.policies import field_value
+from multiscope_evaluation.seeds import add_first_seed, check_first_seed
 from multiscope_evaluation.task import task_success
-
-FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
 
 
 def _run(job: tuple[str, int, int, tuple[tuple[str, Any], ...]]) -> tuple[str, int, list[tuple[float, float, bool]]]:
@@ -50,13 +49,12 @@ def main() -> int:
     """Run the policies on the seeds and print their by-pokes rows."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("policies", nargs="*", default=["active", "spread"])
-    parser.add_argument("--first", type=int, default=FIRST_SEED, help=f"first sim seed (>= {FIRST_SEED})")
+    add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=20, help="sim seeds first..")
     parser.add_argument("--actions", type=int, default=5)
     parser.add_argument("--set", action="append", default=[], help="FIELD=VALUE of PolicyConfig for active")
     args = parser.parse_args()
-    if args.first < FIRST_SEED:
-        parser.error(f"--first {args.first}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
+    check_first_seed(parser, args.first)
     overrides = tuple((k, field_value(v)) for k, _, v in (s.partition("=") for s in args.set))
     jobs = [(p, s, args.actions, overrides) for s in range(args.first, args.first + args.sets) for p in args.policies]
     with Pool(2) as pool:

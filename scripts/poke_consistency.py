@@ -36,11 +36,10 @@ from multiscope_bringup import sim_pipeline
 from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectorConfig
+from multiscope_evaluation.seeds import add_first_seed, check_first_seed
 from multiscope_evaluation.trials import random_truth_run
 from panda_sim_bridge.core.config import PokeTiming, SimConfig
 from panda_sim_bridge.core.sim import PandaSim
-
-FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
 
 
 def line_offset(wrench: np.ndarray, point: np.ndarray) -> float:
@@ -133,12 +132,11 @@ def consistency_run(seed: int, pokes: int) -> list[dict[str, Any]]:
 def main() -> int:
     """Run the active policy on ``--sets`` tuning seeds and print each poke's consistency."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--first", type=int, default=FIRST_SEED, help=f"first sim seed (>= {FIRST_SEED})")
+    add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=3, help="runs (sim seeds first..)")
     parser.add_argument("--pokes", type=int, default=3, help="pokes per run")
     args = parser.parse_args()
-    if args.first < FIRST_SEED:
-        parser.error(f"--first {args.first}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
+    check_first_seed(parser, args.first)
     rows: list[dict[str, Any]] = []
     for seed in range(args.first, args.first + args.sets):
         for row in consistency_run(seed, args.pokes):

@@ -20,14 +20,13 @@ from pathlib import Path
 from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_evaluation.oracle import oracle_table, rank_names, table_rows
 from multiscope_evaluation.policies import run_policy_comparison
-
-FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
+from multiscope_evaluation.seeds import TUNING_SEED_BASE, add_first_seed
 
 
 def main() -> int:
     """Run every rank at poke K and print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--first", type=int, default=1370, help=f"first sim seed (>= {FIRST_SEED})")
+    add_first_seed(parser, 1370)
     parser.add_argument("--sets", type=int, default=10, help="trials (sim seeds first..)")
     parser.add_argument("--seeds", default="", help="sim seeds, comma-separated (instead of --first and --sets)")
     parser.add_argument("--poke", type=int, default=3, help="the poke whose choice is varied (1-based)")
@@ -38,12 +37,15 @@ def main() -> int:
         seeds = listed or list(range(args.first, args.first + args.sets))
     except ValueError:
         parser.error(f"--seeds {args.seeds!r}: integers separated by commas")
-    if min(seeds) < FIRST_SEED:
-        parser.error(f"seed {min(seeds)}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
+    if min(seeds) < TUNING_SEED_BASE:
+        parser.error(f"seed {min(seeds)}: tuning never uses the benchmark's seeds (< {TUNING_SEED_BASE})")
     if args.poke < 1 or args.ranks < 1 or args.sets < 1:
         parser.error("--poke, --ranks and --sets must be >= 1")
     result = run_policy_comparison(
-        "wrench", seeds, tuple(rank_names(args.poke, args.ranks)), filter_seeds=range(FIRST_SEED, FIRST_SEED + 1)
+        "wrench",
+        seeds,
+        tuple(rank_names(args.poke, args.ranks)),
+        filter_seeds=range(TUNING_SEED_BASE, TUNING_SEED_BASE + 1),
     )
     table = oracle_table(result, seeds, args.poke, args.ranks)
     print(f"after poke {args.poke}, {len(seeds)} trials (sim seeds {', '.join(map(str, seeds))}):")

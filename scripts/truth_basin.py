@@ -28,9 +28,8 @@ from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.polish_problem import PolishProblem
 from multiscope_estimator.core.refine import refine_pair
 from multiscope_evaluation.policies import field_value
+from multiscope_evaluation.seeds import add_first_seed, check_first_seed
 from multiscope_evaluation.trials import random_truth_run
-
-FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
 
 
 def _cm(x: np.ndarray, truth: np.ndarray) -> float:
@@ -68,13 +67,12 @@ def basin_run(seed: int, pokes: int, overrides: tuple[tuple[str, Any], ...]) -> 
 def main() -> int:
     """Run the active policy on ``--sets`` tuning seeds and compare each estimate with the truth's basin."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--first", type=int, default=FIRST_SEED, help=f"first sim seed (>= {FIRST_SEED})")
+    add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=10, help="runs (sim seeds first..)")
     parser.add_argument("--pokes", type=int, default=3, help="pokes per run")
     parser.add_argument("fields", nargs="*", help="PolicyConfig overrides FIELD=VALUE (as tune_policy's)")
     args = parser.parse_args()
-    if args.first < FIRST_SEED:
-        parser.error(f"--first {args.first}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
+    check_first_seed(parser, args.first)
     overrides = tuple((k, field_value(v)) for k, _, v in (f.partition("=") for f in args.fields))
     rows = []
     for seed in range(args.first, args.first + args.sets):

@@ -27,10 +27,9 @@ from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_estimator.core.multiscope import MultiScope
 from multiscope_estimator.core.objects import load_object
 from multiscope_evaluation.policies import field_value
+from multiscope_evaluation.seeds import TUNING_SEED_BASE, add_first_seed
 from multiscope_evaluation.task import task_success
 from multiscope_evaluation.trials import SimulatedRun, random_truth_run, simulate
-
-FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
 
 
 def arm_config(arm: str) -> MultiScopeConfig:
@@ -51,7 +50,7 @@ def arm_config(arm: str) -> MultiScopeConfig:
 
 def run_arm(cfg: MultiScopeConfig, run_truth: tuple[Any, Any], simulated: SimulatedRun) -> dict[str, list[Any]]:
     """Per poke: tool error (cm), task success, update time (s) of one estimation of a simulated run."""
-    filt = MultiScope(load_object("wrench"), load_object("probe"), cfg, np.random.default_rng(FIRST_SEED))
+    filt = MultiScope(load_object("wrench"), load_object("probe"), cfg, np.random.default_rng(TUNING_SEED_BASE))
     out: dict[str, list[Any]] = {"tool_cm": [], "success": [], "update_s": []}
     for detected in simulated.pokes:
         res = filt.update(detected.poke)
@@ -65,12 +64,12 @@ def main() -> int:
     """Simulate each noisy run once, estimate it with every arm, print and append the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("arms", nargs="*", default=["default"])
-    parser.add_argument("--first", type=int, default=1020, help=f"first sim seed (>= {FIRST_SEED})")
+    add_first_seed(parser, 1020)
     parser.add_argument("--sets", type=int, default=15, help="runs per noise level (sim seeds first..)")
     parser.add_argument("--noise", default="5,8", help="wrench noise levels, %% (comma-separated)")
     args = parser.parse_args()
-    if args.first < FIRST_SEED or args.sets < 1:
-        parser.error(f"--first >= {FIRST_SEED} (tuning never uses the benchmark's seeds) and --sets >= 1")
+    if args.first < TUNING_SEED_BASE or args.sets < 1:
+        parser.error(f"--first >= {TUNING_SEED_BASE} (tuning never uses the benchmark's seeds) and --sets >= 1")
     try:
         levels = [float(v) for v in args.noise.split(",")]
         configs = {arm: arm_config(arm) for arm in args.arms}

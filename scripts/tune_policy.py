@@ -16,25 +16,23 @@ from pathlib import Path
 
 from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_evaluation.policies import run_policy_comparison
-
-FIRST_SEED = 1000  # the benchmark uses seeds 0..; tuning never does
+from multiscope_evaluation.seeds import TUNING_SEED_BASE, add_first_seed, check_first_seed
 
 
 def main() -> int:
     """Run the named policies and print their by-pokes rows."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("policies", nargs="*", default=["spread", "active:pose", "active:design"])
-    parser.add_argument("--first", type=int, default=FIRST_SEED, help=f"first sim seed (>= {FIRST_SEED})")
+    add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=10, help="action sets (sim seeds first..)")
     parser.add_argument("--seeds", type=int, default=1, help="filter seeds per set (1000..)")
     args = parser.parse_args()
-    if args.first < FIRST_SEED:
-        parser.error(f"--first {args.first}: tuning never uses the benchmark's seeds (< {FIRST_SEED})")
+    check_first_seed(parser, args.first)
     result = run_policy_comparison(
         "wrench",
         range(args.first, args.first + args.sets),
         tuple(args.policies),
-        filter_seeds=range(FIRST_SEED, FIRST_SEED + args.seeds),
+        filter_seeds=range(TUNING_SEED_BASE, TUNING_SEED_BASE + args.seeds),
     )
     for name, entry in result.items():
         e = entry["wrench"]

@@ -244,7 +244,8 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
         lines += _calibration(json.loads(cal_path.read_text()))
     tuning_path = results / "tuning.jsonl"
     if tuning_path.exists():
-        from multiscope_evaluation.tuning import TUNING_SEED_BASE, tuning_table  # noqa: PLC0415
+        from multiscope_evaluation.seeds import TUNING_SEED_BASE  # noqa: PLC0415
+        from multiscope_evaluation.tuning import tuning_table  # noqa: PLC0415
 
         lines += [
             "## Tuning runs (sim seeds >= 1000 only; `scripts/tune.py`)",

@@ -13,9 +13,8 @@ from multiscope_bringup.sim_pipeline import DemoSettings
 from multiscope_estimator.core.config import MultiScopeConfig
 from multiscope_evaluation.accuracy import summarise
 from multiscope_evaluation.runner import run_two_stage
+from multiscope_evaluation.seeds import TUNING_SEED_BASE
 from multiscope_evaluation.trials import Trial, estimate, random_truth_run, simulate
-
-TUNING_SEED_BASE = 1000
 
 
 def run_tuning(
