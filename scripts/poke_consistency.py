@@ -34,6 +34,7 @@ import numpy as np
 
 from multiscope_bringup import sim_pipeline
 from multiscope_estimator.bench.provenance import append_stamped
+from multiscope_estimator.core.lines import line_distance
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.poke_detector import DetectorConfig
 from multiscope_evaluation.seeds import add_first_seed, check_first_seed
@@ -42,15 +43,12 @@ from panda_sim_bridge.core.config import PokeTiming, SimConfig
 from panda_sim_bridge.core.sim import PandaSim
 
 
-def line_offset(wrench: np.ndarray, point: np.ndarray) -> float:
-    """Distance (m) of ``point`` from the line of action of ``wrench`` (f, tau about the same origin)."""
-    f, tau = wrench[:3], wrench[3:]
-    return float(np.linalg.norm(tau - np.cross(point, f)) / np.linalg.norm(f))
-
-
 @contextmanager
-def instrumented(contacts: list[dict[str, Any]]) -> Iterator[None]:
-    """While active, each poke's contact appends per-step tip and sensed-line offsets (m) to ``contacts``."""
+def instrumented(contacts: list[list[tuple[Any, ...]]]) -> Iterator[None]:
+    """While active, each poke's contact appends its steps to ``contacts``.
+
+    Per step: the probe tip's offset from the applied force, both arms' sensed-line offsets (m), the force's point.
+    """
     step = PandaSim.step_control
     state: dict[str, Any] = {"rest": None, "touch": None, "steps": None}  # touch: set by poke_geometry's wrapper
 
@@ -59,7 +57,7 @@ def instrumented(contacts: list[dict[str, Any]]) -> Iterator[None]:
         sensed = [-self.true_wrench_franka(i) for i in (0, 1)]
         if self._force is None:
             if state["steps"]:
-                contacts.append({"steps": state["steps"]})
+                contacts.append(state["steps"])
             state["rest"], state["steps"] = sensed, None
             return
         point, _ = self._force
@@ -70,7 +68,7 @@ def instrumented(contacts: list[dict[str, Any]]) -> Iterator[None]:
         lines = []
         for i in (0, 1):
             r = np.linalg.solve(self.ee_pose(i), np.append(point, 1.0))[:3]
-            lines.append(line_offset(sensed[i] - state["rest"][i], r))
+            lines.append(float(line_distance(r, sensed[i] - state["rest"][i])))
         rows.append((float(np.linalg.norm(tip - point)), *lines, point.copy()))
 
     names = vars(sim_pipeline)  # the name the pipeline calls (imported there from panda_sim_bridge)
@@ -103,18 +101,18 @@ def consistency_run(seed: int, pokes: int) -> list[dict[str, Any]]:
     """One run's per-poke rows (see the docstring)."""
     run = random_truth_run("wrench", seed)
     settings = dataclasses.replace(run.settings(), actions=pokes, policy="active")
-    contacts: list[dict[str, Any]] = []
+    contacts: list[list[tuple[Any, ...]]] = []
     held: list[EstimationPipeline] = []
     with instrumented(contacts):
         sim_pipeline.run_sim_demo(settings, None, lambda _row: None, pipeline_out=held)
     rows = []
     skip = DetectorConfig().transient_fraction
     for k, (contact, detected) in enumerate(zip(contacts, held[0].pokes, strict=False)):
-        steps = contact["steps"][int(len(contact["steps"]) * skip) :]
+        steps = contact[int(len(contact) * skip) :]
         tip, tool_line, probe_line = (float(np.mean([s[j] for s in steps])) for j in range(3))
         point_w, poke = steps[-1][3], detected.poke
         contact_ee = [np.linalg.solve(poke.w_T_ee[i], np.append(point_w, 1.0))[:3] for i in (0, 1)]
-        measured = [line_offset(poke.wrench_ee[i], contact_ee[i]) for i in (0, 1)]
+        measured = [float(line_distance(contact_ee[i], poke.wrench_ee[i])) for i in (0, 1)]
         force = float(np.linalg.norm(poke.wrench_ee[0, :3]))
         rows.append(
             {
