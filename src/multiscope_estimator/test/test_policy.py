@@ -474,8 +474,7 @@ def test_the_horizon_scores_a_poke_by_its_best_companions_not_its_own_gain() -> 
     rows = np.array([[3.6, 3.6, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0], [0.0, 0.0, 4.0], [1.0, 1.0, 1.0]])
     added = np.einsum("ki,kj->kij", rows, rows)
     known = np.eye(3) * 1e-2
-    followers = np.arange(len(rows), dtype=np.intp)
-    got = followed_logdet(known, added, followers, 2)
+    got = followed_logdet(known, added, 2, len(rows))
     for k in range(len(rows)):
         others = [j for j in range(len(rows)) if j != k]
         best = max(
@@ -484,11 +483,17 @@ def test_the_horizon_scores_a_poke_by_its_best_companions_not_its_own_gain() -> 
             for j in others[n + 1 :]
         )
         assert got[k] == pytest.approx(best, rel=1e-12)
-    own = followed_logdet(known, added, followers, 0)
+    own = followed_logdet(known, added, 0, len(rows))
     np.testing.assert_allclose(own, np.linalg.slogdet(known[None] + added)[1])
     assert np.argmax(own) == 0 and np.argmax(got) != 0  # the strongest row alone is not the start of the best three
+    # the followers are the three of highest own gain (rows 0, 1, 2: row 0 the longest, the axis rows tied after it)
+    top = followed_logdet(known, added, 2, 3)
+    for k in range(len(rows)):
+        pairs = [(i, j) for i, j in ((0, 1), (0, 2), (1, 2)) if k not in (i, j)]
+        best = max(np.linalg.slogdet(known + added[k] + added[i] + added[j])[1] for i, j in pairs)
+        assert top[k] == pytest.approx(best, rel=1e-12)
     # fewer followers than later pokes: the candidate's own
-    np.testing.assert_allclose(followed_logdet(known, added, followers[:1], 2), own)
+    np.testing.assert_allclose(followed_logdet(known, added, 2, 1), own)
 
 
 def test_the_horizon_is_the_greedy_design_at_its_last_poke(wrench: ObjectModel) -> None:
@@ -504,3 +509,5 @@ def test_the_horizon_is_the_greedy_design_at_its_last_poke(wrench: ObjectModel) 
     one = rank(wrench, poses, w, COV, horizon_one)
     np.testing.assert_array_equal(one.score, first[0].score)
     np.testing.assert_array_equal(one.points_ee, first[0].points_ee)
+    with pytest.raises(ValueError, match="design_criterion 'd'"):  # the A-optimal gain has no horizon
+        PolicyConfig(design_horizon=3, design_criterion="a")

@@ -115,22 +115,24 @@ def laplace_points(
     return np.asarray(np.vstack([mean, mean + offsets, mean - offsets]), dtype=np.float64)
 
 
-def followed_logdet(known: Array, added: Array, followers: NDArray[np.intp], later: int) -> Array:
+def followed_logdet(known: Array, added: Array, later: int, followers: int) -> Array:
     """Per candidate (K,) log det of ``known`` (3, 3) plus its ``added`` (K, 3, 3) and the best ``later`` followers'.
 
-    The followers are ``later`` distinct candidates other than itself, from the indices ``followers`` (L,): the most
-    the candidate's poke and that many later ones can know together (a non-myopic D-optimal design). ``later`` 0:
-    the candidate's own. Exhaustive over the followers' combinations (L choose ``later``, with L small), since the
-    best companions of one poke are not the best ones alone (the greedy choice's shortfall).
+    The followers are ``later`` distinct candidates other than itself among the ``followers`` of highest own log
+    det: the most the candidate's poke and that many later ones can know together (a non-myopic D-optimal design).
+    ``later`` 0, or fewer followers than that: the candidate's own. Exhaustive over the followers' combinations
+    (``followers`` choose ``later``, a few dozen), since the best companions of one poke are not the best ones alone
+    (the greedy choice's shortfall).
     """
-    k = len(added)
-    if later == 0 or len(followers) < later:
-        return np.asarray(np.linalg.slogdet(known[None] + added)[1], dtype=np.float64)
-    combos = np.array(list(itertools.combinations(np.asarray(followers, dtype=np.intp), later)), dtype=np.intp)
+    own = np.asarray(np.linalg.slogdet(known[None] + added)[1], dtype=np.float64)
+    if later == 0 or followers < later:
+        return own
+    best = np.argsort(-own, kind="stable")[:followers]
+    combos = np.array(list(itertools.combinations(best, later)), dtype=np.intp)
     companions = added[combos].sum(axis=1)  # (C, 3, 3)
     logdet = np.linalg.slogdet(known[None, None] + added[:, None] + companions[None])[1]  # (K, C)
-    own = (combos[None, :, :] == np.arange(k)[:, None, None]).any(axis=2)  # a follower repeating the candidate
-    return np.asarray(np.where(own, -np.inf, logdet).max(axis=1), dtype=np.float64)
+    repeats = (combos[None, :, :] == np.arange(len(added))[:, None, None]).any(axis=2)  # a follower is the candidate
+    return np.asarray(np.where(repeats, -np.inf, logdet).max(axis=1), dtype=np.float64)
 
 
 def design_gain(
@@ -160,11 +162,7 @@ def design_gain(
         known = known_information(tool, poses[i], past[i], noise_inv, config)
         added = _fisher(outcomes[:, cols], hits[:, cols], noise_inv, config)
         if config.design_criterion == "d":  # log det of the information (S would only add a constant)
-            own = np.linalg.slogdet(known[None] + added)[1]
-            if later > 0:
-                best = np.argsort(-own, kind="stable")[: config.design_followers].astype(np.intp)
-                own = followed_logdet(known, added, best, later)
-            gain[i] = own - np.linalg.slogdet(known)[1]
+            gain[i] = followed_logdet(known, added, later, config.design_followers) - np.linalg.slogdet(known)[1]
             continue
         before = np.trace(s @ np.linalg.inv(known) @ s)
         after = np.trace(s @ np.linalg.inv(known[None] + added) @ s, axis1=1, axis2=2)

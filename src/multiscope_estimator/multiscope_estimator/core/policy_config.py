@@ -267,6 +267,8 @@ class PolicyConfig:
             raise ValueError("lookahead_at >= 0 (0: off), lookahead_points >= 2 and a positive lookahead_grid required")
         if self.design_horizon < 0 or self.design_followers < 1:
             raise ValueError("design_horizon >= 0 (0: greedy) and design_followers >= 1 required")
+        if self.design_horizon > 0 and self.design_criterion != "d":
+            raise ValueError("design_horizon > 0 plans log det gains: it needs design_criterion 'd'")
         if self.design_particles < 0:
             raise ValueError("design_particles >= 0 required (0: the design at the mean)")
         if any(abs(t) > np.deg2rad(60.0) for t in self.probe_tilts):
