@@ -34,9 +34,9 @@ import numpy as np
 
 from multiscope_bringup import sim_pipeline
 from multiscope_estimator.bench.provenance import append_stamped
-from multiscope_estimator.core.lines import line_distance
+from multiscope_estimator.core.geometry.lines import line_distance
 from multiscope_estimator.core.pipeline import EstimationPipeline
-from multiscope_estimator.core.poke_detector import DetectorConfig
+from multiscope_estimator.core.sensing.poke_detector import DetectorConfig
 from multiscope_evaluation.seeds import add_first_seed, check_first_seed
 from multiscope_evaluation.trials import random_truth_run
 from panda_sim_bridge.core.config import PokeTiming, SimConfig

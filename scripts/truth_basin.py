@@ -25,8 +25,8 @@ import numpy as np
 from multiscope_bringup.sim_pipeline import pose_errors_cm_deg, run_sim_demo
 from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_estimator.core.pipeline import EstimationPipeline
-from multiscope_estimator.core.polish_problem import PolishProblem
-from multiscope_estimator.core.refine import refine_pair
+from multiscope_estimator.core.polish.problem import PolishProblem
+from multiscope_estimator.core.polish.refine import refine_pair
 from multiscope_evaluation.policies import field_value
 from multiscope_evaluation.seeds import add_first_seed, check_first_seed
 from multiscope_evaluation.trials import random_truth_run

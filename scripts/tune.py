@@ -15,7 +15,7 @@ import dataclasses
 from pathlib import Path
 
 from multiscope_estimator.bench.provenance import append_stamped
-from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_evaluation.tuning import run_tuning, tuning_table
 
 BASE = MultiScopeConfig()
@@ -127,7 +127,7 @@ CANDIDATES = {
     # (62bdbff, sim seeds 1000-1009 x 2: 20 steps alone worse on three tools, 20 steps with 40 OPPs better on three
     # at about the same cost per update) fewer steps and more OPPs still
     "steps_15_opps_50": dataclasses.replace(BASE, n_scope_steps=15, n_opp=50),
-    # the deterministic least-squares polish of the point estimate (core/refine.py) off, and feeding the filter
+    # the deterministic least-squares polish of the point estimate (core/polish/refine.py) off, and feeding the filter
     "no_refine": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, enabled=False)),
     "refine_inject": dataclasses.replace(BASE, refine=dataclasses.replace(BASE.refine, inject=True)),
     # where the polished cost says the data are not explained, polish again from wider tool starts

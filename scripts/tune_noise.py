@@ -23,9 +23,9 @@ import numpy as np
 
 from multiscope_bringup.sim_pipeline import pose_errors_cm_deg
 from multiscope_estimator.bench.provenance import append_stamped
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.multiscope import MultiScope
-from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.multiscope import MultiScope
+from multiscope_estimator.core.geometry.objects import load_object
 from multiscope_evaluation.policies import field_value
 from multiscope_evaluation.seeds import TUNING_SEED_BASE, add_first_seed
 from multiscope_evaluation.task import task_success

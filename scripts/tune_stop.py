@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from multiscope_estimator.core.policy_config import PolicyConfig
-from multiscope_estimator.core.stopping import settled_step
+from multiscope_estimator.core.policy.config import PolicyConfig
+from multiscope_estimator.core.policy.stopping import settled_step
 
 TUNING = Path("benchmarks/results/policy_tuning.jsonl")
 

@@ -10,8 +10,9 @@ import yaml
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
+from multiscope_bringup.bag import BagError
 from multiscope_bringup.bag_cell import BagCell
-from multiscope_bringup.offline import BagError, estimate_bag
+from multiscope_bringup.offline import estimate_bag
 from multiscope_estimator.core.pipeline import PipelineConfig
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
@@ -20,8 +21,8 @@ FIXTURES = {"wrench_5pokes": "wrench", "hex_key_5pokes_noise5": "hex_key"}  # bo
 
 def _errors_and_baseline(name: str) -> tuple[dict[str, float], dict[str, float]]:
     """Final translation errors (m) of the offline estimate and of the no-data baseline (same seed, same prior)."""
-    from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
-    from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
+    from multiscope_estimator.core.filter.multiscope import MultiScope  # noqa: PLC0415
+    from multiscope_estimator.core.geometry.objects import load_object  # noqa: PLC0415
 
     cfg = PipelineConfig(seed=0)
     res = estimate_bag(BAGS / name, FIXTURES[name], "probe", config=cfg)

@@ -13,8 +13,8 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from multiscope_bringup import cli
+from multiscope_bringup.bag import BagError
 from multiscope_bringup.calibration_bag import calibrate_bag
-from multiscope_bringup.offline import BagError
 
 BAG = Path(__file__).resolve().parents[1] / "bags" / "calibration_coupled"
 
@@ -104,7 +104,7 @@ def test_calibration_node_start_stop_over_dds(ros_context: Any, tmp_path: Path) 
 
     from multiscope_bringup.bag import typestore  # noqa: PLC0415
     from multiscope_calibration.node import LATCHED_QOS, CalibrationNode  # noqa: PLC0415
-    from multiscope_estimator.core.se3 import base_matrix  # noqa: PLC0415
+    from multiscope_estimator.core.geometry.se3 import base_matrix  # noqa: PLC0415
     from multiscope_estimator.node.tf import TF_STATIC_QOS  # noqa: PLC0415
     from multiscope_msgs.msg import CalibrationResult  # noqa: PLC0415
     from tf2_msgs.msg import TFMessage  # noqa: PLC0415

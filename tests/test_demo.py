@@ -66,9 +66,9 @@ def test_random_truth_demo_with_a_user_mesh_beats_the_prior(tmp_path: Path) -> N
     import numpy as np  # noqa: PLC0415
     import trimesh  # noqa: PLC0415
 
-    from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
-    from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
-    from multiscope_estimator.core.objects import load_mesh, load_object  # noqa: PLC0415
+    from multiscope_estimator.core.filter.config import MultiScopeConfig  # noqa: PLC0415
+    from multiscope_estimator.core.filter.multiscope import MultiScope  # noqa: PLC0415
+    from multiscope_estimator.core.geometry.objects import load_mesh, load_object  # noqa: PLC0415
 
     mesh = load_mesh("wrench").subdivide()
     keep = np.random.default_rng(0).random(len(mesh.faces)) > 0.01
@@ -168,7 +168,7 @@ def _check_recorded_tf(bag: Path) -> None:
     from scipy.spatial.transform import Rotation  # noqa: PLC0415
 
     from multiscope_bringup.bag import typestore  # noqa: PLC0415
-    from multiscope_estimator.core.kinematics import ArmKinematics  # noqa: PLC0415
+    from multiscope_estimator.core.sensing.kinematics import ArmKinematics  # noqa: PLC0415
     from panda_sim_bridge.core.urdf import prefixed_urdf  # noqa: PLC0415
 
     def matrix(t: Any) -> Any:

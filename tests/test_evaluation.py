@@ -106,7 +106,7 @@ def test_a_tuning_candidates_loss_switches_survive_the_trials_loss_row() -> None
     turns losses off on top of it (the row once overrode the candidate: such candidates ran with every loss)."""
     import dataclasses  # noqa: PLC0415
 
-    from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
+    from multiscope_estimator.core.filter.config import MultiScopeConfig  # noqa: PLC0415
     from multiscope_evaluation.trials import _config  # noqa: PLC0415
 
     base = MultiScopeConfig()

@@ -30,7 +30,9 @@ def test_no_code_execution_or_unpickling_in_the_packages() -> None:
                 if re.search(pattern, line):
                     hits.append(f"{path.relative_to(SRC)}:{n}: {what}")
     assert not hits, hits
-    assert "allow_pickle=False" in (SRC / "multiscope_estimator/multiscope_estimator/core/objects.py").read_text()
+    assert (
+        "allow_pickle=False" in (SRC / "multiscope_estimator/multiscope_estimator/core/geometry/objects.py").read_text()
+    )
 
 
 def test_tests_use_their_own_domain_and_localhost() -> None:

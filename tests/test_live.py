@@ -20,9 +20,9 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
-from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.geometry.objects import load_object
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 from multiscope_estimator.node.boundary import joint_positions, stamp_ns, wrench_array
 from multiscope_estimator.node.estimator_node import EstimatorNode
 from multiscope_msgs.msg import EstimatorStatus, ParticleCloud, PokeEvent

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from multiscope_estimator.core.multiscope import Poke
-from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import Ranking
+from multiscope_estimator.core.policy.ranked import Ranking
+from multiscope_estimator.core.sensing.poke import Poke
+from multiscope_estimator.core.sensing.poke_detector import DetectedPoke
 from multiscope_estimator.node.outputs import next_poke, poke_event
 
 

@@ -26,7 +26,7 @@ from std_srvs.srv import Trigger
 from multiscope_calibration.core.icp import CalibrationConfig, CalibrationError, CalibrationFit, corrected_base
 from multiscope_calibration.core.samples import JointSampleLog
 from multiscope_calibration.core.session import attachment_matrix, calibrate, write_outputs
-from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, to_time
 from multiscope_estimator.node.cell import declare_cell_parameters, read_cell
 from multiscope_estimator.node.spin import init, spin_until_shutdown

@@ -11,7 +11,7 @@ from scipy.spatial.transform import Rotation
 
 from multiscope_calibration.core.icp import CalibrationError, corrected_base, fit_correction
 from multiscope_calibration.core.session import write_outputs
-from multiscope_estimator.core.se3 import base_matrix
+from multiscope_estimator.core.geometry.se3 import base_matrix
 
 
 def random_poses(n: int, rng: np.random.Generator, rot_deg: float = 40.0) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""The demo on analytic pokes (statics only, no physics engine); see ``multiscope_estimator.core.synthetic``."""
+"""The demo on analytic pokes (statics only, no physics engine); see ``multiscope_estimator.core.sensing.synthetic``."""
 
 from __future__ import annotations
 
@@ -7,11 +7,11 @@ from collections.abc import Callable
 import numpy as np
 
 from multiscope_bringup.sim_pipeline import DemoRow, errors_cm_deg
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.multiscope import MultiScope
-from multiscope_estimator.core.objects import load_object
-from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
-from multiscope_estimator.core.synthetic import make_poke, poke_points
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.multiscope import MultiScope
+from multiscope_estimator.core.geometry.objects import load_object
+from multiscope_estimator.core.geometry.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.sensing.synthetic import make_poke, poke_points
 
 
 def run_analytic_demo(

@@ -21,6 +21,17 @@ Array = NDArray[np.float64]
 _ZERO = QosTime(0, 0)
 
 
+class BagError(RuntimeError):
+    """A bag cannot be used: missing, unreadable, or without a required topic."""
+
+
+def first_message(reader: Any, conn: Any) -> Any:
+    """The first message of a connection (latched topics hold one)."""
+    for _, _, raw in reader.messages(connections=[conn]):
+        return reader.deserialize(raw, conn.msgtype)
+    raise BagError(f"topic {conn.topic} has no message")
+
+
 def qos(depth: int, reliable: bool, latched: bool, keep_all: bool = False) -> Qos:
     """A rosbags QoS record (the form rosbag2 writes into metadata.yaml v9)."""
     return Qos(

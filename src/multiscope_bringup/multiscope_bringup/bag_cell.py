@@ -21,7 +21,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.se3 import base_matrix
+from multiscope_estimator.core.geometry.se3 import base_matrix
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.cell import JOINT_STATE_TOPIC, WRENCH_TOPIC
 
@@ -142,7 +142,7 @@ def arm_models(cell: BagCell, latched: dict[str, Any], statics: list[Any]) -> tu
 
 def read_cell_topics(reader: Any, by_topic: dict[str, Any], cell: BagCell) -> tuple[dict[str, Any], list[Any]]:
     """The first message of each arm's latched description topics, and every ``/tf_static`` message, of a bag."""
-    from multiscope_bringup.offline import first_message  # noqa: PLC0415
+    from multiscope_bringup.bag import first_message  # noqa: PLC0415
 
     latched = {
         t: first_message(reader, by_topic[t])

@@ -17,13 +17,20 @@ import numpy as np
 from numpy.typing import NDArray
 from rosbags.highlevel import AnyReader
 
-from multiscope_bringup.bag import LATCHED_QOS, BagRecorder, Messages, pose_to_matrix, typestore
+from multiscope_bringup.bag import (
+    LATCHED_QOS,
+    BagError,
+    BagRecorder,
+    Messages,
+    first_message,
+    pose_to_matrix,
+    typestore,
+)
 from multiscope_bringup.bag_cell import BagCell, CellError, arm_models, read_cell_topics
-from multiscope_bringup.offline import BagError, first_message
 from multiscope_calibration.core.icp import CalibrationConfig, CalibrationFit
 from multiscope_calibration.core.samples import JointSampleLog
 from multiscope_calibration.core.session import calibrate
-from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns
 from panda_sim_bridge.core.coupled import perturbed_urdf, simulate_coupled_motion
 from panda_sim_bridge.core.urdf import ee_frame, joint_names, prefixed_urdf

@@ -20,18 +20,14 @@ from numpy.typing import NDArray
 from rosbags.highlevel import AnyReader
 from scipy.spatial.transform import Rotation
 
-from multiscope_bringup.bag import typestore
+from multiscope_bringup.bag import BagError, first_message, typestore
 from multiscope_bringup.bag_cell import BagCell, CellError, read_cell_topics, spec_from_bag
-from multiscope_estimator.core.multiscope import ActionResult
+from multiscope_estimator.core.filter.results import ActionResult
 from multiscope_estimator.core.pipeline import PipelineConfig
 from multiscope_estimator.core.spec import EstimatorSpec
 from multiscope_estimator.node.boundary import InputRejectedError, joint_positions, stamp_ns, wrench_array
 
 Array = NDArray[np.float64]
-
-
-class BagError(RuntimeError):
-    """A bag cannot be used: missing, unreadable, or without a required topic."""
 
 
 @dataclass(frozen=True)
@@ -43,13 +39,6 @@ class OfflineResult:
     counts: dict[str, int]
     ground_truth: dict[str, Array]
     warnings: tuple[str, ...] = ()
-
-
-def first_message(reader: Any, conn: Any) -> Any:
-    """The first message of a connection (latched topics hold one)."""
-    for _, _, raw in reader.messages(connections=[conn]):
-        return reader.deserialize(raw, conn.msgtype)
-    raise BagError(f"topic {conn.topic} has no message")
 
 
 def check_definitions(reader: Any, store: Any) -> None:

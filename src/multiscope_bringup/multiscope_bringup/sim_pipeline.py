@@ -16,15 +16,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_bringup.bag import LATCHED_QOS, RELIABLE_QOS, SENSOR_QOS, BagRecorder, Messages
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.grasp import sample_valid_grasps
-from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.multiscope import ActionResult
-from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.results import ActionResult
+from multiscope_estimator.core.geometry.grasp import sample_valid_grasps
+from multiscope_estimator.core.geometry.objects import load_object
+from multiscope_estimator.core.geometry.se3 import wrap_angle
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
-from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy_config import PolicyConfig
-from multiscope_estimator.core.se3 import wrap_angle
+from multiscope_estimator.core.policy.config import PolicyConfig
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
+from multiscope_estimator.core.sensing.poke_detector import DetectedPoke
 from panda_sim_bridge.core.actions import (
     FLANK_EVERY,
     LINE_SWEEP_AFTER,
@@ -63,10 +63,10 @@ class DemoSettings:
     # what the estimator believes the probe arm's base is (row-major 4x4); None: the nominal base
     estimator_probe_base: tuple[float, ...] | None = None
     # how each poke is chosen: "spread" (the planner, all planned up front), "random" (any reachable poke), "active"
-    # (the estimator's ranking, core/policy.py, after each update); auto_stop: "active" ends at its stopping rule
+    # (the estimator's ranking, policy/ranking.py, after each update); auto_stop: "active" ends at its stopping rule
     policy: str = "spread"
     auto_stop: bool = False
-    policy_objective: str = PolicyConfig().objective  # active: core/policy.py's ranking objective
+    policy_objective: str = PolicyConfig().objective  # active: core/policy/ranking.py's ranking objective
     policy_overrides: tuple[tuple[str, int | float | str], ...] = ()  # active: other PolicyConfig fields (tuning)
     # active: a recommended line that misses is retried shifted by these offsets (m), for the first n lines
     line_sweep_m: tuple[float, ...] = LINE_SWEEP_M
@@ -96,7 +96,7 @@ class DemoRow:
     tool_mean: list[float]
     probe_mean: list[float]
     stop: bool = False  # the active policy's stopping rule after this poke
-    refine_cost: float | None = None  # the polish's final cost (core/refine.py); None where it did not run
+    refine_cost: float | None = None  # the polish's final cost (core/polish/refine.py); None where it did not run
     # the competing answers' tool poses and costs (ActionResult.answers, refine.answer_starts); empty: not searched
     tool_answers: list[list[float]] = field(default_factory=list)
     answer_costs: list[float] = field(default_factory=list)
@@ -153,7 +153,9 @@ class _Chooser:
             return self.planned[k]
         if self.settings.policy == "random":
             return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
-        from multiscope_estimator.core.policy import (  # noqa: PLC0415
+        from multiscope_estimator.core.policy.config import PRIOR_WRENCH_COV  # noqa: PLC0415
+        from multiscope_estimator.core.policy.probe_touch import next_lead, past_touches  # noqa: PLC0415
+        from multiscope_estimator.core.policy.ranking import (  # noqa: PLC0415
             facing_ee,
             past_contacts,
             past_pushes,
@@ -161,9 +163,7 @@ class _Chooser:
             ranking_belief,
             tip_spread_m,
         )
-        from multiscope_estimator.core.policy_config import PRIOR_WRENCH_COV  # noqa: PLC0415
-        from multiscope_estimator.core.probe_touch import next_lead, past_touches  # noqa: PLC0415
-        from multiscope_estimator.core.stopping import stop_decision  # noqa: PLC0415
+        from multiscope_estimator.core.policy.stopping import stop_decision  # noqa: PLC0415
 
         results = self.pipeline.results
         overrides: dict[str, Any] = dict(self.settings.policy_overrides)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from multiscope_estimator.core.objects import ObjectModel, build_object, load_object
+from multiscope_estimator.core.geometry.objects import ObjectModel, build_object, load_object
 
 
 @pytest.fixture(scope="session")

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import scipy.optimize
 
-from multiscope_estimator.core.contact import fit_contact, friction_cone_edges
-from multiscope_estimator.core.cpf import ClpSet, CpfConfig, run_cpf
-from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import se2_to_matrix
-from multiscope_estimator.core.sensor import weight_matrix
+from multiscope_estimator.core.filter.contact import fit_contact, friction_cone_edges
+from multiscope_estimator.core.filter.cpf import ClpSet, CpfConfig, run_cpf
+from multiscope_estimator.core.geometry.objects import ObjectModel
+from multiscope_estimator.core.geometry.se3 import se2_to_matrix
+from multiscope_estimator.core.sensing.sensor import weight_matrix
 
 
 def test_batched_fit_equals_scipy_nnls_on_real_geometry(wrench: ObjectModel) -> None:

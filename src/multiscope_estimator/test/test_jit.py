@@ -1,4 +1,4 @@
-"""The core's compiled kernels (``core/jit.py``): a cached kernel sees its callees' edits."""
+"""The core's compiled kernels (``core/common/jit.py``): a cached kernel sees its callees' edits."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-CALLEE = """from multiscope_estimator.core.jit import kernel
+CALLEE = """from multiscope_estimator.core.common.jit import kernel
 
 
 @kernel("float64(float64)")
@@ -14,7 +14,7 @@ def value(x):
     return x + {offset}
 """
 CALLER = """import callee
-from multiscope_estimator.core.jit import kernel
+from multiscope_estimator.core.common.jit import kernel
 
 
 @kernel("float64(float64)", uses={uses})

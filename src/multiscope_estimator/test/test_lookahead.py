@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from multiscope_estimator.core.lookahead import ambiguity, explaining_curve
-from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.policy import rank
-from multiscope_estimator.core.policy_config import PolicyConfig
+from multiscope_estimator.core.geometry.objects import ObjectModel
+from multiscope_estimator.core.policy.config import PolicyConfig
+from multiscope_estimator.core.policy.lookahead import ambiguity, explaining_curve
+from multiscope_estimator.core.policy.ranking import rank
 
 COV = np.diag([4e-4] * 3 + [2.5e-5] * 3)
 # two pokes on the box's top face (4 cm wide along x, at z = +3 cm), pushed straight down: the face must pass

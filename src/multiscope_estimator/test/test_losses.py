@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from multiscope_estimator.core import losses
-from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.se3 import se2_to_matrix
+from multiscope_estimator.core.filter import losses
+from multiscope_estimator.core.geometry.objects import ObjectModel
+from multiscope_estimator.core.geometry.se3 import se2_to_matrix
 
 
 def test_contact_and_alignment_by_hand() -> None:

@@ -8,18 +8,24 @@ import trimesh
 from scipy.ndimage import map_coordinates
 from scipy.spatial import cKDTree
 
-from multiscope_estimator.core.errors import GraspError, ModelError
-from multiscope_estimator.core.grasp import GripperModel, PriorRange, grasp_violation, sample_valid_grasps, valid_grasps
-from multiscope_estimator.core.objects import SNAP_SPACING, ObjectModel, build_object, load_mesh, load_object
-from multiscope_estimator.core.sdf import SdfGrid
-from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points, weighted_se2_mean
-from multiscope_estimator.core.segmentation import (
+from multiscope_estimator.core.common.errors import GraspError, ModelError
+from multiscope_estimator.core.filter.segmentation import (
     SegmentationConfig,
     init_clp_sets_by_face,
     init_clps_by_face,
     segment_tool,
 )
-from multiscope_estimator.core.shapes import BUILTIN_OBJECTS
+from multiscope_estimator.core.geometry.grasp import (
+    GripperModel,
+    PriorRange,
+    grasp_violation,
+    sample_valid_grasps,
+    valid_grasps,
+)
+from multiscope_estimator.core.geometry.objects import SNAP_SPACING, ObjectModel, build_object, load_mesh, load_object
+from multiscope_estimator.core.geometry.sdf import SdfGrid
+from multiscope_estimator.core.geometry.se3 import invert, se2_to_matrix, transform_points, weighted_se2_mean
+from multiscope_estimator.core.geometry.shapes import BUILTIN_OBJECTS
 
 
 def box_sdf_exact(p: np.ndarray, half: np.ndarray) -> np.ndarray:
@@ -193,7 +199,7 @@ _OPEN_MESH_UNDER_LIMIT = """
 import resource, sys, time
 import numpy as np, trimesh
 resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))  # 3 GiB of address space (threads reserve some)
-from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.geometry.objects import load_object
 t0 = time.perf_counter()
 model = load_object(sys.argv[1], use_cache=False)
 inside = model.sdf(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.2]]))
@@ -230,7 +236,7 @@ def test_open_mesh_of_many_triangles_loads_bounded(tmp_path) -> None:  # type: i
 
 
 def test_oversized_meshes_are_refused_before_building(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
-    from multiscope_estimator.core import objects  # noqa: PLC0415
+    from multiscope_estimator.core.geometry import objects  # noqa: PLC0415
 
     big = trimesh.creation.box(extents=[20.0, 10.0, 30.0])  # a box in millimetres read as metres
     with pytest.raises(ModelError, match="is the mesh in metres"):

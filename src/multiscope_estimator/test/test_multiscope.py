@@ -8,13 +8,15 @@ import dataclasses
 import numpy as np
 import pytest
 
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.grasp import PriorRange, sample_valid_grasps
-from multiscope_estimator.core.multiscope import ActionResult, MultiScope, Poke
-from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.sensor import weight_matrix
-from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
-from multiscope_estimator.core.synthetic import make_poke, poke_points
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.multiscope import MultiScope
+from multiscope_estimator.core.filter.results import ActionResult
+from multiscope_estimator.core.geometry.grasp import PriorRange, sample_valid_grasps
+from multiscope_estimator.core.geometry.objects import ObjectModel
+from multiscope_estimator.core.geometry.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.sensing.poke import Poke
+from multiscope_estimator.core.sensing.sensor import weight_matrix
+from multiscope_estimator.core.sensing.synthetic import make_poke, poke_points
 
 
 def run(
@@ -265,8 +267,8 @@ def test_capped_selection_is_the_greedy_pass_over_every_pair(wrench: ObjectModel
     )
     eps_min = [float(cand.objects[o].eps.min()) for o in range(2)]
     every, plain = copy.deepcopy(cand), copy.deepcopy(cand)
-    top, scores = est._top(cand, eps_min, False, n)
-    s = est._score(every, eps_min, False)  # every pair's exact score
+    top, scores = est.scores.top(cand, eps_min, False, n)
+    s = est.scores.score(every, eps_min, False)  # every pair's exact score
     taken: list[int] = []
     count = np.zeros((2, n), dtype=int)
     for k in np.lexsort((np.arange(n * n), s)):
@@ -279,22 +281,22 @@ def test_capped_selection_is_the_greedy_pass_over_every_pair(wrench: ObjectModel
             break
     assert top.tolist() == taken
     np.testing.assert_array_equal(scores, s[taken])
-    est.config = dataclasses.replace(cfg, max_pairs_per_opp=0)
-    uncapped, _ = est._top(plain, eps_min, False, n)
+    est.config = est.scores.config = dataclasses.replace(cfg, max_pairs_per_opp=0)
+    uncapped, _ = est.scores.top(plain, eps_min, False, n)
     assert max(np.bincount(uncapped // n).max(), np.bincount(uncapped % n).max()) > cap
 
 
 def _record_selections(est: MultiScope) -> list[tuple[int, np.ndarray, np.ndarray]]:
-    """Wrap ``est._top``: per selection, the candidate pairs' count, the selected indices and their scores."""
+    """Wrap ``est.scores.top``: per selection, the candidate pairs' count, the selected indices and their scores."""
     seen: list[tuple[int, np.ndarray, np.ndarray]] = []
-    top = est._top
+    top = est.scores.top
 
     def spy(cand, eps_min, with_memory, m):  # type: ignore[no-untyped-def]
         idx, s = top(cand, eps_min, with_memory, m)
         seen.append((len(cand.l_c), idx, s))
         return idx, s
 
-    est._top = spy  # type: ignore[method-assign]
+    est.scores.top = spy  # type: ignore[method-assign]
     return seen
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from multiscope_estimator.core.pairing import StreamPairer
+from multiscope_estimator.core.sensing.pairing import StreamPairer
 
 
 def feed(order: list[tuple[str, int]]) -> tuple[list[tuple[int, float]], dict[str, int]]:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from multiscope_estimator.core.poke_detector import DetectedPoke, DetectorConfig, PokeDetector
+from multiscope_estimator.core.sensing.poke_detector import DetectedPoke, DetectorConfig, PokeDetector
 
 RATE = 1000
 BIAS = np.array([0.3, -0.2, 4.9, 0.01, -0.02, 0.0])  # a held object's weight: zeroed away by the static window

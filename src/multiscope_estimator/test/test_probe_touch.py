@@ -1,4 +1,4 @@
-"""Which point of the probe's tip leads the next poke (``core/probe_touch.py``), and why it matters."""
+"""Which point of the probe's tip leads the next poke (``core/policy/probe_touch.py``), and why it matters."""
 
 from __future__ import annotations
 
@@ -6,14 +6,14 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.contact_starts import ContactStarts
-from multiscope_estimator.core.objects import ObjectModel, tip_point
-from multiscope_estimator.core.policy_config import PolicyConfig
-from multiscope_estimator.core.probe_touch import next_lead, past_touches
-from multiscope_estimator.core.se3 import se2_to_matrix, transform_points
-from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
-from multiscope_estimator.core.synthetic import make_poke, poke_points
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.geometry.objects import ObjectModel, tip_point
+from multiscope_estimator.core.geometry.se3 import se2_to_matrix, transform_points
+from multiscope_estimator.core.geometry.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.policy.config import PolicyConfig
+from multiscope_estimator.core.policy.probe_touch import next_lead, past_touches
+from multiscope_estimator.core.polish.starts import ContactStarts
+from multiscope_estimator.core.sensing.synthetic import make_poke, poke_points
 
 TOOL_TRUTH = np.array([0.004, -0.003, np.deg2rad(4.0)])
 PROBE_TRUTH = np.array([0.004, -0.006, np.deg2rad(20.0)])

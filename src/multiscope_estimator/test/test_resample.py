@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from multiscope_estimator.core.resample import effective_sample_size, low_variance_resample
+from multiscope_estimator.core.filter.resample import effective_sample_size, low_variance_resample
 
 
 def test_uniform_weights_keep_every_index_exactly_once() -> None:

@@ -1,4 +1,4 @@
-"""The sensor model's wrench-offset estimate (``core/sensor.py``) against offsets drawn with a known share."""
+"""The sensor model's wrench-offset estimate (``core/sensing/sensor.py``) against offsets drawn with a known share."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from multiscope_estimator.core.sensor import relative_offset
+from multiscope_estimator.core.sensing.sensor import relative_offset
 
 
 def _contacts(n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_estimator.core.spec import EstimatorSpec
 
 IDENTITY = tuple(float(v) for v in (1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1))

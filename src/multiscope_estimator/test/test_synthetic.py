@@ -1,4 +1,4 @@
-"""Analytic pokes (``core/synthetic.py``): only pokes a probe can make."""
+"""Analytic pokes (``core/sensing/synthetic.py``): only pokes a probe can make."""
 
 from __future__ import annotations
 
@@ -6,10 +6,10 @@ import igl
 import numpy as np
 import pytest
 
-from multiscope_estimator.core.objects import load_object
-from multiscope_estimator.core.se3 import rot_y
-from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
-from multiscope_estimator.core.synthetic import in_plane_angle, poke_points, probe_clear
+from multiscope_estimator.core.geometry.objects import load_object
+from multiscope_estimator.core.geometry.se3 import rot_y
+from multiscope_estimator.core.geometry.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.sensing.synthetic import in_plane_angle, poke_points, probe_clear
 
 
 def _probe_inside_tool(points: np.ndarray, normals: np.ndarray, back_m: float) -> np.ndarray:

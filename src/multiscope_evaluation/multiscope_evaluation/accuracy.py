@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_estimator.bench.provenance import provenance
-from multiscope_estimator.core.multiscope import OBJECTS
+from multiscope_estimator.core.filter.multiscope import OBJECTS
 from multiscope_evaluation.runner import run_two_stage
 from multiscope_evaluation.trials import LOSS_ROWS, METRICS, Run, Trial, estimate, random_truth_run, simulate
 

@@ -2,7 +2,7 @@
 
 Each run is the random-truth protocol's (wrench) poked by the ``active`` policy with the estimator in the loop; after
 every update from the second poke on, prior-wide pairs are polished on the pokes so far
-(``RefineConfig.answer_starts``, ``multiscope_estimator/core/answers.py``) and the distinct ones that explain every
+(``RefineConfig.answer_starts``, ``core/polish/answers.py``) and the distinct ones that explain every
 poke kept. Tuning seeds only (>= 1000).
 """
 

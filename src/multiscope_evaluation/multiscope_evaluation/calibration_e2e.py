@@ -11,7 +11,7 @@ import numpy as np
 
 from multiscope_calibration.core.session import calibrate
 from multiscope_estimator.bench.provenance import provenance
-from multiscope_estimator.core.kinematics import ArmKinematics
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 from multiscope_evaluation.runner import progress
 from panda_sim_bridge.core.coupled import perturbed_urdf, simulate_coupled_motion
 from panda_sim_bridge.core.urdf import ee_frame, prefixed_urdf

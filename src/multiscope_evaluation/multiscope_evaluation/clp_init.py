@@ -16,15 +16,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.cpf import ClpSet, measure, move
-from multiscope_estimator.core.multiscope import Poke
-from multiscope_estimator.core.objects import ObjectModel, load_object
-from multiscope_estimator.core.resample import low_variance_resample
-from multiscope_estimator.core.se3 import invert, se2_to_matrix, transform_points
-from multiscope_estimator.core.segmentation import init_clps_by_face, init_clps_uniform, segment_tool
-from multiscope_estimator.core.sensor import weight_matrix
-from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.cpf import ClpSet, measure, move
+from multiscope_estimator.core.filter.resample import low_variance_resample
+from multiscope_estimator.core.filter.segmentation import init_clps_by_face, init_clps_uniform, segment_tool
+from multiscope_estimator.core.geometry.objects import ObjectModel, load_object
+from multiscope_estimator.core.geometry.se3 import invert, se2_to_matrix, transform_points
+from multiscope_estimator.core.geometry.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.sensing.poke import Poke
+from multiscope_estimator.core.sensing.sensor import weight_matrix
 
 Array = NDArray[np.float64]
 

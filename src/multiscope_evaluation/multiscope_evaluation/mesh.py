@@ -19,14 +19,14 @@ import numpy as np
 import trimesh
 
 from multiscope_estimator.bench.provenance import provenance
-from multiscope_estimator.core.objects import load_mesh
+from multiscope_estimator.core.geometry.objects import load_mesh
 
 SIZES = (3_000, 12_000, 50_000, 200_000)
 TARGET_S = 20.0
 TARGET_GB = 2.0
 _CHILD = """
 import resource, sys, time
-from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.geometry.objects import load_object
 t0 = time.perf_counter()
 model = load_object(sys.argv[1], use_cache=False)
 print(time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 2**30)

@@ -1,6 +1,6 @@
 """Policy comparison on the random-truth protocol: ``active``, ``spread`` and ``random`` next-poke selection.
 
-``active``: the estimator chooses (``core/policy.py``); ``spread``: the simulator's planner of novel directions;
+``active``: the estimator chooses (``core/policy/ranking.py``); ``spread``: the simulator's planner of novel directions;
 ``random``: any reachable poke.
 
 Each trial is one simulated run of up to ``MAX_POKES`` pokes whose truths are the random-truth protocol's draw for

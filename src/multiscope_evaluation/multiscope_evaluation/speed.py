@@ -15,17 +15,18 @@ import numpy as np
 import scipy.optimize
 
 from multiscope_estimator.bench.provenance import provenance
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.contact import friction_cone_edges
-from multiscope_estimator.core.cpf import ClpSet, measure
-from multiscope_estimator.core.multiscope import MultiScope, Poke
-from multiscope_estimator.core.objects import ObjectModel, load_object
-from multiscope_estimator.core.policy import past_contacts, rank, ranking_belief
-from multiscope_estimator.core.policy_config import PolicyConfig
-from multiscope_estimator.core.se3 import rotate_vectors, se2_to_matrix, transform_points
-from multiscope_estimator.core.sensor import weight_matrix
-from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
-from multiscope_estimator.core.synthetic import make_poke, poke_points
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.contact import friction_cone_edges
+from multiscope_estimator.core.filter.cpf import ClpSet, measure
+from multiscope_estimator.core.filter.multiscope import MultiScope
+from multiscope_estimator.core.geometry.objects import ObjectModel, load_object
+from multiscope_estimator.core.geometry.se3 import rotate_vectors, se2_to_matrix, transform_points
+from multiscope_estimator.core.geometry.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.policy.config import PolicyConfig
+from multiscope_estimator.core.policy.ranking import past_contacts, rank, ranking_belief
+from multiscope_estimator.core.sensing.poke import Poke
+from multiscope_estimator.core.sensing.sensor import weight_matrix
+from multiscope_estimator.core.sensing.synthetic import make_poke, poke_points
 from multiscope_evaluation.runner import progress
 
 NOISE_PERCENT = 8.0  # the accuracy benchmark's noisiest group

@@ -16,8 +16,8 @@ import fcl
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.objects import load_object
-from multiscope_estimator.core.se3 import invert, se2_to_matrix
+from multiscope_estimator.core.geometry.objects import load_object
+from multiscope_estimator.core.geometry.se3 import invert, se2_to_matrix
 
 Array = NDArray[np.float64]
 SCREW_SIDE = 8.9e-3

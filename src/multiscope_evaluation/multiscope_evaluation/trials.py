@@ -21,10 +21,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_bringup.sim_pipeline import DemoSettings, pose_errors_cm_deg, random_ground_truth, simulate_pokes
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.multiscope import OBJECTS, ActionResult, MultiScope
-from multiscope_estimator.core.objects import ObjectModel, load_object
-from multiscope_estimator.core.poke_detector import DetectedPoke
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.multiscope import OBJECTS, MultiScope
+from multiscope_estimator.core.filter.results import ActionResult
+from multiscope_estimator.core.geometry.objects import ObjectModel, load_object
+from multiscope_estimator.core.sensing.poke_detector import DetectedPoke
 from multiscope_evaluation.task import task_success
 
 Array = NDArray[np.float64]

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from multiscope_bringup.sim_pipeline import DemoSettings
-from multiscope_estimator.core.config import MultiScopeConfig
+from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_evaluation.accuracy import summarise
 from multiscope_evaluation.runner import run_two_stage
 from multiscope_evaluation.seeds import TUNING_SEED_BASE

@@ -125,9 +125,9 @@ def _policies(args: argparse.Namespace) -> int:
     import numpy as np  # noqa: PLC0415
 
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
-    from multiscope_estimator.core.config import MultiScopeConfig  # noqa: PLC0415
-    from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
-    from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
+    from multiscope_estimator.core.filter.config import MultiScopeConfig  # noqa: PLC0415
+    from multiscope_estimator.core.filter.multiscope import MultiScope  # noqa: PLC0415
+    from multiscope_estimator.core.geometry.objects import load_object  # noqa: PLC0415
     from multiscope_evaluation.policies import (  # noqa: PLC0415
         judge,
         plot_policies,

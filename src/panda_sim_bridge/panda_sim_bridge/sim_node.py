@@ -39,7 +39,7 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
-from multiscope_estimator.core.errors import EstimatorError
+from multiscope_estimator.core.common.errors import EstimatorError
 from multiscope_estimator.node.boundary import to_time
 from multiscope_estimator.node.tf import create_tf_publishers, tf_message, transform_msg
 from multiscope_msgs.msg import NextPoke, PokeEvent

@@ -7,7 +7,7 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from multiscope_estimator.core.se3 import rot_y, se2_to_matrix
+from multiscope_estimator.core.geometry.se3 import rot_y, se2_to_matrix
 from panda_sim_bridge.core.actions import plan_action, plan_first_line_action, run_pokes
 from panda_sim_bridge.core.config import SimConfig
 from panda_sim_bridge.core.sim import PandaSim

@@ -7,9 +7,9 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.se3 import se2_to_matrix
-from multiscope_estimator.core.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.geometry.se3 import se2_to_matrix
+from multiscope_estimator.core.geometry.shapes import PROBE_TIP_OBJ
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 from panda_sim_bridge.core.actions import plan_actions, run_pokes
 from panda_sim_bridge.core.config import SimConfig
 from panda_sim_bridge.core.sim import ArmSample, PandaSim

@@ -17,8 +17,8 @@ from multiscope_calibration.core.icp import (
     corrected_base,
     fit_correction,
 )
-from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.se3 import base_values
+from multiscope_estimator.core.geometry.se3 import base_values
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 
 Array = NDArray[np.float64]
 

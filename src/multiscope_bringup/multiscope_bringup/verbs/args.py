@@ -53,8 +53,8 @@ def resolve_objects(args: argparse.Namespace) -> tuple[tuple[float, float, float
     """
     import math  # noqa: PLC0415
 
-    from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
-    from multiscope_estimator.core.objects import load_mesh  # noqa: PLC0415
+    from multiscope_estimator.core.common.errors import EstimatorError  # noqa: PLC0415
+    from multiscope_estimator.core.geometry.objects import load_mesh  # noqa: PLC0415
 
     for what in ("tool", "probe"):
         try:

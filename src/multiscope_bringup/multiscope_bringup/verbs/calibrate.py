@@ -46,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
     from multiscope_calibration.core.icp import CalibrationError  # noqa: PLC0415
     from multiscope_calibration.core.session import calibrate, write_outputs  # noqa: PLC0415
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
-    from multiscope_estimator.core.kinematics import ArmKinematics  # noqa: PLC0415
+    from multiscope_estimator.core.sensing.kinematics import ArmKinematics  # noqa: PLC0415
     from panda_sim_bridge.core.coupled import perturbed_urdf, simulate_coupled_motion  # noqa: PLC0415
     from panda_sim_bridge.core.urdf import ee_frame, prefixed_urdf  # noqa: PLC0415
 
@@ -113,9 +113,9 @@ def _from_bag(args: argparse.Namespace) -> int:
     import numpy as np  # noqa: PLC0415
     from scipy.spatial.transform import Rotation  # noqa: PLC0415
 
+    from multiscope_bringup.bag import BagError  # noqa: PLC0415
     from multiscope_bringup.bag_cell import CellError  # noqa: PLC0415
     from multiscope_bringup.calibration_bag import calibrate_bag  # noqa: PLC0415
-    from multiscope_bringup.offline import BagError  # noqa: PLC0415
     from multiscope_bringup.verbs.estimate import cell_from_args  # noqa: PLC0415
     from multiscope_calibration.core.icp import CalibrationError  # noqa: PLC0415
     from multiscope_calibration.core.session import attachment_matrix, write_outputs  # noqa: PLC0415

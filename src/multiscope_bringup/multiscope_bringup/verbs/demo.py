@@ -7,7 +7,7 @@ included), detects each poke, zeroes it on the static window, and runs MultiSCOP
 By default this is the live system over DDS (``multiscope sim`` with its defaults: sim_node, estimator_node and
 recorder_node as processes). ``--in-process`` runs the same pipeline in one process without DDS (deterministic,
 used by the tests and the bag fixtures; writes ``<run>/bag`` and ``<run>/result.json``); ``--analytic`` replaces
-the physics with the statics model of ``multiscope_estimator.core.synthetic``.
+the physics with the statics model of ``multiscope_estimator.core.sensing.synthetic``.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ def _fail(msg: str) -> int:
 def run(args: argparse.Namespace) -> int:
     """Run the demo and write ``result.json`` (and the bag) into the run directory."""
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
-    from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
+    from multiscope_estimator.core.common.errors import EstimatorError  # noqa: PLC0415
 
     if args.actions < 1:
         return _fail("--actions must be >= 1")

@@ -39,7 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _error(mean: Any, truth: Any) -> dict[str, float]:
     """``trans_m``: distance in the x-z plane; ``rot_rad``: estimate minus truth, wrapped to (-pi, pi]."""
-    from multiscope_estimator.core.se3 import wrap_angle  # noqa: PLC0415
+    from multiscope_estimator.core.geometry.se3 import wrap_angle  # noqa: PLC0415
 
     return {
         "trans_m": float(((mean[:2] - truth[:2]) ** 2).sum() ** 0.5),
@@ -49,10 +49,11 @@ def _error(mean: Any, truth: Any) -> dict[str, float]:
 
 def run(args: argparse.Namespace) -> int:
     """Estimate, print one line per poke, optionally write ``results.json``."""
+    from multiscope_bringup.bag import BagError  # noqa: PLC0415
     from multiscope_bringup.bag_cell import CellError  # noqa: PLC0415
-    from multiscope_bringup.offline import BagError, estimate_bag  # noqa: PLC0415
+    from multiscope_bringup.offline import estimate_bag  # noqa: PLC0415
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
-    from multiscope_estimator.core.errors import EstimatorError  # noqa: PLC0415
+    from multiscope_estimator.core.common.errors import EstimatorError  # noqa: PLC0415
     from multiscope_estimator.core.pipeline import PipelineConfig  # noqa: PLC0415
 
     quiet = bool(getattr(args, "quiet", False))  # a caller that prints its own per-poke lines (multiscope sim)

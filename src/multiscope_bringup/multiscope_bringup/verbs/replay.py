@@ -25,7 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate the bag, then run the replay with an estimator and a recorder."""
-    from multiscope_bringup.offline import BagError, count_pokes  # noqa: PLC0415
+    from multiscope_bringup.bag import BagError  # noqa: PLC0415
+    from multiscope_bringup.offline import count_pokes  # noqa: PLC0415
     from multiscope_bringup.verbs.sim import run_system  # noqa: PLC0415
 
     if args.rate <= 0:

@@ -15,13 +15,15 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.multiscope import ActionResult, MultiScope, Poke
-from multiscope_estimator.core.objects import ObjectModel
-from multiscope_estimator.core.pairing import StreamPairer
-from multiscope_estimator.core.poke_detector import DetectedPoke, DetectorConfig, PokeDetector
-from multiscope_estimator.core.sensor import from_franka
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.multiscope import MultiScope
+from multiscope_estimator.core.filter.results import ActionResult
+from multiscope_estimator.core.geometry.objects import ObjectModel
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
+from multiscope_estimator.core.sensing.pairing import StreamPairer
+from multiscope_estimator.core.sensing.poke import Poke
+from multiscope_estimator.core.sensing.poke_detector import DetectedPoke, DetectorConfig, PokeDetector
+from multiscope_estimator.core.sensing.sensor import from_franka
 
 Array = NDArray[np.float64]
 

@@ -15,11 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.kinematics import ArmKinematics
-from multiscope_estimator.core.objects import load_object
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.geometry.objects import load_object
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig, PokeFilter
-from multiscope_estimator.core.poke_detector import DetectorConfig
+from multiscope_estimator.core.sensing.kinematics import ArmKinematics
+from multiscope_estimator.core.sensing.poke_detector import DetectorConfig
 
 _FILTER_DEFAULTS = MultiScopeConfig()  # the filter's defaults, the spec's own where it names a field
 
@@ -45,7 +45,7 @@ class EstimatorSpec:
     n_scope_steps: int = _FILTER_DEFAULTS.n_scope_steps
     n_clp_min: int = _FILTER_DEFAULTS.n_clp_min
     max_pairs_per_opp: int = _FILTER_DEFAULTS.max_pairs_per_opp
-    refine: bool = _FILTER_DEFAULTS.refine.enabled  # the least-squares polish of the estimate (core/refine.py)
+    refine: bool = _FILTER_DEFAULTS.refine.enabled  # the least-squares polish of the estimate (core/polish/refine.py)
     mu: float = 0.4
     pairing_tolerance_ns: int = 5_000_000
     onset_force: float = 0.6

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.se3 import base_matrix
+from multiscope_estimator.core.geometry.se3 import base_matrix
 
 Array = NDArray[np.float64]
 ROLES = ("tool", "probe")

@@ -33,17 +33,17 @@ from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
-from multiscope_estimator.core.config import MultiScopeConfig
-from multiscope_estimator.core.errors import EstimatorError
-from multiscope_estimator.core.multiscope import ActionResult
+from multiscope_estimator.core.common.errors import EstimatorError
+from multiscope_estimator.core.filter.config import MultiScopeConfig
+from multiscope_estimator.core.filter.results import ActionResult
+from multiscope_estimator.core.geometry.se3 import se2_to_matrix
 from multiscope_estimator.core.pipeline import EstimationPipeline
-from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import facing_ee, past_contacts, past_pushes, rank, ranking_belief
-from multiscope_estimator.core.policy_config import PRIOR_WRENCH_COV, PolicyConfig
-from multiscope_estimator.core.probe_touch import next_lead, past_touches, tilt_candidates
-from multiscope_estimator.core.se3 import se2_to_matrix
+from multiscope_estimator.core.policy.config import PRIOR_WRENCH_COV, PolicyConfig
+from multiscope_estimator.core.policy.probe_touch import next_lead, past_touches, tilt_candidates
+from multiscope_estimator.core.policy.ranking import facing_ee, past_contacts, past_pushes, rank, ranking_belief
+from multiscope_estimator.core.policy.stopping import stop_decision
+from multiscope_estimator.core.sensing.poke_detector import DetectedPoke
 from multiscope_estimator.core.spec import EstimatorSpec
-from multiscope_estimator.core.stopping import stop_decision
 from multiscope_estimator.node.boundary import (
     InputRejectedError,
     joint_positions,
@@ -101,12 +101,12 @@ class EstimatorNode(LifecycleNode):
         d("autostart", True)  # configure and activate at start; false: leave it to a lifecycle manager
         d("tool_frame", "multiscope_tool")  # TF child of the tool arm's EE frame: the tool's mean pose
         d("probe_frame", "multiscope_probe")  # TF child of the probe arm's EE frame
-        d("next_poke", True)  # rank candidate pokes after every update and publish the best (core/policy.py)
+        d("next_poke", True)  # rank candidate pokes after every update and publish the best (core/policy/ranking.py)
         d("next_poke_objective", PolicyConfig().objective)  # the ranking's objective: design, pose or information
         # recommend pokes on every side of the tool (the tool arm turns it for the probe to reach, as the simulator
         # does); false: only sides facing the probe arm
         d("recommend_every_side", False)
-        # which point of the probe's tip leads the next poke (NextPoke.probe_lead, core/probe_touch.py): the first
+        # which point of the probe's tip leads the next poke (NextPoke.probe_lead, policy/probe_touch.py): the first
         # touch turned by 0, +t or -t rad (PolicyConfig.probe_tilts: 30 deg); 0.0: no preference, the tip's end
         d("probe_lead_tilt_rad", max(PolicyConfig().probe_tilts, default=0.0))
         d("tool", "wrench")
@@ -118,7 +118,7 @@ class EstimatorNode(LifecycleNode):
         d("n_clp_min", filter_defaults.n_clp_min)
         # pairs of one step that may share an OPP (0: no cap): 2 is more accurate, 0 about 12 % faster per update
         d("max_pairs_per_opp", filter_defaults.max_pairs_per_opp)
-        # polish each estimate by least squares on the recent pokes' contact model (core/refine.py)
+        # polish each estimate by least squares on the recent pokes' contact model (core/polish/refine.py)
         d("refine_estimate", filter_defaults.refine.enabled)
         d("mu", 0.4)
         d("pairing_tolerance_s", 0.005)

@@ -11,9 +11,9 @@ import numpy as np
 from geometry_msgs.msg import PoseWithCovarianceStamped, Vector3
 from numpy.typing import NDArray
 
-from multiscope_estimator.core.multiscope import ObjectEstimate
-from multiscope_estimator.core.poke_detector import DetectedPoke
-from multiscope_estimator.core.policy import Ranking
+from multiscope_estimator.core.filter.results import ObjectEstimate
+from multiscope_estimator.core.policy.ranked import Ranking
+from multiscope_estimator.core.sensing.poke_detector import DetectedPoke
 from multiscope_estimator.node.boundary import pose_covariance, se2_pose, to_time
 from multiscope_estimator.node.visual import point_list, vector_list
 from multiscope_msgs.msg import ContactParticles, NextPoke, Particle, ParticleCloud, PokeEvent

@@ -16,8 +16,9 @@ import multiprocessing
 from multiprocessing.connection import Connection
 from typing import Any
 
-from multiscope_estimator.core.multiscope import ActionResult, Poke
-from multiscope_estimator.core.policy import Ranking
+from multiscope_estimator.core.filter.results import ActionResult
+from multiscope_estimator.core.policy.ranked import Ranking
+from multiscope_estimator.core.sensing.poke import Poke
 
 
 def _serve(conn: Connection, spec_json: str) -> None:
@@ -27,9 +28,9 @@ def _serve(conn: Connection, spec_json: str) -> None:
     """
     import numpy as np  # noqa: PLC0415
 
-    from multiscope_estimator.core.multiscope import MultiScope  # noqa: PLC0415
-    from multiscope_estimator.core.objects import load_object  # noqa: PLC0415
-    from multiscope_estimator.core.policy import rank  # noqa: PLC0415
+    from multiscope_estimator.core.filter.multiscope import MultiScope  # noqa: PLC0415
+    from multiscope_estimator.core.geometry.objects import load_object  # noqa: PLC0415
+    from multiscope_estimator.core.policy.ranking import rank  # noqa: PLC0415
     from multiscope_estimator.core.spec import EstimatorSpec  # noqa: PLC0415
 
     try:

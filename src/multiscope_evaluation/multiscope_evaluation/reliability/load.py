@@ -99,7 +99,7 @@ def run_load_benchmark(duration_s: float = 60.0, rate_hz: float = 1000.0) -> dic
     from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
 
-    from multiscope_bringup.offline import BagError  # noqa: PLC0415
+    from multiscope_bringup.bag import BagError  # noqa: PLC0415
     from multiscope_msgs.msg import EstimatorStatus, PokeEvent  # noqa: PLC0415
 
     tmp = Path(tempfile.mkdtemp(prefix="multiscope-load-"))

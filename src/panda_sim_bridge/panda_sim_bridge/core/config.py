@@ -46,7 +46,7 @@ class SimConfig:
     Attributes:
         arms: (tool arm, probe arm).
         tool / probe: built-in object names or mesh paths (STL/OBJ/PLY, m, the object convention of
-            ``multiscope_estimator.core.shapes``).
+            ``multiscope_estimator.core.geometry.shapes``).
         tool_pose / probe_pose: ground-truth in-hand poses (x m, z m, theta rad) in the EE x-z plane.
         physics_rate: physics steps per second (Hz).
         control_rate: IK/target update and sampling rate (Hz); must divide ``physics_rate``.

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from pybullet_utils import bullet_client
 from scipy.spatial.transform import Rotation
 
-from multiscope_estimator.core.se3 import xyz_yaw_matrix
+from multiscope_estimator.core.geometry.se3 import xyz_yaw_matrix
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.ik import solve_ik
 from panda_sim_bridge.core.kinematics import pose_matrix

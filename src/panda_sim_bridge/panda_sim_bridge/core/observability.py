@@ -29,7 +29,7 @@ import trimesh
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from multiscope_estimator.core.se3 import se2_to_matrix
+from multiscope_estimator.core.geometry.se3 import se2_to_matrix
 from panda_sim_bridge.core.raycast import facing_against, first_hit
 
 Array = NDArray[np.float64]

@@ -21,9 +21,9 @@ from numpy.typing import NDArray
 from pybullet_utils import bullet_client
 from scipy.spatial.transform import Rotation
 
-from multiscope_estimator.core.objects import load_mesh, tip_point
-from multiscope_estimator.core.sdf import signed_distance
-from multiscope_estimator.core.se3 import se2_to_matrix
+from multiscope_estimator.core.geometry.objects import load_mesh, tip_point
+from multiscope_estimator.core.geometry.sdf import signed_distance
+from multiscope_estimator.core.geometry.se3 import se2_to_matrix
 from panda_sim_bridge.core.config import PokeTiming, SimConfig
 from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, joint_limits, solve_ik
 from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
