@@ -22,7 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from multiscope_bringup.sim_pipeline import pose_errors_cm_deg, run_sim_demo
+from multiscope_bringup.sim_pipeline import run_sim_demo
+from multiscope_bringup.truth import pose_errors_cm_deg
 from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_estimator.core.polish.problem import PolishProblem

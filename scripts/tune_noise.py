@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from multiscope_bringup.sim_pipeline import pose_errors_cm_deg
+from multiscope_bringup.truth import pose_errors_cm_deg
 from multiscope_estimator.bench.provenance import append_stamped
 from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_estimator.core.filter.multiscope import MultiScope

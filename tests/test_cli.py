@@ -73,7 +73,7 @@ def test_object_and_truth_arguments_fail_in_one_line(
 
 
 def test_random_gt_draws_both_objects_inside_the_prior_by_seed() -> None:
-    from multiscope_bringup.sim_pipeline import random_ground_truth  # noqa: PLC0415
+    from multiscope_bringup.truth import random_ground_truth  # noqa: PLC0415
     from multiscope_estimator.core.filter.config import MultiScopeConfig  # noqa: PLC0415
 
     cfg = MultiScopeConfig()

@@ -17,9 +17,6 @@ TOP = {"__init__.py", "pipeline.py", "spec.py"}
 MAX_LINES = 400
 # files still over the limit, each to be split (issue 52); the list may only shrink
 OVER_LIMIT = {
-    "multiscope_bringup/multiscope_bringup/sim_pipeline.py",
-    "panda_sim_bridge/panda_sim_bridge/sim_node.py",
-    "panda_sim_bridge/panda_sim_bridge/core/sim.py",
     "multiscope_estimator/multiscope_estimator/node/estimator_node.py",
 }
 

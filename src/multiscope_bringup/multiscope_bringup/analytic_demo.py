@@ -6,7 +6,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from multiscope_bringup.sim_pipeline import DemoRow, errors_cm_deg
+from multiscope_bringup.sim_pipeline import DemoRow
+from multiscope_bringup.truth import errors_cm_deg
 from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_estimator.core.filter.multiscope import MultiScope
 from multiscope_estimator.core.geometry.objects import load_object

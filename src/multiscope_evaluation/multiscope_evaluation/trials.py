@@ -20,7 +20,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from multiscope_bringup.sim_pipeline import DemoSettings, pose_errors_cm_deg, random_ground_truth, simulate_pokes
+from multiscope_bringup.sim_pipeline import DemoSettings, simulate_pokes
+from multiscope_bringup.truth import pose_errors_cm_deg, random_ground_truth
 from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_estimator.core.filter.multiscope import OBJECTS, MultiScope
 from multiscope_estimator.core.filter.results import ActionResult

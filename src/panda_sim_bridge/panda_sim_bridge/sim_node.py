@@ -30,18 +30,16 @@ from typing import Any
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import PoseStamped, WrenchStamped
+from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import ok, try_shutdown
 from rosgraph_msgs.msg import Clock
-from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
 
 from multiscope_estimator.core.common.errors import EstimatorError
 from multiscope_estimator.node.boundary import to_time
-from multiscope_estimator.node.tf import create_tf_publishers, tf_message, transform_msg
+from multiscope_estimator.node.tf import tf_message, transform_msg
 from multiscope_msgs.msg import NextPoke, PokeEvent
 from multiscope_msgs.srv import Poke
 from panda_sim_bridge.core.actions import (
@@ -57,13 +55,13 @@ from panda_sim_bridge.core.actions import (
     plan_sequence,
     sequence_observability,
 )
-from panda_sim_bridge.core.config import ArmConfig, SimConfig
+from panda_sim_bridge.core.config import SimConfig
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.tf_tree import ArmTree
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
+from panda_sim_bridge.sim_setup import LATCHED_QOS, arm_config, parse_named, publish_cell
 
 SENSOR_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
-LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EVENT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 MAX_AUTO_POKES = 8
 POLICIES = ("spread", "random", "active")
@@ -79,7 +77,7 @@ class SimNode(Node):
         bases = (p("tool_arm_base", [0.0, 0.0, 0.0, 0.0]).value, p("probe_arm_base", [1.0, 0.0, 0.0, np.pi]).value)
         home = p("home", [0.0, -0.3, 0.0, -2.2, 0.0, 1.9, 0.785]).value
         config = SimConfig(
-            arms=(self._arm(arm_names[0], bases[0], home), self._arm(arm_names[1], bases[1], home)),
+            arms=(arm_config(arm_names[0], bases[0], home), arm_config(arm_names[1], bases[1], home)),
             tool=p("tool", "wrench").value,
             probe=p("probe", "probe").value,
             tool_pose=tuple(p("tool_pose", [0.0, 0.0, 0.0]).value),
@@ -108,7 +106,7 @@ class SimNode(Node):
         self.wait_for_subscribers = int(p("wait_for_subscribers", 0).value)  # ... or wait until N subscribed
         # named actions: JSON {"name": [x, y, z, nx, ny, nz]} of tool points and outward normals (tool frame, m);
         # "action_sequence" runs such names at start instead of ``actions`` seeded draws
-        self.named = self._parse_named(str(p("named_actions", "{}").value))
+        self.named = parse_named(str(p("named_actions", "{}").value))
         sequence = [str(s) for s in p("action_sequence", [""]).value if s]
         rng = np.random.default_rng(self.seed)
         self.plan_rng = np.random.default_rng(int(rng.integers(2**31)))
@@ -120,31 +118,9 @@ class SimNode(Node):
         self.pub_w = [self.create_publisher(WrenchStamped, WRENCH_TOPIC.format(arm=a), SENSOR_QOS) for a in self.arms]
         self.pub_clock = self.create_publisher(Clock, "/clock", SENSOR_QOS)
         self.pub_poke = self.create_publisher(PokeEvent, "/sim/poke", EVENT_QOS)
-        self._latched = []
         self.trees = [ArmTree(prefixed_urdf(a)) for a in self.arms]
-        self.pub_tf, pub_static = create_tf_publishers(self)
-        statics = []
-        for i, tree in enumerate(self.trees):
-            statics.append(transform_msg(self.sim.world_T_base(i), to_time(0), "world", tree.root))
-            statics += [
-                transform_msg(m, to_time(0), e.parent, e.child)
-                for e, m in tree.transforms(np.zeros(len(tree.joint_names)), moving=False)
-            ]
-        pub_static.publish(tf_message(statics))
-        self._latched.append(pub_static)
+        self.pub_tf, self._latched = publish_cell(self, self.sim, self.arms, self.frames, self.trees)
         self._next_tf_ns = 0
-        for i, a in enumerate(self.arms):
-            desc = self.create_publisher(String, f"/{a}/robot_description", LATCHED_QOS)
-            desc.publish(String(data=prefixed_urdf(a)))
-            base = self.create_publisher(PoseStamped, f"/{a}/base_pose", LATCHED_QOS)
-            base.publish(self._pose_stamped(0, "world", self.sim.world_T_base(i)))
-            gt = self.create_publisher(PoseStamped, f"/sim/ground_truth/{('tool', 'probe')[i]}", LATCHED_QOS)
-            x, z, th = self.sim.in_hand[i]
-            gt_pose = np.eye(4)
-            gt_pose[:3, :3] = Rotation.from_rotvec([0.0, th, 0.0]).as_matrix()
-            gt_pose[:3, 3] = [x, 0.0, z]
-            gt.publish(self._pose_stamped(0, self.frames[i], gt_pose))
-            self._latched += [desc, base, gt]
         unknown = [s for s in sequence if s not in self.named]
         if unknown:
             raise ValueError(f"action_sequence names unknown actions: {unknown}")
@@ -160,40 +136,6 @@ class SimNode(Node):
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._thread.start()
-
-    @staticmethod
-    def _arm(name: str, base: list[float], home: list[float]) -> ArmConfig:
-        if len(base) == 6 and base[3] == base[4] == 0.0:  # [x, y, z, roll, pitch, yaw] of an upright arm
-            base = [*base[:3], base[5]]
-        if len(base) != 4 or len(home) != 7:
-            raise ValueError(
-                f"arm {name}: base needs [x, y, z, yaw] (or [x, y, z, 0, 0, yaw]: the simulator mounts arms upright) "
-                "and home 7 joint positions"
-            )
-        return ArmConfig(name, (float(base[0]), float(base[1]), float(base[2])), float(base[3]), tuple(home))
-
-    def _pose_stamped(self, t_ns: int, frame: str, pose: Any) -> PoseStamped:
-        msg = PoseStamped()
-        msg.header.stamp = to_time(t_ns)
-        msg.header.frame_id = frame
-        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in pose[:3, 3])
-        q = Rotation.from_matrix(pose[:3, :3]).as_quat()
-        msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z, msg.pose.orientation.w = (
-            float(v) for v in q
-        )
-        return msg
-
-    @staticmethod
-    def _parse_named(text: str) -> dict[str, list[float]]:
-        try:
-            named = json.loads(text)
-        except json.JSONDecodeError as err:
-            raise ValueError(f"named_actions is not JSON: {err}") from err
-        if not isinstance(named, dict) or not all(
-            isinstance(v, list) and len(v) == 6 and all(isinstance(x, int | float) for x in v) for v in named.values()
-        ):
-            raise ValueError("named_actions must map names to [x, y, z, nx, ny, nz]")
-        return {str(k): [float(x) for x in v] for k, v in named.items()}
 
     def _on_poke(self, request: Poke.Request, response: Poke.Response) -> Poke.Response:
         if request.action_names:

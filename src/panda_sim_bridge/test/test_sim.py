@@ -12,7 +12,8 @@ from multiscope_estimator.core.geometry.shapes import PROBE_TIP_OBJ
 from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 from panda_sim_bridge.core.actions import plan_actions, run_pokes
 from panda_sim_bridge.core.config import SimConfig
-from panda_sim_bridge.core.sim import ArmSample, PandaSim
+from panda_sim_bridge.core.records import ArmSample
+from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.urdf import ee_frame, joint_names, prefixed_urdf
 
 Log = list[tuple[int, list[ArmSample]]]

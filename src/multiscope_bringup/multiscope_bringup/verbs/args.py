@@ -64,7 +64,7 @@ def resolve_objects(args: argparse.Namespace) -> tuple[tuple[float, float, float
     if args.random_gt and (args.gt_offset is not None or args.probe_gt_offset is not None):
         raise ValueError("--random-gt draws both poses; do not combine it with --gt-offset/--probe-gt-offset")
     if args.random_gt:
-        from multiscope_bringup.sim_pipeline import random_ground_truth  # noqa: PLC0415
+        from multiscope_bringup.truth import random_ground_truth  # noqa: PLC0415
 
         try:
             return random_ground_truth(args.tool, args.probe, args.seed)

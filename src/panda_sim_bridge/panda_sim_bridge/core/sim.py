@@ -11,7 +11,6 @@ The estimator is not imported for any of this: pokes are ``applyExternalForce`` 
 from __future__ import annotations
 
 import contextlib
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -19,58 +18,20 @@ import pybullet
 import trimesh
 from numpy.typing import NDArray
 from pybullet_utils import bullet_client
-from scipy.spatial.transform import Rotation
 
 from multiscope_estimator.core.geometry.objects import load_mesh, tip_point
-from multiscope_estimator.core.geometry.sdf import signed_distance
 from multiscope_estimator.core.geometry.se3 import se2_to_matrix
 from panda_sim_bridge.core.config import PokeTiming, SimConfig
-from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, joint_limits, solve_ik
+from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, joint_limits, solve_ik, wrist_presentations
 from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
+from panda_sim_bridge.core.probe_geometry import flank_samples, penetration_depth, probe_ee_target, support_point
+from panda_sim_bridge.core.records import ArmSample, PokeRecord
 from panda_sim_bridge.core.urdf import PANDA_URDF
 
 Array = NDArray[np.float64]
 FINGER_INDICES = [9, 10]
 MOVABLE = ARM_INDICES + FINGER_INDICES
 MOTOR_FORCES = [87.0] * 4 + [12.0] * 3
-
-
-@dataclass(frozen=True)
-class ArmSample:
-    """One arm's readout: joint positions/velocities/efforts (9, rad, rad/s, N m), EE wrench and pose.
-
-    ``wrench_franka``: (6,) [N; N m] in the EE frame, libfranka sign (the robot on the environment is positive),
-    weight included, sensor noise added. ``w_T_ee``: (4, 4) true world pose of the EE (for tests and truth).
-    """
-
-    position: Array
-    velocity: Array
-    effort: Array
-    wrench_franka: Array
-    w_T_ee: Array
-
-
-@dataclass(frozen=True)
-class PokeRecord:
-    """One executed poke: times (ns) and the world contact point and outward tool normal."""
-
-    index: int
-    start_ns: int
-    contact_start_ns: int
-    contact_end_ns: int
-    end_ns: int
-    point_w: Array
-    normal_w: Array
-    ik_error_m: float
-
-
-def _frame_on(z: Array) -> Array:
-    """A rotation (3, 3) whose third column is the unit vector ``z`` (the first column as level as possible)."""
-    z = z / np.linalg.norm(z)
-    ref = np.array([0.0, 0.0, -1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    x = ref - (ref @ z) * z
-    x /= np.linalg.norm(x)
-    return np.stack([x, np.cross(z, x), z], axis=1)
 
 
 class PandaSim:
@@ -346,17 +307,9 @@ class PandaSim:
         }
 
     def tool_presentations(self) -> list[Array]:
-        """Tool arm joint targets the planner may present the tool in: home, and home with the wrist turned by pi.
-
-        Joint 7 turns the EE about its own z axis, which is vertical at home: the tool's other side then faces the
-        probe arm (pokes from opposite directions, issue 13), and the held object's weight stays along EE z, so the
-        static window before a contact sees the same load. The turn goes whichever way stays inside the joint limit.
-        """
-        home = np.array(self.config.arms[0].home, dtype=np.float64)
+        """Tool arm joint targets the planner may present the tool in (``ik.wrist_presentations`` of its home)."""
         lower, upper = joint_limits(self._shadow, self._shadow_tool)
-        turned = home.copy()
-        turned[6] += -np.pi if home[6] - np.pi >= lower[6] else np.pi
-        return [home, turned] if lower[6] <= turned[6] <= upper[6] else [home]
+        return wrist_presentations(np.array(self.config.arms[0].home, dtype=np.float64), lower, upper)
 
     @property
     def tool_target(self) -> Array:
@@ -398,39 +351,18 @@ class PandaSim:
         probe_contact: tuple[Array, Array] | None = None,
         w_T_tool: Array | None = None,
     ) -> Array:
-        """World pose (4, 4) of the probe arm's EE that puts the probe on the tool point ``point_obj`` (tool frame).
-
-        Without ``probe_contact`` the probe touches with its tip, its axis along the tool's inward normal. With
-        ``probe_contact = (point, outward normal)`` on the probe (probe frame, e.g. a point on its flank) the probe is
-        turned so that its outward normal there opposes the tool's; ``roll`` turns it about the contact normal.
-        ``w_T_tool``: the tool's world pose to plan against (``tool_pose_at`` of a presentation); default: now.
-        """
+        """The probe EE pose touching ``point_obj`` (``probe_geometry.probe_ee_target``), the tool as now by default."""
         w_T_tool = self.object_pose(0) if w_T_tool is None else w_T_tool
-        point_w = w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3]
-        into_tool = -(w_T_tool[:3, :3] @ normal_out_obj)
-        into_tool /= np.linalg.norm(into_tool)
-        if probe_contact is None:
-            local_point, local_dir = self.probe_tip_obj, np.array([0.0, 0.0, 1.0])  # the tip, pushed along +z
-        else:
-            local_point, local_dir = np.asarray(probe_contact[0]), np.asarray(probe_contact[1], dtype=np.float64)
-            local_dir = local_dir / np.linalg.norm(local_dir)
-        # a rotation taking local_dir onto into_tool: a frame built on each, then the roll about into_tool
-        rot = _frame_on(into_tool) @ Rotation.from_euler("z", roll).as_matrix() @ _frame_on(local_dir).T
-        w_T_probe = np.eye(4)
-        w_T_probe[:3, :3] = rot
-        w_T_probe[:3, 3] = point_w - rot @ local_point
-        return w_T_probe @ np.linalg.inv(se2_to_matrix(self.in_hand[1]))
+        ee_T_probe = se2_to_matrix(self.in_hand[1])
+        return probe_ee_target(w_T_tool, point_obj, normal_out_obj, roll, self.probe_tip_obj, ee_T_probe, probe_contact)
 
     def probe_lead_obj(self, lead_ee: Array) -> Array:
         """A direction in the probe arm's EE frame (``lead_ee``, unit) in the probe's frame, by its true grasp."""
         return np.asarray(se2_to_matrix(self.in_hand[1])[:3, :3].T @ lead_ee, dtype=np.float64)
 
     def probe_support(self, outward: Array) -> Array:
-        """The probe's point (probe frame) furthest along ``outward``: it touches a face whose normal opposes that."""
-        verts = np.asarray(self.meshes[1].vertices, dtype=np.float64)
-        point = verts[int(np.argmax(verts @ np.asarray(outward, dtype=np.float64)))].copy()
-        point[1] = self.probe_tip_obj[1]  # on the probe's mid-plane, as its tip is (the mesh is extruded along y)
-        return np.asarray(point, dtype=np.float64)
+        """The probe's point (probe frame) furthest along ``outward`` (``probe_geometry.support_point``)."""
+        return support_point(self.meshes[1], self.probe_tip_obj, outward)
 
     def probe_penetration(self, w_T_probe_ee: Array, point_obj: Array, w_T_tool: Array | None = None) -> float:
         """Deepest penetration (m) of the probe into the tool at a probe EE pose, ignoring 3 mm around the contact.
@@ -440,26 +372,11 @@ class PandaSim:
         """
         w_T_probe = w_T_probe_ee @ se2_to_matrix(self.in_hand[1])
         tool_T_probe = np.linalg.solve(self.object_pose(0) if w_T_tool is None else w_T_tool, w_T_probe)
-        pts = self._probe_samples @ tool_T_probe[:3, :3].T + tool_T_probe[:3, 3]
-        far = np.linalg.norm(pts - point_obj, axis=1) > 3e-3
-        if not far.any():
-            return 0.0
-        depth = -signed_distance(self.meshes[0], pts[far])
-        return float(max(0.0, depth.max()))
+        return penetration_depth(self.meshes[0], self._probe_samples, tool_T_probe, point_obj)
 
     def probe_flank(self, n: int) -> tuple[Array, Array]:
-        """Up to ``n`` probe surface points and outward normals (probe frame) for flank contacts.
-
-        On the rim (|normal y| <= 0.3, not the flat sides), clear of the fingers (z > 0.035 m) and at least 5 mm short
-        of the tip (a touch there is a tip touch).
-        """
-        mesh = self.meshes[1]
-        pts, face = trimesh.sample.sample_surface(mesh, 20 * n, seed=int(self.rng.integers(2**31)))
-        nrm = np.asarray(mesh.face_normals[face], dtype=np.float64)
-        pts = np.asarray(pts, dtype=np.float64)
-        rim = np.abs(nrm[:, 1]) <= 0.3
-        ok = np.flatnonzero(rim & (pts[:, 2] > 0.035) & (pts[:, 2] < self.probe_tip_obj[2] - 5e-3))[:n]
-        return pts[ok], nrm[ok]
+        """Up to ``n`` probe flank points and outward normals (``probe_geometry.flank_samples``), probe frame."""
+        return flank_samples(self.meshes[1], self.probe_tip_obj, n, int(self.rng.integers(2**31)))
 
     def solve_ik(self, w_T_ee: Array, seeds: int = 5) -> tuple[Array, float]:
         """IK of the probe arm for an EE pose on the shadow robot (``core.ik``); joints (7,) and residual (m)."""
