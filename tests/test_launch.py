@@ -78,7 +78,7 @@ def test_launch_starts_installed_nodes_with_their_own_parameters(description: An
     params = {**doc["/**"]["ros__parameters"], **doc["/multiscope_estimator"]["ros__parameters"]}
     node_dir = ROOT / "src/multiscope_estimator/multiscope_estimator/node"
     cell = (node_dir / "cell.py").read_text()  # the cell's parameters, declared by every node of the cell
-    source = (node_dir / "estimator_node.py").read_text() + cell
+    source = "".join(f.read_text() for f in sorted(node_dir.glob("estimator*.py"))) + cell  # the node and its parts
     for name in [*params, *estimator.kwargs["parameters"][1]]:
         assert f'd("{name}"' in source, f"estimator_node declares no parameter {name!r}"
     calibration = cell + (ROOT / "src/calibration/multiscope_calibration/node.py").read_text()
@@ -114,8 +114,10 @@ def test_foxglove_layout_shows_what_the_nodes_publish() -> None:
         (ROOT / "src" / f).read_text()
         for f in (
             "multiscope_estimator/multiscope_estimator/node/estimator_node.py",
+            "multiscope_estimator/multiscope_estimator/node/result_outputs.py",
             "multiscope_estimator/multiscope_estimator/node/cell.py",
             "panda_sim_bridge/panda_sim_bridge/sim_node.py",
+            "panda_sim_bridge/panda_sim_bridge/sim_setup.py",
         )
     )
     for topic in named:

@@ -15,10 +15,6 @@ CORE = SRC / "multiscope_estimator/multiscope_estimator/core"
 ROOMS = ["common", "geometry", "sensing", "polish", "filter", "policy"]
 TOP = {"__init__.py", "pipeline.py", "spec.py"}
 MAX_LINES = 400
-# files still over the limit, each to be split (issue 52); the list may only shrink
-OVER_LIMIT = {
-    "multiscope_estimator/multiscope_estimator/node/estimator_node.py",
-}
 
 
 def _module_name(path: Path) -> str:
@@ -113,5 +109,4 @@ def test_no_python_file_in_src_is_over_the_limit() -> None:
         for p in SRC.rglob("*.py")
         if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_LINES
     }
-    assert set(long) <= OVER_LIMIT, {k: v for k, v in long.items() if k not in OVER_LIMIT}
-    assert not OVER_LIMIT - set(long), f"split already, remove from OVER_LIMIT: {OVER_LIMIT - set(long)}"
+    assert not long, long

@@ -49,12 +49,14 @@ def _capture(node: Any) -> dict[str, list[Any]]:
 
         pub.publish = publish
 
-    for name in ("pub_tf", "pub_markers", "pub_diagnostics", "pub_next"):
+    for name in ("pub_diagnostics", "pub_next"):
         wrap(name, getattr(node, name))
+    wrap("pub_tf", node.outputs.tf)
+    wrap("pub_markers", node.outputs.markers)
     for obj in ("tool", "probe"):
-        wrap(f"pose_array_{obj}", node.pub_pose_array[obj])
-        wrap(f"cloud_{obj}", node.pub_cloud[obj])
-        wrap(f"pose_{obj}", node.pub_pose[obj])
+        wrap(f"pose_array_{obj}", node.outputs.pose_array[obj])
+        wrap(f"cloud_{obj}", node.outputs.cloud[obj])
+        wrap(f"pose_{obj}", node.outputs.pose[obj])
     return got
 
 
