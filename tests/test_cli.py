@@ -83,3 +83,32 @@ def test_random_gt_draws_both_objects_inside_the_prior_by_seed() -> None:
     for tool, probe in draws:
         for pose, prior in ((tool, cfg.prior_tool), (probe, cfg.prior_probe)):
             assert abs(pose[0]) <= prior.half_x and abs(pose[1]) <= prior.half_z and abs(pose[2]) <= prior.half_theta
+
+
+@pytest.mark.parametrize(
+    ("argv", "error"),
+    [
+        (["truth_basin", "--first", "5"], "--first 5: tuning never uses the benchmark's seeds (< 1000)"),
+        (["poke_oracle", "--seeds", "1001,7"], "seed 7: tuning never uses the benchmark's seeds (< 1000)"),
+    ],
+)
+def test_diagnostics_refuse_the_benchmarks_seeds(
+    argv: list[str], error: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``multiscope diagnose NAME``: the research diagnostics behind the CLI, tuning seeds enforced as before."""
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main(["diagnose", *argv])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1] == f"multiscope diagnose {argv[0]}: error: {error}", err
+
+
+def test_diagnose_lists_every_diagnostic(capsys: pytest.CaptureFixture[str]) -> None:
+    from multiscope_evaluation.diagnose_verb import DIAGNOSTICS  # noqa: PLC0415
+
+    diagnostics = Path(__file__).resolve().parents[1] / "src/multiscope_evaluation/multiscope_evaluation/diagnostics"
+    assert set(DIAGNOSTICS) == {p.stem for p in diagnostics.glob("*.py")} - {"__init__"}
+    with pytest.raises(SystemExit):
+        cli.main(["diagnose", "--help"])
+    out = capsys.readouterr().out
+    assert all(name in out for name in DIAGNOSTICS), out

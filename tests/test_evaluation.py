@@ -204,7 +204,7 @@ def test_an_accuracy_rerun_keeps_every_policy_comparison() -> None:
 
 @pytest.mark.slow
 def test_the_oracle_pick_executes_the_named_candidate_first(monkeypatch: pytest.MonkeyPatch) -> None:
-    """``pick_poke`` / ``pick_rank`` (``scripts/poke_oracle.py``): at that poke the cell is handed the ranking with
+    """``pick_poke`` / ``pick_rank`` (``diagnose poke_oracle``): at that poke the cell is handed the ranking with
     the named candidate first and the others after it in their order; at other pokes, the ranking as it is."""
     import dataclasses  # noqa: PLC0415
 

@@ -27,6 +27,7 @@ VERBS: dict[str, tuple[str, str]] = {
     "recover": ("multiscope_bringup.verbs.recover", "repair the bag of a killed recorder into a new bag"),
     # provided by the multiscope_evaluation package (not a runtime dependency: the verb is left out without it)
     "benchmark": ("multiscope_evaluation.verb", "accuracy, speed, mesh, latency, calibration, load, reliability"),
+    "diagnose": ("multiscope_evaluation.diagnose_verb", "research diagnostics and tuning runs (tuning seeds only)"),
 }
 
 EXIT_USAGE = 2

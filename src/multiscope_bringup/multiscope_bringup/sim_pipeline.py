@@ -73,7 +73,7 @@ class DemoSettings:
     filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
     turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
     flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)
-    # active, an experiment (``scripts/poke_oracle.py``): at poke ``pick_poke`` (0-based; -1: never) the cell tries
+    # active, an experiment (``diagnose poke_oracle``): at poke ``pick_poke`` (0-based; -1: never) the cell tries
     # the ranking's candidate ``pick_rank`` first, then the others in the ranking's order: what another choice of
     # that one poke would have given (a rank outside the ranking, or 0, leaves it as it is)
     pick_poke: int = -1

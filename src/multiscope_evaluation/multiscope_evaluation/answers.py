@@ -1,4 +1,4 @@
-"""Competing answers by poke count (``scripts/competing_answers.py``): how many pose pairs explain the pokes.
+"""Competing answers by poke count (``multiscope diagnose competing_answers``): how many pose pairs explain the pokes.
 
 Each run is the random-truth protocol's (wrench) poked by the ``active`` policy with the estimator in the loop; after
 every update from the second poke on, prior-wide pairs are polished on the pokes so far
@@ -98,7 +98,7 @@ def answers_section(runs: list[dict[str, Any]]) -> list[str]:
     if not runs:
         return []
     lines = [
-        "## Competing answers by poke count (sim seeds >= 1000 only; `scripts/competing_answers.py`)",
+        "## Competing answers by poke count (sim seeds >= 1000 only; `multiscope diagnose competing_answers`)",
         "",
         "Wrench, random truth, the `active` policy with the estimator in the loop. After each update prior-wide pose",
         "pairs are polished on the pokes so far and the distinct ones that explain every poke (the polish's own",

@@ -1,4 +1,4 @@
-"""What another choice of one active poke would give (``scripts/poke_oracle.py``): its candidates one at a time.
+"""What another choice of one active poke would give (``diagnose poke_oracle``): its candidates one at a time.
 
 The ranking's candidates are tried one at a time at poke K, the pokes before K as the policy chose them.
 
@@ -68,7 +68,7 @@ def oracle_section(runs: list[dict[str, Any]]) -> list[str]:
     if not runs:
         return []
     lines = [
-        "## One poke's choice against an oracle (sim seeds >= 1000 only; `scripts/poke_oracle.py`)",
+        "## One poke's choice against an oracle (sim seeds >= 1000 only; `multiscope diagnose poke_oracle`)",
         "",
         "Wrench, random truth, `active` with the estimator in the loop; the pokes before poke K as the policy chose",
         "them, poke K the ranking's candidate j tried first. *Oracle*: the best j per trial (it needs the truth).",

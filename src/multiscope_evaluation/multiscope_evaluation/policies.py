@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import re
 import statistics
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -251,20 +251,25 @@ def _pokes_header(label: str) -> list[str]:
     ]
 
 
-def policy_tuning_section(runs: list[dict[str, Any]]) -> list[str]:
-    """The BENCHMARKS.md section of ``policy_tuning.jsonl`` (``scripts/tune_policy.py``), oldest run first."""
+def policy_tuning_section(runs: list[dict[str, Any]], anchor: Callable[[int, str], str]) -> list[str]:
+    """The section of ``policy_tuning.jsonl`` (``multiscope diagnose tune_policy``), oldest run first.
+
+    ``anchor(index, commit)`` names each run's HTML anchor.
+    """
     if not runs:
         return []
     lines = [
-        "## Next-poke policy tuning (sim seeds >= 1000 only; `scripts/tune_policy.py`)",
+        "## Next-poke policy tuning (sim seeds >= 1000 only; `multiscope diagnose tune_policy`)",
         "",
         "Wrench, random truth, the estimator in the loop; cells as in the policy comparison. `active:<objective>`",
         "names `PolicyConfig.objective`, fields after commas other `PolicyConfig` settings. A commit marked -dirty",
         "measured uncommitted code.",
         "",
     ]
-    for run in runs:
+    for i, run in enumerate(runs):
         lines += [
+            f'<a id="{anchor(i, str(run["commit"]))}"></a>',
+            "",
             f"commit `{run['commit']}`, {run['machine']}, {run['date']}; {run['sets']} action sets (sim seeds "
             f"from {run.get('first', 1000)}) x {run['seeds']} filter seeds:",
             "",

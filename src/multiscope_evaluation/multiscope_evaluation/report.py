@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -182,6 +183,9 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
         "swept with the true pose, FCL collision checks along the approach (`multiscope_evaluation/task.py`).",
         "",
     ]
+    from multiscope_evaluation.targets import targets_section  # noqa: PLC0415
+
+    lines += targets_section(results)
     acc_path = results / "accuracy.json"
     if acc_path.exists():
         acc = json.loads(acc_path.read_text())
@@ -242,40 +246,13 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
     cal_path = results / "calibration.json"
     if cal_path.exists():
         lines += _calibration(json.loads(cal_path.read_text()))
-    tuning_path = results / "tuning.jsonl"
-    if tuning_path.exists():
-        from multiscope_evaluation.seeds import TUNING_SEED_BASE  # noqa: PLC0415
-        from multiscope_evaluation.tuning import tuning_table  # noqa: PLC0415
-
-        lines += [
-            "## Tuning runs (sim seeds >= 1000 only; `scripts/tune.py`)",
-            "",
-            "Every run of the tuning script, oldest first: random truth for both objects, the candidates on the same",
-            "simulated runs. The benchmark's seeds (0-9) are never used for tuning. A commit marked -dirty measured",
-            "uncommitted code (e.g. the flank-contact planner trial at a60faf5, which was not adopted).",
-            "",
-        ]
-        for raw in tuning_path.read_text(encoding="utf-8").splitlines():
-            run = json.loads(raw)
-            head, *rows = tuning_table(run["result"])
-            planner = {True: "; the planner turns the tool", False: "; the planner never turns the tool"}
-            lines += [
-                f"{_provenance(run)}; {run['sets']} action sets (sim seeds from "
-                f"{TUNING_SEED_BASE + run.get('first_set', 0)}) x "
-                f"{run['seeds']} filter seeds per tool"
-                f"{planner.get(run.get('turn_tool'), '')}{_planner_extras(run)}:",
-                "",
-                f"| {head} |",
-                "|---" * (head.count("|") + 1) + "|",
-                *[f"| {r} |" for r in rows],
-                "",
-            ]
-    policy_tuning = results / "policy_tuning.jsonl"
-    if policy_tuning.exists():
-        from multiscope_evaluation.policies import policy_tuning_section  # noqa: PLC0415
-
-        runs = [json.loads(raw) for raw in policy_tuning.read_text(encoding="utf-8").splitlines() if raw.strip()]
-        lines += policy_tuning_section(runs)
+    lines += [
+        "## Tuning runs",
+        "",
+        "Every run of the tuning scripts (sim seeds >= 1000 only), and how each tuned default was chosen from them:",
+        "`docs/TUNING.md`.",
+        "",
+    ]
     answers_path = results / "competing_answers.jsonl"
     if answers_path.exists():
         from multiscope_evaluation.answers import answers_section  # noqa: PLC0415
@@ -318,3 +295,40 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
             lines += [f"## {name}", "", _provenance(doc), "", "```json", json.dumps(flat, indent=1), "```", ""]
     out.write_text("\n".join(lines), encoding="utf-8")
     return out
+
+
+def filter_tuning_section(runs: list[dict[str, Any]], anchor: Callable[[int, str], str]) -> list[str]:
+    """The section of ``tuning.jsonl`` (``multiscope diagnose tune``), oldest run first.
+
+    ``anchor(index, commit)`` names each run's HTML anchor.
+    """
+    from multiscope_evaluation.seeds import TUNING_SEED_BASE  # noqa: PLC0415
+    from multiscope_evaluation.tuning import tuning_table  # noqa: PLC0415
+
+    if not runs:
+        return []
+    lines = [
+        "## Tuning runs (sim seeds >= 1000 only; `multiscope diagnose tune`)",
+        "",
+        "Every run of the tuning script, oldest first: random truth for both objects, the candidates on the same",
+        "simulated runs. The benchmark's seeds (0-9) are never used for tuning. A commit marked -dirty measured",
+        "uncommitted code (e.g. the flank-contact planner trial at a60faf5, which was not adopted).",
+        "",
+    ]
+    for i, run in enumerate(runs):
+        head, *rows = tuning_table(run["result"])
+        planner: dict[Any, str] = {True: "; the planner turns the tool", False: "; the planner never turns the tool"}
+        lines += [
+            f'<a id="{anchor(i, str(run["commit"]))}"></a>',
+            "",
+            f"{_provenance(run)}; {run['sets']} action sets (sim seeds from "
+            f"{TUNING_SEED_BASE + run.get('first_set', 0)}) x "
+            f"{run['seeds']} filter seeds per tool"
+            f"{planner.get(run.get('turn_tool'), '')}{_planner_extras(run)}:",
+            "",
+            f"| {head} |",
+            "|---" * (head.count("|") + 1) + "|",
+            *[f"| {r} |" for r in rows],
+            "",
+        ]
+    return lines

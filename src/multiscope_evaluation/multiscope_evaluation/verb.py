@@ -41,6 +41,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def write_docs(results: Path) -> Path:
+    """Rewrite BENCHMARKS.md and docs/TUNING.md from ``results``; returns BENCHMARKS.md's path."""
+    from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
+    from multiscope_evaluation.tuning_doc import write_tuning_md  # noqa: PLC0415
+
+    write_tuning_md(Path("docs/TUNING.md"), results)
+    return write_benchmarks_md(results, Path("BENCHMARKS.md"))
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the chosen benchmark, print its JSON and write it under ``--out``."""
     if args.trials < 2 or args.filter_seeds < 1:
@@ -68,7 +77,6 @@ def run(args: argparse.Namespace) -> int:
     if args.which == "accuracy":
         from multiscope_evaluation.accuracy import run_accuracy  # noqa: PLC0415
         from multiscope_evaluation.policies import policy_entries  # noqa: PLC0415
-        from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
 
         if args.workers is not None and args.workers < 1:
             print("multiscope benchmark: error: --workers must be >= 1", file=sys.stderr)
@@ -92,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
         print("\n".join(accuracy_summary(doc)))
         print(f"wrote {args.out / name}")
         if not args.quick:
-            md = write_benchmarks_md(args.out, Path("BENCHMARKS.md"))
+            md = write_docs(args.out)
             print(f"wrote {md}")
         return 0
     if args.which == "policies":
@@ -112,9 +120,8 @@ def run(args: argparse.Namespace) -> int:
     print(json.dumps(result, indent=2))
     print(f"wrote {args.out / (args.which + '.json')}")
     if not args.quick and args.out == DEFAULT_OUT:
-        from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
 
-        print(f"wrote {write_benchmarks_md(args.out, Path('BENCHMARKS.md'))}")
+        print(f"wrote {write_docs(args.out)}")
     return 0
 
 
@@ -135,7 +142,6 @@ def _policies(args: argparse.Namespace) -> int:
         protocol_key,
         run_policy_comparison,
     )
-    from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
     from multiscope_evaluation.trials import random_truth_run  # noqa: PLC0415
 
     trials = 2 if args.quick else args.trials
@@ -179,5 +185,5 @@ def _policies(args: argparse.Namespace) -> int:
         print(f"{name_}: {'met' if t['met'] else 'MISSED'} {t}")
     print(f"wrote {path}")
     if not args.quick and args.out == DEFAULT_OUT:
-        print(f"wrote {write_benchmarks_md(args.out, Path('BENCHMARKS.md'))}")
+        print(f"wrote {write_docs(args.out)}")
     return 0

@@ -20,7 +20,7 @@ class LossWeights:
     ``eta_p`` per penetrating point. The defaults are the SCOPE reference's scale (contact scaler 20 on distances
     in metres, alignment 1, penetration 0.005; ``shared/SCOPE_REFERENCE.md``). The earlier 2000 per metre read the
     reference's 20 as per centimetre: 100x, so 1 mm of L_C cost a factor e^-1 and the selection collapsed; on tuning
-    seeds (1000-1005, ``scripts/tune.py``, ``benchmarks/results/tuning.jsonl``) the reference scale took the
+    seeds (1000-1005, ``multiscope diagnose tune``, ``benchmarks/results/tuning.jsonl``) the reference scale took the
     random-truth tool error from 1.22 to 1.04 cm (mean over the four tools) and |rotation| from 11.8 to 9.2 deg.
     """
 

@@ -7,7 +7,7 @@ form curves through the prior box. The linearised design (``design.design_gain``
 estimate only; the estimate after two pokes lies 1 cm from the truth on average, and a line that cuts the curve
 steeply there may meet it twice (two poses that predict the same stop depth) or miss the tool further along it.
 On tuning seeds 1300-1369 the design scored the first 12 candidates of a third poke within 20 % of each other while
-the best of them gave task success in every trial the poke oracle tried (``scripts/poke_oracle.py``).
+the best of them gave task success in every trial the poke oracle tried (``multiscope diagnose poke_oracle``).
 
 ``explaining_curve`` samples those curves: the estimated contacts of the earlier pokes (EE frame, moved onto the
 surface at the estimate, ``design.past_lines``) are held fixed, a grid over a prior-sized box about the estimate

@@ -60,9 +60,9 @@ def stop_decision(ranking: Ranking, results: Sequence[ActionResult], config: Pol
     whose spread ends far narrower than the error, so it is reported in the reason but stops nothing. Why: in the
     random-truth policy benchmark at 950f333 two of the four ``auto`` runs that failed the task stopped on it after
     3 and 5 pokes at polished costs of 0.9 and 4.1 per poke, 1.6 and 1.4 cm off. On tuning seeds 1000-1019 (wrench,
-    ``scripts/tune_policy.py`` at adf50ad, policy_tuning.jsonl) it still stopped four of twenty runs after 2-3 pokes
+    ``diagnose tune_policy`` at adf50ad, policy_tuning.jsonl) it still stopped four of twenty runs after 2-3 pokes
     with the pokes explained (0.04-0.5 per poke) and the tool 0.3-0.6 cm off: ``auto`` 4.05 pokes, 80 % task
-    success, where ``settled`` alone (``scripts/tune_stop.py`` on the same run's ``active``) stops after 4.40 pokes
+    success, where ``settled`` alone (``diagnose tune_stop`` on the same run's ``active``) stops after 4.40 pokes
     at 90 %. ``settled`` was tuned by such replays, which assume no other stop.
     """
     done = settled(results, config)

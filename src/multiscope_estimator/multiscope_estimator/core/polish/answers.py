@@ -4,7 +4,7 @@ Why it exists: with a frictional point contact each poke tells the tool's pose o
 through the contact point (the wrench fixes the line of action, the probe's pose where along it; the friction cone
 leaves the normal free within about 27 deg). The probe's tip is pinned by two pokes, so after three pokes the tool's
 three unknowns meet exactly three equations, and other poses than the truth may explain every poke. On tuning sim
-seeds 1000-1009 (wrench, random truth, the active policy, 32 starts; ``scripts/competing_answers.py`` at 608e418,
+seeds 1000-1009 (wrench, random truth, the active policy, 32 starts; ``diagnose competing_answers`` at 608e418,
 benchmarks/results/competing_answers.jsonl) every run searched after 3 pokes had such an answer (9 of 9, the
 farthest a median 7.3 mm from the estimate), 3 of 10 after 4 pokes and 2 of 10 after 5.
 

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Next-poke policies under the paper's protocol (truth at the prior's centre, as ``./multiscope demo``), tuning seeds.
 
-    source scripts/env.sh && python3 scripts/paper_protocol_policies.py [--first 1000] [--sets 20] [--actions 5]
+    ./multiscope diagnose paper_protocol_policies [--first 1000] [--sets 20] [--actions 5]
         [POLICY ...] [--set FIELD=VALUE ...]
 
 Each sim seed is one run of ``DemoSettings`` defaults (wrench and probe at [0, 0, 0]_EE) under each policy
@@ -45,15 +44,17 @@ def _run(job: tuple[str, int, int, tuple[tuple[str, Any], ...]]) -> tuple[str, i
     )
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Run the policies on the seeds and print their by-pokes rows."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="multiscope diagnose paper_protocol_policies", description=__doc__.splitlines()[0]
+    )
     parser.add_argument("policies", nargs="*", default=["active", "spread"])
     add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=20, help="sim seeds first..")
     parser.add_argument("--actions", type=int, default=5)
     parser.add_argument("--set", action="append", default=[], help="FIELD=VALUE of PolicyConfig for active")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     check_first_seed(parser, args.first)
     overrides = tuple((k, field_value(v)) for k, _, v in (s.partition("=") for s in args.set))
     jobs = [(p, s, args.actions, overrides) for s in range(args.first, args.first + args.sets) for p in args.policies]

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Is the tool's error after N active pokes the search's or the data's? The truth's basin against the estimate.
 
-    source scripts/env.sh && python3 scripts/truth_basin.py [--first 1000] [--sets 10] [--pokes 3] [POLICY_FIELD=V ...]
+    ./multiscope diagnose truth_basin [--first 1000] [--sets 10] [--pokes 3] [POLICY_FIELD=V ...]
 
 Tuning seeds only (>= 1000, never the benchmark's). Per random-truth run of the ``active`` policy (wrench, the
 estimator in the loop, ``--pokes`` pokes): the polish's cost at the reported estimate (its prior term about
@@ -65,14 +64,14 @@ def basin_run(seed: int, pokes: int, overrides: tuple[tuple[str, Any], ...]) -> 
     }
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Run the active policy on ``--sets`` tuning seeds and compare each estimate with the truth's basin."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="multiscope diagnose truth_basin", description=__doc__.splitlines()[0])
     add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=10, help="runs (sim seeds first..)")
     parser.add_argument("--pokes", type=int, default=3, help="pokes per run")
     parser.add_argument("fields", nargs="*", help="PolicyConfig overrides FIELD=VALUE (as tune_policy's)")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     check_first_seed(parser, args.first)
     overrides = tuple((k, field_value(v)) for k, _, v in (f.partition("=") for f in args.fields))
     rows = []

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Tuning of the next-poke policy on seeds >= 1000 only (never the benchmark's): error and success after each poke.
 
-    source scripts/env.sh && python3 scripts/tune_policy.py [--first 1000] [--sets 10] [--seeds 1] [POLICY ...]
+    ./multiscope diagnose tune_policy [--first 1000] [--sets 10] [--seeds 1] [POLICY ...]
 
 A policy is ``spread``, ``random``, ``active``, ``auto`` or ``active:<objective>`` / ``auto:<objective>`` (a
 ``PolicyConfig.objective``; other ``PolicyConfig`` fields after commas, ``active:design,novelty_bin=0.1``).
@@ -19,14 +18,14 @@ from multiscope_evaluation.policies import run_policy_comparison
 from multiscope_evaluation.seeds import TUNING_SEED_BASE, add_first_seed, check_first_seed
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Run the named policies and print their by-pokes rows."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="multiscope diagnose tune_policy", description=__doc__.splitlines()[0])
     parser.add_argument("policies", nargs="*", default=["spread", "active:pose", "active:design"])
     add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=10, help="action sets (sim seeds first..)")
     parser.add_argument("--seeds", type=int, default=1, help="filter seeds per set (1000..)")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     check_first_seed(parser, args.first)
     result = run_policy_comparison(
         "wrench",

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Tuning on seeds >= 1000 only: candidate filter settings on the random-truth protocol (never the benchmark's seeds).
 
-    source scripts/env.sh && python3 scripts/tune.py [--sets 4] [--seeds 2] [--tools wrench,hex_key] [NAME ...]
+    ./multiscope diagnose tune [--sets 4] [--seeds 2] [--tools wrench,hex_key] [NAME ...]
 
 Prints one row per candidate and tool, appends the result, stamped with commit and machine, to
 ``benchmarks/results/tuning.jsonl`` and rewrites BENCHMARKS.md (its tuning section lists every run). The
@@ -148,9 +147,9 @@ CANDIDATES = {
 }
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Run the named candidates (default: all) and print the table."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="multiscope diagnose tune", description=__doc__.splitlines()[0])
     parser.add_argument("names", nargs="*", default=list(CANDIDATES), help=f"candidates ({', '.join(CANDIDATES)})")
     parser.add_argument("--sets", type=int, default=4, help="action sets per tool (sim seeds 1000..)")
     parser.add_argument("--first-set", type=int, default=0, help="the first action set is sim seed 1000 + this")
@@ -158,7 +157,7 @@ def main() -> int:
     parser.add_argument("--tools", default="wrench,hex_key,pawl,gear")
     parser.add_argument("--no-turn-tool", action="store_true", help="the planner never turns the tool (as before)")
     parser.add_argument("--flank-every", type=int, default=0, help="every n-th poke with the probe's flank (0: none)")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     unknown = [n for n in args.names if n not in CANDIDATES]
     if unknown:
         parser.error(f"unknown candidates {unknown}")
@@ -175,9 +174,9 @@ def main() -> int:
     out = Path("benchmarks/results/tuning.jsonl")
     doc = append_stamped(out, fields)
     print(f"appended {out} at {doc['commit']}")
-    from multiscope_evaluation.report import write_benchmarks_md  # noqa: PLC0415
+    from multiscope_evaluation.tuning_doc import write_tuning_md  # noqa: PLC0415
 
-    print(f"wrote {write_benchmarks_md(out.parent, Path('BENCHMARKS.md'))} (its tuning section)")
+    print(f"wrote {write_tuning_md(Path('docs/TUNING.md'), out.parent)} (its tuning runs)")
     return 0
 
 

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """The simulated pokes against the estimator's contact model: how far off the sim, how far off the sensor noise.
 
-    source scripts/env.sh && python3 scripts/poke_consistency.py [--first 1000] [--sets 3] [--pokes 3]
+    ./multiscope diagnose poke_consistency [--first 1000] [--sets 3] [--pokes 3]
 
 Tuning seeds only (>= 1000). Per poke of a random-truth ``active`` run (wrench, the estimator in the loop), over the
 contact (without its first ``DetectorConfig.transient_fraction``, as the detector averages):
@@ -127,13 +126,13 @@ def consistency_run(seed: int, pokes: int) -> list[dict[str, Any]]:
     return rows
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Run the active policy on ``--sets`` tuning seeds and print each poke's consistency."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="multiscope diagnose poke_consistency", description=__doc__.splitlines()[0])
     add_first_seed(parser)
     parser.add_argument("--sets", type=int, default=3, help="runs (sim seeds first..)")
     parser.add_argument("--pokes", type=int, default=3, help="pokes per run")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     check_first_seed(parser, args.first)
     rows: list[dict[str, Any]] = []
     for seed in range(args.first, args.first + args.sets):

@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
 """Tuning of the stopping rule ``settled`` by replaying recorded policy runs (seeds >= 1000 only).
 
-    source scripts/env.sh && python3 scripts/tune_stop.py [--policy active] [--run -1 ...] [--pokes 2 3 4] ...
+    ./multiscope diagnose tune_stop [--policy active] [--run -1 ...] [--pokes 2 3 4] ...
 
 A stopping rule only cuts a run short: the estimates up to the stop are those of the full run. So each rule is
-replayed on a ``scripts/tune_policy.py`` run's per-trial, per-poke tool means, polish costs and task successes
+replayed on a ``multiscope diagnose tune_policy`` run's per-trial, per-poke tool means, polish costs and task successes
 (``benchmarks/results/policy_tuning.jsonl``) through the estimator's own ``settled_step``: pokes used, task
 success and tool error at the stop, for every combination of the given thresholds. Prints one row per rule, the
 runs pooled (each run's after it), and the rule the decision rule (``--min-success``, ``--max-pokes``) picks.
@@ -74,9 +73,9 @@ def _entries(parser: argparse.ArgumentParser, runs: list[int], policies: list[st
     return out
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Replay the rules, print their rows (every run pooled, then each run) and the rule the decision rule picks."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="multiscope diagnose tune_stop", description=__doc__.splitlines()[0])
     parser.add_argument("--policy", nargs="+", default=["active"], help="the policy's name in each run (or all)")
     parser.add_argument("--run", type=int, nargs="+", default=[-1], help="lines of policy_tuning.jsonl (the last)")
     parser.add_argument("--pokes", type=int, nargs="+", default=[2, 3, 4], help="settle_pokes")
@@ -87,7 +86,7 @@ def main() -> int:
     # higher success, then the smaller thresholds
     parser.add_argument("--min-success", type=float, default=0.95, help="pooled task success a rule must keep")
     parser.add_argument("--max-pokes", type=float, default=4.5, help="pooled mean pokes a rule may use")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     entries = _entries(parser, args.run, args.policy)
     kept = []
     for pokes, cost, mm, deg in itertools.product(args.pokes, args.cost, args.mm, args.deg):

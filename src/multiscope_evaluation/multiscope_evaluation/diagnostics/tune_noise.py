@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Tuning under wrench noise on seeds >= 1000: estimator settings on noisy random-truth runs (never the benchmark's).
 
-    source scripts/env.sh && python3 scripts/tune_noise.py [--first 1020] [--sets 15] [--noise 5,8] [ARM ...]
+    ./multiscope diagnose tune_noise [--first 1020] [--sets 15] [--noise 5,8] [ARM ...]
 
 Each run is the planner's random-truth run of sim seed ``first``.. (wrench, 5 pokes, as ``multiscope sim --random-gt``)
 with the paper's Sec. V-C per-poke wrench offset of ``noise`` % (each level its own run), estimated with filter seed
@@ -60,14 +59,14 @@ def run_arm(cfg: MultiScopeConfig, run_truth: tuple[Any, Any], simulated: Simula
     return out
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Simulate each noisy run once, estimate it with every arm, print and append the table."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="multiscope diagnose tune_noise", description=__doc__.splitlines()[0])
     parser.add_argument("arms", nargs="*", default=["default"])
     add_first_seed(parser, 1020)
     parser.add_argument("--sets", type=int, default=15, help="runs per noise level (sim seeds first..)")
     parser.add_argument("--noise", default="5,8", help="wrench noise levels, %% (comma-separated)")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     if args.first < TUNING_SEED_BASE or args.sets < 1:
         parser.error(f"--first >= {TUNING_SEED_BASE} (tuning never uses the benchmark's seeds) and --sets >= 1")
     try:

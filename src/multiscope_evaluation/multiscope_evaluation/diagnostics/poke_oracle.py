@@ -1,8 +1,7 @@
-#!/usr/bin/env python3
 """What another choice of one active poke would give: the ranking's candidates tried, one at a time, at poke K.
 
-    source scripts/env.sh && python3 scripts/poke_oracle.py [--first 1370] [--sets 10] [--poke 3] [--ranks 12]
-    source scripts/env.sh && python3 scripts/poke_oracle.py --seeds 1300,1304 [--poke 3] [--ranks 12]
+    ./multiscope diagnose poke_oracle [--first 1370] [--sets 10] [--poke 3] [--ranks 12]
+    ./multiscope diagnose poke_oracle --seeds 1300,1304 [--poke 3] [--ranks 12]
 
 Each trial (sim seeds ``first``.., random truth, wrench, filter seed 1000) runs ``active`` to poke K once per rank
 j < ``ranks``: the pokes before K as the policy chose them, poke K the ranking's candidate j tried first
@@ -23,15 +22,15 @@ from multiscope_evaluation.policies import run_policy_comparison
 from multiscope_evaluation.seeds import TUNING_SEED_BASE, add_first_seed
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Run every rank at poke K and print the table."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="multiscope diagnose poke_oracle", description=__doc__.splitlines()[0])
     add_first_seed(parser, 1370)
     parser.add_argument("--sets", type=int, default=10, help="trials (sim seeds first..)")
     parser.add_argument("--seeds", default="", help="sim seeds, comma-separated (instead of --first and --sets)")
     parser.add_argument("--poke", type=int, default=3, help="the poke whose choice is varied (1-based)")
     parser.add_argument("--ranks", type=int, default=12, help="ranking candidates tried at that poke")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     try:
         listed = [int(v) for v in args.seeds.split(",")] if args.seeds else []
         seeds = listed or list(range(args.first, args.first + args.sets))
