@@ -3,11 +3,12 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 ENV := source scripts/env.sh
 
-.PHONY: help bootstrap demo test lint typecheck pytest colcon-test clean
+.PHONY: help bootstrap demo test check colcon-test clean
 
 help:
 	@echo "make demo   run the main job on the simulated default"
 	@echo "make test   run every test (ruff, mypy, pytest)"
+	@echo "make check  for development: lint, types and the unit tests (no DDS, nothing slow), about a minute"
 
 bootstrap:
 	@scripts/bootstrap.sh
@@ -17,6 +18,9 @@ demo: bootstrap
 
 test: bootstrap
 	@$(ENV) && scripts/test.sh
+
+check: bootstrap
+	@$(ENV) && scripts/test.sh --check
 
 colcon-test: bootstrap
 	@$(ENV) && colcon test --event-handlers console_cohesion+ && colcon test-result --verbose

@@ -61,7 +61,8 @@ def test_random_truth_demo_with_a_user_mesh_beats_the_prior(tmp_path: Path) -> N
     """A user's open mesh (the wrench with holes, as an STL) at a random truth for both objects, end to end.
 
     Judged against the no-data baseline of the same run (the estimator's initial particle mean for that seed), over
-    two seeds: a do-nothing estimator scores exactly the baseline and fails.
+    two seeds: a do-nothing estimator scores exactly the baseline and fails. Measured at 03ccbd8: tool 0.19 and
+    0.28 mm against baselines of 10.7 and 20.8 mm (0.015 x); bounds with 50 % margin.
     """
     import numpy as np  # noqa: PLC0415
     import trimesh  # noqa: PLC0415
@@ -88,7 +89,7 @@ def test_random_truth_demo_with_a_user_mesh_beats_the_prior(tmp_path: Path) -> N
             load_object(str(path)), load_object("probe"), MultiScopeConfig(), np.random.default_rng(seed)
         )
         baselines.append(np.linalg.norm(prior.prior_means[0][:2] - truth[:2]))
-    assert np.mean(errors) <= 0.5 * np.mean(baselines), (errors, baselines)
+    assert np.mean(errors) <= 0.35e-3 and np.mean(errors) <= 0.025 * np.mean(baselines), (errors, baselines)
 
 
 def test_estimate_bad_bag_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -81,8 +81,11 @@ def test_quick_accuracy_benchmark_runs(tmp_path: Path) -> None:
     assert honest["planning_success_rate"] == 1.0
     assert sum(honest["diagnosis"].values()) == honest["trials"] == 2
     # relative to the no-data baseline of the same trials (truths away from the prior centre): a do-nothing
-    # estimator scores exactly the baseline and fails this
-    assert honest["tool_trans_cm_mean"] <= 0.5 * honest["null_tool_trans_cm_mean"]
+    # estimator scores exactly the baseline and fails this. Measured at 03ccbd8: tool 0.030 cm against 1.42 (0.021 x),
+    # probe 0.17 against 0.75 cm (0.23 x), both tasks done; bounds about 60 % over those
+    assert honest["tool_trans_cm_mean"] <= min(0.05, 0.035 * honest["null_tool_trans_cm_mean"]), honest
+    assert honest["probe_trans_cm_mean"] <= 0.35 * honest["null_probe_trans_cm_mean"], honest
+    assert honest["task_success_rate"] == 1.0, honest
     assert {"tools", "loss_ablation", "action_ablation", "clp_init"} <= set(doc)
     assert all((tmp_path / f).exists() for f in doc["figures"])
     # per-trial records carry every action's errors and the baseline
@@ -91,14 +94,21 @@ def test_quick_accuracy_benchmark_runs(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_auto_stops_by_the_rule_and_active_follows_the_ranking() -> None:
-    """``auto`` ends a run at the stopping rule (at most MAX_POKES pokes); the stop flag is recorded per poke."""
+@pytest.mark.parametrize("sim_seed", [1000, 1001])  # tuning seeds, random truth
+def test_auto_stops_when_the_estimate_is_good_and_before_the_cap(sim_seed: int) -> None:
+    """``auto`` ends a run at the stopping rule, and the rule says stop only once the estimate does the task.
+
+    Measured at 03ccbd8 (seeds 1000-1002): every run stopped at its 4th poke (``settle_pokes``), the tool 0.023,
+    0.055, 0.063 cm off with the task a success, where after 1-2 pokes it was 0.27-2.2 cm off. Bounds: the stop
+    before the cap of ``MAX_POKES``, the task a success at it and the tool within 0.1 cm (the worst measured with
+    about 60 % margin); a rule that stopped at once, or never, fails.
+    """
     from multiscope_evaluation.policies import MAX_POKES, policy_run  # noqa: PLC0415
 
-    rows = policy_run(("wrench", "auto", 1000, 0))  # a tuning seed
-    assert 1 <= len(rows) <= MAX_POKES
-    assert rows[-1]["stop"] or len(rows) == MAX_POKES
+    rows = policy_run(("wrench", "auto", sim_seed, 0))
+    assert rows[-1]["stop"] and len(rows) < MAX_POKES, [(r["tool_trans_cm"], r["stop"]) for r in rows]
     assert not any(r["stop"] for r in rows[:-1])  # it stopped at the first stop
+    assert rows[-1]["task_success"] and rows[-1]["tool_trans_cm"] <= 0.1, rows[-1]
 
 
 def test_a_tuning_candidates_loss_switches_survive_the_trials_loss_row() -> None:

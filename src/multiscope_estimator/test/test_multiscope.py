@@ -78,11 +78,10 @@ def test_selection_diversity_is_reported_per_step(wrench: ObjectModel, probe: Ob
 def test_five_actions_beat_the_prior_at_random_truths(wrench: ObjectModel, probe: ObjectModel) -> None:
     """Analytic pokes at truths drawn in the prior for both objects, against the no-data baseline of each seed.
 
-    The baseline is the filter's own initial particle mean: a do-nothing estimator scores exactly 1.0 x. Measured
-    (seeds 0-5), tool: 0.42 x with the old weights and 10 OPPs, 0.71 x with the reference scale and 20, 0.80 x at the
-    defaults of then (30 OPPs), which the pybullet tuning runs (48 trials each) found better every step: on these six
-    analytic trials the trend is the opposite and not understood yet (issue 13). The probe, about 1.1-1.25 x, no
-    better than no data, is issue 13's open defect (``tests/test_bags.py`` holds it as a strict expected failure).
+    The baseline is the filter's own initial particle mean: a do-nothing estimator scores exactly 1.0 x. Measured at
+    03ccbd8 (seeds 0-5): tool 0.73 mm mean, 0.051 x its baseline; probe 4.4 mm, 0.82 x (its rotation about the tip
+    is unobservable from tip touches, so its translation is only partly told). Bounds: the measured figures with
+    about 50 % margin for the tool and 20 % for the probe.
     """
     cfg = MultiScopeConfig()
     errors, baseline = [], []
@@ -97,7 +96,8 @@ def test_five_actions_beat_the_prior_at_random_truths(wrench: ObjectModel, probe
             res = est.update(make_poke(pts[k], nrm[k], truth[0], truth[1], PROBE_TIP_OBJ, rng))
         errors.append([np.linalg.norm(e.mean[:2] - truth[i][:2]) for i, e in enumerate((res.tool, res.probe))])
     ratio = np.mean(errors, axis=0) / np.mean(baseline, axis=0)
-    assert ratio[0] <= 0.9, ratio
+    assert ratio[0] <= 0.08 and np.mean(errors, axis=0)[0] <= 1.1e-3, (ratio, errors)
+    assert ratio[1] <= 1.0, (ratio, errors)
 
 
 def test_same_seed_is_bit_identical(wrench: ObjectModel, probe: ObjectModel) -> None:

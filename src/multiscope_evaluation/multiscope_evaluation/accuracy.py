@@ -11,6 +11,7 @@ Seeds: benchmark action sets are sim seeds 0..ACTION_SETS-1 and filter seeds 0..
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import statistics
@@ -19,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_estimator.bench.provenance import provenance
+from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_estimator.core.filter.multiscope import OBJECTS
 from multiscope_evaluation.runner import run_two_stage
 from multiscope_evaluation.trials import LOSS_ROWS, METRICS, Run, Trial, estimate, random_truth_run, simulate
@@ -44,9 +46,16 @@ def plan(trials: int, quick: bool) -> list[Trial]:
             out += [
                 Trial(Run("wrench", noise_percent=pct, sim_seed=i), i, group=f"noise_{pct:g}") for i in range(trials)
             ]
-    rows = ["L_P,L_C,L_F"] if quick else [r for r in LOSS_ROWS if r != "full"]
+    # Table I's comparison is of the filter's losses: with the polish on, it refits the pokes whatever losses the
+    # filter used (every row 0.00-0.01 cm in the run at f966d36), so the rows run with the polish off, "full"
+    # included; the defaults (polish on) are the row "full, polish on" (the paper-protocol wrench trials)
+    rows = ["L_P,L_C,L_F"] if quick else list(LOSS_ROWS)
+    no_polish = MultiScopeConfig(refine=dataclasses.replace(MultiScopeConfig().refine, enabled=False))
     for row in rows:
-        out += [Trial(Run("wrench"), seed, losses=row, group=f"loss:{row}") for seed in range(min(trials, 5))]
+        out += [
+            Trial(Run("wrench"), seed, losses=row, group=f"loss:{row}", config=no_polish)
+            for seed in range(min(trials, 5))
+        ]
     for k in range(1 if quick else 5):
         out += [Trial(Run("wrench"), seed, actions=(k,), group=f"action:{k + 1}") for seed in range(trials)]
     return out
@@ -184,7 +193,7 @@ def run_accuracy(
         "action_ablation": of("action:", ":"),
         "records": records,
     }
-    doc["loss_ablation"]["full"] = doc["tools"]["wrench"]
+    doc["loss_ablation"]["full, polish on"] = doc["tools"]["wrench"]
     from multiscope_evaluation.clp_init import run_clp_study, write_clp_figure  # noqa: PLC0415
 
     wrench_run = pokes[index[Run("wrench")]]

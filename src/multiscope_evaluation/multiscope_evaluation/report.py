@@ -225,7 +225,9 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
             "losses",
             acc["loss_ablation"],
             paper.TABLE_I,
-            "Table I, 5 trials. Ours: L_M is the filter's memory term at its defaults, which with `past_pokes` "
+            "Table I, 5 trials. Ours: the filter alone, the polish off (with it on every row ends within 0.01 cm: it "
+            "refits the pokes whatever losses the filter used), beside the defaults (`full, polish on`, the paper "
+            "protocol's 10 trials); L_M is the filter's memory term at its defaults, which with `past_pokes` "
             "re-scores the earlier pokes (L_C, L_F, L_Gamma of their mean contacts) instead of the paper's contact "
             "clouds",
         )

@@ -120,7 +120,6 @@ def run(args: argparse.Namespace) -> int:
     print(json.dumps(result, indent=2))
     print(f"wrote {args.out / (args.which + '.json')}")
     if not args.quick and args.out == DEFAULT_OUT:
-
         print(f"wrote {write_docs(args.out)}")
     return 0
 
