@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Everything `make test` runs: ruff, mypy (strict on the ROS-free cores), pytest over tests/ and each package's tests,
-# in parallel processes (pytest-xdist, one per core; a module's tests stay in one process, so its shared fixtures
-# are built once; DDS tests take their own domain ids through domain_coordinator). `--check` (`make check`): the
-# same lint and types, and the packages' unit tests without the slow and DDS ones (development, about a minute).
+# in parallel processes (pytest-xdist, two per core, as half the tests wait on DDS and subprocesses; idle workers
+# steal queued tests; DDS tests take their own domain ids through domain_coordinator), each worker's numeric
+# libraries on one thread. On this 2-core machine at 3481671: pytest 392 s with one worker per core, whole test
+# files per worker and BLAS threads free; 247 s as here. `--check` (`make check`): the same lint and types, and the
+# packages' unit tests without the slow and DDS ones (development, about a minute).
 # Expects scripts/env.sh to be sourced (the Makefile does it).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-workers="${MULTISCOPE_TEST_WORKERS:-$(nproc)}"
+workers="${MULTISCOPE_TEST_WORKERS:-$((2 * $(nproc)))}"
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 echo "== ruff"
 ruff check .
 ruff format --check .
@@ -15,8 +18,8 @@ mypy
 echo "== pytest"
 if [ "${1:-}" = "--check" ]; then
   shift
-  exec python3 -m pytest -n "$workers" --dist loadfile -m "not slow and not ros" -rsx \
+  exec python3 -m pytest -n "$workers" --dist worksteal -m "not slow and not ros" -rsx \
     src/multiscope_estimator/test src/panda_sim_bridge/test src/calibration/test \
     tests/test_layers.py tests/test_docs.py tests/test_isolation.py tests/test_package_manifests.py "$@"
 fi
-python3 -m pytest -n "$workers" --dist loadfile --durations=15 -rsx "$@"
+python3 -m pytest -n "$workers" --dist worksteal --durations=15 -rsx "$@"
