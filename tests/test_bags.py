@@ -182,3 +182,40 @@ def test_a_real_driver_bag_is_estimated_offline(tmp_path: Path) -> None:
     # without the bases on /tf_static (and none given) the bag is refused in one line
     assert cli.main(["estimate", str(tmp_path / "real"), "--params", str(tmp_path / "cell.yaml"), "--world-frame",
                      "map"]) == 2  # fmt: skip
+
+
+def test_the_parameter_files_estimator_section_sets_objects_detector_and_filter(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``estimate --params``: the estimator's own section (any of its names) is read as the live node reads it.
+
+    The same drivers' bag and cell as above. An onset force above every poke's force finds no poke (the detector's
+    settings are read); ``tool: hex_key`` names the tool the estimate reports (the objects are read); a key the node
+    does not declare is refused in one line, exit 2 (it was silently ignored before).
+    """
+    from multiscope_bringup import cli  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import urdf_parameters  # noqa: PLC0415
+
+    _as_real_driver_bag(tmp_path / "real")
+    cell = {
+        "tool_arm": "left",
+        "probe_arm": "right",
+        "joint_state_topic": "{arm}/franka_robot_state_broadcaster/measured_joint_states",
+        **urdf_parameters(tmp_path / "urdf", ("left", "right")),
+    }
+
+    def estimate(section: str, values: dict[str, object], out: str) -> int:
+        path = tmp_path / f"{out}.yaml"
+        path.write_text(yaml.safe_dump({"/**": {"ros__parameters": cell}, section: {"ros__parameters": values}}))
+        return cli.main(["estimate", str(tmp_path / "real"), "--params", str(path), "--out", str(tmp_path / out)])
+
+    assert estimate("/**/multiscope_estimator", {"onset_force": 50.0}, "deaf") == 1
+    assert "no poke detected" in capsys.readouterr().err
+    assert estimate("/multiscope_estimator", {"tool": "hex_key", "n_opp": 20}, "hex") == 0
+    import json  # noqa: PLC0415
+
+    assert json.loads((tmp_path / "hex" / "results.json").read_text())["tool"]["name"] == "hex_key"
+    capsys.readouterr()
+    assert estimate("/**/multiscope_estimator", {"onset_forse": 5.0}, "typo") == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "onset_forse" in err[0], err

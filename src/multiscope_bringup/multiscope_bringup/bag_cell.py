@@ -2,8 +2,10 @@
 
 Where the estimator ran live, its bag holds ``/multiscope/config`` (the exact spec) and nothing here is needed.
 Otherwise the cell is described as the live node's parameters describe it (``multiscope_estimator.node.cell``): a
-parameter file (its ``/**`` section, then any ``/multiscope_estimator`` section) and/or flags give arm names, topic
-and frame templates and URDF files; what the bag itself holds completes it:
+parameter file (its ``/**`` section, then the estimator's own: ``/**/multiscope_estimator``, which a node matches
+under any namespace, or ``/multiscope_estimator``) and/or flags give arm names, topic and frame templates and URDF
+files, and the estimator's own settings (objects, detector, filter; a key the node does not declare is refused);
+what the bag itself holds completes it:
 
 - URDF: the ``*_arm_urdf`` file, else the bag's ``/<arm>/robot_description`` (robot_state_publisher latches it);
 - base pose: ``world_frame -> base_frame`` composed from the bag's ``/tf_static`` (any chain of static transforms),
@@ -28,6 +30,8 @@ from multiscope_estimator.node.cell import JOINT_STATE_TOPIC, WRENCH_TOPIC
 Array = NDArray[np.float64]
 ROLES = ("tool", "probe")
 MAX_PARAMS_BYTES = 1_000_000
+# the estimator's own section of a parameter file: any namespace (ROS 2's wildcard), the root one, the bare name
+NODE_SECTIONS = ("/**/multiscope_estimator", "/multiscope_estimator", "multiscope_estimator")
 
 
 class CellError(ValueError):
@@ -47,6 +51,8 @@ class BagCell:
     namespace: str = "/"
     urdf_files: tuple[str, str] = ("", "")
     bases: tuple[tuple[float, ...], ...] = field(default_factory=tuple)  # *_arm_base values, when given
+    # the estimator's parameters the file gives (name, value), as the live node would read them
+    estimator: tuple[tuple[str, Any], ...] = ()
 
     def topic(self, template: str, arm: str) -> str:
         """A template resolved as the live node resolves it under ``namespace``."""
@@ -70,10 +76,19 @@ def from_parameter_file(path: Path, cell: BagCell | None = None) -> BagCell:
         doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
     except yaml.YAMLError as err:
         raise CellError(f"parameter file {path} is not YAML: {str(err).splitlines()[0]}") from err
+    from multiscope_estimator.node.estimator_params import declared_defaults  # noqa: PLC0415  (no rclpy)
+
+    known = declared_defaults()
     params: dict[str, Any] = {}
-    for key in ("/**", "/multiscope_estimator", "multiscope_estimator"):
+    for key in ("/**", *NODE_SECTIONS):
         section = doc.get(key, {}) if isinstance(doc, dict) else {}
-        params.update((section or {}).get("ros__parameters", {}) or {})
+        values = (section or {}).get("ros__parameters", {}) or {}
+        if not isinstance(values, dict):
+            raise CellError(f"parameter file {path}: section {key} has no ros__parameters mapping")
+        unknown = sorted(k for k in values if k not in known)
+        if unknown and key != "/**":  # the shared section is every node's; the estimator's own must be its
+            raise CellError(f"parameter file {path}: {key} sets parameters multiscope_estimator has not: {unknown}")
+        params.update(values)
     out = cell or BagCell()
     arms = (str(params.get("tool_arm", out.arms[0])), str(params.get("probe_arm", out.arms[1])))
     urdfs = tuple(str(params.get(f"{r}_arm_urdf", u)) for r, u in zip(ROLES, out.urdf_files, strict=True))
@@ -88,6 +103,7 @@ def from_parameter_file(path: Path, cell: BagCell | None = None) -> BagCell:
         world_frame=str(params.get("world_frame", out.world_frame)),
         urdf_files=(urdfs[0], urdfs[1]),
         bases=bases if len(bases) == 2 else out.bases,
+        estimator=tuple(sorted((k, v) for k, v in params.items() if k in known)),
     )
 
 
@@ -158,19 +174,35 @@ def read_cell_topics(reader: Any, by_topic: dict[str, Any], cell: BagCell) -> tu
 
 
 def spec_from_bag(
-    cell: BagCell, latched: dict[str, Any], statics: list[Any], tool: str, probe: str, seed: int
+    cell: BagCell,
+    latched: dict[str, Any],
+    statics: list[Any],
+    tool: str | None,
+    probe: str | None,
+    seed: int | None,
 ) -> EstimatorSpec:
-    """The estimator spec of a spec-less bag: ``latched`` maps topics to their first message."""
+    """The estimator spec of a spec-less bag, built as the live node builds its own (``spec_from_parameters``).
+
+    ``latched`` maps topics to their first message. Each estimator parameter is the file's (``cell.estimator``),
+    else the node's default; ``tool``, ``probe`` and ``seed`` where given override the file.
+    """
+    from multiscope_estimator.node.cell import Cell  # noqa: PLC0415
+    from multiscope_estimator.node.estimator_params import declared_defaults, spec_from_parameters  # noqa: PLC0415
+
     urdfs, bases = arm_models(cell, latched, statics)
-    js, w = cell.topics()
-    return EstimatorSpec(
+    values = {**declared_defaults(), **dict(cell.estimator)}
+    values.update({k: v for k, v in (("tool", tool), ("probe", probe), ("seed", seed)) if v is not None})
+    node_cell = Cell(
         arms=cell.arms,
         frames=(cell.ee_frame.format(arm=cell.arms[0]), cell.ee_frame.format(arm=cell.arms[1])),
         urdfs=(urdfs[0], urdfs[1]),
-        bases=(tuple(float(v) for v in bases[0].reshape(16)), tuple(float(v) for v in bases[1].reshape(16))),
-        joint_state_topics=tuple(js),
-        wrench_topics=tuple(w),
-        tool=tool,
-        probe=probe,
-        seed=seed,
+        bases=(bases[0], bases[1]),
+        base_frames=(cell.base_frame.format(arm=cell.arms[0]), cell.base_frame.format(arm=cell.arms[1])),
+        world_frame=cell.world_frame,
+        joint_state_topic=cell.joint_state_topic,
+        wrench_topic=cell.wrench_topic,
     )
+    try:
+        return spec_from_parameters(values.__getitem__, node_cell, cell.topic)
+    except (TypeError, ValueError) as err:
+        raise CellError(f"an estimator parameter of the file is malformed: {err}") from err

@@ -1,8 +1,9 @@
 """``multiscope estimate BAG``: offline estimation from a recorded bag (no DDS), the live node's code path.
 
 A bag the estimator recorded names its own cell. A bag of real drivers needs the cell described: the cell's parameter
-file (``--params``, the file the live nodes were started with) and/or the flags below; URDFs then come from the files
-or the bag's ``robot_description``, base poses from the bag's ``/tf_static``.
+file (``--params``, the file the live nodes were started with: its cell, and the estimator's section for the objects,
+the detector and the filter) and/or the flags below; URDFs then come from the files or the bag's
+``robot_description``, base poses from the bag's ``/tf_static``.
 """
 
 from __future__ import annotations
@@ -17,8 +18,8 @@ from typing import Any
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the estimate verb's arguments."""
     parser.add_argument("bag", type=Path, help="rosbag2 directory (MCAP) or a single .mcap file")
-    parser.add_argument("--tool", default="wrench", help="tool: built-in name or mesh path (default wrench)")
-    parser.add_argument("--probe", default="probe", help="probe: built-in name or mesh path (default probe)")
+    parser.add_argument("--tool", default=None, help="tool: built-in name or mesh path (default: --params', or wrench)")
+    parser.add_argument("--probe", default=None, help="probe: built-in name or mesh (default: --params', or probe)")
     parser.add_argument("--arms", default=None, help="tool arm and probe arm names (default panda_1,panda_2)")
     cell = parser.add_argument_group("cell of a bag without the estimator's spec (flags override --params)")
     cell.add_argument("--params", type=Path, default=None, help="the cell's ROS 2 parameter file")
@@ -33,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         ("probe-arm-urdf", "URDF file of the probe arm"),
     ):
         cell.add_argument(f"--{flag}", default=None, help=what)
-    parser.add_argument("--seed", type=int, default=0, help="filter seed (default 0)")
+    parser.add_argument("--seed", type=int, default=None, help="filter seed (default: --params', or 0)")
     parser.add_argument("--out", type=Path, default=None, help="write results.json into this new directory")
 
 
@@ -61,11 +62,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"multiscope estimate: error: output directory {args.out} exists", file=sys.stderr)
         return 2
     try:
+        cell = cell_from_args(args)
+        given = dict(cell.estimator)  # the file's estimator section: flags win over it, it over the defaults
+        args.tool = args.tool or str(given.get("tool", "wrench"))
+        args.probe = args.probe or str(given.get("probe", "probe"))
+        args.seed = args.seed if args.seed is not None else int(given.get("seed", 0))
         res = estimate_bag(
             args.bag,
             args.tool,
             args.probe,
-            cell_from_args(args),
+            cell,
             PipelineConfig(seed=args.seed),
             None
             if quiet

@@ -12,7 +12,7 @@ from typing import Any
 from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_estimator.core.policy.config import PolicyConfig
 from multiscope_estimator.core.spec import EstimatorSpec
-from multiscope_estimator.node.cell import Cell
+from multiscope_estimator.node.cell import Cell, declare_cell_parameters
 
 
 def declare_estimator_parameters(node: Any) -> None:
@@ -79,3 +79,24 @@ def spec_from_parameters(param: Callable[[str], Any], cell: Cell, resolve: Calla
         release_force=float(param("release_force")),
         max_force=float(param("max_force")),
     )
+
+
+class _Declared:
+    """Records what ``declare_parameter`` is called with (a stand-in for a node)."""
+
+    def __init__(self) -> None:
+        self.defaults: dict[str, Any] = {}
+
+    def declare_parameter(self, name: str, value: Any) -> None:
+        self.defaults[name] = value
+
+
+def declared_defaults() -> dict[str, Any]:
+    """Every parameter ``estimator_node`` declares (the cell's and its own) with its default: the one list of them.
+
+    What offline estimation of a parameter file accepts (``multiscope_bringup.bag_cell``).
+    """
+    recorder = _Declared()
+    declare_cell_parameters(recorder)
+    declare_estimator_parameters(recorder)
+    return recorder.defaults
