@@ -35,7 +35,8 @@ if [ "$(cat "$VENV/.multiscope-stamp" 2>/dev/null || true)" != "$venv_stamp" ]; 
     "$py" -m venv "$VENV"
   fi
   say "installing requirements.lock (first run: about a minute)"
-  "$VENV/bin/python3" -m pip install --quiet --disable-pip-version-check -r requirements.lock
+  # --no-compile: bytecode is written at first import instead, for the modules a run imports, not every file
+  "$VENV/bin/python3" -m pip install --quiet --disable-pip-version-check --no-compile -r requirements.lock
   "$VENV/bin/python3" scripts/fix_ros_wheel_cmake.py >&2
   echo "$venv_stamp" > "$VENV/.multiscope-stamp"
   rm -f "$ROOT/install/.multiscope-stamp"   # a new venv invalidates the build
