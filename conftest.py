@@ -30,11 +30,3 @@ def pytest_terminal_summary(terminalreporter: Any) -> None:
     for line in _SKIPS:
         terminalreporter.write_line(f"SKIP IS A FAILURE: {line}", red=True)
 
-
-def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """The slow and the DDS tests first, each group in collection order.
-
-    Under pytest-xdist (``scripts/test.sh``) the workers then start the long tests first and fill the end of the
-    run with the short ones (longest-first scheduling), rather than finishing on a late long test alone.
-    """
-    items.sort(key=lambda item: 0 if item.get_closest_marker("slow") or item.get_closest_marker("ros") else 1)
