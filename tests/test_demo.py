@@ -190,8 +190,10 @@ def _check_recorded_tf(bag: Path) -> None:
             read("/multiscope/tool/pose"),
             read("/panda_1/joint_states"),
         )
-    estimated = [t for m in tf for t in m.transforms if t.child_frame_id == "multiscope_tool"]
+    # the in-hand pose is latched on /tf_static (it holds until the next poke), never on /tf
+    estimated = [t for m in static for t in m.transforms if t.child_frame_id == "multiscope_tool"]
     assert len(estimated) == len(poses) == 1, (len(estimated), len(poses))
+    assert not [t for m in tf for t in m.transforms if t.child_frame_id.startswith("multiscope_")]
     assert estimated[0].header.frame_id == "panda_1_grasptarget"
     assert estimated[0].header.stamp == poses[0].header.stamp, (estimated[0].header, poses[0].header)
     p = poses[0].pose.pose.position

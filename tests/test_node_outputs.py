@@ -139,10 +139,10 @@ def test_cleanup_frees_and_namespace_applies(context: Any) -> None:
     try:
         assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
         topics = {p.topic_name for p in node.publishers}
-        assert {"/multiscope/tool/pose", "/multiscope/tool/particle_poses", "/tf", "/diagnostics"} <= topics
+        assert {"/multiscope/tool/pose", "/multiscope/tool/particle_poses", "/tf_static", "/diagnostics"} <= topics
         assert node.trigger_cleanup() == TransitionCallbackReturn.SUCCESS
         left = {p.topic_name for p in node.publishers}
-        assert not {t for t in left if "multiscope" in t or t in ("/tf", "/diagnostics")}, left
+        assert not {t for t in left if "multiscope" in t or t in ("/tf_static", "/diagnostics")}, left
         assert node.pipeline is None and node._remote is None
         assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
     finally:
@@ -151,7 +151,7 @@ def test_cleanup_frees_and_namespace_applies(context: Any) -> None:
     try:
         assert ns.trigger_configure() == TransitionCallbackReturn.SUCCESS
         topics = {p.topic_name for p in ns.publishers}
-        assert "/cell_a/multiscope/tool/pose" in topics and "/tf" in topics
+        assert "/cell_a/multiscope/tool/pose" in topics and "/tf_static" in topics
         assert ns.spec.joint_state_topics == ("/cell_a/panda_1/joint_states", "/cell_a/panda_2/joint_states")
     finally:
         ns.destroy_node()
@@ -424,3 +424,47 @@ def test_a_killed_worker_is_restarted_and_the_estimates_stay_exact(context: Any,
         node.destroy_node()
     assert got.reasons == {"worker_restarted": 1}, got.reasons
     assert got.same_estimates(clean)
+
+
+def test_the_in_hand_transforms_reach_a_listener_that_starts_later(context: Any, stream: list[tuple[str, Any]]) -> None:
+    """``<EE> -> multiscope_tool`` stays resolvable from what is on the wire after the last poke (issue 51).
+
+    The poses go out on ``/tf_static``, transient local: a listener that subscribes seconds after the last update
+    (as an RViz or a MoveIt started later, or tf2's static buffer at any later time) still receives both in-hand
+    transforms, equal to the published estimate. The wheels have no tf2, so the wire is checked, not a lookup.
+    """
+    import time  # noqa: PLC0415
+
+    import rclpy  # noqa: PLC0415
+    from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
+
+    from multiscope_estimator.node.tf import TF_STATIC_QOS  # noqa: PLC0415
+    from tf2_msgs.msg import TFMessage  # noqa: PLC0415
+
+    node = make_node(context)
+    listener = None
+    try:
+        feed(node, stream)
+        result = outcome(node)
+        time.sleep(2.0)  # the estimate is old news when the listener starts
+        listener = rclpy.create_node("late_tf_listener", context=context)
+        got: list[Any] = []
+        listener.create_subscription(TFMessage, "/tf_static", got.append, TF_STATIC_QOS)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(listener)
+        deadline = time.monotonic() + 20.0
+        while not got and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.1)
+        assert got, "no /tf_static message reached the late listener"
+        transforms = {t.child_frame_id: t for t in got[-1].transforms}
+        assert set(transforms) == {"multiscope_tool", "multiscope_probe"}
+        for k, child in enumerate(("multiscope_tool", "multiscope_probe")):
+            t = transforms[child]
+            assert t.header.frame_id == ("panda_1_grasptarget", "panda_2_grasptarget")[k]
+            np.testing.assert_allclose(
+                [t.transform.translation.x, t.transform.translation.z], result.estimates[-1][k][:2], atol=1e-12
+            )
+    finally:
+        if listener is not None:
+            listener.destroy_node()
+        node.destroy_node()

@@ -1,7 +1,11 @@
 """Where one update's estimates go out: poses and TF first, then particles, contacts and markers.
 
-Topics relative to the node's namespace (``multiscope/{tool,probe}/...``, ``multiscope/markers``); TF on ``/tf``.
-Every message carries the poke's measurement stamp (the end of contact).
+Topics relative to the node's namespace (``multiscope/{tool,probe}/...``, ``multiscope/markers``). The in-hand poses
+go out on ``/tf_static`` (reliable, transient local, as tf2_ros's static broadcaster): the object is rigid in its
+hand until the next poke replaces the transform, so a listener resolves ``<EE frame> -> multiscope_tool`` at any
+time, and one that starts later (RViz, MoveIt) still receives it; on ``/tf`` it went out once per poke and tf2
+dropped it from a listener's 10 s buffer although it still held. Every message carries the poke's measurement stamp
+(the end of contact).
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ from multiscope_estimator.core.geometry.objects import ObjectModel
 from multiscope_estimator.core.geometry.se3 import se2_to_matrix
 from multiscope_estimator.node.boundary import to_time
 from multiscope_estimator.node.outputs import contact_particles, estimate_pose, particle_cloud
-from multiscope_estimator.node.tf import TF_QOS, tf_message, transform_msg
+from multiscope_estimator.node.tf import TF_STATIC_QOS, tf_message, transform_msg
 from multiscope_estimator.node.visual import (
     COLOURS,
     contact_arrows,
@@ -58,7 +62,7 @@ class ResultOutputs:
         self.pose = {o: pub(PoseWithCovarianceStamped, f"multiscope/{o}/pose", POSE_QOS) for o in OBJECTS}
         self.contacts = {o: pub(ContactParticles, f"multiscope/{o}/contacts", CLOUD_QOS) for o in OBJECTS}
         self.markers = pub(MarkerArray, "multiscope/markers", EVENT_QOS)
-        self.tf = pub(TFMessage, "/tf", TF_QOS)
+        self.tf = pub(TFMessage, "/tf_static", TF_STATIC_QOS)  # both objects in each message: it is latched whole
 
     def publish(self, res: ActionResult) -> None:
         """Poses and TF first (what an operator or a planner waits for), then particles, contacts and markers."""
