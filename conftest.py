@@ -29,4 +29,3 @@ def pytest_terminal_summary(terminalreporter: Any) -> None:
     """Say which skips failed the run."""
     for line in _SKIPS:
         terminalreporter.write_line(f"SKIP IS A FAILURE: {line}", red=True)
-

@@ -122,7 +122,13 @@ def test_tf_pose_arrays_markers_and_diagnostics(context: Any, stream: list[tuple
     assert arrows and all(len(m.points) == 2 and m.frame_locked for m in arrows)
     assert got["pub_markers"][2].markers[0].action == Marker.DELETEALL  # after two updates the reset cleared them
     # /diagnostics: one status with the counters
-    (status,) = got["pub_diagnostics"][-1].status
+    status, *inputs = got["pub_diagnostics"][-1].status
+    assert [s.name.split(" input ")[-1] for s in inputs] == [
+        "/panda_1/joint_states",
+        "/panda_1/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame",
+        "/panda_2/joint_states",
+        "/panda_2/franka_robot_state_broadcaster/external_wrench_in_stiffness_frame",
+    ]
     values = {kv.key: kv.value for kv in status.values}
     assert values["pokes processed"] == "2"
     assert values["polish applied"] in ("True", "False") and float(values["polish cost per poke"]) >= 0.0
@@ -467,4 +473,36 @@ def test_the_in_hand_transforms_reach_a_listener_that_starts_later(context: Any,
     finally:
         if listener is not None:
             listener.destroy_node()
+        node.destroy_node()
+
+
+def test_a_silent_input_warns_by_name_and_clears_when_it_returns(context: Any, stream: list[tuple[str, Any]]) -> None:
+    """/diagnostics per input: OK with its rate while it flows, WARN naming the topic once silent past
+    ``input_stale_s``, OK again when it returns (issue 51: a silent tool arm had left the node OK)."""
+    import time  # noqa: PLC0415
+
+    from diagnostic_msgs.msg import DiagnosticStatus  # noqa: PLC0415
+
+    node = make_node(context, {"input_stale_s": 0.3})
+    try:
+        got = _capture(node)
+
+        def inputs() -> dict[str, Any]:
+            node._publish_status()
+            return {s.name.split(" input ")[-1]: s for s in got["pub_diagnostics"][-1].status[1:]}
+
+        feed(node, stream[:200])
+        assert {s.level for s in inputs().values()} == {DiagnosticStatus.OK}
+        time.sleep(0.5)
+        silent = inputs()
+        assert {s.level for s in silent.values()} == {DiagnosticStatus.WARN}
+        tool_js = "/panda_1/joint_states"
+        assert silent[tool_js].message.startswith(f"no message on {tool_js} for ")
+        feed(node, [(t, m) for t, m in stream[200:] if t == tool_js][:5])  # the tool arm's joint states return
+        back = inputs()
+        assert back[tool_js].level == DiagnosticStatus.OK
+        assert {s.level for k, s in back.items() if k != tool_js} == {DiagnosticStatus.WARN}
+        assert float({kv.key: kv.value for kv in back[tool_js].values}["last stamp (s)"]) > 0.0
+        outcome(node)
+    finally:
         node.destroy_node()

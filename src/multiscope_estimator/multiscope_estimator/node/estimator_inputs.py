@@ -67,6 +67,9 @@ class EstimatorInputs(LifecycleNode):
         self.input_callbacks: dict[str, Any] = {}  # topic -> the callback of decoded messages (fault injection)
         self.raw_callbacks: dict[str, Any] = {}  # topic -> one message's CDR bytes handled at once (fault injection)
         self._typestore = get_typestore(Stores.ROS2_JAZZY)
+        self.last_received: dict[str, float] = {}  # input -> monotonic time of its last message (s)
+        self.last_stamp_ns: dict[str, int] = {}  # input -> the stamp of its last message fed
+        self.activated_at: float | None = None  # monotonic time of the last activation (inputs expected since)
 
     # ------------------------------------------------------------------------------------------ what a subclass does
     def _handle(self, pokes: list[DetectedPoke]) -> None:
@@ -108,6 +111,7 @@ class EstimatorInputs(LifecycleNode):
                 self.raw_callbacks[topic] = self._raw_callback(topic)
                 inbox.add(topic, msg_type, self._input_qos)
         self._last_drain = None
+        self.activated_at = time.monotonic()
         self._drain_timer = self.create_timer(self._drain_period, self._drain)
 
     def _decoder(self, msg_type: Any, key: str) -> Any:
@@ -167,7 +171,16 @@ class EstimatorInputs(LifecycleNode):
         for _, call, args in heapq.merge(*streams, key=operator.itemgetter(0)):
             call(*args)
 
+    def input_topics(self) -> dict[str, str]:
+        """Each input's counter key (``<arm>/joint_states``, ``<arm>/wrench``) -> its resolved topic."""
+        out = {}
+        for i, a in enumerate(self.arms):
+            out[f"{a}/joint_states"] = self.spec.joint_state_topics[i]
+            out[f"{a}/wrench"] = self.spec.wrench_topics[i]
+        return out
+
     def _unsubscribe(self) -> None:
+        self.activated_at = None
         if self._drain_timer is not None:
             self.destroy_timer(self._drain_timer)
             self._drain_timer = None
@@ -180,6 +193,7 @@ class EstimatorInputs(LifecycleNode):
     def _count(self, key: str, reason: str | None = None, detail: str = "") -> None:
         if reason is None:
             self.received[key] = self.received.get(key, 0) + 1
+            self.last_received[key] = time.monotonic()
             return
         self.rejected_inputs[key] = self.rejected_inputs.get(key, 0) + 1
         self.reasons[reason] = self.reasons.get(reason, 0) + 1
@@ -190,14 +204,17 @@ class EstimatorInputs(LifecycleNode):
     def _counter(self, key: str) -> Any:
         def received(n: int) -> None:
             self.received[key] = self.received.get(key, 0) + n
+            self.last_received[key] = time.monotonic()
 
         return received
 
     def _js_feed(self, arm: int) -> Any:
         """(stamp ns, joint positions in URDF order) of ``arm`` -> the pipeline (and ``_on_tool_joint_state``)."""
+        key = f"{self.arms[arm]}/joint_states"
 
         def feed(t_ns: int, q: Array) -> None:
             assert self.pipeline is not None
+            self.last_stamp_ns[key] = t_ns
             self._handle(self.pipeline.feed_joint_state(arm, t_ns, q))
             if arm == 0:
                 self._on_tool_joint_state(t_ns, q)
@@ -206,9 +223,11 @@ class EstimatorInputs(LifecycleNode):
 
     def _w_feed(self, arm: int) -> Any:
         """(stamp ns, libfranka wrench) of ``arm`` -> the pipeline."""
+        key = f"{self.arms[arm]}/wrench"
 
         def feed(t_ns: int, w: Array) -> None:
             assert self.pipeline is not None
+            self.last_stamp_ns[key] = t_ns
             self._handle(self.pipeline.feed_wrench(arm, t_ns, w))
 
         return feed

@@ -41,7 +41,7 @@ from multiscope_estimator.node.outputs import next_poke, poke_event
 from multiscope_estimator.node.remote_filter import RemoteFilter
 from multiscope_estimator.node.result_outputs import EVENT_QOS, POSE_QOS, ResultOutputs
 from multiscope_estimator.node.spin import init, spin_until_shutdown
-from multiscope_estimator.node.status import status_messages
+from multiscope_estimator.node.status import InputHealth, input_status, status_messages
 from multiscope_msgs.msg import EstimatorStatus, NextPoke, PokeEvent
 
 Array = NDArray[np.float64]
@@ -69,6 +69,8 @@ class EstimatorNode(EstimatorInputs):
         self.last_duration = 0.0
         self.state_code = EstimatorStatus.STATE_UNCONFIGURED
         self._made: list[tuple[str, Any]] = []  # (kind, entity) created by configure, destroyed by cleanup
+        self._last_status: float | None = None  # monotonic time of the last status tick
+        self._received_before: dict[str, int] = {}  # per input, messages received at the last status tick
 
     # ------------------------------------------------------------------------------------------ lifecycle
     def _param(self, name: str) -> Any:
@@ -277,11 +279,34 @@ class EstimatorNode(EstimatorInputs):
             {**self.reasons, **self.pipeline.rejected},
             self.last_error,
         )
+        diag.status += self._input_statuses()
         try:
             self.pub_status.publish(st)
             self.pub_diagnostics.publish(diag)
         except Exception as err:  # publishing while inactive is refused by lifecycle publishers
             self.get_logger().debug(f"status not published: {err}")
+
+    def _input_statuses(self) -> list[Any]:
+        """One DiagnosticStatus per input topic (``node/status.py``), from the counts since the last tick."""
+        now = time.monotonic()
+        period = now - self._last_status if self._last_status is not None else 0.0
+        self._last_status = now
+        stale_s = float(self._param("input_stale_s"))
+        out = []
+        for key, topic in self.input_topics().items():
+            seen = self.last_received.get(key)
+            health = InputHealth(
+                topic=topic,
+                received=self.received.get(key, 0),
+                received_before=self._received_before.get(key, 0),
+                period_s=period,
+                age_s=None if seen is None else now - seen,
+                active_s=None if self.activated_at is None else now - self.activated_at,
+                last_stamp_ns=self.last_stamp_ns.get(key),
+            )
+            out.append(input_status(key, health, stale_s, "/".join(self.arms)))
+        self._received_before = dict(self.received)
+        return out
 
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         with self._lock:

@@ -50,6 +50,9 @@ def declare_estimator_parameters(node: Any) -> None:
     d("input_drain_period_s", 0.01)
     d("input_queue_depth", 1000)
     d("update_in_process", True)  # run MultiSCOPE in a worker process (no GIL contention with ingestion)
+    # /diagnostics warns about an input topic (naming it) silent for longer than this, s; the warning clears when
+    # messages arrive again (the drivers publish at 100 Hz-1 kHz)
+    d("input_stale_s", 0.5)
 
 
 def spec_from_parameters(param: Callable[[str], Any], cell: Cell, resolve: Callable[[str, str], str]) -> EstimatorSpec:

@@ -1,11 +1,17 @@
-"""The estimator's health as messages: ``EstimatorStatus`` and its ``/diagnostics`` view, from the node's counters."""
+"""The estimator's health as messages: ``EstimatorStatus`` and its ``/diagnostics`` view, from the node's counters.
+
+``/diagnostics`` carries one status for the estimation and one per input topic: its rate over the last status
+period, the stamp of its last message, and WARN naming the topic while nothing arrived for ``stale_s`` (or never,
+once the node is active); it clears when the input recovers.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from multiscope_estimator.core.filter.results import ActionResult
 from multiscope_estimator.node.visual import diagnostics
@@ -71,3 +77,43 @@ def status_messages(
         "/".join(arms),
     )
     return st, diag
+
+
+@dataclass(frozen=True)
+class InputHealth:
+    """What the node knows of one input at a status tick (times monotonic, s; stamps ns)."""
+
+    topic: str
+    received: int  # messages so far
+    received_before: int  # ... at the previous tick
+    period_s: float  # since the previous tick
+    age_s: float | None  # since its last message; None: none yet
+    active_s: float | None  # since the node was activated; None: inactive
+    last_stamp_ns: int | None
+
+
+def input_status(key: str, health: InputHealth, stale_s: float, hardware_id: str) -> DiagnosticStatus:
+    """One input's DiagnosticStatus: OK with its rate, WARN naming the topic while it is silent past ``stale_s``."""
+    st = DiagnosticStatus()
+    st.name, st.hardware_id = f"multiscope_estimator: input {health.topic}", hardware_id
+    rate = (health.received - health.received_before) / health.period_s if health.period_s > 0 else 0.0
+    silent = health.age_s if health.age_s is not None else health.active_s
+    if health.active_s is not None and silent is not None and silent > stale_s:
+        st.level = DiagnosticStatus.WARN
+        st.message = (
+            f"no message on {health.topic} for {silent:.1f} s"
+            if health.age_s is not None
+            else f"no message on {health.topic} since activation {silent:.1f} s ago"
+        )
+    else:
+        st.level, st.message = DiagnosticStatus.OK, f"{rate:.0f} Hz"
+    stamp = "-" if health.last_stamp_ns is None else f"{health.last_stamp_ns / 1e9:.3f}"
+    age = "-" if health.age_s is None else f"{health.age_s:.2f}"
+    st.values = [
+        KeyValue(key="input", value=key),
+        KeyValue(key="rate (Hz)", value=f"{rate:.1f}"),
+        KeyValue(key="received", value=str(health.received)),
+        KeyValue(key="last stamp (s)", value=stamp),
+        KeyValue(key="since last message (s)", value=age),
+    ]
+    return st
