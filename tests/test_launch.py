@@ -75,14 +75,14 @@ def test_launch_starts_installed_nodes_with_their_own_parameters(description: An
     params_file = Path(_resolve(declared["params_file"], config))
     assert params_file.exists()  # installed into share/ by setup.py
     doc = yaml.safe_load(params_file.read_text())
-    params = {**doc["/**"]["ros__parameters"], **doc["/multiscope_estimator"]["ros__parameters"]}
+    params = {**doc["/**"]["ros__parameters"], **doc["/**/multiscope_estimator"]["ros__parameters"]}
     node_dir = ROOT / "src/multiscope_estimator/multiscope_estimator/node"
     cell = (node_dir / "cell.py").read_text()  # the cell's parameters, declared by every node of the cell
     source = "".join(f.read_text() for f in sorted(node_dir.glob("estimator*.py"))) + cell  # the node and its parts
     for name in [*params, *estimator.kwargs["parameters"][1]]:
         assert f'd("{name}"' in source, f"estimator_node declares no parameter {name!r}"
     calibration = cell + (ROOT / "src/calibration/multiscope_calibration/node.py").read_text()
-    for name in {**doc["/**"]["ros__parameters"], **doc["/multiscope_calibration"]["ros__parameters"]}:
+    for name in {**doc["/**"]["ros__parameters"], **doc["/**/multiscope_calibration"]["ros__parameters"]}:
         assert f'd("{name}"' in calibration, f"calibration_node declares no parameter {name!r}"
     # with the default arguments every remap is the identity onto the file's own topic templates
     for arm_key, (src, dst) in zip(

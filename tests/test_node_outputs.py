@@ -506,3 +506,27 @@ def test_a_silent_input_warns_by_name_and_clears_when_it_returns(context: Any, s
         outcome(node)
     finally:
         node.destroy_node()
+
+
+def test_the_parameter_files_node_section_applies_under_a_namespace_remap(context: Any, tmp_path: Path) -> None:
+    """``/**/multiscope_estimator`` (the shipped files' section) reaches the node under ``-r __ns:=/cell_a``.
+
+    Read by rcl's own parameter-file parser, as ``ros2 run`` would: the README's two-cell recipe no longer drops the
+    file's node section (``/multiscope_estimator`` matches only the root namespace: with it, this test fails on
+    ``/cell_a``) for the built-in defaults.
+    """
+    import yaml  # noqa: PLC0415
+
+    from multiscope_estimator.node.estimator_node import EstimatorNode  # noqa: PLC0415
+
+    shipped = Path(__file__).resolve().parents[1] / "src/multiscope_bringup/config/franka_duo.yaml"
+    assert "/**/multiscope_estimator" in yaml.safe_load(shipped.read_text())
+    path = tmp_path / "cell.yaml"
+    path.write_text(yaml.safe_dump({"/**/multiscope_estimator": {"ros__parameters": {"tool": "hex_key"}}}))
+    for ns in ("/cell_a", "/"):
+        node = EstimatorNode(context=context, cli_args=["--ros-args", "-r", f"__ns:={ns}", "--params-file", str(path)])
+        try:
+            assert node.get_namespace() == ns
+            assert node.get_parameter("tool").value == "hex_key", ns
+        finally:
+            node.destroy_node()

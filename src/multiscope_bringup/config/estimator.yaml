@@ -15,7 +15,7 @@
     tool_arm_base: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]   # x, y, z (m), roll, pitch, yaw (rad) in world_frame
     probe_arm_base: [1.0, 0.0, 0.0, 0.0, 0.0, 3.141592653589793]
 
-/multiscope_estimator:
+/**/multiscope_estimator:  # any namespace (-r __ns:=/cell_a): ROS 2 matches the wildcard
   ros__parameters:
     tool: wrench                           # built-in name (wrench, hex_key, pawl, gear) or a mesh path
     probe: probe

@@ -25,7 +25,7 @@
     tool_arm_base: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     probe_arm_base: [1.0, 0.0, 0.0, 0.0, 0.0, 3.141592653589793]
 
-/multiscope_estimator:
+/**/multiscope_estimator:  # any namespace (-r __ns:=/cell_a): ROS 2 matches the wildcard
   ros__parameters:
     tool: wrench                     # built-in name (wrench, hex_key, pawl, gear) or a mesh file (metres)
     probe: probe
@@ -35,7 +35,7 @@
     recommend_every_side: false      # true: multiscope/next_poke may name the tool's far side (your cell turns it)
     next_poke_objective: design      # the ranking: design (what earlier pokes saw least), pose or information
 
-/multiscope_calibration:
+/**/multiscope_calibration:
   ros__parameters:
     attachment: [0.0, 0.0, 0.02, 3.141592653589793, 0.0, 0.0]  # tool EE -> probe EE while coupled (m, rad)
     output_dir: ""                   # write calibration.json / calibration.yaml here on ~/stop
