@@ -7,6 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from multiscope_estimator.bench.provenance import read_stamped
 from multiscope_evaluation import paper
 
 HEAD = (
@@ -259,16 +260,12 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
     if answers_path.exists():
         from multiscope_evaluation.answers import answers_section  # noqa: PLC0415
 
-        lines += answers_section(
-            [json.loads(raw) for raw in answers_path.read_text(encoding="utf-8").splitlines() if raw.strip()]
-        )
+        lines += answers_section(read_stamped(answers_path))
     oracle_path = results / "poke_oracle.jsonl"
     if oracle_path.exists():
         from multiscope_evaluation.oracle import oracle_section  # noqa: PLC0415
 
-        lines += oracle_section(
-            [json.loads(raw) for raw in oracle_path.read_text(encoding="utf-8").splitlines() if raw.strip()]
-        )
+        lines += oracle_section(read_stamped(oracle_path))
     mesh_path = results / "mesh.json"
     if mesh_path.exists():
         mesh = json.loads(mesh_path.read_text())

@@ -10,7 +10,6 @@ rewrites it beside BENCHMARKS.md; ``python3 -m multiscope_evaluation.tuning_doc`
 from __future__ import annotations
 
 import dataclasses
-import json
 import re
 import textwrap
 from pathlib import Path
@@ -18,6 +17,7 @@ from typing import Any
 
 import yaml
 
+from multiscope_estimator.bench.provenance import read_stamped
 from multiscope_estimator.core.policy.config import PolicyConfig
 from multiscope_estimator.core.polish.config import RefineConfig
 
@@ -42,9 +42,7 @@ def load_records(path: Path = RECORDS) -> list[dict[str, Any]]:
 
 def tuned_fields(cls_name: str) -> list[str]:
     """The fields a config class's docstring or comments mark ``(tuned)``: each must have a record."""
-    source = Path(
-        {"RefineConfig": RefineConfig, "PolicyConfig": PolicyConfig}[cls_name].__module__.replace(".", "/") + ".py"
-    )
+    source = Path(type(CONFIGS[cls_name]).__module__.replace(".", "/") + ".py")
     text = (ROOT / "src/multiscope_estimator" / source).read_text(encoding="utf-8")
     names = [f.name for f in dataclasses.fields(CONFIGS[cls_name])]
     found = []
@@ -64,13 +62,7 @@ def tuned_fields(cls_name: str) -> list[str]:
 
 
 def _runs(results: Path) -> dict[str, list[dict[str, Any]]]:
-    out = {}
-    for name in RUN_FILES:
-        path = results / name
-        out[name] = (
-            [json.loads(r) for r in path.read_text(encoding="utf-8").splitlines() if r.strip()] if path.exists() else []
-        )
-    return out
+    return {name: read_stamped(results / name) for name in RUN_FILES}
 
 
 def _anchor(file: str, index: int, commit: str) -> str:
@@ -113,7 +105,7 @@ def _slug(heading: str) -> str:
     return re.sub(r"[^a-z0-9 _-]", "", heading.lower()).replace(" ", "-")
 
 
-def runs_section(results: Path, runs: dict[str, list[dict[str, Any]]]) -> list[str]:
+def runs_section(runs: dict[str, list[dict[str, Any]]]) -> list[str]:
     """Every tuning run, oldest first per script: the filter's (``tune.py``) and the next-poke policy's."""
     from multiscope_evaluation.policies import policy_tuning_section  # noqa: PLC0415
     from multiscope_evaluation.report import filter_tuning_section  # noqa: PLC0415
@@ -137,7 +129,7 @@ def render(records_path: Path = RECORDS, results: Path = RESULTS) -> str:
         "decision; the defaults are read from the code. Then every tuning run, oldest first.",
         "",
         *settings_section(records, runs),
-        *runs_section(results, runs),
+        *runs_section(runs),
     ]
     return "\n".join(lines).rstrip() + "\n"
 

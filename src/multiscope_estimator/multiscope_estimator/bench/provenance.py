@@ -48,3 +48,11 @@ def append_stamped(path: str | os.PathLike[str], fields: dict[str, Any]) -> dict
     with open(path, "a", encoding="utf-8") as f:
         f.write(json.dumps(doc) + "\n")
     return doc
+
+
+def read_stamped(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
+    """Every record ``append_stamped`` wrote to ``path``, oldest first (blank lines skipped; no file: none)."""
+    if not os.path.exists(path):
+        return []
+    with open(path, encoding="utf-8") as f:
+        return [json.loads(line) for line in f if line.strip()]
