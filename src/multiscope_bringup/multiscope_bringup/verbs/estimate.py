@@ -56,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
     from multiscope_estimator.core.common.errors import EstimatorError  # noqa: PLC0415
     from multiscope_estimator.core.pipeline import PipelineConfig  # noqa: PLC0415
+    from multiscope_estimator.node.estimator_params import declared_defaults  # noqa: PLC0415
 
     quiet = bool(getattr(args, "quiet", False))  # a caller that prints its own per-poke lines (multiscope sim)
     if args.out is not None and args.out.exists():
@@ -63,10 +64,11 @@ def run(args: argparse.Namespace) -> int:
         return 2
     try:
         cell = cell_from_args(args)
-        given = dict(cell.estimator)  # the file's estimator section: flags win over it, it over the defaults
-        args.tool = args.tool or str(given.get("tool", "wrench"))
-        args.probe = args.probe or str(given.get("probe", "probe"))
-        args.seed = args.seed if args.seed is not None else int(given.get("seed", 0))
+        # flags win over the file's estimator section, it over the node's declared defaults
+        given = {**declared_defaults(), **dict(cell.estimator)}
+        args.tool = args.tool or str(given["tool"])
+        args.probe = args.probe or str(given["probe"])
+        args.seed = args.seed if args.seed is not None else int(given["seed"])
         res = estimate_bag(
             args.bag,
             args.tool,
