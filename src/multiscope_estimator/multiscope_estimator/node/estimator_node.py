@@ -49,6 +49,7 @@ Array = NDArray[np.float64]
 FINAL_COUNTS_PREFIX = "multiscope_estimator final input counts: "
 # the longest time between two drains of the input queues: past input_queue_depth / rate, a queue overflowed
 LONGEST_PAUSE_PREFIX = "multiscope_estimator longest pause between input drains (s): "
+RATE_WINDOW_S = 1.0  # an input's rate on /diagnostics: its messages over at least this long
 
 
 class EstimatorNode(EstimatorInputs):
@@ -69,8 +70,8 @@ class EstimatorNode(EstimatorInputs):
         self.last_duration = 0.0
         self.state_code = EstimatorStatus.STATE_UNCONFIGURED
         self._made: list[tuple[str, Any]] = []  # (kind, entity) created by configure, destroyed by cleanup
-        self._last_status: float | None = None  # monotonic time of the last status tick
-        self._received_before: dict[str, int] = {}  # per input, messages received at the last status tick
+        self._rate_window: tuple[float, dict[str, int]] | None = None  # its start (monotonic s) and counts then
+        self._input_rates: dict[str, float] = {}  # per input, messages per second over the last full window
 
     # ------------------------------------------------------------------------------------------ lifecycle
     def _param(self, name: str) -> Any:
@@ -287,10 +288,17 @@ class EstimatorNode(EstimatorInputs):
             self.get_logger().debug(f"status not published: {err}")
 
     def _input_statuses(self) -> list[Any]:
-        """One DiagnosticStatus per input topic (``node/status.py``), from the counts since the last tick."""
+        """One DiagnosticStatus per input topic (``node/status.py``).
+
+        The rates are counts over at least ``RATE_WINDOW_S``: the status also goes out right after each update (on
+        the update worker), and a window that short would read a burst or a gap as the input's rate.
+        """
         now = time.monotonic()
-        period = now - self._last_status if self._last_status is not None else 0.0
-        self._last_status = now
+        if self._rate_window is None or now - self._rate_window[0] >= RATE_WINDOW_S:
+            if self._rate_window is not None:
+                start, counts = self._rate_window
+                self._input_rates = {k: (n - counts.get(k, 0)) / (now - start) for k, n in self.received.items()}
+            self._rate_window = (now, dict(self.received))
         stale_s = float(self._param("input_stale_s"))
         out = []
         for key, topic in self.input_topics().items():
@@ -298,14 +306,12 @@ class EstimatorNode(EstimatorInputs):
             health = InputHealth(
                 topic=topic,
                 received=self.received.get(key, 0),
-                received_before=self._received_before.get(key, 0),
-                period_s=period,
+                rate_hz=self._input_rates.get(key, 0.0),
                 age_s=None if seen is None else now - seen,
                 active_s=None if self.activated_at is None else now - self.activated_at,
                 last_stamp_ns=self.last_stamp_ns.get(key),
             )
             out.append(input_status(key, health, stale_s, "/".join(self.arms)))
-        self._received_before = dict(self.received)
         return out
 
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:

@@ -1,8 +1,8 @@
 """The estimator's health as messages: ``EstimatorStatus`` and its ``/diagnostics`` view, from the node's counters.
 
-``/diagnostics`` carries one status for the estimation and one per input topic: its rate over the last status
-period, the stamp of its last message, and WARN naming the topic while nothing arrived for ``stale_s`` (or never,
-once the node is active); it clears when the input recovers.
+``/diagnostics`` carries one status for the estimation and one per input topic: its rate over the last second, the
+stamp of its last message, and WARN naming the topic while nothing arrived for ``stale_s`` (or never, once the node
+is active); it clears when the input recovers.
 """
 
 from __future__ import annotations
@@ -85,8 +85,7 @@ class InputHealth:
 
     topic: str
     received: int  # messages so far
-    received_before: int  # ... at the previous tick
-    period_s: float  # since the previous tick
+    rate_hz: float  # messages per second, over the node's last rate window
     age_s: float | None  # since its last message; None: none yet
     active_s: float | None  # since the node was activated; None: inactive
     last_stamp_ns: int | None
@@ -96,7 +95,7 @@ def input_status(key: str, health: InputHealth, stale_s: float, hardware_id: str
     """One input's DiagnosticStatus: OK with its rate, WARN naming the topic while it is silent past ``stale_s``."""
     st = DiagnosticStatus()
     st.name, st.hardware_id = f"multiscope_estimator: input {health.topic}", hardware_id
-    rate = (health.received - health.received_before) / health.period_s if health.period_s > 0 else 0.0
+    rate = health.rate_hz
     silent = health.age_s if health.age_s is not None else health.active_s
     if health.active_s is not None and silent is not None and silent > stale_s:
         st.level = DiagnosticStatus.WARN
