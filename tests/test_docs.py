@@ -55,4 +55,4 @@ def test_readme_fits_a_newcomer() -> None:
 def test_benchmarks_md_opens_with_its_targets() -> None:
     text = (ROOT / "BENCHMARKS.md").read_text(encoding="utf-8")
     head = text[: text.index("## Accuracy")]
-    assert "## Targets" in head and "| target |" in head.replace("| target | ", "| target |"), head[:500]
+    assert "## Targets" in head and "| benchmark | figure | target | met | commit |" in head, head[:500]
