@@ -81,7 +81,7 @@ def test_five_actions_beat_the_prior_at_random_truths(wrench: ObjectModel, probe
     The baseline is the filter's own initial particle mean: a do-nothing estimator scores exactly 1.0 x. Measured at
     03ccbd8 (seeds 0-5): tool 0.73 mm mean, 0.051 x its baseline; probe 4.4 mm, 0.82 x (its rotation about the tip
     is unobservable from tip touches, so its translation is only partly told). Bounds: the measured figures with
-    about 50 % margin for the tool and 20 % for the probe.
+    about 50 % margin for the tool; the probe strictly better than no data (measured 0.82 x).
     """
     cfg = MultiScopeConfig()
     errors, baseline = [], []
@@ -97,7 +97,7 @@ def test_five_actions_beat_the_prior_at_random_truths(wrench: ObjectModel, probe
         errors.append([np.linalg.norm(e.mean[:2] - truth[i][:2]) for i, e in enumerate((res.tool, res.probe))])
     ratio = np.mean(errors, axis=0) / np.mean(baseline, axis=0)
     assert ratio[0] <= 0.08 and np.mean(errors, axis=0)[0] <= 1.1e-3, (ratio, errors)
-    assert ratio[1] <= 1.0, (ratio, errors)
+    assert ratio[1] < 1.0, (ratio, errors)  # strictly: the prior's own mean scores exactly 1.0
 
 
 def test_same_seed_is_bit_identical(wrench: ObjectModel, probe: ObjectModel) -> None:
