@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation
 
 from multiscope_bringup.bag import LATCHED_QOS, RELIABLE_QOS, SENSOR_QOS, BagRecorder, Messages
 from multiscope_bringup.truth import errors_cm_deg
@@ -34,9 +35,12 @@ from panda_sim_bridge.core.actions import (
     plan_first_line_action,
     plan_sequence,
     poke_geometry,
+    start_poke,
 )
+from panda_sim_bridge.core.cell_effects import base_residual_transform
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.coupled import base_matrix, error_transform
+from panda_sim_bridge.core.fidelity import Fidelity
 from panda_sim_bridge.core.observability import observability
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
@@ -78,6 +82,8 @@ class DemoSettings:
     # that one poke would have given (a rank outside the ranking, or 0, leaves it as it is)
     pick_poke: int = -1
     pick_rank: int = 0
+    # how far the simulated cell departs from the estimator's model (panda_sim_bridge.core.fidelity): ideal or cell
+    fidelity: Fidelity = field(default_factory=Fidelity)
 
 
 @dataclass
@@ -181,6 +187,22 @@ class _Chooser:
         return action or plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
 
 
+CELL_STREAM = 49  # the second word of the fidelity's seed ([sim seed, CELL_STREAM])
+
+
+def _true_probe_arm(settings: DemoSettings, cell_rng: np.random.Generator) -> ArmConfig:
+    """The probe arm as it truly stands: its nominal base with ``probe_base_error`` and the fidelity's residual."""
+    nominal = SimConfig().arms[1]
+    true_probe = error_transform(settings.probe_base_error) @ base_matrix(nominal)
+    xyz = (float(true_probe[0, 3]), float(true_probe[1, 3]), float(true_probe[2, 3]))
+    if not settings.fidelity.base_residual.enabled:
+        return ArmConfig(nominal.name, xyz, nominal.base_yaw + settings.probe_base_error[3], nominal.home)
+    true_probe = base_residual_transform(settings.fidelity.base_residual, cell_rng) @ true_probe
+    roll, pitch, yaw = Rotation.from_matrix(true_probe[:3, :3]).as_euler("xyz")
+    xyz = (float(true_probe[0, 3]), float(true_probe[1, 3]), float(true_probe[2, 3]))
+    return ArmConfig(nominal.name, xyz, float(yaw), nominal.home, (float(roll), float(pitch)))
+
+
 def simulate_pokes(settings: DemoSettings, report: dict[str, Any] | None = None) -> list[DetectedPoke]:
     """The pokes the estimator's detector finds in a simulated run, without running the filter.
 
@@ -208,26 +230,24 @@ def run_sim_demo(
     """
     rng = np.random.default_rng(settings.seed)
     sim_rng, plan_rng = (np.random.default_rng(s) for s in rng.integers(2**31, size=2))
-    nominal = SimConfig().arms
-    eyaw = settings.probe_base_error[3]
-    true_probe = error_transform(settings.probe_base_error) @ base_matrix(nominal[1])
-    probe_arm = ArmConfig(
-        nominal[1].name,
-        (float(true_probe[0, 3]), float(true_probe[1, 3]), float(true_probe[2, 3])),
-        nominal[1].base_yaw + eyaw,
-        nominal[1].home,
-    )
+    # the fidelity's own draws: an ideal run draws from the generators above exactly what it always did
+    cell_rng = np.random.default_rng([settings.seed, CELL_STREAM])
+    fidelity = settings.fidelity
     sim = PandaSim(
         SimConfig(
-            arms=(nominal[0], probe_arm),
+            arms=(SimConfig().arms[0], _true_probe_arm(settings, cell_rng)),
             tool=settings.tool,
             probe=settings.probe,
             tool_pose=settings.tool_pose,
             probe_pose=settings.probe_pose,
             noise_percent=settings.noise_percent,
+            control_rate=fidelity.wrench_sensing.rate_hz if fidelity.wrench_sensing.enabled else 100,
+            fidelity=fidelity,
         ),
         sim_rng,
+        cell_rng=cell_rng,
     )
+    nominal = SimConfig().arms
     arms = [a.name for a in sim.config.arms]
     frames = (ee_frame(arms[0]), ee_frame(arms[1]))
     believed = (
@@ -339,7 +359,7 @@ def run_sim_demo(
             if action is None:
                 break
             executed.append(poke_geometry(sim, action))
-            sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool)
+            start_poke(sim, action)
             while sim.busy:
                 sim.step_control()
                 on_step(sim)

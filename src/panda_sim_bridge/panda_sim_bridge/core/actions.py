@@ -40,6 +40,7 @@ class PokeAction:
     ik_error_m: float
     probe_point: Array | None = None
     q_tool: Array | None = None  # the tool arm's joint target for this poke (a presentation); None: where it is
+    approach_obj: Array | None = None  # a commanded line's direction (unit, tool frame); None: the inward normal
 
 
 MAX_PENETRATION_M = 5e-4  # deepest the probe may pass into the tool away from the contact (the estimator's L_P)
@@ -202,7 +203,7 @@ def plan_line_action(
         best = min(best, err)
         if err <= max_ik_error and sim.probe_penetration(target, point, w_T_tool) <= MAX_PENETRATION_M:
             touch = np.asarray(sim.probe_tip_obj) if contact is None else contact[0]
-            return PokeAction(point, normal, q, err, touch, q_tool)
+            return PokeAction(point, normal, q, err, touch, q_tool, direction / np.linalg.norm(direction))
     raise ActionError(f"the recommended poke is unreachable or passes through the tool (best residual {best:.4f} m)")
 
 
@@ -326,8 +327,15 @@ def sequence_observability(sim: PandaSim, actions: list[PokeAction]) -> Observab
 def run_pokes(sim: PandaSim, actions: list[PokeAction], on_sample: object = None) -> None:
     """Execute ``actions`` one after another at the control rate (``on_sample(sim)`` after every control step)."""
     for action in actions:
-        sim.start_poke(action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool)
+        start_poke(sim, action)
         while sim.busy:
             sim.step_control()
             if callable(on_sample):
                 on_sample(sim)
+
+
+def start_poke(sim: PandaSim, action: PokeAction) -> None:
+    """Begin executing ``action`` (``PandaSim.start_poke``)."""
+    sim.start_poke(
+        action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool, action.approach_obj
+    )

@@ -6,15 +6,22 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from panda_sim_bridge.core.fidelity import Fidelity
+
 
 @dataclass(frozen=True)
 class ArmConfig:
-    """One arm: name, base pose in the world (x, y, z m; yaw rad), home joint positions (7, rad)."""
+    """One arm: name, base pose in the world (x, y, z m; yaw rad), home joint positions (7, rad).
+
+    ``base_roll_pitch`` (rad): a base tilted off the table's plane (a calibration residual); the rotation is
+    yaw * pitch * roll about the fixed world axes (pybullet's and scipy's extrinsic ``xyz``).
+    """
 
     name: str
     base_xyz: tuple[float, float, float]
     base_yaw: float
     home: tuple[float, ...]
+    base_roll_pitch: tuple[float, float] = (0.0, 0.0)
 
 
 def _default_arms() -> tuple[ArmConfig, ArmConfig]:
@@ -55,6 +62,7 @@ class SimConfig:
         noise_floor: always-on per-sample sensor noise (sigma_F N, sigma_T N m).
         object_mass: mass of each held object, kg (its weight shows in the wrench before zeroing).
         timing: the poke phases.
+        fidelity: how far the cell departs from the estimator's model (``core.fidelity``; default ``ideal``).
 
     """
 
@@ -70,6 +78,7 @@ class SimConfig:
     noise_floor: tuple[float, float] = (0.01, 0.001)
     object_mass: float = 0.05
     timing: PokeTiming = field(default_factory=PokeTiming)
+    fidelity: Fidelity = field(default_factory=Fidelity)
 
     def __post_init__(self) -> None:
         if self.physics_rate <= 0 or self.control_rate <= 0:

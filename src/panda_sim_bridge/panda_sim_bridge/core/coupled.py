@@ -47,7 +47,10 @@ def error_transform(base_error: tuple[float, float, float, float]) -> Array:
 
 def base_matrix(arm: ArmConfig) -> Array:
     """(4, 4) world pose of an arm's base from its configuration."""
-    return xyz_yaw_matrix([*arm.base_xyz, arm.base_yaw])
+    out = xyz_yaw_matrix([*arm.base_xyz, arm.base_yaw])
+    if any(arm.base_roll_pitch):
+        out[:3, :3] = Rotation.from_euler("xyz", [*arm.base_roll_pitch, arm.base_yaw]).as_matrix()
+    return out
 
 
 def simulate_coupled_motion(

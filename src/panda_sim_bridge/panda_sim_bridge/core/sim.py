@@ -21,11 +21,13 @@ from pybullet_utils import bullet_client
 
 from multiscope_estimator.core.geometry.objects import load_mesh, tip_point
 from multiscope_estimator.core.geometry.se3 import se2_to_matrix
-from panda_sim_bridge.core.config import PokeTiming, SimConfig
-from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, joint_limits, solve_ik, wrist_presentations
+from panda_sim_bridge.core.cell_effects import CellEffects
+from panda_sim_bridge.core.config import ArmConfig, PokeTiming, SimConfig
+from panda_sim_bridge.core.contact import PokeContact, poke_contact
+from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX
 from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
-from panda_sim_bridge.core.probe_geometry import flank_samples, penetration_depth, probe_ee_target, support_point
 from panda_sim_bridge.core.records import ArmSample, PokeRecord
+from panda_sim_bridge.core.sim_views import PlannerViews
 from panda_sim_bridge.core.urdf import PANDA_URDF
 
 Array = NDArray[np.float64]
@@ -34,23 +36,34 @@ MOVABLE = ARM_INDICES + FINGER_INDICES
 MOTOR_FORCES = [87.0] * 4 + [12.0] * 3
 
 
-class PandaSim:
+class PandaSim(PlannerViews):
     """Two Pandas on one table holding a tool (arm 0) and a probe (arm 1); see the module docstring."""
 
-    def __init__(self, config: SimConfig, rng: np.random.Generator, gui: bool = False) -> None:
+    def __init__(
+        self,
+        config: SimConfig,
+        rng: np.random.Generator,
+        gui: bool = False,
+        cell_rng: np.random.Generator | None = None,
+    ) -> None:
+        """``cell_rng``: the draws of the fidelity's deviations (required unless ``config.fidelity`` is ideal)."""
+        if cell_rng is None and not config.fidelity.is_ideal:
+            raise ValueError("a simulation at fidelity other than ideal needs its cell_rng")
         self.config = config
         self.rng = rng
+        self.cell = CellEffects(config.fidelity, cell_rng or np.random.default_rng(0), config.control_rate)
         self._gui = gui
         self._client: Any = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
         self._shadow: Any = bullet_client.BulletClient(connection_mode=pybullet.DIRECT)  # IK without touching arms
         c = self._client
         c.setGravity(0, 0, -9.81)
         c.setTimeStep(1.0 / config.physics_rate)
-        self.arms = [self._load_arm(c, a.base_xyz, a.base_yaw) for a in config.arms]
-        self._shadow_arm = self._load_arm(self._shadow, config.arms[1].base_xyz, config.arms[1].base_yaw)
-        self._shadow_tool = self._load_arm(self._shadow, config.arms[0].base_xyz, config.arms[0].base_yaw)  # FK
-        # built-in names or mesh files in the object convention (core.shapes): same loader as the estimator
-        self.meshes = [load_mesh(config.tool), load_mesh(config.probe)]
+        self.arms = [self._load_arm(c, a) for a in config.arms]
+        self._shadow_arm = self._load_arm(self._shadow, config.arms[1])
+        self._shadow_tool = self._load_arm(self._shadow, config.arms[0])  # FK
+        # built-in names or mesh files in the object convention (core.shapes): same loader as the estimator; the
+        # objects as made where the fidelity says so (MeshTolerance)
+        self.meshes = self.cell.meshes([load_mesh(config.tool), load_mesh(config.probe)])
         self.probe_tip_obj = tip_point(self.meshes[1])
         # probe surface samples for the planner's penetration check (``probe_penetration``), fixed per simulation
         samples, _ = trimesh.sample.sample_surface_even(self.meshes[1], 400, seed=0)
@@ -69,6 +82,8 @@ class PandaSim:
         c.setCollisionFilterPair(self.objects[0], self.objects[1], -1, -1, 0)  # the probe passes into the tool
         self._steps = 0
         self._force: tuple[Array, Array] | None = None  # (point_w, force on tool_w) while in contact
+        self._contact: tuple[PokeContact, int] | None = None  # this poke's contact and its first step
+        self.contacts: list[PokeContact] = []  # every poke's contact (force direction, threshold), in order
         self._offset = [np.zeros(6), np.zeros(6)]
         self._plan: list[tuple[int, Array | None]] = []  # (end step, joint target or None to hold)
         self._plan_start: tuple[int, Array] = (0, self._targets[1].copy())
@@ -78,9 +93,9 @@ class PandaSim:
 
     # ------------------------------------------------------------------------------------------- building
     @staticmethod
-    def _load_arm(c: Any, xyz: tuple[float, float, float], yaw: float) -> int:
-        orn = c.getQuaternionFromEuler([0.0, 0.0, yaw])
-        return int(c.loadURDF(str(PANDA_URDF), list(xyz), orn, useFixedBase=True))
+    def _load_arm(c: Any, arm: ArmConfig) -> int:
+        orn = c.getQuaternionFromEuler([*arm.base_roll_pitch, arm.base_yaw])
+        return int(c.loadURDF(str(PANDA_URDF), list(arm.base_xyz), orn, useFixedBase=True))
 
     def _attach(self, i: int) -> int:
         """Create object ``i`` at its in-hand pose and fix it to the EE with a constraint at the EE origin."""
@@ -142,7 +157,7 @@ class PandaSim:
         (Not ``getBasePositionAndOrientation``: that is the root link's centre of mass, 5 cm above the root frame.)
         """
         arm = self.config.arms[i]
-        return pose_matrix(arm.base_xyz, self._client.getQuaternionFromEuler([0.0, 0.0, arm.base_yaw]))
+        return pose_matrix(arm.base_xyz, self._client.getQuaternionFromEuler([*arm.base_roll_pitch, arm.base_yaw]))
 
     # ------------------------------------------------------------------------------------------- readouts
     @property
@@ -175,13 +190,18 @@ class PandaSim:
         """Readout of arm ``i`` now, with the per-action offset and the sensor noise floor added."""
         c = self._client
         states = c.getJointStates(self.arms[i], MOVABLE)
-        sf, st = self.config.noise_floor
-        noise = np.concatenate([self.rng.normal(0, sf, 3), self.rng.normal(0, st, 3)])
+        position, velocity = np.array([s[0] for s in states]), np.array([s[1] for s in states])
+        exact = self.true_wrench_franka(i) + self._offset[i]
+        if self.cell.wrench is not None:  # a Franka's estimate (WrenchSensing) instead of the ideal's white noise
+            wrench = self.cell.wrench[i].measure(exact, position[:7], velocity[:7], self.cell.dt_s)
+        else:
+            sf, st = self.config.noise_floor
+            wrench = exact + np.concatenate([self.rng.normal(0, sf, 3), self.rng.normal(0, st, 3)])
         return ArmSample(
-            position=np.array([s[0] for s in states]),
-            velocity=np.array([s[1] for s in states]),
+            position=self.cell.joints(position),
+            velocity=velocity,
             effort=np.array([s[3] for s in states]),
-            wrench_franka=self.true_wrench_franka(i) + self._offset[i] + noise,
+            wrench_franka=wrench,
             w_T_ee=self.ee_pose(i),
         )
 
@@ -197,6 +217,10 @@ class PandaSim:
         """Advance one control period: update the arms' joint targets (the poke plan), then run the physics substeps."""
         self._update_plan()
         self._apply_targets()
+        if self._contact is not None and self.cell.moving_contact:
+            self._force = self._contact_force(*self._contact)
+        if self.cell.springs is not None:
+            self._deflect_grasps()
         c = self._client
         for _ in range(self.config.substeps):
             if self._force is not None:
@@ -224,9 +248,10 @@ class PandaSim:
                 self._start_contact(p)
         elif s < p["end"]:
             if self._force is not None:
-                self._force = None
+                self._force, self._contact = None, None
                 self._offset = [np.zeros(6), np.zeros(6)]
                 p["contact_end_ns"] = self.time_ns
+                self._slip()
             a = (s - p["contact_end"]) / max(1, p["end"] - p["contact_end"])
             self._targets[1] = p["q_to"] + (0.5 - 0.5 * np.cos(np.pi * a)) * (p["q_home"] - p["q_to"])
         else:
@@ -249,8 +274,15 @@ class PandaSim:
         w_T_tool = self.object_pose(0)
         p["point_w"] = w_T_tool[:3, :3] @ p["point_obj"] + w_T_tool[:3, 3]
         p["normal_w"] = w_T_tool[:3, :3] @ p["normal_obj"]
-        f_tool = -self.config.force * p["normal_w"]  # the probe pushes into the tool
-        self._force = (p["point_w"], f_tool)
+        approach = p["approach_obj"]
+        approach_w = None if approach is None else w_T_tool[:3, :3] @ approach
+        contact = poke_contact(
+            self.config.fidelity.friction, self.cell.mu, p["normal_w"], approach_w, self.config.force, self.cell.rng
+        )
+        self.contacts.append(contact)
+        f_tool = contact.direction_w * contact.threshold_n  # the probe pushes into the tool; ideal: -F n
+        self._contact = (contact, self._steps)
+        self._force = self._contact_force(contact, self._steps) if self.cell.moving_contact else (p["point_w"], f_tool)
         p["contact_start_ns"] = self.time_ns
         n = self.config.noise_percent / 100.0
         if n > 0:
@@ -263,6 +295,47 @@ class PandaSim:
                     [self.rng.normal(0, n * np.linalg.norm(f_ee), 3), self.rng.normal(0, n * np.linalg.norm(t_ee), 3)]
                 )
 
+    def _contact_force(self, contact: PokeContact, first_step: int) -> tuple[Array, Array]:
+        """Where (world) and what (N, on the tool, world) the contact force is now: the point moves with the tool."""
+        p = self._pending
+        assert p is not None
+        w_T_tool = self.object_pose(0)
+        point = w_T_tool[:3, :3] @ p["point_obj"] + w_T_tool[:3, 3]
+        t_s = (self._steps - first_step) / self.config.physics_rate
+        return point, contact.force_on_tool(t_s, self.config.fidelity.friction.ramp_s)
+
+    def _deflect_grasps(self) -> None:
+        """Each compliant grasp (``cell_effects.GraspSpring``) deflected by its object's contact load, for a step."""
+        assert self.cell.springs is not None
+        for i, spring in enumerate(self.cell.springs):
+            load = np.zeros(6)
+            if self._force is not None:
+                point, f_tool = self._force
+                w_T_ee = self.ee_pose(i)
+                f_ee = w_T_ee[:3, :3].T @ (f_tool if i == 0 else -f_tool)
+                r_ee = w_T_ee[:3, :3].T @ (point - w_T_ee[:3, 3])
+                load = np.r_[f_ee, np.cross(r_ee, f_ee)]
+            self._set_grasp(i, spring.step(load, self.cell.dt_s) @ se2_to_matrix(self.in_hand[i]))
+
+    def _set_grasp(self, i: int, ee_T_obj: Array) -> None:
+        """Hold object ``i`` at ``ee_T_obj`` in its gripper from now on (its constraint's child frame)."""
+        obj_T_ee = np.linalg.inv(ee_T_obj)
+        self._client.changeConstraint(
+            self._cids[i],
+            jointChildPivot=(obj_T_ee[:3, 3] - self._coms[i]).tolist(),
+            jointChildFrameOrientation=quat_from_matrix(obj_T_ee[:3, :3]),
+            maxForce=1000,
+        )
+
+    def _slip(self) -> None:
+        """The ``slip`` fault after a poke: the grasps as they now are (``CellEffects.slip``)."""
+        slipped = self.cell.slip(len(self.pokes), self.in_hand)
+        for i in range(2):
+            if not np.array_equal(slipped[i], self.in_hand[i]):
+                self.in_hand[i] = slipped[i]
+                if self.cell.springs is None:
+                    self._set_grasp(i, se2_to_matrix(slipped[i]))
+
     # ------------------------------------------------------------------------------------------- pokes
     @property
     def busy(self) -> bool:
@@ -270,13 +343,20 @@ class PandaSim:
         return self._pending is not None
 
     def start_poke(
-        self, point_obj: Array, normal_out_obj: Array, q_target: Array, ik_error: float, q_tool: Array | None = None
+        self,
+        point_obj: Array,
+        normal_out_obj: Array,
+        q_target: Array,
+        ik_error: float,
+        q_tool: Array | None = None,
+        approach_obj: Array | None = None,
     ) -> None:
         """Begin a poke at tool point ``point_obj`` (outward normal) with the probe arm going to ``q_target``.
 
         ``q_tool``: the tool arm's joint target for this poke (a ``tool_presentations`` entry); it moves there during
         the approach, together with the probe arm, and stays. None: the tool arm holds where it is. The contact point
-        in the world is taken when contact starts, from the tool where it then is.
+        in the world is taken when contact starts, from the tool where it then is. ``approach_obj``: the commanded
+        direction of the push (unit, tool frame; a line's); None: along the inward normal (``contact.poke_contact``).
         """
         if self.busy:
             raise RuntimeError("a poke is already running")
@@ -301,91 +381,11 @@ class PandaSim:
             "qt_to": qt_from if q_tool is None else np.asarray(q_tool, dtype=np.float64),
             "point_obj": np.asarray(point_obj, dtype=np.float64),
             "normal_obj": np.asarray(normal_out_obj, dtype=np.float64),
+            "approach_obj": None if approach_obj is None else np.asarray(approach_obj, dtype=np.float64),
             "ik_error": ik_error,
             "contact_start_ns": 0,
             "contact_end_ns": 0,
         }
-
-    def tool_presentations(self) -> list[Array]:
-        """Tool arm joint targets the planner may present the tool in (``ik.wrist_presentations`` of its home)."""
-        lower, upper = joint_limits(self._shadow, self._shadow_tool)
-        return wrist_presentations(np.array(self.config.arms[0].home, dtype=np.float64), lower, upper)
-
-    @property
-    def tool_target(self) -> Array:
-        """The tool arm's current joint target (7,), rad."""
-        return self._targets[0].copy()
-
-    def tool_pose_at(self, q_tool: Array) -> Array:
-        """(4, 4) world pose of the tool object with the tool arm at ``q_tool`` (the grasp as it is now).
-
-        At the current target it is the tool's pose now; elsewhere forward kinematics of the shadow tool arm (the
-        arms sag by about 0.2 um under position control, SIM_FACTS, so the prediction is as good as a measurement).
-        """
-        if np.array_equal(np.asarray(q_tool), self._targets[0]):
-            return self.object_pose(0)
-        ee_T_obj = np.linalg.solve(self.ee_pose(0), self.object_pose(0))
-        return self.tool_ee_at(q_tool) @ ee_T_obj
-
-    def tool_ee_at(self, q_tool: Array) -> Array:
-        """(4, 4) world pose of the tool arm's EE at ``q_tool``: now at the current target, else shadow-arm FK."""
-        if np.array_equal(np.asarray(q_tool), self._targets[0]):
-            return self.ee_pose(0)
-        return self._shadow_fk(self._shadow_tool, q_tool)
-
-    def probe_ee_at(self, q_probe: Array) -> Array:
-        """(4, 4) world pose of the probe arm's EE at joint positions ``q_probe`` (forward kinematics, shadow arm)."""
-        return self._shadow_fk(self._shadow_arm, q_probe)
-
-    def _shadow_fk(self, body: int, q: Array) -> Array:
-        for j, qj in zip(ARM_INDICES, q, strict=True):
-            self._shadow.resetJointState(body, j, float(qj))
-        st = self._shadow.getLinkState(body, EE_LINK_INDEX, computeForwardKinematics=True)
-        return pose_matrix(st[4], st[5])
-
-    def probe_target(
-        self,
-        point_obj: Array,
-        normal_out_obj: Array,
-        roll: float,
-        probe_contact: tuple[Array, Array] | None = None,
-        w_T_tool: Array | None = None,
-    ) -> Array:
-        """The probe EE pose touching ``point_obj`` (``probe_geometry.probe_ee_target``), the tool as now by default."""
-        w_T_tool = self.object_pose(0) if w_T_tool is None else w_T_tool
-        ee_T_probe = se2_to_matrix(self.in_hand[1])
-        return probe_ee_target(w_T_tool, point_obj, normal_out_obj, roll, self.probe_tip_obj, ee_T_probe, probe_contact)
-
-    def probe_lead_obj(self, lead_ee: Array) -> Array:
-        """A direction in the probe arm's EE frame (``lead_ee``, unit) in the probe's frame, by its true grasp."""
-        return np.asarray(se2_to_matrix(self.in_hand[1])[:3, :3].T @ lead_ee, dtype=np.float64)
-
-    def probe_support(self, outward: Array) -> Array:
-        """The probe's point (probe frame) furthest along ``outward`` (``probe_geometry.support_point``)."""
-        return support_point(self.meshes[1], self.probe_tip_obj, outward)
-
-    def probe_penetration(self, w_T_probe_ee: Array, point_obj: Array, w_T_tool: Array | None = None) -> float:
-        """Deepest penetration (m) of the probe into the tool at a probe EE pose, ignoring 3 mm around the contact.
-
-        Collisions between the objects are disabled (pokes are applied forces), so a poke whose probe body would pass
-        through the tool elsewhere must be rejected by the planner: its data would contradict the geometry.
-        """
-        w_T_probe = w_T_probe_ee @ se2_to_matrix(self.in_hand[1])
-        tool_T_probe = np.linalg.solve(self.object_pose(0) if w_T_tool is None else w_T_tool, w_T_probe)
-        return penetration_depth(self.meshes[0], self._probe_samples, tool_T_probe, point_obj)
-
-    def probe_flank(self, n: int) -> tuple[Array, Array]:
-        """Up to ``n`` probe flank points and outward normals (``probe_geometry.flank_samples``), probe frame."""
-        return flank_samples(self.meshes[1], self.probe_tip_obj, n, int(self.rng.integers(2**31)))
-
-    def solve_ik(self, w_T_ee: Array, seeds: int = 5) -> tuple[Array, float]:
-        """IK of the probe arm for an EE pose on the shadow robot (``core.ik``); joints (7,) and residual (m)."""
-        return solve_ik(self._shadow, self._shadow_arm, w_T_ee, self.config.arms[1].home, seeds)
-
-    def tool_surface(self, n: int) -> tuple[Array, Array]:
-        """``n`` random tool surface points and outward normals (object frame), sampled by the sim itself."""
-        pts, face = trimesh.sample.sample_surface(self.meshes[0], n, seed=int(self.rng.integers(2**31)))
-        return np.asarray(pts, dtype=np.float64), np.asarray(self.meshes[0].face_normals[face], dtype=np.float64)
 
     def close(self) -> None:
         """Disconnect both pybullet clients."""
