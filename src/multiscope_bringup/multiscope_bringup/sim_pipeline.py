@@ -14,7 +14,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial.transform import Rotation
 
 from multiscope_bringup.bag import LATCHED_QOS, RELIABLE_QOS, SENSOR_QOS, BagRecorder, Messages
 from multiscope_bringup.truth import errors_cm_deg
@@ -37,10 +36,10 @@ from panda_sim_bridge.core.actions import (
     poke_geometry,
     start_poke,
 )
-from panda_sim_bridge.core.cell_effects import base_residual_transform
+from panda_sim_bridge.core.cell_effects import arm_as_it_stands
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.coupled import base_matrix, error_transform
-from panda_sim_bridge.core.fidelity import Fidelity
+from panda_sim_bridge.core.fidelity import CELL_STREAM, Fidelity, control_rate_hz
 from panda_sim_bridge.core.observability import observability
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
@@ -187,20 +186,13 @@ class _Chooser:
         return action or plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
 
 
-CELL_STREAM = 49  # the second word of the fidelity's seed ([sim seed, CELL_STREAM])
-
-
 def _true_probe_arm(settings: DemoSettings, cell_rng: np.random.Generator) -> ArmConfig:
     """The probe arm as it truly stands: its nominal base with ``probe_base_error`` and the fidelity's residual."""
     nominal = SimConfig().arms[1]
     true_probe = error_transform(settings.probe_base_error) @ base_matrix(nominal)
     xyz = (float(true_probe[0, 3]), float(true_probe[1, 3]), float(true_probe[2, 3]))
-    if not settings.fidelity.base_residual.enabled:
-        return ArmConfig(nominal.name, xyz, nominal.base_yaw + settings.probe_base_error[3], nominal.home)
-    true_probe = base_residual_transform(settings.fidelity.base_residual, cell_rng) @ true_probe
-    roll, pitch, yaw = Rotation.from_matrix(true_probe[:3, :3]).as_euler("xyz")
-    xyz = (float(true_probe[0, 3]), float(true_probe[1, 3]), float(true_probe[2, 3]))
-    return ArmConfig(nominal.name, xyz, float(yaw), nominal.home, (float(roll), float(pitch)))
+    told = ArmConfig(nominal.name, xyz, nominal.base_yaw + settings.probe_base_error[3], nominal.home)
+    return arm_as_it_stands(told, settings.fidelity.base_residual, cell_rng)
 
 
 def simulate_pokes(settings: DemoSettings, report: dict[str, Any] | None = None) -> list[DetectedPoke]:
@@ -241,7 +233,7 @@ def run_sim_demo(
             tool_pose=settings.tool_pose,
             probe_pose=settings.probe_pose,
             noise_percent=settings.noise_percent,
-            control_rate=fidelity.wrench_sensing.rate_hz if fidelity.wrench_sensing.enabled else 100,
+            control_rate=control_rate_hz(fidelity),
             fidelity=fidelity,
         ),
         sim_rng,
@@ -350,7 +342,8 @@ def run_sim_demo(
                 record(f"/sim/ground_truth/{obj}", msgs.pose_stamped_se2(0, frame, pose), 0, LATCHED_QOS)
             for i, a in enumerate(arms):
                 record(f"/{a}/robot_description", msgs.string(prefixed_urdf(a)), 0, LATCHED_QOS)
-                record(f"/{a}/base_pose", msgs.pose_stamped(0, "world", sim.world_T_base(i)), 0, LATCHED_QOS)
+                # what the cell is told (a real cell's bag holds its calibration, not the truth)
+                record(f"/{a}/base_pose", msgs.pose_stamped(0, "world", bases[i]), 0, LATCHED_QOS)
         sim.settle(0.5)
         chooser = _Chooser(sim, pipeline, settings, plan_rng)
         executed = []

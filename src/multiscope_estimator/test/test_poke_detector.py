@@ -114,6 +114,26 @@ def test_rejected_contacts_are_counted(case: str, reason: str) -> None:
     assert detector.rejected.get(reason) == 1, detector.rejected
 
 
+def test_a_retract_before_release_ends_the_contact() -> None:
+    """A Franka's estimate shifts as soon as a joint moves: the arm retracts before the force reads below release.
+
+    The still part of the contact (up to ``guard_s`` before the motion) is the poke, its force the step's; the
+    moving part, where the force reads a friction offset, is left out.
+    """
+    rng = np.random.default_rng(6)
+    w, _, off = _signal(rng, static_s=0.5, contact_s=0.3, force=2.0)
+    w[off:, 1, :3] += [0.5, 0.0, 0.0]  # the probe arm's moving-friction offset: the zeroed force stays above release
+    poses = _poses(len(w))
+    poses[off:, 1, 0, 3] = np.arange(len(w) - off) / RATE * 0.05  # ... as it retracts at 5 cm/s
+    detector = PokeDetector(DetectorConfig())
+    ((released_at, poke),) = _run(detector, w, poses)
+    assert off < released_at < off + 30  # when the probe EE had moved motion_tolerance
+    assert poke.end_ns < off * 1_000_000  # the contact ended before the motion
+    np.testing.assert_allclose(poke.poke.wrench_ee[:, 2], [2.0, -2.0], atol=0.01)
+    np.testing.assert_allclose(poke.poke.wrench_ee[1, :2], 0.0, atol=0.01)  # no offset of the retract in it
+    assert detector.rejected == {}
+
+
 def test_a_moving_arm_does_not_arm_the_detector() -> None:
     """Inertial loads of a moving arm are not contact: no static window, no poke."""
     rng = np.random.default_rng(4)

@@ -17,6 +17,10 @@ line until it touches the true tool (``actions.plan_line_action``), leading with
 names (``probe_lead``; the tip's end where it cannot); the next recommendation in the ranking when one is
 unreachable, the planner's poke when none arrives within ``recommendation_timeout_s``. The first poke too: the
 estimator ranks its prior's particles on the first tool-arm joint state it receives.
+
+``fidelity``: ``ideal`` (default: the estimator's own model), ``cell`` (friction, a compliant grasp, a Franka's
+wrench estimate at 1 kHz, encoder noise, a probe-arm base off what ``/tf_static`` and ``base_pose`` say, objects as
+made; ``core/fidelity.py``) or deviations joined by ``+``; ``publish_rate`` 0 (default) is the fidelity's rate.
 """
 
 from __future__ import annotations
@@ -54,8 +58,12 @@ from panda_sim_bridge.core.actions import (
     plan_named_action,
     plan_sequence,
     sequence_observability,
+    start_poke,
 )
+from panda_sim_bridge.core.cell_effects import arm_as_it_stands
 from panda_sim_bridge.core.config import SimConfig
+from panda_sim_bridge.core.coupled import base_matrix
+from panda_sim_bridge.core.fidelity import CELL_STREAM, control_rate_hz, fidelity_named
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.tf_tree import ArmTree
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
@@ -76,18 +84,24 @@ class SimNode(Node):
         arm_names = (p("tool_arm", "panda_1").value, p("probe_arm", "panda_2").value)
         bases = (p("tool_arm_base", [0.0, 0.0, 0.0, 0.0]).value, p("probe_arm_base", [1.0, 0.0, 0.0, np.pi]).value)
         home = p("home", [0.0, -0.3, 0.0, -2.2, 0.0, 1.9, 0.785]).value
+        # how far the cell departs from the estimator's model (core/fidelity.py): ideal, cell, or deviations a+b
+        fidelity = fidelity_named(str(p("fidelity", "ideal").value))
+        self.seed = int(p("seed", 0).value)
+        cell_rng = np.random.default_rng([self.seed, CELL_STREAM])
+        told = (arm_config(arm_names[0], bases[0], home), arm_config(arm_names[1], bases[1], home))
+        rate = int(p("publish_rate", 0).value)  # Hz; 0: the fidelity's (a Franka's 1 kHz where its wrench is modelled)
         config = SimConfig(
-            arms=(arm_config(arm_names[0], bases[0], home), arm_config(arm_names[1], bases[1], home)),
+            arms=(told[0], arm_as_it_stands(told[1], fidelity.base_residual, cell_rng)),
             tool=p("tool", "wrench").value,
             probe=p("probe", "probe").value,
             tool_pose=tuple(p("tool_pose", [0.0, 0.0, 0.0]).value),
             probe_pose=tuple(p("probe_pose", [0.0, 0.0, 0.0]).value),
             physics_rate=p("physics_rate", 1000).value,
-            control_rate=p("publish_rate", 100).value,
+            control_rate=rate if rate > 0 else control_rate_hz(fidelity),
             noise_percent=p("noise_percent", 0.0).value,
+            fidelity=fidelity,
         )
         self.real_time_factor = float(p("real_time_factor", 1.0).value)
-        self.seed = int(p("seed", 0).value)
         self.initial_actions = int(p("actions", 5).value)
         self.policy = str(p("policy", "spread").value)
         if self.policy not in POLICIES:
@@ -110,7 +124,7 @@ class SimNode(Node):
         sequence = [str(s) for s in p("action_sequence", [""]).value if s]
         rng = np.random.default_rng(self.seed)
         self.plan_rng = np.random.default_rng(int(rng.integers(2**31)))
-        self.sim = PandaSim(config, np.random.default_rng(int(rng.integers(2**31))))
+        self.sim = PandaSim(config, np.random.default_rng(int(rng.integers(2**31))), cell_rng=cell_rng)
         self.arms = list(arm_names)
         self.frames = [ee_frame(a) for a in self.arms]
         self.names = [joint_names(a) for a in self.arms]
@@ -119,7 +133,9 @@ class SimNode(Node):
         self.pub_clock = self.create_publisher(Clock, "/clock", SENSOR_QOS)
         self.pub_poke = self.create_publisher(PokeEvent, "/sim/poke", EVENT_QOS)
         self.trees = [ArmTree(prefixed_urdf(a)) for a in self.arms]
-        self.pub_tf, self._latched = publish_cell(self, self.sim, self.arms, self.frames, self.trees)
+        self.pub_tf, self._latched = publish_cell(
+            self, self.sim, self.arms, self.frames, self.trees, [base_matrix(a) for a in told]
+        )
         self._next_tf_ns = 0
         unknown = [s for s in sequence if s not in self.named]
         if unknown:
@@ -243,9 +259,7 @@ class SimNode(Node):
                     if action.q_tool is None:  # made with the tool as it is
                         action = dataclasses.replace(action, q_tool=self.sim.tool_target)
                     self._done.append(action)
-                    self.sim.start_poke(
-                        action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool
-                    )
+                    start_poke(self.sim, action)
                     while self.sim.busy and not self._stop.is_set():
                         paced_step()
                     for rec in self.sim.pokes[n_pokes:]:

@@ -66,16 +66,18 @@ def pose_stamped(t_ns: int, frame: str, pose: Any) -> PoseStamped:
 
 
 def publish_cell(
-    node: Node, sim: PandaSim, arms: list[str], frames: list[str], trees: list[ArmTree]
+    node: Node, sim: PandaSim, arms: list[str], frames: list[str], trees: list[ArmTree], told_bases: list[Any]
 ) -> tuple[Any, list[Any]]:
-    """Publish the cell's latched description (the module docstring).
+    """Publish the cell's latched description (the module docstring), with the arms' bases as the cell is told.
+
+    ``told_bases`` (4, 4) each: what a calibration says (the simulated base less the fidelity's residual).
 
     Returns the ``/tf`` publisher and the latched publishers, which must live as long as the node.
     """
     pub_tf, pub_static = create_tf_publishers(node)
     statics = []
     for i, tree in enumerate(trees):
-        statics.append(transform_msg(sim.world_T_base(i), to_time(0), "world", tree.root))
+        statics.append(transform_msg(told_bases[i], to_time(0), "world", tree.root))
         statics += [
             transform_msg(m, to_time(0), e.parent, e.child)
             for e, m in tree.transforms(np.zeros(len(tree.joint_names)), moving=False)
@@ -86,7 +88,7 @@ def publish_cell(
         desc = node.create_publisher(String, f"/{a}/robot_description", LATCHED_QOS)
         desc.publish(String(data=prefixed_urdf(a)))
         base = node.create_publisher(PoseStamped, f"/{a}/base_pose", LATCHED_QOS)
-        base.publish(pose_stamped(0, "world", sim.world_T_base(i)))
+        base.publish(pose_stamped(0, "world", told_bases[i]))
         gt = node.create_publisher(PoseStamped, f"/sim/ground_truth/{('tool', 'probe')[i]}", LATCHED_QOS)
         x, z, th = sim.in_hand[i]
         gt_pose = np.eye(4)

@@ -11,6 +11,8 @@ import trimesh
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
+from panda_sim_bridge.core.config import ArmConfig
+from panda_sim_bridge.core.coupled import base_matrix
 from panda_sim_bridge.core.fidelity import BaseResidual, Fidelity
 from panda_sim_bridge.core.wrench_model import FrankaWrench
 
@@ -104,3 +106,16 @@ def base_residual_transform(residual: BaseResidual, rng: np.random.Generator) ->
     out[:3, 3] = residual.translation_m * t_dir / np.linalg.norm(t_dir)
     out[:3, :3] = Rotation.from_rotvec(residual.rotation_rad * r_axis / np.linalg.norm(r_axis)).as_matrix()
     return out
+
+
+def arm_as_it_stands(told: ArmConfig, residual: BaseResidual, rng: np.random.Generator) -> ArmConfig:
+    """The arm whose base the estimator is told is ``told``, as it truly stands: the residual drawn and composed.
+
+    ``told`` itself (nothing drawn) where the residual is off.
+    """
+    if not residual.enabled:
+        return told
+    true = base_residual_transform(residual, rng) @ base_matrix(told)
+    roll, pitch, yaw = Rotation.from_matrix(true[:3, :3]).as_euler("xyz")
+    xyz = (float(true[0, 3]), float(true[1, 3]), float(true[2, 3]))
+    return ArmConfig(told.name, xyz, float(yaw), told.home, (float(roll), float(pitch)))

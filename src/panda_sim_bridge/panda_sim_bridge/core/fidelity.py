@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 DEVIATIONS = ("friction", "grasp", "wrench_sensing", "encoders", "base_residual", "mesh_tolerance")
+CELL_STREAM = 49  # the second word of a run's fidelity seed ([run seed, CELL_STREAM]): its own stream of draws
 
 
 @dataclass(frozen=True)
@@ -77,8 +78,11 @@ class WrenchSensing:
         bias_joint_rate: how fast that offset changes with the joints (rad^-1): over a 0.1 rad move it changes by
             about a third of its amplitude.
         motion_bias_fraction: the part of the offset that appears only while a joint moves (friction's sign).
-        gain_error: 1-sigma relative error of a force change (each entry of a 6x6 (I + E), per arm and run): the
-            datasheet's relative accuracy of 0.8 N is of a 10 N range.
+        gain_error: 1-sigma relative error of each joint torque sensor (per arm and run), seen at the wrist through
+            the arm's Jacobian (``wrench_model.FrankaWrench.gain_error``). Off (0) in ``cell``: the issue's model is
+            noise, bias and low-pass; at 0.02 the torques' error (a force times the arm's levers, not a share of the
+            torque as the estimator's offset model has it) takes random-truth wrench runs from 0.004-0.02 cm to
+            1-3 cm (seeds 1001, 1002; docs/TUNING.md). Kept as a parameter for that work.
         cutoff_hz: the first-order low-pass the driver applies (libfranka's default cutoff, 100 Hz).
         rate_hz: the rate the cell samples and publishes the arms at (franka_ros2: 1 kHz).
 
@@ -91,7 +95,7 @@ class WrenchSensing:
     bias_torque_nm: tuple[float, float] = (0.02, 0.08)
     bias_joint_rate: float = 3.0
     motion_bias_fraction: float = 0.3
-    gain_error: float = 0.04
+    gain_error: float = 0.0
     cutoff_hz: float = 100.0
     rate_hz: int = 1000
 
@@ -180,6 +184,11 @@ def fidelity_named(name: str) -> Fidelity:
         raise ValueError(f"unknown fidelity {name!r}: ideal, cell, or deviations joined by + ({', '.join(DEVIATIONS)})")
     full = cell()
     return replace(full, **{d: replace(getattr(full, d), enabled=d in parts) for d in DEVIATIONS})
+
+
+def control_rate_hz(fidelity: Fidelity, ideal_hz: int = 100) -> int:
+    """The rate the cell samples and publishes the arms at: the Franka's where its wrench is modelled."""
+    return fidelity.wrench_sensing.rate_hz if fidelity.wrench_sensing.enabled else ideal_hz
 
 
 def with_base_residual(fidelity: Fidelity, translation_m: float, rotation_rad: float) -> Fidelity:

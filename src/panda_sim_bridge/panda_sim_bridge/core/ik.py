@@ -26,6 +26,20 @@ def joint_limits(client: Any, body: int) -> tuple[Array, Array]:
     return np.array([lo for lo, _ in limits]), np.array([hi for _, hi in limits])
 
 
+def ee_jacobian(client: Any, body: int, position: Sequence[float] | Array) -> Array:
+    """``body``'s geometric Jacobian (6, 7) at joint positions ``position`` (all movable joints), in the EE frame.
+
+    Linear rows first, of the EE origin (pybullet takes the point in the link's inertial frame: shifted there).
+    """
+    st = client.getLinkState(body, EE_LINK_INDEX, computeForwardKinematics=True)
+    w_T_com, w_T_ee = pose_matrix(st[0], st[1]), pose_matrix(st[4], st[5])
+    local = w_T_com[:3, :3].T @ (w_T_ee[:3, 3] - w_T_com[:3, 3])
+    zeros = [0.0] * len(position)
+    lin, ang = client.calculateJacobian(body, EE_LINK_INDEX, local.tolist(), [float(v) for v in position], zeros, zeros)
+    rot_t = w_T_ee[:3, :3].T
+    return np.vstack([rot_t @ np.asarray(lin)[:, :7], rot_t @ np.asarray(ang)[:, :7]])
+
+
 def solve_ik(client: Any, body: int, w_T_ee: Array, home: Sequence[float], seeds: int = 5) -> tuple[Array, float]:
     """Joint positions (7,) putting ``body``'s EE at ``w_T_ee``, and the residual position error (m, inf if none)."""
     lower7, upper7 = joint_limits(client, body)

@@ -24,7 +24,7 @@ from multiscope_estimator.core.geometry.se3 import se2_to_matrix
 from panda_sim_bridge.core.cell_effects import CellEffects
 from panda_sim_bridge.core.config import ArmConfig, PokeTiming, SimConfig
 from panda_sim_bridge.core.contact import PokeContact, poke_contact
-from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX
+from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, ee_jacobian
 from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
 from panda_sim_bridge.core.records import ArmSample, PokeRecord
 from panda_sim_bridge.core.sim_views import PlannerViews
@@ -193,7 +193,8 @@ class PandaSim(PlannerViews):
         position, velocity = np.array([s[0] for s in states]), np.array([s[1] for s in states])
         exact = self.true_wrench_franka(i) + self._offset[i]
         if self.cell.wrench is not None:  # a Franka's estimate (WrenchSensing) instead of the ideal's white noise
-            wrench = self.cell.wrench[i].measure(exact, position[:7], velocity[:7], self.cell.dt_s)
+            jac = ee_jacobian(self._client, self.arms[i], position)
+            wrench = self.cell.wrench[i].measure(exact, position[:7], velocity[:7], self.cell.dt_s, jac)
         else:
             sf, st = self.config.noise_floor
             wrench = exact + np.concatenate([self.rng.normal(0, sf, 3), self.rng.normal(0, st, 3)])

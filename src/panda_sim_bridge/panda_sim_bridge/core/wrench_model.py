@@ -3,7 +3,10 @@
 The estimate (``O_F_ext_hat_K``) comes from measured joint torques through an averaged dynamics model, so beside
 white noise it carries an offset from joint friction the model cannot see: smooth in the configuration, partly
 present only while a joint moves (friction's sign), of 0.2-0.8 N (franka_ros issue 404); a force change is seen
-with a few per cent gain and cross-axis error (the datasheet's relative accuracy); the driver low-passes it.
+through each joint torque sensor's own gain error, mapped to the wrist by the arm's Jacobian at that configuration
+(``F^ = pinv(J^T) (I + D) J^T F``: the datasheet's relative accuracy, with the lever arms a torque-based estimate
+really has, so a force's error in the torques is of a force times the wrist's own dimensions, not of a force times
+one metre); the driver low-passes it.
 Zeroing in the static window before a contact (the poke detector's) removes the offset there; what moves with the
 arm between that window and the contact, the gain error and the noise remain.
 """
@@ -39,7 +42,7 @@ class FrankaWrench:
         moving = rng.normal(size=(6, joints))
         moving /= np.linalg.norm(moving, axis=0, keepdims=True)
         self._moving = cfg.motion_bias_fraction * amp[:, None] * moving / np.sqrt(joints)
-        self._gain = np.eye(6) + rng.normal(0.0, cfg.gain_error, (6, 6))
+        self._joint_gain = rng.normal(0.0, cfg.gain_error, joints)  # D: each joint torque sensor's relative error
         self._filtered: Array | None = None
 
     def offset(self, q: Array, dq: Array) -> Array:
@@ -48,10 +51,19 @@ class FrankaWrench:
         static = self._static @ np.sin(self.cfg.bias_joint_rate * q + self._phase)
         return np.asarray(static + self._moving @ np.tanh(np.asarray(dq) / MOTION_SCALE_RAD_S), dtype=np.float64)
 
-    def measure(self, true_wrench: Array, q: Array, dq: Array, dt_s: float) -> Array:
-        """The reported wrench at this sample (``dt_s`` since the previous one, for the low-pass)."""
+    def gain_error(self, jacobian_ee: Array) -> Array:
+        """(6, 6) error of a wrench change at a configuration: ``pinv(J^T) D J^T``, ``J`` (6, 7) in the EE frame."""
+        jt = np.asarray(jacobian_ee, dtype=np.float64).T
+        return np.asarray(np.linalg.pinv(jt) @ (self._joint_gain[:, None] * jt), dtype=np.float64)
+
+    def measure(self, true_wrench: Array, q: Array, dq: Array, dt_s: float, jacobian_ee: Array) -> Array:
+        """The reported wrench at this sample (``dt_s`` since the previous one, for the low-pass).
+
+        ``jacobian_ee``: the arm's geometric Jacobian (6, 7) at ``q``, linear rows first, in the EE frame at its origin.
+        """
         c = self.cfg
-        raw = self._gain @ np.asarray(true_wrench, dtype=np.float64) + self.offset(q, dq)
+        w = np.asarray(true_wrench, dtype=np.float64)
+        raw = w + self.gain_error(jacobian_ee) @ w + self.offset(q, dq)
         if self._filtered is None:
             self._filtered = raw
         else:  # first-order low-pass, libfranka's franka::lowpassFilter form

@@ -6,10 +6,11 @@ the bias to subtract and its covariance is Sigma_m (paper Sec. IV-B). The detect
 is static (force standard deviation below ``max_static_std`` and EE displacement below ``motion_tolerance`` on both
 arms), so inertial loads of a moving arm do not count as contact; a "contact" during which an EE moves more than
 ``motion_tolerance`` is discarded (the bias of a static window holds only for that pose: the held object's weight
-turns with the EE). Contact starts when either arm's zeroed force exceeds ``onset_force`` and ends when both fall
-below ``release_force``. The reported wrench is the mean zeroed
-wrench over the contact, without its first ``transient_fraction``. A contact with a gap of more than ``max_gap_s``
-between samples (an arm went silent) is discarded as ``input_gap_during_contact``.
+turns with the EE), except that a contact which stayed still for ``min_contact_s`` and then moves ends
+``guard_s`` before the motion (a retract that starts before the force fell below release). Contact starts when
+either arm's zeroed force exceeds ``onset_force`` and ends when both fall below ``release_force``. The reported
+wrench is the mean zeroed wrench over the contact, without its first ``transient_fraction``. A contact with a gap
+of more than ``max_gap_s`` between samples (an arm went silent) is discarded as ``input_gap_during_contact``.
 
 Cost at 1 kHz: the static window's statistics (mean, covariance, stillness) are recomputed at most every
 ``refresh_s`` of stamps; between refreshes a sample is compared with the last bias, and a sample that crosses the
@@ -207,9 +208,15 @@ class PokeDetector:
             return None
         onset_pos = self._contact[0][2][:, :3, 3]
         if np.linalg.norm(poses[:, :3, 3] - onset_pos, axis=1).max() > cfg.motion_tolerance:
-            self._reject("moved_during_contact")
+            # an arm moved: the contact ends ``guard_s`` before this sample (a retract that starts before the
+            # force has fallen below release; a Franka's estimate jumps as soon as a joint moves); what was still
+            # before that is a poke if it lasted ``min_contact_s``
+            still = [c for c in self._contact if stamp_ns - c[0] >= cfg.guard_s * 1e9]
             self._end_contact()
-            return None
+            if len(still) < 2 or still[-1][0] - still[0][0] < cfg.min_contact_s * 1e9:
+                self._reject("moved_during_contact")
+                return None
+            return self._finish(still)
         self._contact.append((stamp_ns, zeroed, poses))
         duration = stamp_ns - self._contact[0][0]
         if duration > cfg.max_contact_s * 1e9:
@@ -223,6 +230,12 @@ class PokeDetector:
         if duration < cfg.min_contact_s * 1e9 or len(contact) < 2:
             self._reject("contact_too_short")
             return None
+        return self._finish(contact)
+
+    def _finish(self, contact: list[tuple[int, Array, Array]]) -> DetectedPoke:
+        """The poke of a finished contact's samples (stamp, zeroed wrench, poses), its transient dropped."""
+        cfg = self.config
+        assert self._cov is not None
         steady = contact[int(len(contact) * cfg.transient_fraction) :]
         mean = np.mean([z for _, z, _ in steady], axis=0).reshape(2, 6)
         poses = steady[len(steady) // 2][2]
