@@ -114,6 +114,7 @@ class _Chooser:
         self.sim, self.pipeline, self.settings, self.rng = sim, pipeline, settings, rng
         self.planned: list[PokeAction] = []
         self.attempts = 0  # sequences planned for "spread" (degenerate ones are re-planned, see plan_sequence)
+        self.fallbacks = 0  # "active": pokes where no recommended line hit and the planner's poke was made instead
         if settings.policy == "spread":
             seq = plan_sequence(sim, settings.actions, rng, settings.turn_tool, flank_every=settings.flank_every)
             self.planned, self.attempts = seq.actions, seq.attempts
@@ -182,8 +183,10 @@ class _Chooser:
             self.settings.line_sweep_first if len(results) >= self.settings.line_sweep_after else 0,
             next_lead(past_touches(results), cfg.probe_tilts),
         )
-        # nothing recommended is reachable: the planner's
-        return action or plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
+        if action is not None:
+            return action
+        self.fallbacks += 1  # nothing recommended is reachable: the planner's (it reads the true mesh)
+        return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
 
 
 def _true_probe_arm(settings: DemoSettings, cell_rng: np.random.Generator) -> ArmConfig:
@@ -374,7 +377,9 @@ def run_sim_demo(
                     )
         if report is not None:
             obs = observability(sim.meshes[0], (sim.in_hand[0], sim.in_hand[1]), executed)
-            report.update(observability=obs.summary(), sequence_attempts=chooser.attempts)
+            report.update(
+                observability=obs.summary(), sequence_attempts=chooser.attempts, planner_fallbacks=chooser.fallbacks
+            )
     finally:
         if recorder is not None:
             recorder.__exit__(None, None, None)

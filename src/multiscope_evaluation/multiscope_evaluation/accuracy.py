@@ -31,8 +31,8 @@ FILTER_SEEDS = 3  # random_truth: filter seeds per run
 DIAGNOSES = ("converged", "search_failure", "ambiguity")
 
 
-def plan(trials: int, quick: bool) -> list[Trial]:
-    """Every trial of the suite (``quick``: a few wrench trials touching each code path)."""
+def plan(trials: int, quick: bool, fidelity: str = "ideal") -> list[Trial]:
+    """Every trial of the suite (``quick``: a few wrench trials touching each code path), simulated at ``fidelity``."""
     out: list[Trial] = []
     tools = ("wrench",) if quick else TOOLS
     sets, seeds = (2, 1) if quick else (ACTION_SETS, FILTER_SEEDS)
@@ -58,7 +58,7 @@ def plan(trials: int, quick: bool) -> list[Trial]:
         ]
     for k in range(1 if quick else 5):
         out += [Trial(Run("wrench"), seed, actions=(k,), group=f"action:{k + 1}") for seed in range(trials)]
-    return out
+    return out if fidelity == "ideal" else [dataclasses.replace(t, run=t.run.at(fidelity)) for t in out]
 
 
 def _stats(values: Sequence[float]) -> tuple[float, float, float]:
@@ -138,13 +138,14 @@ def run_accuracy(
     scheduler: str | None = None,
     workers: int | None = None,
     in_process: bool = False,
+    fidelity: str = "ideal",
 ) -> dict[str, Any]:
     """Run the suite (Dask, see ``runner``), write the figures; returns the JSON document of ``accuracy.json``."""
     import time  # noqa: PLC0415
 
     t0 = time.monotonic()
     out_dir.mkdir(parents=True, exist_ok=True)
-    suite = plan(trials, quick)
+    suite = plan(trials, quick, fidelity)
     runs = sorted({t.run for t in suite}, key=repr)
     index = {run: i for i, run in enumerate(runs)}
     where = "in process" if in_process else (f"scheduler {scheduler}" if scheduler else "a local Dask cluster")
@@ -177,6 +178,7 @@ def run_accuracy(
         "quick": quick,
         "trials_per_configuration": trials,
         "wall_s": round(time.monotonic() - t0, 1),
+        "fidelity": fidelity,
         "processes": 1 if in_process else (workers or os.cpu_count() or 1),
         "scheduler": scheduler or ("in process" if in_process else "LocalCluster"),
         "unplanned_runs": failed,
@@ -196,7 +198,7 @@ def run_accuracy(
     doc["loss_ablation"]["full, polish on"] = doc["tools"]["wrench"]
     from multiscope_evaluation.clp_init import run_clp_study, write_clp_figure  # noqa: PLC0415
 
-    wrench_run = pokes[index[Run("wrench")]]
+    wrench_run = pokes[index[Run("wrench").at(fidelity)]]
     assert not isinstance(wrench_run, str)
     study = {**provenance(), **run_clp_study(wrench_run.pokes[3].poke, seeds=3 if quick else 20)}
     doc["clp_init"] = study

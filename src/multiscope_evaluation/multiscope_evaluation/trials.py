@@ -59,10 +59,18 @@ class Run:
     probe_truth: tuple[float, float, float] = (0.0, 0.0, 0.0)
     turn_tool: bool = DemoSettings.turn_tool  # the planner may turn the tool between pokes
     flank_every: int = DemoSettings.flank_every  # every n-th planned poke touches with the probe's flank
+    fidelity: str = "ideal"  # the simulated cell (panda_sim_bridge.core.fidelity.fidelity_named)
+
+    def at(self, fidelity: str) -> Run:
+        """The same run with the simulated cell at ``fidelity``."""
+        return dataclasses.replace(self, fidelity=fidelity)
 
     def settings(self) -> DemoSettings:
         """The simulator settings of this run."""
+        from panda_sim_bridge.core.fidelity import fidelity_named  # noqa: PLC0415
+
         return DemoSettings(
+            fidelity=fidelity_named(self.fidelity),
             tool=self.tool,
             tool_pose=self.truth,
             probe_pose=self.probe_truth,

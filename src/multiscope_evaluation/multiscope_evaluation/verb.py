@@ -1,7 +1,8 @@
 """``multiscope benchmark NAME [--quick] [--out DIR]``: benchmarks that print numbers and write JSON.
 
 ``speed``, ``mesh`` (object model build time and memory), ``calibration``, ``latency``, ``accuracy`` (also
-writes BENCHMARKS.md), ``load`` (1 kHz, 60 s) and
+writes BENCHMARKS.md), ``cell`` (the accuracy at the simulated cell's realistic fidelity, into ``accuracy.json``'s
+``protocols.cell``), ``load`` (1 kHz, 60 s) and
 ``reliability`` (runs every reliability case and writes RELIABILITY.md, with ``load.json`` when present).
 """
 
@@ -20,7 +21,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the benchmark verb's arguments."""
     parser.add_argument(
         "which",
-        choices=["speed", "mesh", "calibration", "latency", "accuracy", "policies", "load", "reliability"],
+        choices=["speed", "mesh", "calibration", "latency", "accuracy", "cell", "policies", "load", "reliability"],
         help="which benchmark to run",
     )
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory")
@@ -32,6 +33,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=None, help="accuracy: LocalCluster processes (default: cores)")
     parser.add_argument("--in-process", action="store_true", help="accuracy: run every trial here, without Dask")
     parser.add_argument("--runs", type=int, default=1, help="load: runs in a row, targets judged on the worst")
+    parser.add_argument(
+        "--fidelity",
+        default="ideal",
+        help="accuracy: the simulated cell of its runs (ideal, the default: the estimator's own model; cell; or "
+        "deviations joined by +); the cell benchmark runs cell with ideal beside it",
+    )
+    parser.add_argument("--tools", default=None, help="cell: comma-separated tools (default: all four)")
     parser.add_argument(
         "--filter-seeds",
         type=int,
@@ -77,12 +85,19 @@ def run(args: argparse.Namespace) -> int:
     if args.which == "accuracy":
         from multiscope_evaluation.accuracy import run_accuracy  # noqa: PLC0415
         from multiscope_evaluation.policies import policy_entries  # noqa: PLC0415
+        from panda_sim_bridge.core.fidelity import fidelity_named  # noqa: PLC0415
 
         if args.workers is not None and args.workers < 1:
             print("multiscope benchmark: error: --workers must be >= 1", file=sys.stderr)
             return 2
+        try:
+            fidelity_named(args.fidelity)
+        except ValueError as err:
+            print(f"multiscope benchmark: error: {err}", file=sys.stderr)
+            return 2
         doc = run_accuracy(
             args.out,
+            fidelity=args.fidelity,
             trials=2 if args.quick else args.trials,
             quick=args.quick,
             scheduler=args.scheduler,
@@ -94,6 +109,8 @@ def run(args: argparse.Namespace) -> int:
         if (args.out / name).exists():  # the policy comparison is its own benchmark: keep it
             old = json.loads((args.out / name).read_text())
             doc.update(policy_entries(old))
+            if "cell" in old.get("protocols", {}):  # as is the cell protocol (``benchmark cell``)
+                doc["protocols"]["cell"] = old["protocols"]["cell"]
         (args.out / name).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
         from multiscope_evaluation.report import accuracy_summary  # noqa: PLC0415
 
@@ -105,6 +122,13 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.which == "policies":
         return _policies(args)
+    if args.which == "cell":
+        from multiscope_evaluation.cell_report import run_cell_benchmark  # noqa: PLC0415
+
+        rc = run_cell_benchmark(args, args.out)
+        if rc == 0 and not args.quick and args.out == DEFAULT_OUT:
+            print(f"wrote {write_docs(args.out)}")
+        return rc
     if args.which == "latency":
         from multiscope_evaluation.latency import run_latency_benchmark  # noqa: PLC0415
 

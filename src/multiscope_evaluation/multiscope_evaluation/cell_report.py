@@ -1,0 +1,160 @@
+"""``multiscope benchmark cell``: the cell protocol (``cell.py``) run, judged, merged into ``accuracy.json``.
+
+Targets (issue 49), judged on what the run measured: the wrench at ``cell`` within 0.30 cm, 1.5 deg and 27 of 30
+tasks; the other tools within the paper's simulated Table III means; every tool's probe within half its no-data
+baseline; planning success (every touching poke made) >= 95 %; each deviation alone within 2x the wrench's ``ideal``
+mean on the same trials; the update's median wall time <= 1.0 s per poke at ``cell`` (beside the other worker).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+from multiscope_evaluation import paper
+
+WRENCH_CM, WRENCH_DEG, WRENCH_TASK = 0.30, 1.5, 27 / 30
+PLANNING = 0.95
+DEVIATION_FACTOR = 2.0
+UPDATE_S = 1.0
+
+
+def judge_cell(cell: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    """Each target: ``{"figure": str, "target": str, "met": bool}``; only those whose trials ran."""
+    out: dict[str, dict[str, Any]] = {}
+    for tool, st in cell["tools"].items():
+        if not st.get("tool_trans_cm_mean"):
+            continue
+        cm = st["tool_trans_cm_mean"]
+        if tool == "wrench":
+            rot, task = st["tool_abs_rot_deg_mean"], st["task_success_rate"]
+            out["wrench"] = {
+                "figure": f"cell, wrench: tool {cm:.3f} cm, |rot| {rot:.2f} deg, task {task:.0%} of {st['trials']}",
+                "target": f"<= {WRENCH_CM} cm, <= {WRENCH_DEG} deg, >= 27/30",
+                "met": cm <= WRENCH_CM and rot <= WRENCH_DEG and task >= WRENCH_TASK,
+            }
+        else:
+            theirs = paper.TABLE_III[tool][0]
+            out[tool] = {
+                "figure": f"cell, {tool}: tool {cm:.3f} cm (no data {st['null_tool_trans_cm_mean']:.2f})",
+                "target": f"<= the paper's simulated {theirs:.2f} cm",
+                "met": cm <= theirs,
+            }
+        probe, null = st["probe_trans_cm_mean"], st["null_probe_trans_cm_mean"]
+        out[f"{tool}_probe"] = {
+            "figure": f"cell, {tool}: probe {probe:.3f} cm (no data {null:.3f})",
+            "target": "<= half the no-data baseline",
+            "met": probe <= 0.5 * null,
+        }
+        rate = st["planning_success_rate"]
+        out[f"{tool}_planning"] = {
+            "figure": f"cell, {tool}: planning success {rate:.0%} (planner fallbacks "
+            f"{st.get('planner_fallbacks_mean', 0):.2f} per run)",
+            "target": f">= {PLANNING:.0%}",
+            "met": rate >= PLANNING,
+        }
+        out[f"{tool}_update"] = {
+            "figure": f"cell, {tool}: update median {st['update_s_median']:.2f} s per poke",
+            "target": f"<= {UPDATE_S} s",
+            "met": st["update_s_median"] <= UPDATE_S,
+        }
+    ideal = cell.get("deviations_ideal", {}).get("wrench", {}).get("tool_trans_cm_mean")
+    for name, dev in cell.get("deviations", {}).items():
+        cm = dev["wrench"].get("tool_trans_cm_mean")
+        if cm is None or ideal is None:
+            continue
+        out[f"deviation_{name}"] = {
+            "figure": f"{name} alone, wrench: {cm:.3f} cm against ideal {ideal:.3f} cm ({cm / ideal:.1f}x)",
+            "target": f"<= {DEVIATION_FACTOR:g}x ideal",
+            "met": cm <= DEVIATION_FACTOR * ideal,
+        }
+    return out
+
+
+def plot_sweep(cell: dict[str, Any], path: Path, commit: str) -> Path:
+    """Tool error (mean, median) and task success against the base residual: how well a user must calibrate."""
+    import matplotlib  # noqa: PLC0415
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+
+    sweep = [s for s in cell["base_residual_sweep"] if s.get("tool_trans_cm_mean") is not None]
+    mm = [s["residual_mm"] for s in sweep]
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(mm, [s["tool_trans_cm_mean"] for s in sweep], "o-", label="tool error, mean")
+    ax.plot(mm, [s["tool_trans_cm_median"] for s in sweep], "s--", label="tool error, median")
+    ax.axhline(0.19, color="grey", lw=0.8, ls=":", label="the task's 1.9 mm")
+    ax.set_xlabel("probe-arm base residual (mm; 0.1 deg per mm)")
+    ax.set_ylabel("wrench error (cm)")
+    right = ax.twinx()
+    right.plot(mm, [s["task_success_rate"] for s in sweep], "^-", color="tab:green", label="task success")
+    right.set_ylim(0, 1.05)
+    right.set_ylabel("task success")
+    ax.legend(loc="upper left", fontsize=8)
+    right.legend(loc="upper right", fontsize=8)
+    ax.set_title(f"wrench at cell fidelity, active policy, random truth ({commit[:7]})", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def merge(old: dict[str, Any] | None, new: dict[str, Any]) -> dict[str, Any]:
+    """``protocols.cell`` from a run of some tools over an earlier one: tools replaced, records of the others kept."""
+    if not old:
+        return new
+    ran = set(new["tools"])
+    out = {**old, **{k: v for k, v in new.items() if k not in ("tools", "ideal", "records", "runs")}}
+    if "wrench" not in ran:  # the deviations and the sweep run with the wrench only
+        for key in ("deviations", "base_residual_sweep", "deviations_ideal"):
+            out[key] = old.get(key, new[key])
+    out["tools"] = {**old.get("tools", {}), **new["tools"]}
+    out["ideal"] = {**old.get("ideal", {}), **new["ideal"]}
+    out["records"] = [r for r in old.get("records", []) if r["tool"] not in ran] + new["records"]
+    out["runs"] = [*[r for r in old.get("runs", []) if not set(r["tools"]) <= ran], *new["runs"]]
+    return out
+
+
+def run_cell_benchmark(args: argparse.Namespace, out_dir: Path) -> int:
+    """Run the protocol for ``args.tools``, merge it into ``accuracy.json``, judge it, draw the sweep."""
+    import time  # noqa: PLC0415
+
+    from multiscope_estimator.bench.provenance import provenance  # noqa: PLC0415
+    from multiscope_evaluation.accuracy import TOOLS, summarise  # noqa: PLC0415
+    from multiscope_evaluation.cell import run_cell_protocol  # noqa: PLC0415
+
+    tools = tuple(args.tools.split(",")) if args.tools else TOOLS
+    unknown = [t for t in tools if t not in TOOLS]
+    if unknown:
+        print(f"multiscope benchmark: error: unknown tools {unknown} (of {', '.join(TOOLS)})")
+        return 2
+    sets, seeds, dev_sets = (2, 1, 1) if args.quick else (args.trials, args.filter_seeds, args.trials)
+    t0 = time.monotonic()
+    new = run_cell_protocol(
+        summarise, tools, sets, seeds, dev_sets, scheduler=args.scheduler, workers=args.workers,
+        in_process=args.in_process,
+    )  # fmt: skip
+    prov = provenance()
+    new["runs"] = [{**prov, "tools": list(tools), "action_sets": sets, "filter_seeds": seeds,
+                    "wall_s": round(time.monotonic() - t0, 1)}]  # fmt: skip
+    name = "accuracy_quick.json" if args.quick else "accuracy.json"
+    path = out_dir / name
+    doc = json.loads(path.read_text()) if path.exists() else {}
+    protocols = doc.setdefault("protocols", {})
+    protocols["cell"] = merge(protocols.get("cell"), new)
+    cell = protocols["cell"]
+    cell["targets"] = judge_cell(cell)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    if "wrench" in tools:
+        plot_sweep(cell, out_dir / ("base_residual_sweep_quick.png" if args.quick else "base_residual_sweep.png"),
+                   prov["commit"])  # fmt: skip
+    for key, t in cell["targets"].items():
+        print(f"{key}: {t['figure']}; target {t['target']}: {'met' if t['met'] else 'MISSED'}")
+    for s in cell["base_residual_sweep"]:
+        cm, task = s["tool_trans_cm_mean"], s["task_success_rate"]
+        print(f"base residual {s['residual_mm']:g} mm: tool {cm} cm, task success {task}")
+    print(f"wrote {path}")
+    return 0
