@@ -87,3 +87,25 @@ def add_policy_argument(parser: argparse.ArgumentParser) -> None:
         help="the estimator's recommendation (active, default: what a real cell runs, BENCHMARKS.md), the planner's "
         "novel directions on the true grasp (spread) or any reachable poke (random)",
     )
+
+
+def add_fidelity_argument(parser: argparse.ArgumentParser, default: str = "cell") -> None:
+    """``--fidelity``: how far the simulated cell departs from the estimator's model (``sim_node``'s ``fidelity``)."""
+    parser.add_argument(
+        "--fidelity",
+        default=default,
+        help=f"the simulated cell: cell (default {default}: friction, a compliant grasp, a Franka's 1 kHz wrench "
+        "estimate, encoder noise, a 2 mm probe-base residual, objects as made), ideal (the estimator's own model), "
+        "or deviations joined by + (friction, grasp, wrench_sensing, encoders, base_residual, mesh_tolerance)",
+    )
+
+
+def check_fidelity(name: str) -> str | None:
+    """The one-line reason ``name`` is no fidelity, or None."""
+    from panda_sim_bridge.core.fidelity import fidelity_named  # noqa: PLC0415
+
+    try:
+        fidelity_named(name)
+    except ValueError as err:
+        return f"--fidelity: {err}"
+    return None

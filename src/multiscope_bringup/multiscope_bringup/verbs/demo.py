@@ -19,7 +19,13 @@ import time
 from pathlib import Path
 from typing import Any
 
-from multiscope_bringup.verbs.args import add_object_arguments, add_policy_argument, resolve_objects
+from multiscope_bringup.verbs.args import (
+    add_fidelity_argument,
+    add_object_arguments,
+    add_policy_argument,
+    check_fidelity,
+    resolve_objects,
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,6 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_policy_argument(parser)
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent (paper Sec. V-C)")
+    add_fidelity_argument(parser)
     parser.add_argument("--analytic", action="store_true", help="analytic statics instead of the pybullet sim")
     parser.add_argument("--in-process", action="store_true", help="one process, no DDS (deterministic)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default: runs/demo-<time>)")
@@ -46,6 +53,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.actions < 1:
         return _fail("--actions must be >= 1")
+    bad = check_fidelity(args.fidelity)
+    if bad:
+        return _fail(bad)
     if not (args.in_process or args.analytic):
         from multiscope_bringup.verbs import sim  # noqa: PLC0415
 
@@ -63,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"MultiSCOPE demo ({mode}): tool={args.tool} probe={args.probe}, truth (m, m, rad) tool "
         f"{[round(v, 4) for v in tool_pose]} probe {[round(v, 4) for v in probe_pose]}, {args.actions} pokes, "
-        f"seed {args.seed}, noise {args.noise}%"
+        f"seed {args.seed}, noise {args.noise}%" + ("" if args.analytic else f", fidelity {args.fidelity}")
     )
     print("poke  tool_err_cm  tool_rot_deg  probe_err_cm  probe_rot_deg  update_s  memory_dropped")
 
@@ -84,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
             rows = run_analytic_demo(args.tool, args.actions, args.seed, tool_pose, probe_pose, show)
         else:
             from multiscope_bringup.sim_pipeline import DemoSettings, run_sim_demo  # noqa: PLC0415
+            from panda_sim_bridge.core.fidelity import fidelity_named  # noqa: PLC0415
 
             settings = DemoSettings(
                 tool=args.tool,
@@ -94,6 +105,7 @@ def run(args: argparse.Namespace) -> int:
                 policy=args.policy,
                 noise_percent=args.noise,
                 seed=args.seed,
+                fidelity=fidelity_named(args.fidelity),
             )
             rows = run_sim_demo(settings, out / "bag", show, report=report)
             from multiscope_bringup.verbs.sim import observability_line  # noqa: PLC0415

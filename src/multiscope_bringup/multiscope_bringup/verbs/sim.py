@@ -18,7 +18,13 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_bringup.processes import estimator_counts, start_node, stop_all
-from multiscope_bringup.verbs.args import add_object_arguments, add_policy_argument, resolve_objects
+from multiscope_bringup.verbs.args import (
+    add_fidelity_argument,
+    add_object_arguments,
+    add_policy_argument,
+    check_fidelity,
+    resolve_objects,
+)
 
 Pose = tuple[float, float, float]
 OBJECTS = ("tool", "probe")
@@ -33,6 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_policy_argument(parser)
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulator and the estimator")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent")
+    add_fidelity_argument(parser)
     parser.add_argument("--rate", type=float, default=1.0, help="simulation speed, x real time (default 1)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/sim-<time>)")
 
@@ -64,6 +71,9 @@ def run(args: argparse.Namespace) -> int:
         return 2
     try:
         gt = resolve_objects(args)
+        bad = check_fidelity(getattr(args, "fidelity", "cell"))
+        if bad:
+            raise ValueError(bad)
     except ValueError as err:
         print(f"multiscope sim: error: {err}", file=sys.stderr)
         return 2
@@ -74,6 +84,7 @@ def run(args: argparse.Namespace) -> int:
         "policy": getattr(args, "policy", "active"),
         "seed": args.seed,
         "noise_percent": float(args.noise),
+        "fidelity": getattr(args, "fidelity", "cell"),
         "tool_pose": list(gt[0]),
         "probe_pose": list(gt[1]),
         "real_time_factor": float(args.rate),

@@ -20,7 +20,11 @@ Array = NDArray[np.float64]
 
 
 def offset_surface(mesh: trimesh.Trimesh, offset_m: float) -> trimesh.Trimesh:
-    """``mesh`` with every vertex moved ``offset_m`` along its (area-weighted) normal: faces move by the offset."""
+    """``mesh`` with every vertex moved ``offset_m`` along its (area-weighted) normal.
+
+    A face moves by the offset where its vertices' normals are its own (a smooth or finely meshed surface), by
+    less at a sharp edge or corner, whose vertex normals average the faces' (a box's face moves 1/sqrt(3) of it).
+    """
     out = mesh.copy()
     out.vertices = np.asarray(mesh.vertices) + offset_m * np.asarray(mesh.vertex_normals)
     return out
@@ -115,7 +119,10 @@ def arm_as_it_stands(told: ArmConfig, residual: BaseResidual, rng: np.random.Gen
     """
     if not residual.enabled:
         return told
-    true = base_residual_transform(residual, rng) @ base_matrix(told)
+    error, told_base = base_residual_transform(residual, rng), base_matrix(told)
+    true = np.eye(4)  # the error's rotation about the base itself (not the world origin a metre away)
+    true[:3, :3] = error[:3, :3] @ told_base[:3, :3]
+    true[:3, 3] = told_base[:3, 3] + error[:3, 3]
     roll, pitch, yaw = Rotation.from_matrix(true[:3, :3]).as_euler("xyz")
     xyz = (float(true[0, 3]), float(true[1, 3]), float(true[2, 3]))
     return ArmConfig(told.name, xyz, float(yaw), told.home, (float(roll), float(pitch)))

@@ -129,8 +129,8 @@ class MeshTolerance:
     """The simulated objects as made: their surfaces offset from the estimator's meshes.
 
     The offset is drawn per object and run, uniform in +-``offset_max_m`` (0.3 mm: a machined or cast part's
-    tolerance). Vertices move along their normals, so faces move by the offset and sharp edges by less; edges are
-    not otherwise rounded.
+    tolerance). Vertices move along their normals (``cell_effects.offset_surface``): faces move by up to the offset,
+    faces meeting at sharp edges by less; edges are not otherwise rounded.
     """
 
     enabled: bool = False
