@@ -507,3 +507,23 @@
     successes after 3-5 pokes together, and a sum of tool means after 3-5 pokes at most 0.02 cm higher. Tool cm after
     3 / 4 / 5 pokes 0.28 / 0.08 / 0.03 (medians 0.12 / 0.03 / 0.02) and 57 / 68 / 70 successes of 70, against 0.38 / 0.08
     / 0.03 (0.15 / 0.03 / 0.02) and 51 / 68 / 70.'
+- setting: PokeDetector (a retract ends a contact)
+  fields: []
+  decision: 'adopted: a contact still for min_contact_s that then moves ends guard_s before the motion'
+  record: 'not a tuned number but a rule, changed on a measured failure at the cell fidelity (issue 49). With the
+    Franka wrench model alone (``--fidelity wrench_sensing``), random-truth wrench run of sim seed 1001 (spread
+    policy): 4 of 5 pokes detected; the first was rejected as ``moved_during_contact`` after 511 samples, since the
+    estimate shifts as soon as the probe arm retracts (the moving-friction offset) and the zeroed force stayed above
+    release_force. With the rule: 5 of 5, the first ending at 2.492 s (contact 2.0-2.5 s). Ideal runs are bit-identical
+    (sim seed 0, 5 pokes; random truth 1003, 4 pokes).'
+- setting: WrenchSensing.gain_error (simulated cell)
+  fields: []
+  decision: 'off (0) in cell; per joint torque sensor, through the Jacobian, kept as a parameter'
+  record: 'a modelling choice of the simulated cell, measured on sim seeds 1001 and 1002 (random truth, wrench, active
+    policy, 5 pokes, ``--fidelity wrench_sensing``). A 6x6 gain error of 4 % per entry (forces leaking into torques
+    with a one-metre lever): tool 1.48 cm, -13 deg (1001). The same offsets without a gain error: 0.003 and 0.004 cm.
+    Per joint torque sensor, mapped to the wrist through the Jacobian (``pinv(J^T) D J^T``), at 4 %: 0.61 cm (1001),
+    2.0 cm and -42 deg (1002); at 2 %: 3.09 cm (1002). The estimator''s offset model (``sensor.relative_offset``, the
+    paper''s Sec. V-C) scales a torque''s error with the torque, while a torque-based estimate''s error is a force
+    times the arm''s levers: until the estimator models that, the cell leaves the gain error at 0 (the issue''s wrench
+    model: noise, a configuration- and motion-dependent bias, the low-pass).'

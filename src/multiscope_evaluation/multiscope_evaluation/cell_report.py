@@ -158,3 +158,78 @@ def run_cell_benchmark(args: argparse.Namespace, out_dir: Path) -> int:
         print(f"base residual {s['residual_mm']:g} mm: tool {cm} cm, task success {task}")
     print(f"wrote {path}")
     return 0
+
+
+def cell_section(acc: dict[str, Any]) -> list[str]:
+    """BENCHMARKS.md's headline: the cell protocol per tool beside ideal, the deviations, the sweep."""
+    from multiscope_evaluation.report import RANDOM_HEAD, random_truth_rows  # noqa: PLC0415
+
+    cell = acc.get("protocols", {}).get("cell")
+    if not cell:
+        return []
+    runs = "; ".join(
+        f"{', '.join(r['tools'])} at commit `{r['commit']}`, {r['machine']}, {r['date']} ({r['wall_s']:.0f} s wall)"
+        for r in cell.get("runs", [])
+    )
+    lines = [
+        "### Headline: the simulated cell (cell fidelity, the active policy, random truth)",
+        "",
+        f"Measured by `./multiscope benchmark cell`: {runs}.",
+        "Every deviation of `panda_sim_bridge/core/fidelity.py` on: Coulomb friction (mu 0.2-0.6) with a 2-5 N",
+        "guarded-move threshold ramped over 0.15 s, a compliant grasp (8000 N/m, 25 N m/rad), a Franka's 1 kHz wrench",
+        "estimate (0.035 N noise, a 0.2-0.8 N configuration- and motion-dependent bias, 100 Hz low-pass), 1e-4 rad",
+        "encoder noise, the probe arm's base 2 mm and 0.2 deg off what the estimator is told, objects offset by up",
+        "to 0.3 mm. The pokes are the estimator's recommendations after each update (what a real cell runs); each",
+        "trial is its own in-loop run (sim seeds 0-9 x filter seeds 0-2). *Ideal*: the same trials on the",
+        "estimator's own model. Not yet: pokes executed without the truth (a recommended line is still ray-cast",
+        "against the true mesh, and the planner's poke is made when none hits: *fallbacks* per run).",
+        "",
+        "| fidelity | " + RANDOM_HEAD.removeprefix("| "),
+        "|---" * 19 + "|",
+    ]
+    for name in ("tools", "ideal"):
+        label = "cell" if name == "tools" else "ideal"
+        lines += [f"| {label} {row.removeprefix('| ')}" for row in random_truth_rows(cell[name])]
+    lines += ["", "Update wall time (median per poke, two trials at once) and planner fallbacks per run:", ""]
+    lines += [
+        "| tool | cell update (s) | ideal update (s) | cell fallbacks | ideal fallbacks |",
+        "|---|---|---|---|---|",
+    ]
+    for tool, st in cell["tools"].items():
+        idl = cell["ideal"].get(tool, {})
+        figures = [st.get("update_s_median"), idl.get("update_s_median")]
+        figures += [st.get("planner_fallbacks_mean"), idl.get("planner_fallbacks_mean")]
+        lines.append(f"| {tool} | " + " | ".join(_num(v, 2) for v in figures) + " |")
+    ideal = cell.get("deviations_ideal", {}).get("wrench", {})
+    lines += [
+        "",
+        "#### Which deviation costs what (wrench, each alone, sim seeds 0-9, filter seed 0)",
+        "",
+        "| deviation | tool trans (cm) | median | |rot| (deg) | task success | x ideal |",
+        "|---|---|---|---|---|---|",
+        f"| ideal | {_num(ideal.get('tool_trans_cm_mean'))} | {_num(ideal.get('tool_trans_cm_median'))} | "
+        f"{_num(ideal.get('tool_abs_rot_deg_mean'))} | {_num(ideal.get('task_success_rate'))} | 1.0 |",
+    ]
+    for dev, entry in cell.get("deviations", {}).items():
+        w = entry["wrench"]
+        ratio = w["tool_trans_cm_mean"] / ideal["tool_trans_cm_mean"] if ideal.get("tool_trans_cm_mean") else None
+        lines.append(f"| {dev} | {_num(w.get('tool_trans_cm_mean'))} | {_num(w.get('tool_trans_cm_median'))} | "
+                     f"{_num(w.get('tool_abs_rot_deg_mean'))} | {_num(w.get('task_success_rate'))} | "
+                     f"{_num(ratio, 1)} |")  # fmt: skip
+    lines += [
+        "| execution | not built | | | | |",
+        "",
+        "#### How well a user must calibrate: the probe arm's base residual (wrench at cell, 0.1 deg per mm)",
+        "",
+        "| residual (mm) | tool trans (cm) | median | |rot| (deg) | task success | trials |",
+        "|---|---|---|---|---|---|",
+    ]
+    for s in cell.get("base_residual_sweep", []):
+        lines.append(f"| {s['residual_mm']:g} | {_num(s.get('tool_trans_cm_mean'))} | "
+                     f"{_num(s.get('tool_trans_cm_median'))} | {_num(s.get('tool_abs_rot_deg_mean'))} | "
+                     f"{_num(s.get('task_success_rate'))} | {s.get('trials')} |")  # fmt: skip
+    return [*lines, "", "![base residual sweep](benchmarks/results/base_residual_sweep.png)", ""]
+
+
+def _num(v: float | None, digits: int = 3) -> str:
+    return "-" if v is None else f"{v:.{digits}f}"

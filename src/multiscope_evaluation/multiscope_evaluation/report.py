@@ -71,9 +71,14 @@ def _table(title: str, key: str, ours: dict[str, Any], theirs: dict[str, paper.R
 
 
 def random_truth_table(doc: dict[str, Any]) -> list[str]:
-    """The headline table: random truth for both objects, every tool, with baselines and diagnosis counts."""
+    """The random-truth table: both objects, every tool, with baselines and diagnosis counts."""
     proto = doc.get("protocols", {}).get("random_truth", {}).get("tools", {})
-    lines = [RANDOM_HEAD, "|---" * 18 + "|"]
+    return [RANDOM_HEAD, "|---" * 18 + "|", *random_truth_rows(proto)]
+
+
+def random_truth_rows(proto: dict[str, Any]) -> list[str]:
+    """One row per tool of a random-truth protocol's summaries (``RANDOM_HEAD``'s columns)."""
+    lines = []
     for tool, st in proto.items():
         planned = f"{st['planning_success_rate']:.0%}"
         if st["trials"] == 0:
@@ -196,8 +201,11 @@ def write_benchmarks_md(results: Path, out: Path) -> Path:
             f"{_provenance(acc)}; {acc['processes']} processes, {acc['wall_s']:.0f} s wall.",
             "",
         ]
+        from multiscope_evaluation.cell_report import cell_section  # noqa: PLC0415
+
+        lines += cell_section(acc)
         lines += [
-            "### Headline: random truth for both objects (not in the paper)",
+            "### Random truth for both objects at the ideal simulator, the planner's pokes (side-by-side)",
             "",
             "Per trial both true in-hand poses are drawn uniformly among the valid grasps inside the estimator's",
             "prior (tool +-3 cm, +-45 deg; probe +-1 cm, +-45 deg); each action set is its own simulation (sim seeds",

@@ -71,6 +71,11 @@ def _accuracy(doc: dict[str, Any]) -> list[Row]:
         rows.append(
             ("accuracy", figure, f"<= the paper's simulated {theirs:.2f} cm", _met(ours <= theirs), doc["commit"])
         )
+    cell = doc["protocols"].get("cell")
+    if cell:
+        commit = cell["runs"][-1]["commit"] if cell.get("runs") else "-"
+        for t in cell.get("targets", {}).values():
+            rows.append(("accuracy at the cell", t["figure"], t["target"], _met(t["met"]), commit))
     for key in ("policies_meta", "policies_30x1_meta"):
         meta = doc.get(key)
         if not meta:
