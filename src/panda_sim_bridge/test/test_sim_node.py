@@ -96,3 +96,30 @@ def test_sim_node_publishes_like_the_drivers(context: Any) -> None:
     assert "panda_1_joint1" in got["desc"][0].data
     assert got["gt"][0].header.frame_id == "panda_1_grasptarget"
     assert got["base"][0].pose.position.x == pytest.approx(1.0)
+
+
+def test_fidelity_parameter_puts_the_probe_base_off_what_is_published(context: Any) -> None:
+    """``fidelity``: the simulated probe base stands off the base the cell publishes (what a calibration says)."""
+    from panda_sim_bridge.core.config import ArmConfig  # noqa: PLC0415
+    from panda_sim_bridge.core.coupled import base_matrix  # noqa: PLC0415
+
+    node = SimNode(
+        context=context,
+        parameter_overrides=[Parameter("actions", value=0), Parameter("fidelity", value="base_residual")],
+    )
+    try:
+        told = base_matrix(ArmConfig("panda_2", (1.0, 0.0, 0.0), float(np.pi), ()))  # the parameter's default
+        true = node.sim.world_T_base(1)
+        np.testing.assert_allclose(np.linalg.norm(true[:3, 3] - told[:3, 3]), 2e-3, rtol=1e-3)
+        assert node.sim.config.fidelity.name == "base_residual" and node.sim.config.control_rate == 100
+    finally:
+        node.destroy_node()
+    with pytest.raises(ValueError, match="unknown fidelity"):
+        SimNode(context=context, parameter_overrides=[Parameter("fidelity", value="realistic")])
+    node = SimNode(
+        context=context, parameter_overrides=[Parameter("actions", value=0), Parameter("fidelity", value="cell")]
+    )
+    try:
+        assert node.sim.config.control_rate == 1000  # a Franka's rate where its wrench is modelled
+    finally:
+        node.destroy_node()
