@@ -47,6 +47,7 @@ def test_sim_demo_records_a_bag(tmp_path: Path, capsys: pytest.CaptureFixture[st
 
 
 def test_offline_estimate_of_the_demo_bag_is_bit_identical(tmp_path: Path) -> None:
+    """At the demo's default, the cell fidelity: noisy joints, a 1 kHz Franka wrench, the base the cell is told."""
     out = tmp_path / "run"
     assert cli.main(["demo", "--in-process", "--actions", "2", "--seed", "3", "--out", str(out)]) == 0
     demo = json.loads((out / "result.json").read_text())
@@ -78,7 +79,19 @@ def test_random_truth_demo_with_a_user_mesh_beats_the_prior(tmp_path: Path) -> N
     errors, baselines = [], []
     for seed in (1, 2):
         out = tmp_path / f"run{seed}"
-        argv = ["demo", "--in-process", "--tool", str(path), "--random-gt", "--seed", str(seed), "--out", str(out)]
+        argv = [
+            "demo",
+            "--in-process",
+            "--tool",
+            str(path),
+            "--random-gt",
+            "--seed",
+            str(seed),
+            "--out",
+            str(out),
+            "--fidelity",
+            "ideal",
+        ]  # fmt: skip  (the bounds were measured there; the cell's: benchmark cell)
         assert cli.main(argv) == 0
         data = json.loads((out / "result.json").read_text())
         truth = np.array(data["ground_truth"]["tool"])
@@ -122,7 +135,9 @@ def test_live_demo_over_dds_equals_offline(tmp_path: Path, capsys: pytest.Captur
     def run(k: int) -> dict[str, Any]:
         out = tmp_path / f"live{k}"
         capsys.readouterr()
-        assert cli.main(["demo", "--actions", "1", "--out", str(out)]) == 0
+        # the DDS path at 100 Hz: the live 1 kHz ingestion is the load benchmark's (RELIABILITY.md); the cell's
+        # default fidelity is tested in process (bag and bit-identical offline estimate, above)
+        assert cli.main(["demo", "--actions", "1", "--fidelity", "ideal", "--out", str(out)]) == 0
         printed = capsys.readouterr().out
         assert sum(line.startswith("poke 0:") for line in printed.splitlines()) == 1, printed  # one line per poke
         return {**json.loads((out / "results.json").read_text()), "run_dir": str(out)}
