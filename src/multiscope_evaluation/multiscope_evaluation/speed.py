@@ -76,20 +76,45 @@ def noisy_updates(tool: ObjectModel, probe: ObjectModel, cfg: MultiScopeConfig, 
     are the hardest case of the update: the polish's cost stays above what noiseless pokes leave, and its wider
     searches run where that is not explained.
     """
-    from multiscope_evaluation.trials import Run, simulate  # noqa: PLC0415 (pybullet only for this part)
+    from multiscope_evaluation.trials import Run  # noqa: PLC0415 (pybullet only for this part)
+
+    label = f"speed ({NOISE_PERCENT:g} % wrench noise, simulated)"
+    out = simulated_updates(
+        tool, probe, cfg, [Run("wrench", noise_percent=NOISE_PERCENT, sim_seed=s) for s in range(runs)], label
+    )
+    return {"noise_percent": NOISE_PERCENT, **out}
+
+
+def cell_updates(tool: ObjectModel, probe: ObjectModel, cfg: MultiScopeConfig, runs: int) -> dict[str, Any]:
+    """Update plus ranking (s) per poke on pokes of the simulated cell at ``cell`` fidelity (random truth).
+
+    The cell's pokes are not explained to the microns the ideal simulator's are (a 2 mm base residual, friction, a
+    Franka's wrench): the polish searches wider, as on a real cell.
+    """
+    from multiscope_evaluation.trials import random_truth_run  # noqa: PLC0415
+
+    label = "speed (cell fidelity, simulated)"
+    out = simulated_updates(tool, probe, cfg, [random_truth_run("wrench", s).at("cell") for s in range(runs)], label)
+    return {"fidelity": "cell", **out}
+
+
+def simulated_updates(
+    tool: ObjectModel, probe: ObjectModel, cfg: MultiScopeConfig, runs: list[Any], label: str
+) -> dict[str, Any]:
+    """Update plus ranking (s) per poke over simulated ``runs`` (``trials.Run``), filter seed = sim seed."""
+    from multiscope_evaluation.trials import simulate  # noqa: PLC0415 (pybullet only for this part)
 
     per_poke: list[float] = []
-    for seed in progress(range(runs), f"speed ({NOISE_PERCENT:g} % wrench noise, simulated)"):
-        simulated = simulate(Run("wrench", noise_percent=NOISE_PERCENT, sim_seed=seed))
+    for run in progress(runs, label):
+        simulated = simulate(run)
         if isinstance(simulated, str):
-            raise RuntimeError(f"noisy run {seed} could not be planned: {simulated}")
+            raise RuntimeError(f"run {run} could not be planned: {simulated}")
         ranked: list[float] = []
-        est = MultiScope(tool, probe, cfg, np.random.default_rng(seed))
+        est = MultiScope(tool, probe, cfg, np.random.default_rng(run.sim_seed))
         durations = _updates(tool, est, [d.poke for d in simulated.pokes], ranked)
         per_poke += [d + r for d, r in zip(durations, ranked, strict=True)]
     return {
-        "noise_percent": NOISE_PERCENT,
-        "runs": runs,
+        "runs": len(runs),
         "updates": len(per_poke),
         "update_plus_ranking_s_median": statistics.median(per_poke),
         "update_plus_ranking_s_max": max(per_poke),
@@ -163,6 +188,7 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
         "update_plus_ranking_s_median_by_pokes": by_pokes,  # index k: the update of the (k + 1)-th poke
         "update_plus_ranking_s_median_after_6_pokes": statistics.median(late) if late else None,
         "noisy": noisy_updates(tool, probe, cfg, 1 if quick else NOISY_RUNS),  # flat copies below, for BENCHMARKS.md
+        "cell": cell_updates(tool, probe, cfg, 1 if quick else NOISY_RUNS),
         "cpf_step": cpf_speedup(tool, cfg.n_opp, 40, 20),
         "scaling": scaling,
     }
@@ -184,6 +210,12 @@ def run_speed(out_dir: Path, quick: bool = False) -> dict[str, Any]:
             "noiseless_after_6_pokes": result["update_plus_ranking_s_median_after_6_pokes"],
             "noise_8_percent": result["noisy"]["update_plus_ranking_s_median"],
         },
+    }
+    result["cell_update_plus_ranking_s_median"] = result["cell"]["update_plus_ranking_s_median"]
+    # issue 49: at the simulated cell's realistic fidelity, the update plus the ranking within 1.0 s per poke
+    result["targets"]["cell_update_plus_ranking_le_1.0_s"] = {
+        "value": result["cell_update_plus_ranking_s_median"],
+        "met": result["cell_update_plus_ranking_s_median"] <= 1.0,
     }
     result["targets"]["per_action_at_defaults_le_1.0_s"]["met"] = result["per_action_s_median"] <= 1.0
     result["targets"]["per_action_at_50_opps_le_1.5_s"]["met"] = at_50 <= 1.5
