@@ -57,6 +57,8 @@ def test_python_is_311() -> None:
         (["sim", "--probe", "spanner"], "--probe: unknown object"),
         (["demo", "--in-process", "--tool", "tool.step"], "not a built-in"),
         (["sim", "--gt-offset", "0,0"], "X,Z,THETA_DEG"),
+        (["sim", "--fidelity", "realistic"], "--fidelity: unknown fidelity 'realistic'"),
+        (["demo", "--in-process", "--fidelity", "friction+wobble"], "unknown fidelity"),
     ],
 )
 def test_object_and_truth_arguments_fail_in_one_line(
