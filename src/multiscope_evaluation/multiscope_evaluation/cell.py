@@ -34,6 +34,12 @@ SWEEP_DEG_PER_MM = 0.1  # the residual's rotation at each step of the sweep: the
 
 # (tool, fidelity name, sim seed, filter seed, base residual in mm or -1 for the fidelity's own)
 Job = tuple[str, str, int, int, float]
+Summarise = Callable[[Sequence[dict[str, Any]]], dict[str, Any]]
+EXECUTION_NOT_BUILT = (
+    "pokes are still executed with the truth: a recommended line is ray-cast against the true mesh, the probe turned "
+    "to the true normal there and placed with its true in-hand pose, oblique or penetrating lines skipped, and the "
+    "planner's poke made where none hits (planner_fallbacks); misses are neither spent nor reported"
+)
 
 
 def cell_trial(job: Job) -> dict[str, Any]:
@@ -122,7 +128,7 @@ def plan_jobs(tools: Sequence[str], sets: int, seeds: int, deviation_sets: int) 
 
 
 def run_cell_protocol(
-    summarise: Callable[[Sequence[dict[str, Any]]], dict[str, Any]],
+    summarise: Summarise,
     tools: Sequence[str],
     sets: int = 10,
     seeds: int = 3,
@@ -132,6 +138,13 @@ def run_cell_protocol(
     """``protocols.cell`` (the module docstring); ``runner``: ``run_two_stage``'s scheduler, workers, in_process."""
     jobs = plan_jobs(tools, sets, seeds, deviation_sets)
     _, records = run_two_stage(cell_trial, jobs, _keep, [(job, i) for i, job in enumerate(jobs)], desc="cell", **runner)
+    return summarise_cell(summarise, records)
+
+
+def summarise_cell(summarise: Summarise, records: list[dict[str, Any]]) -> dict[str, Any]:
+    """``protocols.cell`` from its trials' records (``cell_trial``): per tool, per deviation, the sweep."""
+    tools = list(dict.fromkeys(r["tool"] for r in records))
+    deviation_sets = len({r["sim_seed"] for r in records if r["group"] in DEVIATIONS}) or 0
 
     def group(tool: str, name: str) -> list[dict[str, Any]]:
         return [r for r in records if r["tool"] == tool and r["group"] == name]
@@ -146,7 +159,8 @@ def run_cell_protocol(
 
     def brief(recs: list[dict[str, Any]]) -> dict[str, Any]:
         s = summary(recs)
-        keys = ("trials", "tool_trans_cm_mean", "tool_trans_cm_median", "tool_abs_rot_deg_mean", "task_success_rate")
+        keys = ("trials", "tool_trans_cm_mean", "tool_trans_cm_median", "tool_abs_rot_deg_mean", "task_success_rate",
+                "probe_trans_cm_mean", "null_probe_trans_cm_mean", "update_s_median")  # fmt: skip
         return {k: s.get(k) for k in keys}
 
     doc: dict[str, Any] = {
@@ -155,14 +169,16 @@ def run_cell_protocol(
         "estimator's own model",
         "tools": {t: summary(group(t, "cell")) for t in tools},
         "ideal": {t: summary(group(t, "ideal")) for t in tools},
-        "deviations": {d: {"wrench": brief(group("wrench", d))} for d in DEVIATIONS},
-        "base_residual_sweep": [
-            {"residual_mm": mm, "rotation_deg": mm * SWEEP_DEG_PER_MM, **brief(group("wrench", f"sweep:{mm:g}"))}
-            for mm in SWEEP_MM
-        ],
         "records": records,
     }
-    # the ideal mean on the deviations' own trials (sim seeds 0..deviation_sets-1, filter seed 0): the 2x rule's base
-    ideal_same = [r for r in group("wrench", "ideal") if r["seed"] == 0 and r["sim_seed"] < deviation_sets]
-    doc["deviations_ideal"] = {"wrench": brief(ideal_same)}
+    if "wrench" in tools:
+        doc["deviations"] = {d: {"wrench": brief(group("wrench", d))} for d in DEVIATIONS}
+        doc["deviations"]["execution"] = {"wrench": {"built": False, "reason": EXECUTION_NOT_BUILT}}
+        doc["base_residual_sweep"] = [
+            {"residual_mm": mm, "rotation_deg": mm * SWEEP_DEG_PER_MM, **brief(group("wrench", f"sweep:{mm:g}"))}
+            for mm in SWEEP_MM
+        ]
+        # the ideal on the deviations' own trials (sim seeds 0..deviation_sets-1, filter seed 0): the 2x rule's base
+        ideal_same = [r for r in group("wrench", "ideal") if r["seed"] == 0 and r["sim_seed"] < deviation_sets]
+        doc["deviations_ideal"] = {"wrench": brief(ideal_same)}
     return doc

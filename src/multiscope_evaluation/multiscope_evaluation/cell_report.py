@@ -14,6 +14,8 @@ from pathlib import Path
 from typing import Any
 
 from multiscope_evaluation import paper
+from multiscope_evaluation.cell import Summarise, summarise_cell
+from multiscope_evaluation.tables import RANDOM_HEAD, random_truth_rows
 
 WRENCH_CM, WRENCH_DEG, WRENCH_TASK = 0.30, 1.5, 27 / 30
 PLANNING = 0.95
@@ -63,6 +65,10 @@ def judge_cell(cell: dict[str, Any]) -> dict[str, dict[str, Any]]:
     ideal = cell.get("deviations_ideal", {}).get("wrench", {}).get("tool_trans_cm_mean")
     for name, dev in cell.get("deviations", {}).items():
         cm = dev["wrench"].get("tool_trans_cm_mean")
+        if dev["wrench"].get("built") is False:
+            out[f"deviation_{name}"] = {"figure": f"{name}: not built", "target": f"<= {DEVIATION_FACTOR:g}x ideal",
+                                        "met": False}  # fmt: skip
+            continue
         if cm is None or ideal is None:
             continue
         out[f"deviation_{name}"] = {
@@ -101,18 +107,13 @@ def plot_sweep(cell: dict[str, Any], path: Path, commit: str) -> Path:
     return path
 
 
-def merge(old: dict[str, Any] | None, new: dict[str, Any]) -> dict[str, Any]:
-    """``protocols.cell`` from a run of some tools over an earlier one: tools replaced, records of the others kept."""
+def merge(old: dict[str, Any] | None, new: dict[str, Any], summarise: Summarise) -> dict[str, Any]:
+    """``protocols.cell`` from a run of some tools over an earlier one: the others' trials kept, all re-summarised."""
     if not old:
         return new
     ran = set(new["tools"])
-    out = {**old, **{k: v for k, v in new.items() if k not in ("tools", "ideal", "records", "runs")}}
-    if "wrench" not in ran:  # the deviations and the sweep run with the wrench only
-        for key in ("deviations", "base_residual_sweep", "deviations_ideal"):
-            out[key] = old.get(key, new[key])
-    out["tools"] = {**old.get("tools", {}), **new["tools"]}
-    out["ideal"] = {**old.get("ideal", {}), **new["ideal"]}
-    out["records"] = [r for r in old.get("records", []) if r["tool"] not in ran] + new["records"]
+    records = [r for r in old.get("records", []) if r["tool"] not in ran] + new["records"]
+    out = summarise_cell(summarise, records)
     out["runs"] = [*[r for r in old.get("runs", []) if not set(r["tools"]) <= ran], *new["runs"]]
     return out
 
@@ -143,7 +144,7 @@ def run_cell_benchmark(args: argparse.Namespace, out_dir: Path) -> int:
     path = out_dir / name
     doc = json.loads(path.read_text()) if path.exists() else {}
     protocols = doc.setdefault("protocols", {})
-    protocols["cell"] = merge(protocols.get("cell"), new)
+    protocols["cell"] = merge(protocols.get("cell"), new, summarise)
     cell = protocols["cell"]
     cell["targets"] = judge_cell(cell)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -162,8 +163,6 @@ def run_cell_benchmark(args: argparse.Namespace, out_dir: Path) -> int:
 
 def cell_section(acc: dict[str, Any]) -> list[str]:
     """BENCHMARKS.md's headline: the cell protocol per tool beside ideal, the deviations, the sweep."""
-    from multiscope_evaluation.report import RANDOM_HEAD, random_truth_rows  # noqa: PLC0415
-
     cell = acc.get("protocols", {}).get("cell")
     if not cell:
         return []
@@ -205,29 +204,33 @@ def cell_section(acc: dict[str, Any]) -> list[str]:
         "",
         "#### Which deviation costs what (wrench, each alone, sim seeds 0-9, filter seed 0)",
         "",
-        "| deviation | tool trans (cm) | median | |rot| (deg) | task success | x ideal |",
-        "|---|---|---|---|---|---|",
+        "| deviation | tool trans (cm) | median | |rot| (deg) | task success | x ideal | probe trans (cm) |",
+        "|---|---|---|---|---|---|---|",
         f"| ideal | {_num(ideal.get('tool_trans_cm_mean'))} | {_num(ideal.get('tool_trans_cm_median'))} | "
-        f"{_num(ideal.get('tool_abs_rot_deg_mean'))} | {_num(ideal.get('task_success_rate'))} | 1.0 |",
+        f"{_num(ideal.get('tool_abs_rot_deg_mean'))} | {_num(ideal.get('task_success_rate'))} | 1.0 | "
+        f"{_num(ideal.get('probe_trans_cm_mean'))} |",
     ]
     for dev, entry in cell.get("deviations", {}).items():
         w = entry["wrench"]
+        if w.get("built") is False:
+            continue
         ratio = w["tool_trans_cm_mean"] / ideal["tool_trans_cm_mean"] if ideal.get("tool_trans_cm_mean") else None
         lines.append(f"| {dev} | {_num(w.get('tool_trans_cm_mean'))} | {_num(w.get('tool_trans_cm_median'))} | "
                      f"{_num(w.get('tool_abs_rot_deg_mean'))} | {_num(w.get('task_success_rate'))} | "
-                     f"{_num(ratio, 1)} |")  # fmt: skip
+                     f"{_num(ratio, 1)} | {_num(w.get('probe_trans_cm_mean'))} |")  # fmt: skip
     lines += [
-        "| execution | not built | | | | |",
+        "| execution | not built | | | | | |",
         "",
         "#### How well a user must calibrate: the probe arm's base residual (wrench at cell, 0.1 deg per mm)",
         "",
-        "| residual (mm) | tool trans (cm) | median | |rot| (deg) | task success | trials |",
-        "|---|---|---|---|---|---|",
+        "| residual (mm) | tool trans (cm) | median | |rot| (deg) | task success | probe trans (cm) | trials |",
+        "|---|---|---|---|---|---|---|",
     ]
     for s in cell.get("base_residual_sweep", []):
         lines.append(f"| {s['residual_mm']:g} | {_num(s.get('tool_trans_cm_mean'))} | "
                      f"{_num(s.get('tool_trans_cm_median'))} | {_num(s.get('tool_abs_rot_deg_mean'))} | "
-                     f"{_num(s.get('task_success_rate'))} | {s.get('trials')} |")  # fmt: skip
+                     f"{_num(s.get('task_success_rate'))} | {_num(s.get('probe_trans_cm_mean'))} | "
+                     f"{s.get('trials')} |")  # fmt: skip
     return [*lines, "", "![base residual sweep](benchmarks/results/base_residual_sweep.png)", ""]
 
 

@@ -9,54 +9,24 @@ from typing import Any
 
 from multiscope_estimator.bench.provenance import read_stamped
 from multiscope_evaluation import paper
+from multiscope_evaluation.tables import RANDOM_HEAD, mean_std, random_truth_rows, stat_cells
 
 HEAD = (
     "| {key} | tool trans (cm) | median | no data | tool rot (deg) | mean abs | no data | probe trans (cm) | median "
     "| no data | task success | no data | trials |"
 )
 COLUMNS = 13
-RANDOM_HEAD = (
-    "| tool | action sets | planned | tool trans (cm) | median | no data | tool rot (deg) | mean abs | no data "
-    "| probe trans (cm) | median | no data | task success | no data | converged | search failure | ambiguity "
-    "| tool observability (mm) |"
-)
 OBJ = ("tool", "probe")
 
 
-def _fmt(m: float, s: float) -> str:
-    return f"{m:.2f} ± {s:.2f}"
-
-
-def _rate(stats: dict[str, Any], key: str) -> str:
-    rate = stats.get(key)
-    return "-" if rate is None else f"{round(rate * stats['trials'])}/{stats['trials']}"
-
-
-def _cells(stats: dict[str, Any]) -> list[str]:
-    """Estimate beside the no-data baseline for both objects, then task success (ours, no data)."""
-    return [
-        _fmt(stats["tool_trans_cm_mean"], stats["tool_trans_cm_std"]),
-        f"{stats['tool_trans_cm_median']:.2f}",
-        f"{stats['null_tool_trans_cm_mean']:.2f}",
-        _fmt(stats["tool_rot_deg_mean"], stats["tool_rot_deg_std"]),
-        f"{stats['tool_abs_rot_deg_mean']:.2f}",
-        f"{stats['null_tool_abs_rot_deg_mean']:.2f}",
-        _fmt(stats["probe_trans_cm_mean"], stats["probe_trans_cm_std"]),
-        f"{stats['probe_trans_cm_median']:.2f}",
-        f"{stats['null_probe_trans_cm_mean']:.2f}",
-        _rate(stats, "task_success_rate"),
-        _rate(stats, "null_task_success_rate"),
-    ]
-
-
 def _ours(stats: dict[str, Any]) -> str:
-    return " | ".join([*_cells(stats), str(stats["trials"])])
+    return " | ".join([*stat_cells(stats), str(stats["trials"])])
 
 
 def _paper(row: paper.Row | None) -> str:
     if row is None:
         return " | ".join(["-"] * (COLUMNS - 1))
-    t, r, p = (_fmt(float(row[i] or 0.0), float(row[i + 1] or 0.0)) for i in (0, 2, 4))
+    t, r, p = (mean_std(float(row[i] or 0.0), float(row[i + 1] or 0.0)) for i in (0, 2, 4))
     success = "-" if row[8] is None else f"{row[8]:.0%}"
     return " | ".join([t, "-", "-", r, "-", "-", p, "-", "-", success, "-", "paper"])
 
@@ -76,36 +46,12 @@ def random_truth_table(doc: dict[str, Any]) -> list[str]:
     return [RANDOM_HEAD, "|---" * 18 + "|", *random_truth_rows(proto)]
 
 
-def random_truth_rows(proto: dict[str, Any]) -> list[str]:
-    """One row per tool of a random-truth protocol's summaries (``RANDOM_HEAD``'s columns)."""
-    lines = []
-    for tool, st in proto.items():
-        planned = f"{st['planning_success_rate']:.0%}"
-        if st["trials"] == 0:
-            lines.append(f"| {tool} | {st['action_sets']} | {planned} |" + " - |" * 15)
-            continue
-        d = st["diagnosis"]
-        cells = [str(st["action_sets"]), planned, *_cells(st), str(d["converged"]), str(d["search_failure"])]
-        lines.append(f"| {tool} | {' | '.join([*cells, str(d['ambiguity']), _observability(st)])} |")
-    return lines
-
-
 def _planner_extras(run: dict[str, Any]) -> str:
     """The planner settings a tuning run recorded beyond ``turn_tool`` (runs from before have none)."""
     if "flank_every" not in run:
         return ""
     flank = f"; every {run['flank_every']}th poke with the probe's flank" if run["flank_every"] else ""
     return flank + "; degenerate sequences re-planned"
-
-
-def _observability(stats: dict[str, Any]) -> str:
-    """Median linearised tool std of the runs' pokes (mm), with the count of runs where the tool is unobservable."""
-    obs = stats.get("observability")
-    if not obs:
-        return "-"
-    median = obs["tool_worst_std_mm_median"]
-    text = "-" if median is None else f"{median:.2f}"
-    return text + (f" ({obs['unobservable']} unobservable)" if obs["unobservable"] else "")
 
 
 def accuracy_summary(doc: dict[str, Any]) -> list[str]:
