@@ -33,7 +33,7 @@ def judge_cell(cell: dict[str, Any]) -> dict[str, dict[str, Any]]:
         if tool == "wrench":
             rot, task = st["tool_abs_rot_deg_mean"], st["task_success_rate"]
             out["wrench"] = {
-                "figure": f"cell, wrench: tool {cm:.3f} cm, |rot| {rot:.2f} deg, task {task:.0%} of {st['trials']}",
+                "figure": f"cell, wrench: tool {cm:.3f} cm, abs rot {rot:.2f} deg, task {task:.0%} of {st['trials']}",
                 "target": f"<= {WRENCH_CM} cm, <= {WRENCH_DEG} deg, >= 27/30",
                 "met": cm <= WRENCH_CM and rot <= WRENCH_DEG and task >= WRENCH_TASK,
             }
@@ -132,12 +132,12 @@ def run_cell_benchmark(args: argparse.Namespace, out_dir: Path) -> int:
         print(f"multiscope benchmark: error: unknown tools {unknown} (of {', '.join(TOOLS)})")
         return 2
     sets, seeds, dev_sets = (2, 1, 1) if args.quick else (args.trials, args.filter_seeds, args.trials)
+    prov = provenance()  # the code that runs the trials (a stamp at the end would read a later HEAD)
     t0 = time.monotonic()
     new = run_cell_protocol(
         summarise, tools, sets, seeds, dev_sets, scheduler=args.scheduler, workers=args.workers,
         in_process=args.in_process,
     )  # fmt: skip
-    prov = provenance()
     new["runs"] = [{**prov, "tools": list(tools), "action_sets": sets, "filter_seeds": seeds,
                     "wall_s": round(time.monotonic() - t0, 1)}]  # fmt: skip
     name = "accuracy_quick.json" if args.quick else "accuracy.json"
@@ -188,7 +188,7 @@ def cell_section(acc: dict[str, Any]) -> list[str]:
     ]
     for name in ("tools", "ideal"):
         label = "cell" if name == "tools" else "ideal"
-        lines += [f"| {label} {row.removeprefix('| ')}" for row in random_truth_rows(cell[name])]
+        lines += [f"| {label} | {row.removeprefix('| ')}" for row in random_truth_rows(cell[name])]
     lines += ["", "Update wall time (median per poke, two trials at once) and planner fallbacks per run:", ""]
     lines += [
         "| tool | cell update (s) | ideal update (s) | cell fallbacks | ideal fallbacks |",
@@ -204,7 +204,7 @@ def cell_section(acc: dict[str, Any]) -> list[str]:
         "",
         "#### Which deviation costs what (wrench, each alone, sim seeds 0-9, filter seed 0)",
         "",
-        "| deviation | tool trans (cm) | median | |rot| (deg) | task success | x ideal | probe trans (cm) |",
+        "| deviation | tool trans (cm) | median | abs rot (deg) | task success | x ideal | probe trans (cm) |",
         "|---|---|---|---|---|---|---|",
         f"| ideal | {_num(ideal.get('tool_trans_cm_mean'))} | {_num(ideal.get('tool_trans_cm_median'))} | "
         f"{_num(ideal.get('tool_abs_rot_deg_mean'))} | {_num(ideal.get('task_success_rate'))} | 1.0 | "
@@ -223,7 +223,7 @@ def cell_section(acc: dict[str, Any]) -> list[str]:
         "",
         "#### How well a user must calibrate: the probe arm's base residual (wrench at cell, 0.1 deg per mm)",
         "",
-        "| residual (mm) | tool trans (cm) | median | |rot| (deg) | task success | probe trans (cm) | trials |",
+        "| residual (mm) | tool trans (cm) | median | abs rot (deg) | task success | probe trans (cm) | trials |",
         "|---|---|---|---|---|---|---|",
     ]
     for s in cell.get("base_residual_sweep", []):

@@ -73,9 +73,11 @@ def _accuracy(doc: dict[str, Any]) -> list[Row]:
         )
     cell = doc["protocols"].get("cell")
     if cell:
-        commit = cell["runs"][-1]["commit"] if cell.get("runs") else "-"
-        for t in cell.get("targets", {}).values():
-            rows.append(("accuracy at the cell", t["figure"], t["target"], _met(t["met"]), commit))
+        # each target's commit: the run that measured its tool (the deviations are the wrench's)
+        by_tool = {tool: run["commit"] for run in cell.get("runs", []) for tool in run["tools"]}
+        for key, t in cell.get("targets", {}).items():
+            tool = "wrench" if key.startswith("deviation_") else next((k for k in by_tool if key.startswith(k)), "")
+            rows.append(("accuracy at the cell", t["figure"], t["target"], _met(t["met"]), by_tool.get(tool, "-")))
     for key in ("policies_meta", "policies_30x1_meta"):
         meta = doc.get(key)
         if not meta:
