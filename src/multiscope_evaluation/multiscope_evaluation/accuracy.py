@@ -143,6 +143,7 @@ def run_accuracy(
     """Run the suite (Dask, see ``runner``), write the figures; returns the JSON document of ``accuracy.json``."""
     import time  # noqa: PLC0415
 
+    prov = provenance()  # the code the trials run (HEAD may move while they do)
     t0 = time.monotonic()
     out_dir.mkdir(parents=True, exist_ok=True)
     suite = plan(trials, quick, fidelity)
@@ -174,7 +175,7 @@ def run_accuracy(
         return {k.split(sep, 1)[1]: summarise(v) for k, v in groups.items() if k.startswith(prefix)}
 
     doc: dict[str, Any] = {
-        **provenance(),
+        **prov,
         "quick": quick,
         "trials_per_configuration": trials,
         "wall_s": round(time.monotonic() - t0, 1),

@@ -171,6 +171,7 @@ def _policies(args: argparse.Namespace) -> int:
     filter_seeds = 1 if args.quick else args.filter_seeds
     # another protocol than the headline's is kept beside it, under its own key
     key = "policies" if args.quick else protocol_key(trials, filter_seeds)
+    prov = provenance()  # the code the trials run (HEAD may move while they do)
     t0 = time.monotonic()
     pol = run_policy_comparison(
         "wrench",
@@ -188,7 +189,7 @@ def _policies(args: argparse.Namespace) -> int:
             est = MultiScope(tool, probe, MultiScopeConfig(), np.random.default_rng(f))
             baseline.append(float(np.linalg.norm(est.prior_means[0][:2] - truth[:2]) * 100))
     targets = judge(pol)
-    meta = {**provenance(), "tool": "wrench", "trials": trials, "filter_seeds": filter_seeds,
+    meta = {**prov, "tool": "wrench", "trials": trials, "filter_seeds": filter_seeds,
             "wall_s": time.monotonic() - t0,
             "baseline_cm": statistics.fmean(baseline), "targets": targets}  # fmt: skip
     name = "accuracy_quick.json" if args.quick else "accuracy.json"
