@@ -24,8 +24,7 @@ from multiscope_bringup.sim_pipeline import DemoRow, run_sim_demo
 from multiscope_estimator.core.filter.multiscope import MultiScope
 from multiscope_estimator.core.pipeline import EstimationPipeline
 from multiscope_evaluation.runner import run_two_stage
-from multiscope_evaluation.task import task_success
-from multiscope_evaluation.trials import METRICS, _errors, _model, diagnose, random_truth_run
+from multiscope_evaluation.trials import _errors, _model, final_outcome, random_truth_run
 from panda_sim_bridge.core.fidelity import DEVIATIONS, fidelity_named, with_base_residual
 
 POKES = 5  # pokes per run, as the random-truth protocol's
@@ -78,34 +77,15 @@ def cell_trial(job: Job) -> dict[str, Any]:
     truth = (np.array(run.truth), np.array(run.probe_truth))
     cfg = settings.estimator
     prior = MultiScope(_model(tool), _model("probe"), cfg, np.random.default_rng(filter_seed)).prior_means
-    null = _errors(prior[0], prior[1], truth)
     per_action = [
         {"action": r.action, "update_s": r.update_s, **_errors(np.array(r.tool_mean), np.array(r.probe_mean), truth)}
         for r in rows
     ]
-    last = per_action[-1]
     filt = pipelines[0].filter
     assert isinstance(filt, MultiScope)
     final = (np.array(rows[-1].tool_mean), np.array(rows[-1].probe_mean))
-    scores, _ = filt.score_pose_pairs(
-        np.stack([final[0], truth[0]]), np.stack([final[1], truth[1]]), np.random.default_rng(filter_seed)
-    )
-    out: dict[str, Any] = {
-        **base,
-        "planned": True,
-        "per_action": per_action,
-        **{k: last[k] for k in METRICS},
-        **{f"null_{k}": null[k] for k in METRICS},
-        "score_estimate": float(scores[0]),
-        "score_truth": float(scores[1]),
-        "score_estimate_no_memory": 0.0,  # not scored here (``accuracy.summarise`` reads it for ambiguities)
-        "score_truth_no_memory": 0.0,
-        "diagnosis": diagnose(last, float(scores[1]), float(scores[0])),
-    }
-    if tool == "wrench":
-        out["task_success"] = task_success(final[0], truth[0])
-        out["null_task_success"] = task_success(prior[0], truth[0])
-    return out
+    outcome = final_outcome(filt, tool, final, prior, truth, filter_seed, per_action[-1])
+    return {**base, "planned": True, "per_action": per_action, **outcome}
 
 
 def _keep(job: Job, record: dict[str, Any]) -> dict[str, Any]:

@@ -13,6 +13,7 @@ pokes with losses switched off or with a single action.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -213,7 +214,6 @@ def estimate(trial: Trial, simulated: SimulatedRun | list[DetectedPoke] | str) -
     filt = MultiScope(_model(trial.run.tool), _model("probe"), cfg, np.random.default_rng(trial.seed))
     truth = (np.array(trial.run.truth), np.array(trial.run.probe_truth))
     prior_mean = filt.prior_means
-    null = _errors(prior_mean[0], prior_mean[1], truth)
     order = list(range(len(pokes))) if trial.actions is None else list(trial.actions)
     per_action = []
     for k in order:
@@ -228,15 +228,31 @@ def estimate(trial: Trial, simulated: SimulatedRun | list[DetectedPoke] | str) -
             }
         )
         final = res
-    last = per_action[-1]
+    outcome = final_outcome(
+        filt, trial.run.tool, (final.tool.mean, final.probe.mean), prior_mean, truth, trial.seed, per_action[-1]
+    )
+    return {**base, "planned": True, "actions_used": order, "per_action": per_action, **outcome}
+
+
+def final_outcome(
+    filt: MultiScope,
+    tool: str,
+    final: tuple[Array, Array],
+    prior_mean: Sequence[Array],
+    truth: tuple[Array, Array],
+    seed: int,
+    last: dict[str, Any],
+) -> dict[str, Any]:
+    """A trial's closing fields: its last errors, the no-data baseline's, S_OPP scores, diagnosis, task success.
+
+    S_OPP of the estimate and of the truth, with and without memory; task success (estimate and baseline) for the
+    wrench. ``final``: the (tool, probe) estimates after the last poke; ``last``: that poke's errors (``_errors``).
+    """
+    null = _errors(prior_mean[0], prior_mean[1], truth)
     scores, scores_c = filt.score_pose_pairs(
-        np.stack([final.tool.mean, truth[0]]), np.stack([final.probe.mean, truth[1]]), np.random.default_rng(trial.seed)
+        np.stack([final[0], truth[0]]), np.stack([final[1], truth[1]]), np.random.default_rng(seed)
     )
     out: dict[str, Any] = {
-        **base,
-        "planned": True,
-        "actions_used": order,
-        "per_action": per_action,
         **{k: last[k] for k in METRICS},
         **{f"null_{k}": null[k] for k in METRICS},
         "score_estimate": float(scores[0]),
@@ -246,7 +262,7 @@ def estimate(trial: Trial, simulated: SimulatedRun | list[DetectedPoke] | str) -
         "score_truth_no_memory": float(scores_c[1]),
         "diagnosis": diagnose(last, float(scores[1]), float(scores[0])),
     }
-    if trial.run.tool == "wrench":
-        out["task_success"] = task_success(final.tool.mean, truth[0])
+    if tool == "wrench":
+        out["task_success"] = task_success(final[0], truth[0])
         out["null_task_success"] = task_success(prior_mean[0], truth[0])
     return out
