@@ -14,6 +14,8 @@ import sys
 import time
 from pathlib import Path
 
+from multiscope_bringup.verbs.args import add_fidelity_argument
+
 DEFAULT_OUT = Path("benchmarks/results")
 
 
@@ -33,10 +35,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=None, help="accuracy: LocalCluster processes (default: cores)")
     parser.add_argument("--in-process", action="store_true", help="accuracy: run every trial here, without Dask")
     parser.add_argument("--runs", type=int, default=1, help="load: runs in a row, targets judged on the worst")
-    parser.add_argument(
-        "--fidelity",
-        default="ideal",
-        help="accuracy: the simulated cell of its runs (ideal, the default: the estimator's own model; cell; or "
+    add_fidelity_argument(
+        parser,
+        "ideal",
+        "accuracy: the simulated cell of its runs (ideal, the default: the estimator's own model; cell; or "
         "deviations joined by +); the cell benchmark runs cell with ideal beside it",
     )
     parser.add_argument("--tools", default=None, help="cell: comma-separated tools (default: all four)")
@@ -85,15 +87,9 @@ def run(args: argparse.Namespace) -> int:
     if args.which == "accuracy":
         from multiscope_evaluation.accuracy import run_accuracy  # noqa: PLC0415
         from multiscope_evaluation.policies import policy_entries  # noqa: PLC0415
-        from panda_sim_bridge.core.fidelity import fidelity_named  # noqa: PLC0415
 
         if args.workers is not None and args.workers < 1:
             print("multiscope benchmark: error: --workers must be >= 1", file=sys.stderr)
-            return 2
-        try:
-            fidelity_named(args.fidelity)
-        except ValueError as err:
-            print(f"multiscope benchmark: error: {err}", file=sys.stderr)
             return 2
         doc = run_accuracy(
             args.out,

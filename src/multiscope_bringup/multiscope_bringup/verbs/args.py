@@ -89,23 +89,25 @@ def add_policy_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def add_fidelity_argument(parser: argparse.ArgumentParser, default: str = "cell") -> None:
-    """``--fidelity``: how far the simulated cell departs from the estimator's model (``sim_node``'s ``fidelity``)."""
-    parser.add_argument(
-        "--fidelity",
-        default=default,
-        help=f"the simulated cell: cell (default {default}: friction, a compliant grasp, a Franka's 1 kHz wrench "
-        "estimate, encoder noise, a 2 mm probe-base residual, objects as made), ideal (the estimator's own model), "
-        "or deviations joined by + (friction, grasp, wrench_sensing, encoders, base_residual, mesh_tolerance)",
-    )
-
-
-def check_fidelity(name: str) -> str | None:
-    """The one-line reason ``name`` is no fidelity, or None."""
+def fidelity_name(text: str) -> str:
+    """An argparse type: ``text`` if it names a fidelity (``panda_sim_bridge.core.fidelity.fidelity_named``)."""
     from panda_sim_bridge.core.fidelity import fidelity_named  # noqa: PLC0415
 
     try:
-        fidelity_named(name)
+        fidelity_named(text)
     except ValueError as err:
-        return f"--fidelity: {err}"
-    return None
+        raise argparse.ArgumentTypeError(str(err)) from None
+    return text
+
+
+def add_fidelity_argument(parser: argparse.ArgumentParser, default: str = "cell", help_text: str | None = None) -> None:
+    """``--fidelity``: how far the simulated cell departs from the estimator's model (``sim_node``'s ``fidelity``)."""
+    parser.add_argument(
+        "--fidelity",
+        type=fidelity_name,
+        default=default,
+        help=help_text
+        or f"the simulated cell: cell (default {default}: friction, a compliant grasp, a Franka's 1 kHz wrench "
+        "estimate, encoder noise, a 2 mm probe-base residual, objects as made), ideal (the estimator's own model), "
+        "or deviations joined by + (friction, grasp, wrench_sensing, encoders, base_residual, mesh_tolerance)",
+    )

@@ -23,7 +23,6 @@ from multiscope_bringup.verbs.args import (
     add_fidelity_argument,
     add_object_arguments,
     add_policy_argument,
-    check_fidelity,
     resolve_objects,
 )
 
@@ -53,9 +52,6 @@ def run(args: argparse.Namespace) -> int:
 
     if args.actions < 1:
         return _fail("--actions must be >= 1")
-    bad = check_fidelity(args.fidelity)
-    if bad:
-        return _fail(bad)
     if not (args.in_process or args.analytic):
         from multiscope_bringup.verbs import sim  # noqa: PLC0415
 

@@ -22,7 +22,6 @@ from multiscope_bringup.verbs.args import (
     add_fidelity_argument,
     add_object_arguments,
     add_policy_argument,
-    check_fidelity,
     resolve_objects,
 )
 
@@ -71,9 +70,6 @@ def run(args: argparse.Namespace) -> int:
         return 2
     try:
         gt = resolve_objects(args)
-        bad = check_fidelity(getattr(args, "fidelity", "cell"))
-        if bad:
-            raise ValueError(bad)
     except ValueError as err:
         print(f"multiscope sim: error: {err}", file=sys.stderr)
         return 2
