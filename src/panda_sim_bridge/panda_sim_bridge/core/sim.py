@@ -24,6 +24,7 @@ from multiscope_estimator.core.geometry.se3 import se2_to_matrix
 from panda_sim_bridge.core.cell_effects import CellEffects
 from panda_sim_bridge.core.config import ArmConfig, PokeTiming, SimConfig
 from panda_sim_bridge.core.contact import PokeContact, poke_contact
+from panda_sim_bridge.core.coupled import base_matrix
 from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, ee_jacobian
 from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
 from panda_sim_bridge.core.records import ArmSample, PokeRecord
@@ -83,7 +84,6 @@ class PandaSim(PlannerViews):
         self._steps = 0
         self._force: tuple[Array, Array] | None = None  # (point_w, force on tool_w) while in contact
         self._contact: tuple[PokeContact, int] | None = None  # this poke's contact and its first step
-        self.contacts: list[PokeContact] = []  # every poke's contact (force direction, threshold), in order
         self._offset = [np.zeros(6), np.zeros(6)]
         self._plan: list[tuple[int, Array | None]] = []  # (end step, joint target or None to hold)
         self._plan_start: tuple[int, Array] = (0, self._targets[1].copy())
@@ -156,8 +156,7 @@ class PandaSim(PlannerViews):
 
         (Not ``getBasePositionAndOrientation``: that is the root link's centre of mass, 5 cm above the root frame.)
         """
-        arm = self.config.arms[i]
-        return pose_matrix(arm.base_xyz, self._client.getQuaternionFromEuler([*arm.base_roll_pitch, arm.base_yaw]))
+        return base_matrix(self.config.arms[i])
 
     # ------------------------------------------------------------------------------------------- readouts
     @property
@@ -280,7 +279,6 @@ class PandaSim(PlannerViews):
         contact = poke_contact(
             self.config.fidelity.friction, self.cell.mu, p["normal_w"], approach_w, self.config.force, self.cell.rng
         )
-        self.contacts.append(contact)
         f_tool = contact.direction_w * contact.threshold_n  # the probe pushes into the tool; ideal: -F n
         self._contact = (contact, self._steps)
         self._force = self._contact_force(contact, self._steps) if self.cell.moving_contact else (p["point_w"], f_tool)
