@@ -192,8 +192,9 @@ class PandaSim(PlannerViews):
         position, velocity = np.array([s[0] for s in states]), np.array([s[1] for s in states])
         exact = self.true_wrench_franka(i) + self._offset[i]
         if self.cell.wrench is not None:  # a Franka's estimate (WrenchSensing) instead of the ideal's white noise
-            jac = ee_jacobian(self._client, self.arms[i], position)
-            wrench = self.cell.wrench[i].measure(exact, position[:7], velocity[:7], self.cell.dt_s, jac)
+            model = self.cell.wrench[i]
+            jac = ee_jacobian(self._client, self.arms[i], position) if model.uses_jacobian else None
+            wrench = model.measure(exact, position[:7], velocity[:7], self.cell.dt_s, jac)
         else:
             sf, st = self.config.noise_floor
             wrench = exact + np.concatenate([self.rng.normal(0, sf, 3), self.rng.normal(0, st, 3)])

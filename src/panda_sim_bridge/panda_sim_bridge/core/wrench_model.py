@@ -56,14 +56,24 @@ class FrankaWrench:
         jt = np.asarray(jacobian_ee, dtype=np.float64).T
         return np.asarray(np.linalg.pinv(jt) @ (self._joint_gain[:, None] * jt), dtype=np.float64)
 
-    def measure(self, true_wrench: Array, q: Array, dq: Array, dt_s: float, jacobian_ee: Array) -> Array:
+    @property
+    def uses_jacobian(self) -> bool:
+        """Whether ``measure`` needs the arm's Jacobian (only for the gain error, off at its default of 0)."""
+        return self.cfg.gain_error > 0
+
+    def measure(self, true_wrench: Array, q: Array, dq: Array, dt_s: float, jacobian_ee: Array | None) -> Array:
         """The reported wrench at this sample (``dt_s`` since the previous one, for the low-pass).
 
-        ``jacobian_ee``: the arm's geometric Jacobian (6, 7) at ``q``, linear rows first, in the EE frame at its origin.
+        ``jacobian_ee``: the arm's geometric Jacobian (6, 7) at ``q``, linear rows first, in the EE frame at its
+        origin; needed where ``uses_jacobian`` (None else: no gain error, which is then zero).
         """
         c = self.cfg
         w = np.asarray(true_wrench, dtype=np.float64)
-        raw = w + self.gain_error(jacobian_ee) @ w + self.offset(q, dq)
+        raw = w + self.offset(q, dq)
+        if self.uses_jacobian:
+            if jacobian_ee is None:
+                raise ValueError("a gain error needs the arm's Jacobian")
+            raw = raw + self.gain_error(jacobian_ee) @ w
         if self._filtered is None:
             self._filtered = raw
         else:  # first-order low-pass, libfranka's franka::lowpassFilter form
