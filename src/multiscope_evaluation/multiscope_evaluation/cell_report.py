@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -129,7 +130,7 @@ def run_cell_benchmark(args: argparse.Namespace, out_dir: Path) -> int:
     tools = tuple(args.tools.split(",")) if args.tools else TOOLS
     unknown = [t for t in tools if t not in TOOLS]
     if unknown:
-        print(f"multiscope benchmark: error: unknown tools {unknown} (of {', '.join(TOOLS)})")
+        print(f"multiscope benchmark: error: unknown tools {unknown} (of {', '.join(TOOLS)})", file=sys.stderr)
         return 2
     sets, seeds, dev_sets = (2, 1, 1) if args.quick else (args.trials, args.filter_seeds, args.trials)
     prov = provenance()  # the code that runs the trials (a stamp at the end would read a later HEAD)
