@@ -218,16 +218,17 @@ def test_the_oracle_pick_executes_the_named_candidate_first(monkeypatch: pytest.
     the named candidate first and the others after it in their order; at other pokes, the ranking as it is."""
     import dataclasses  # noqa: PLC0415
 
+    import multiscope_bringup.chooser as chooser  # noqa: PLC0415
     import multiscope_bringup.sim_pipeline as sp  # noqa: PLC0415
 
     handed: list[np.ndarray] = []
-    real = sp.plan_first_line_action
+    real = chooser.with_shifted_lines
 
-    def spy(sim: Any, points: np.ndarray, *rest: Any) -> Any:
+    def spy(points: np.ndarray, *rest: Any) -> Any:
         handed.append(np.array(points))
-        return real(sim, points, *rest)
+        return real(points, *rest)
 
-    monkeypatch.setattr(sp, "plan_first_line_action", spy)
+    monkeypatch.setattr(chooser, "with_shifted_lines", spy)
     base = sp.DemoSettings(policy="active", actions=2, seed=1000)
     sp.run_sim_demo(base, None, lambda r: None)
     sp.run_sim_demo(dataclasses.replace(base, pick_poke=1, pick_rank=3), None, lambda r: None)

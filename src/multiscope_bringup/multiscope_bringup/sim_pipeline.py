@@ -8,7 +8,6 @@ truth is used only to report errors.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -16,177 +15,27 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_bringup.bag import LATCHED_QOS, RELIABLE_QOS, SENSOR_QOS, BagRecorder, Messages
+from multiscope_bringup.chooser import Chooser
+from multiscope_bringup.demo_settings import DemoRow, DemoSettings
 from multiscope_bringup.truth import errors_cm_deg
-from multiscope_estimator.core.filter.config import MultiScopeConfig
 from multiscope_estimator.core.geometry.objects import load_object
 from multiscope_estimator.core.pipeline import EstimationPipeline, PipelineConfig
-from multiscope_estimator.core.policy.config import PolicyConfig
 from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 from multiscope_estimator.core.sensing.poke_detector import DetectedPoke
 from panda_sim_bridge.core.actions import (
-    FLANK_EVERY,
-    LINE_SWEEP_AFTER,
-    LINE_SWEEP_FIRST,
-    LINE_SWEEP_M,
-    TURN_TOOL,
-    PokeAction,
-    plan_action,
-    plan_first_line_action,
-    plan_sequence,
     poke_geometry,
     start_poke,
 )
 from panda_sim_bridge.core.cell_effects import arm_as_it_stands
 from panda_sim_bridge.core.config import ArmConfig, SimConfig
 from panda_sim_bridge.core.coupled import base_matrix, error_transform
-from panda_sim_bridge.core.fidelity import CELL_STREAM, Fidelity, control_rate_hz
+from panda_sim_bridge.core.fidelity import CELL_STREAM, control_rate_hz
 from panda_sim_bridge.core.observability import observability
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
 
 Array = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class DemoSettings:
-    """What the demo runs: objects, ground truth, pokes, noise, seed."""
-
-    tool: str = "wrench"
-    probe: str = "probe"
-    tool_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    probe_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    actions: int = 5
-    noise_percent: float = 0.0
-    seed: int = 0
-    estimator: MultiScopeConfig = field(default_factory=MultiScopeConfig)
-    # the simulated probe arm's true base = error (x, y, z m; yaw rad, world frame) composed with its nominal base
-    probe_base_error: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
-    # what the estimator believes the probe arm's base is (row-major 4x4); None: the nominal base
-    estimator_probe_base: tuple[float, ...] | None = None
-    # how each poke is chosen: "spread" (the planner, all planned up front), "random" (any reachable poke), "active"
-    # (the estimator's ranking, policy/ranking.py, after each update); auto_stop: "active" ends at its stopping rule
-    policy: str = "spread"
-    auto_stop: bool = False
-    policy_objective: str = PolicyConfig().objective  # active: core/policy/ranking.py's ranking objective
-    policy_overrides: tuple[tuple[str, int | float | str], ...] = ()  # active: other PolicyConfig fields (tuning)
-    # active: a recommended line that misses is retried shifted by these offsets (m), for the first n lines
-    line_sweep_m: tuple[float, ...] = LINE_SWEEP_M
-    line_sweep_first: int = LINE_SWEEP_FIRST
-    line_sweep_after: int = LINE_SWEEP_AFTER  # ... once this many pokes were made
-    filter_seed: int | None = None  # the estimator's seed; None: ``seed`` (the simulator's)
-    turn_tool: bool = TURN_TOOL  # the planner may turn the tool between pokes (panda_sim_bridge.core.actions)
-    flank_every: int = FLANK_EVERY  # "spread": every n-th poke touches with the probe's flank (0: tip only)
-    # active, an experiment (``diagnose poke_oracle``): at poke ``pick_poke`` (0-based; -1: never) the cell tries
-    # the ranking's candidate ``pick_rank`` first, then the others in the ranking's order: what another choice of
-    # that one poke would have given (a rank outside the ranking, or 0, leaves it as it is)
-    pick_poke: int = -1
-    pick_rank: int = 0
-    # how far the simulated cell departs from the estimator's model (panda_sim_bridge.core.fidelity): ideal or cell
-    fidelity: Fidelity = field(default_factory=Fidelity)
-
-
-@dataclass
-class DemoRow:
-    """Errors after one poke (cm, deg) and the update time (s)."""
-
-    action: int
-    tool_trans_err_cm: float
-    tool_rot_err_deg: float
-    probe_trans_err_cm: float
-    probe_rot_err_deg: float
-    update_s: float
-    memory_dropped: bool
-    tool_mean: list[float]
-    probe_mean: list[float]
-    stop: bool = False  # the active policy's stopping rule after this poke
-    refine_cost: float | None = None  # the polish's final cost (core/polish/refine.py); None where it did not run
-    # the competing answers' tool poses and costs (ActionResult.answers, refine.answer_starts); empty: not searched
-    tool_answers: list[list[float]] = field(default_factory=list)
-    answer_costs: list[float] = field(default_factory=list)
-
-
-class _Chooser:
-    """The next poke of a run under ``settings.policy`` (see ``DemoSettings``)."""
-
-    def __init__(self, sim: PandaSim, pipeline: EstimationPipeline, settings: DemoSettings, rng: Any) -> None:
-        if settings.policy not in ("spread", "random", "active"):
-            raise ValueError(f"unknown policy {settings.policy!r} (spread, random or active)")
-        self.sim, self.pipeline, self.settings, self.rng = sim, pipeline, settings, rng
-        self.planned: list[PokeAction] = []
-        self.attempts = 0  # sequences planned for "spread" (degenerate ones are re-planned, see plan_sequence)
-        self.fallbacks = 0  # "active": pokes where no recommended line hit and the planner's poke was made instead
-        if settings.policy == "spread":
-            seq = plan_sequence(sim, settings.actions, rng, settings.turn_tool, flank_every=settings.flank_every)
-            self.planned, self.attempts = seq.actions, seq.attempts
-
-    def next(self, k: int, rows: list[DemoRow]) -> PokeAction | None:
-        if self.settings.policy == "spread":
-            return self.planned[k]
-        if self.settings.policy == "random":
-            return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
-        from multiscope_estimator.core.policy.config import PRIOR_WRENCH_COV  # noqa: PLC0415
-        from multiscope_estimator.core.policy.probe_touch import next_lead, past_touches  # noqa: PLC0415
-        from multiscope_estimator.core.policy.ranking import (  # noqa: PLC0415
-            facing_ee,
-            past_contacts,
-            past_pushes,
-            rank,
-            ranking_belief,
-            tip_spread_m,
-        )
-        from multiscope_estimator.core.policy.stopping import stop_decision  # noqa: PLC0415
-
-        results = self.pipeline.results
-        overrides: dict[str, Any] = dict(self.settings.policy_overrides)
-        cfg = replace(PolicyConfig(objective=self.settings.policy_objective), **overrides)
-        if results:
-            poses, weights = ranking_belief(results[-1], cfg)
-            probe_poses, probe_weights = results[-1].probe.poses, results[-1].probe.weights
-            cov = self.pipeline.pokes[len(results) - 1].poke.wrench_cov[0]
-        else:  # the first poke: the prior's particles
-            poses, probe_poses = self.pipeline.prior_particles()
-            weights = np.full(len(poses), 1.0 / len(poses))
-            probe_weights = np.full(len(probe_poses), 1.0 / len(probe_poses))
-            cov = PRIOR_WRENCH_COV
-        probe_base = np.asarray(self.sim.config.arms[1].base_xyz)
-        # a tool arm that turns the tool reaches every side: candidates all round (else those facing the probe arm)
-        facing = (
-            None
-            if self.settings.turn_tool
-            else facing_ee(self.sim.ee_pose(0), self.sim.object_pose(0)[:3, 3], probe_base)
-        )
-        depth = tip_spread_m(self.pipeline.models[1], probe_poses, probe_weights) if cfg.depth_from_probe else None
-        ranking = rank(
-            self.pipeline.models[0],
-            poses,
-            weights,
-            cov,
-            cfg,
-            facing,
-            past_contacts(results),
-            past_pushes(results),
-            depth,
-        )
-        if rows:
-            rows[-1].stop = stop_decision(ranking, results, cfg)[0]
-            if rows[-1].stop and self.settings.auto_stop:
-                return None
-        order = np.arange(len(ranking.points_ee))
-        if k == self.settings.pick_poke and 0 < self.settings.pick_rank < len(order):
-            order = np.r_[self.settings.pick_rank, np.delete(order, self.settings.pick_rank)]
-        action = plan_first_line_action(
-            self.sim,
-            ranking.points_ee[order],
-            ranking.approaches_ee[order],
-            self.settings.turn_tool,
-            self.settings.line_sweep_m,
-            self.settings.line_sweep_first if len(results) >= self.settings.line_sweep_after else 0,
-            next_lead(past_touches(results), cfg.probe_tilts),
-        )
-        if action is not None:
-            return action
-        self.fallbacks += 1  # nothing recommended is reachable: the planner's (it reads the true mesh)
-        return plan_action(self.sim, self.rng, turn_tool=self.settings.turn_tool)
+__all__ = ["DemoRow", "DemoSettings", "run_sim_demo", "simulate_pokes"]  # the settings' home is demo_settings
 
 
 def _true_probe_arm(settings: DemoSettings, cell_rng: np.random.Generator) -> ArmConfig:
@@ -348,7 +197,7 @@ def run_sim_demo(
                 # what the cell is told (a real cell's bag holds its calibration, not the truth)
                 record(f"/{a}/base_pose", msgs.pose_stamped(0, "world", bases[i]), 0, LATCHED_QOS)
         sim.settle(0.5)
-        chooser = _Chooser(sim, pipeline, settings, plan_rng)
+        chooser = Chooser(sim, pipeline, settings, plan_rng)
         executed = []
         for k in range(settings.actions):
             action = chooser.next(k, rows)
@@ -377,8 +226,17 @@ def run_sim_demo(
                     )
         if report is not None:
             obs = observability(sim.meshes[0], (sim.in_hand[0], sim.in_hand[1]), executed)
+            log = chooser.executor.log
             report.update(
-                observability=obs.summary(), sequence_attempts=chooser.attempts, planner_fallbacks=chooser.fallbacks
+                observability=obs.summary(),
+                sequence_attempts=chooser.attempts,
+                planner_fallbacks=chooser.fallbacks,
+                executor_pokes=log.pokes,
+                executor_misses=log.misses,
+                executor_prior_fallbacks=log.prior_fallbacks,
+                executor_unplanned=log.unplanned,
+                executor_reasons=log.reasons,
+                executor_contact_beyond_m=log.contact_beyond_m,
             )
     finally:
         if recorder is not None:

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from multiscope_estimator.core.policy.ranked import with_shifted_lines
 from panda_sim_bridge.core.observability import Observability, PokeGeometry, observability
 from panda_sim_bridge.core.raycast import facing_against, first_hit
 from panda_sim_bridge.core.sim import PandaSim
@@ -41,6 +42,9 @@ class PokeAction:
     probe_point: Array | None = None
     q_tool: Array | None = None  # the tool arm's joint target for this poke (a presentation); None: where it is
     approach_obj: Array | None = None  # a commanded line's direction (unit, tool frame); None: the inward normal
+    # the probe arm's joint path (k, 7) of the approach, ending at ``q_target``; None: straight there in joint space
+    approach_path: Array | None = None
+    approach_s: float = 0.0  # the approach's duration where longer than the simulator's (a commanded path's), s
 
 
 MAX_PENETRATION_M = 5e-4  # deepest the probe may pass into the tool away from the contact (the estimator's L_P)
@@ -227,18 +231,14 @@ def plan_first_line_action(
     """
     current = sim.tool_target
     others = [q for q in sim.tool_presentations() if not np.allclose(q, current)] if turn_tool else []
-    for k, (point, approach) in enumerate(zip(points_ee, approaches_ee, strict=True)):
-        across = np.cross(np.asarray(approach, dtype=np.float64), [0.0, 1.0, 0.0])
-        norm = float(np.linalg.norm(across))
-        offsets = (0.0, *sweep_m) if k < sweep_first and norm > 1e-6 else (0.0,)
-        for offset in offsets:
-            shifted = np.asarray(point, dtype=np.float64) + (offset / norm if offset else 0.0) * across
-            for q_tool in [None, *others]:
-                for lead in (lead_ee, None) if lead_ee is not None else (None,):
-                    try:
-                        return plan_line_action(sim, shifted, np.asarray(approach), q_tool=q_tool, lead_ee=lead)
-                    except ActionError:
-                        continue
+    points, approaches, _ = with_shifted_lines(points_ee, approaches_ee, sweep_m, sweep_first)
+    for point, approach in zip(points, approaches, strict=True):
+        for q_tool in [None, *others]:
+            for lead in (lead_ee, None) if lead_ee is not None else (None,):
+                try:
+                    return plan_line_action(sim, point, approach, q_tool=q_tool, lead_ee=lead)
+                except ActionError:
+                    continue
     return None
 
 
@@ -337,5 +337,12 @@ def run_pokes(sim: PandaSim, actions: list[PokeAction], on_sample: object = None
 def start_poke(sim: PandaSim, action: PokeAction) -> None:
     """Begin executing ``action`` (``PandaSim.start_poke``)."""
     sim.start_poke(
-        action.point_obj, action.normal_obj, action.q_target, action.ik_error_m, action.q_tool, action.approach_obj
+        action.point_obj,
+        action.normal_obj,
+        action.q_target,
+        action.ik_error_m,
+        action.q_tool,
+        action.approach_obj,
+        action.approach_path,
+        action.approach_s,
     )

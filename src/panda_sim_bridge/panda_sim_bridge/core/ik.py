@@ -76,16 +76,3 @@ def solve_ik(client: Any, body: int, w_T_ee: Array, home: Sequence[float], seeds
     if np.any(q < lower7) or np.any(q > upper7) or rot_err > 1e-3:
         return q, float("inf")  # pybullet's IK ignores joint limits without null-space arguments
     return q, err
-
-
-def wrist_presentations(home: Array, lower: Array, upper: Array) -> list[Array]:
-    """Tool arm joint targets (7,) to present the tool in: ``home``, and ``home`` with the wrist turned by pi.
-
-    Joint 7 turns the EE about its own z axis, which is vertical at home: the tool's other side then faces the
-    probe arm (pokes from opposite directions, issue 13), and the held object's weight stays along EE z, so the
-    static window before a contact sees the same load. The turn goes whichever way stays inside the joint limits
-    ``lower``, ``upper`` (7,); where neither does, ``home`` alone.
-    """
-    turned = home.copy()
-    turned[6] += -np.pi if home[6] - np.pi >= lower[6] else np.pi
-    return [home, turned] if lower[6] <= turned[6] <= upper[6] else [home]

@@ -1,7 +1,7 @@
 """The probe's planning geometry, pure functions of the meshes and poses.
 
-Where its EE must be to touch a tool point, its support point along a direction, how deep its body would pass into
-the tool, and its flank samples.
+How deep its body would pass into the tool and its flank samples. Where its EE must be to touch a point and its
+support point along a direction are shared with the poke executor (``multiscope_estimator.core.geometry.probe_pose``).
 """
 
 from __future__ import annotations
@@ -11,60 +11,10 @@ from typing import Any
 import numpy as np
 import trimesh
 from numpy.typing import NDArray
-from scipy.spatial.transform import Rotation
 
 from multiscope_estimator.core.geometry.sdf import signed_distance
 
 Array = NDArray[np.float64]
-
-
-def frame_on(z: Array) -> Array:
-    """A rotation (3, 3) whose third column is the unit vector ``z`` (the first column as level as possible)."""
-    z = z / np.linalg.norm(z)
-    ref = np.array([0.0, 0.0, -1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    x = ref - (ref @ z) * z
-    x /= np.linalg.norm(x)
-    return np.stack([x, np.cross(z, x), z], axis=1)
-
-
-def probe_ee_target(
-    w_T_tool: Array,
-    point_obj: Array,
-    normal_out_obj: Array,
-    roll: float,
-    tip_obj: Array,
-    ee_T_probe: Array,
-    probe_contact: tuple[Array, Array] | None = None,
-) -> Array:
-    """World pose (4, 4) of the probe arm's EE that puts the probe on the tool point ``point_obj`` (tool frame).
-
-    Without ``probe_contact`` the probe touches with its tip ``tip_obj``, its axis along the tool's inward normal.
-    With ``probe_contact = (point, outward normal)`` on the probe (probe frame, e.g. a point on its flank) the probe
-    is turned so that its outward normal there opposes the tool's; ``roll`` turns it about the contact normal.
-    ``w_T_tool``: the tool's world pose; ``ee_T_probe``: the probe's in-hand pose (4, 4).
-    """
-    point_w = w_T_tool[:3, :3] @ point_obj + w_T_tool[:3, 3]
-    into_tool = -(w_T_tool[:3, :3] @ normal_out_obj)
-    into_tool /= np.linalg.norm(into_tool)
-    if probe_contact is None:
-        local_point, local_dir = tip_obj, np.array([0.0, 0.0, 1.0])  # the tip, pushed along +z
-    else:
-        local_point, local_dir = np.asarray(probe_contact[0]), np.asarray(probe_contact[1], dtype=np.float64)
-        local_dir = local_dir / np.linalg.norm(local_dir)
-    # a rotation taking local_dir onto into_tool: a frame built on each, then the roll about into_tool
-    rot = frame_on(into_tool) @ Rotation.from_euler("z", roll).as_matrix() @ frame_on(local_dir).T
-    w_T_probe = np.eye(4)
-    w_T_probe[:3, :3] = rot
-    w_T_probe[:3, 3] = point_w - rot @ local_point
-    return np.asarray(w_T_probe @ np.linalg.inv(ee_T_probe), dtype=np.float64)
-
-
-def support_point(probe: trimesh.Trimesh, tip_obj: Array, outward: Array) -> Array:
-    """The probe's point (probe frame) furthest along ``outward``: it touches a face whose normal opposes that."""
-    verts = np.asarray(probe.vertices, dtype=np.float64)
-    point = verts[int(np.argmax(verts @ np.asarray(outward, dtype=np.float64)))].copy()
-    point[1] = tip_obj[1]  # on the probe's mid-plane, as its tip is (the mesh is extruded along y)
-    return np.asarray(point, dtype=np.float64)
 
 
 def penetration_depth(

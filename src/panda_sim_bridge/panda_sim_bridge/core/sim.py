@@ -26,7 +26,7 @@ from panda_sim_bridge.core.config import ArmConfig, PokeTiming, SimConfig
 from panda_sim_bridge.core.contact import PokeContact, poke_contact
 from panda_sim_bridge.core.coupled import base_matrix
 from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, ee_jacobian
-from panda_sim_bridge.core.kinematics import pose_matrix, quat_from_matrix
+from panda_sim_bridge.core.kinematics import along_path, pose_matrix, quat_from_matrix
 from panda_sim_bridge.core.records import ArmSample, PokeRecord
 from panda_sim_bridge.core.sim_views import PlannerViews
 from panda_sim_bridge.core.urdf import PANDA_URDF
@@ -69,6 +69,7 @@ class PandaSim(PlannerViews):
         # probe surface samples for the planner's penetration check (``probe_penetration``), fixed per simulation
         samples, _ = trimesh.sample.sample_surface_even(self.meshes[1], 400, seed=0)
         self._probe_samples = np.asarray(samples, dtype=np.float64)
+        self._probe_contact_points: Array | None = None
         self.in_hand = [np.array(config.tool_pose, dtype=np.float64), np.array(config.probe_pose, dtype=np.float64)]
         self._targets = [np.array(a.home, dtype=np.float64) for a in config.arms]
         for arm, home in zip(self.arms, self._targets, strict=True):
@@ -239,7 +240,10 @@ class PandaSim(PlannerViews):
         if s < p["approach_end"]:
             a = (s - p["start"]) / max(1, p["approach_end"] - p["start"])
             ease = 0.5 - 0.5 * np.cos(np.pi * a)
-            self._targets[1] = p["q_from"] + ease * (p["q_to"] - p["q_from"])
+            path = p["path"]
+            self._targets[1] = (
+                along_path(path, ease) if path is not None else p["q_from"] + ease * (p["q_to"] - p["q_from"])
+            )
             self._targets[0] = p["qt_from"] + ease * (p["qt_to"] - p["qt_from"])
         elif s < p["contact_start"]:
             self._targets[1] = p["q_to"]
@@ -350,6 +354,8 @@ class PandaSim(PlannerViews):
         ik_error: float,
         q_tool: Array | None = None,
         approach_obj: Array | None = None,
+        approach_path: Array | None = None,
+        approach_s: float = 0.0,
     ) -> None:
         """Begin a poke at tool point ``point_obj`` (outward normal) with the probe arm going to ``q_target``.
 
@@ -357,13 +363,17 @@ class PandaSim(PlannerViews):
         the approach, together with the probe arm, and stays. None: the tool arm holds where it is. The contact point
         in the world is taken when contact starts, from the tool where it then is. ``approach_obj``: the commanded
         direction of the push (unit, tool frame; a line's); None: along the inward normal (``contact.poke_contact``).
+        ``approach_path`` (k, 7): the probe arm's joint path there (a commanded guarded line), ending at ``q_target``,
+        followed from where the arm is over the approach; None: straight to ``q_target`` in joint space.
+        ``approach_s``: the approach's duration (s) where longer than the configured one (a commanded path's).
         """
         if self.busy:
             raise RuntimeError("a poke is already running")
         t: PokeTiming = self.config.timing
         rate = self.config.physics_rate
         s0 = self._steps
-        approach_end = s0 + round(t.approach * rate)
+        path = None if approach_path is None else np.vstack([self._targets[1], approach_path])
+        approach_end = s0 + round(max(t.approach, approach_s) * rate)
         contact_start = approach_end + round(t.settle * rate)
         contact_end = contact_start + round(t.contact * rate)
         qt_from = self._targets[0].copy()
@@ -375,6 +385,7 @@ class PandaSim(PlannerViews):
             "contact_end": contact_end,
             "end": contact_end + round(t.retract * rate),
             "q_from": self._targets[1].copy(),
+            "path": path,
             "q_to": np.asarray(q_target, dtype=np.float64),
             "q_home": np.array(self.config.arms[1].home, dtype=np.float64),
             "qt_from": qt_from,

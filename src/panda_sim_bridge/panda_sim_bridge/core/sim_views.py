@@ -14,11 +14,13 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
+from multiscope_estimator.core.geometry.probe_pose import probe_ee_target, support_point
 from multiscope_estimator.core.geometry.se3 import se2_to_matrix
+from multiscope_estimator.core.sensing.kinematics import wrist_presentations
 from panda_sim_bridge.core.config import SimConfig
-from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, joint_limits, solve_ik, wrist_presentations
+from panda_sim_bridge.core.ik import ARM_INDICES, EE_LINK_INDEX, joint_limits, solve_ik
 from panda_sim_bridge.core.kinematics import pose_matrix
-from panda_sim_bridge.core.probe_geometry import flank_samples, penetration_depth, probe_ee_target, support_point
+from panda_sim_bridge.core.probe_geometry import flank_samples, penetration_depth
 
 Array = NDArray[np.float64]
 
@@ -36,6 +38,7 @@ class PlannerViews:
     _shadow_tool: int
     _targets: list[Array]
     _probe_samples: Array
+    _probe_contact_points: Array | None
 
     def object_pose(self, i: int) -> Array:
         """(4, 4) world pose of object ``i`` (the simulation's)."""
@@ -46,7 +49,7 @@ class PlannerViews:
         raise NotImplementedError
 
     def tool_presentations(self) -> list[Array]:
-        """Tool arm joint targets the planner may present the tool in (``ik.wrist_presentations`` of its home)."""
+        """Tool arm joint targets the planner may present the tool in (``wrist_presentations`` of its home)."""
         lower, upper = joint_limits(self._shadow, self._shadow_tool)
         return wrist_presentations(np.array(self.config.arms[0].home, dtype=np.float64), lower, upper)
 
@@ -54,6 +57,11 @@ class PlannerViews:
     def tool_target(self) -> Array:
         """The tool arm's current joint target (7,), rad."""
         return self._targets[0].copy()
+
+    @property
+    def probe_joint_target(self) -> Array:
+        """The probe arm's current joint target (7,), rad."""
+        return self._targets[1].copy()
 
     def tool_pose_at(self, q_tool: Array) -> Array:
         """(4, 4) world pose of the tool object with the tool arm at ``q_tool`` (the grasp as it is now).
@@ -125,3 +133,11 @@ class PlannerViews:
         """``n`` random tool surface points and outward normals (object frame), sampled by the sim itself."""
         pts, face = trimesh.sample.sample_surface(self.meshes[0], n, seed=int(self.rng.integers(2**31)))
         return np.asarray(pts, dtype=np.float64), np.asarray(self.meshes[0].face_normals[face], dtype=np.float64)
+
+    @property
+    def probe_contact_points(self) -> Array:
+        """The probe's vertices and 2000 even surface samples (probe frame): what meets the tool first (swept)."""
+        if self._probe_contact_points is None:
+            samples, _ = trimesh.sample.sample_surface_even(self.meshes[1], 2000, seed=1)
+            self._probe_contact_points = np.vstack([self.meshes[1].vertices, samples]).astype(np.float64)
+        return self._probe_contact_points

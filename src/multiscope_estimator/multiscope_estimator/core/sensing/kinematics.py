@@ -59,3 +59,24 @@ class ArmKinematics:
         pin.forwardKinematics(self.model, self.data, qv)
         base_T_ee = pin.updateFramePlacement(self.model, self.data, self.frame_id).homogeneous
         return np.asarray(self.world_T_base @ base_T_ee, dtype=np.float64)
+
+    @property
+    def limits(self) -> tuple[Array, Array]:
+        """Lower and upper joint position limits (nq,) of the chain, from the URDF (rad or m)."""
+        return (
+            np.asarray(self.model.lowerPositionLimit, dtype=np.float64).copy(),
+            np.asarray(self.model.upperPositionLimit, dtype=np.float64).copy(),
+        )
+
+
+def wrist_presentations(home: Array, lower: Array, upper: Array) -> list[Array]:
+    """Tool arm joint targets (7,) to present the tool in: ``home``, and ``home`` with the wrist turned by pi.
+
+    Joint 7 turns the EE about its own z axis, which is vertical at home: the tool's other side then faces the
+    probe arm (pokes from opposite directions, issue 13), and the held object's weight stays along EE z, so the
+    static window before a contact sees the same load. The turn goes whichever way stays inside the joint limits
+    ``lower``, ``upper`` (7,); where neither does, ``home`` alone.
+    """
+    turned = home.copy()
+    turned[6] += -np.pi if home[6] - np.pi >= lower[6] else np.pi
+    return [home, turned] if lower[6] <= turned[6] <= upper[6] else [home]
