@@ -70,7 +70,7 @@ def test_package_xml_declares_every_import(root: Path) -> None:
 
 # the workspace's layers, lowest first: a package may import only packages of lower layers (and its own)
 LAYERS = [
-    {"multiscope_msgs", "tf2_msgs"},
+    {"multiscope_msgs", "tf2_msgs", "control_msgs"},
     {"multiscope_estimator"},
     {"panda_sim_bridge", "multiscope_calibration"},
     {"multiscope_bringup"},
@@ -106,25 +106,87 @@ def test_tf2_msgs_fallback_has_the_standard_type_hash() -> None:
     assert hashes["tf2_msgs/msg/TFMessage"] == standard
 
 
-def test_bootstrap_skips_the_fallback_where_tf2_msgs_exists(tmp_path: Path) -> None:
-    """A prefix with tf2_msgs (a system ROS install) is found, the workspace's own install space is not."""
+@pytest.mark.parametrize("package", ["tf2_msgs", "control_msgs"])
+def test_bootstrap_skips_the_fallback_where_another_prefix_has_it(tmp_path: Path, package: str) -> None:
+    """A prefix with the package (a system ROS install) is found, the workspace's own install space is not."""
     import subprocess  # noqa: PLC0415
 
     bootstrap = (SRC.parent / "scripts" / "bootstrap.sh").read_text()
-    start = bootstrap.index("has_tf2_msgs() {")
+    start = bootstrap.index("provided_elsewhere() {")
     function = bootstrap[start : bootstrap.index("\n}\n", start) + 3]
     system = tmp_path / "opt_ros"
-    (system / "share" / "tf2_msgs").mkdir(parents=True)
-    (system / "share" / "tf2_msgs" / "package.xml").write_text("<package/>")
-    own = tmp_path / "ws" / "install" / "tf2_msgs"
-    (own / "share" / "tf2_msgs").mkdir(parents=True)
-    (own / "share" / "tf2_msgs" / "package.xml").write_text("<package/>")
+    (system / "share" / package).mkdir(parents=True)
+    (system / "share" / package / "package.xml").write_text("<package/>")
+    own = tmp_path / "ws" / "install" / package
+    (own / "share" / package).mkdir(parents=True)
+    (own / "share" / package / "package.xml").write_text("<package/>")
 
     def found(prefixes: str) -> bool:
         script = (
-            f"ROOT={tmp_path / 'ws'}; VENV={tmp_path / 'venv'}; AMENT_PREFIX_PATH={prefixes}\n{function}\nhas_tf2_msgs"
+            f"ROOT={tmp_path / 'ws'}; VENV={tmp_path / 'venv'}; AMENT_PREFIX_PATH={prefixes}\n{function}\n"
+            f"provided_elsewhere {package}"
         )
         return subprocess.run(["bash", "-c", script], check=False).returncode == 0
 
     assert found(f"{own}:{system}")
     assert not found(str(own))
+
+
+@pytest.mark.parametrize("package", ["tf2_msgs", "control_msgs"])
+def test_a_fallback_builds_nothing_where_another_prefix_has_it(tmp_path: Path, package: str) -> None:
+    """A plain ``colcon build`` in a workspace that has the real package: the fallback's CMake returns before it
+    generates anything (its configure would need rosidl otherwise), whatever the bootstrap did."""
+    import os  # noqa: PLC0415
+    import shutil  # noqa: PLC0415
+    import subprocess  # noqa: PLC0415
+
+    cmake = shutil.which("cmake")
+    assert cmake, "cmake is what colcon builds the fallbacks with"
+    system = tmp_path / "opt_ros"
+    (system / "share" / package).mkdir(parents=True)
+    (system / "share" / package / "package.xml").write_text("<package/>")
+    install = tmp_path / "ws" / "install" / package
+    env = {**os.environ, "AMENT_PREFIX_PATH": str(system), "CMAKE_PREFIX_PATH": ""}
+
+    def configure(build: str) -> subprocess.CompletedProcess[str]:
+        args = [cmake, "-S", str(SRC / package), "-B", str(tmp_path / build), f"-DCMAKE_INSTALL_PREFIX={install}"]
+        return subprocess.run(args, env=env, capture_output=True, text=True, check=False, timeout=120)
+
+    done = configure("provided")
+    assert done.returncode == 0, done.stderr
+    assert f"{package} is provided by {system}" in done.stdout
+    assert not (tmp_path / "provided" / "rosidl_generator_py").exists()
+    # the workspace's own install space does not count as another prefix: there the fallback is built
+    env["AMENT_PREFIX_PATH"] = str(install)
+    (install / "share" / package).mkdir(parents=True)
+    (install / "share" / package / "package.xml").write_text("<package/>")
+    assert "is provided by" not in configure("own").stdout
+
+
+def test_control_msgs_fallback_has_the_standard_type_hashes() -> None:
+    """The workspace's FollowJointTrajectory: rosidl's RIHS01 hashes of the built types equal rosbags' own
+    computation from the definitions (two implementations of REP 2011's hash agree on the upstream text)."""
+    import json  # noqa: PLC0415
+    import re  # noqa: PLC0415
+
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # noqa: PLC0415
+
+    built = SRC.parent / "install" / "control_msgs" / "share" / "control_msgs" / "action" / "FollowJointTrajectory.json"
+    if not built.exists():  # another prefix provides control_msgs and the fallback is not built
+        from control_msgs.action import FollowJointTrajectory  # noqa: PLC0415, F401  (then it comes from there)
+
+        return
+    store = get_typestore(Stores.ROS2_JAZZY)
+    here = SRC / "control_msgs"
+    types = {}
+    for name in ("JointTolerance", "JointComponentTolerance"):
+        types.update(get_types_from_msg((here / "msg" / f"{name}.msg").read_text(), f"control_msgs/msg/{name}"))
+    action = (here / "action" / "FollowJointTrajectory.action").read_text()
+    qualified = re.sub(r"^(JointTolerance|JointComponentTolerance)", r"control_msgs/\1", action, flags=re.MULTILINE)
+    for part, kind in zip(qualified.split("\n---\n"), ("Goal", "Result", "Feedback"), strict=True):
+        types.update(get_types_from_msg(part, f"control_msgs/action/FollowJointTrajectory_{kind}"))
+    store.register(types)
+    hashes = {h["type_name"]: h["hash_string"] for h in json.loads(built.read_text())["type_hashes"]}
+    for kind in ("Goal", "Result", "Feedback"):
+        name = f"control_msgs/action/FollowJointTrajectory_{kind}"
+        assert hashes[name] == store.hash_rihs01(name), name
