@@ -218,8 +218,8 @@ def test_the_oracle_pick_executes_the_named_candidate_first(monkeypatch: pytest.
     the named candidate first and the others after it in their order; at other pokes, the ranking as it is."""
     import dataclasses  # noqa: PLC0415
 
-    import multiscope_bringup.chooser as chooser  # noqa: PLC0415
     import multiscope_bringup.sim_pipeline as sp  # noqa: PLC0415
+    from multiscope_bringup import chooser  # noqa: PLC0415
 
     handed: list[np.ndarray] = []
     real = chooser.with_shifted_lines

@@ -49,8 +49,9 @@ class DemoSettings:
     # active: who turns a recommended line into motion: "executor" (the poke executor's core plans from the
     # estimates, the simulator executes the command against the truth, sim_executor.py) or "oracle" (the
     # simulator's planner, which turns the probe to the true surface normal where the line meets the true mesh and
-    # falls back to its own poke when none does; the side-by-side of the runs before the executor)
-    execution: str = "executor"
+    # falls back to its own poke when none does). The default stays the oracle until the executor reaches every
+    # line the oracle does (measured: at the zero truth, demo seed 3, it reaches none of the first poke's lines)
+    execution: str = "oracle"
 
 
 @dataclass

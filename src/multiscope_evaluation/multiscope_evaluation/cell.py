@@ -9,6 +9,11 @@ mean for that filter seed), the diagnosis (S_OPP of the estimate against the tru
 Groups: ``tools.<tool>`` at ``cell`` and the same trials at ``ideal`` (the side-by-side), each deviation alone on
 the wrench (``deviations.<name>``), and the wrench at ``cell`` with the base residual swept
 (``base_residual_sweep``, ``SWEEP_MM``; the rotation scales with it, ``SWEEP_DEG_PER_MM``).
+
+How a recommended poke becomes motion (``DemoSettings.execution``): at ``cell``, in the sweep and in the deviation
+``execution`` (the ideal simulator otherwise), the poke executor's core (``multiscope_bringup.executor``) plans it
+from the estimates and the simulator runs the command against the truth, misses included; ``ideal`` and the other
+deviations alone keep the oracle's execution (the true mesh's ray-cast), so each measures its deviation only.
 """
 
 from __future__ import annotations
@@ -31,30 +36,36 @@ POKES = 5  # pokes per run, as the random-truth protocol's
 SWEEP_MM = (0.0, 1.0, 2.0, 4.0, 7.0)
 SWEEP_DEG_PER_MM = 0.1  # the residual's rotation at each step of the sweep: the default 2 mm goes with 0.2 deg
 
-# (tool, fidelity name, sim seed, filter seed, base residual in mm or -1 for the fidelity's own)
+# (tool, group name, sim seed, filter seed, base residual in mm or -1 for the fidelity's own); the group is a
+# fidelity name or ``EXECUTION`` (the ideal simulator, the executor's execution)
 Job = tuple[str, str, int, int, float]
 Summarise = Callable[[Sequence[dict[str, Any]]], dict[str, Any]]
-EXECUTION_NOT_BUILT = (
-    "pokes are still executed with the truth: a recommended line is ray-cast against the true mesh, the probe turned "
-    "to the true normal there and placed with its true in-hand pose, oblique or penetrating lines skipped, and the "
-    "planner's poke made where none hits (planner_fallbacks); misses are neither spent nor reported"
-)
+EXECUTION = "execution"  # the deviation of executing pokes without the truth
+GROUPS_EXECUTED = ("cell", EXECUTION)  # groups whose pokes the executor makes (the sweep's too, at cell)
+
+
+def execution_of(group: str) -> str:
+    """``DemoSettings.execution`` of a group: the executor where the cell's pokes are measured, else the oracle."""
+    return "executor" if group in GROUPS_EXECUTED else "oracle"
 
 
 def cell_trial(job: Job) -> dict[str, Any]:
     """One in-loop run at a fidelity; its record (``accuracy.summarise``'s fields plus the update times)."""
     tool, name, sim_seed, filter_seed, residual_mm = job
     run = random_truth_run(tool, sim_seed)
-    fidelity = fidelity_named(name)
+    fidelity = fidelity_named("ideal" if name == EXECUTION else name)
     if residual_mm >= 0:
         fidelity = with_base_residual(fidelity, residual_mm * 1e-3, np.radians(residual_mm * SWEEP_DEG_PER_MM))
+    execution = execution_of(name)
     settings = dataclasses.replace(
-        run.settings(), actions=POKES, policy="active", filter_seed=filter_seed, fidelity=fidelity
-    )
+        run.settings(), actions=POKES, policy="active", filter_seed=filter_seed, fidelity=fidelity,
+        execution=execution,
+    )  # fmt: skip
     base: dict[str, Any] = {
         "group": name if residual_mm < 0 else f"sweep:{residual_mm:g}",
         "tool": tool,
         "fidelity": fidelity.name,
+        "execution": execution,
         "seed": filter_seed,
         "sim_seed": sim_seed,
         "truth": list(run.truth),
@@ -100,7 +111,7 @@ def plan_jobs(tools: Sequence[str], sets: int, seeds: int, deviation_sets: int) 
             jobs += [(tool, name, s, f, -1.0) for s in range(sets) for f in range(seeds)]
     if "wrench" not in tools:
         return jobs
-    for name in DEVIATIONS:
+    for name in (*DEVIATIONS, EXECUTION):
         jobs += [("wrench", name, s, 0, -1.0) for s in range(deviation_sets)]
     for mm in SWEEP_MM:
         jobs += [("wrench", "cell", s, 0, mm) for s in range(deviation_sets)]
@@ -124,7 +135,8 @@ def run_cell_protocol(
 def summarise_cell(summarise: Summarise, records: list[dict[str, Any]]) -> dict[str, Any]:
     """``protocols.cell`` from its trials' records (``cell_trial``): per tool, per deviation, the sweep."""
     tools = list(dict.fromkeys(r["tool"] for r in records))
-    deviation_sets = len({r["sim_seed"] for r in records if r["group"] in DEVIATIONS}) or 0
+    deviations = (*DEVIATIONS, EXECUTION)
+    deviation_sets = len({r["sim_seed"] for r in records if r["group"] in deviations}) or 0
 
     def group(tool: str, name: str) -> list[dict[str, Any]]:
         return [r for r in records if r["tool"] == tool and r["group"] == name]
@@ -135,12 +147,17 @@ def summarise_cell(summarise: Summarise, records: list[dict[str, Any]]) -> dict[
         if planned:
             out["update_s_median"] = statistics.median(a["update_s"] for r in planned for a in r["per_action"])
             out["planner_fallbacks_mean"] = statistics.fmean(r.get("planner_fallbacks", 0) for r in planned)
+        executed = [r for r in recs if r.get("execution") == "executor"]
+        if executed:  # what the executor met: lines that missed, pokes it could not plan, the prior's lines
+            for key in ("executor_misses", "executor_unplanned", "executor_prior_fallbacks"):
+                out[f"{key}_mean"] = statistics.fmean(r.get(key, 0) for r in executed)
         return out
 
     def brief(recs: list[dict[str, Any]]) -> dict[str, Any]:
         s = summary(recs)
         keys = ("trials", "tool_trans_cm_mean", "tool_trans_cm_median", "tool_abs_rot_deg_mean", "task_success_rate",
-                "probe_trans_cm_mean", "null_probe_trans_cm_mean", "update_s_median")  # fmt: skip
+                "probe_trans_cm_mean", "null_probe_trans_cm_mean", "update_s_median", "planning_success_rate",
+                "executor_misses_mean")  # fmt: skip
         return {k: s.get(k) for k in keys}
 
     doc: dict[str, Any] = {
@@ -152,8 +169,7 @@ def summarise_cell(summarise: Summarise, records: list[dict[str, Any]]) -> dict[
         "records": records,
     }
     if "wrench" in tools:
-        doc["deviations"] = {d: {"wrench": brief(group("wrench", d))} for d in DEVIATIONS}
-        doc["deviations"]["execution"] = {"wrench": {"built": False, "reason": EXECUTION_NOT_BUILT}}
+        doc["deviations"] = {d: {"wrench": brief(group("wrench", d))} for d in deviations}
         doc["base_residual_sweep"] = [
             {"residual_mm": mm, "rotation_deg": mm * SWEEP_DEG_PER_MM, **brief(group("wrench", f"sweep:{mm:g}"))}
             for mm in SWEEP_MM

@@ -66,10 +66,6 @@ def judge_cell(cell: dict[str, Any]) -> dict[str, dict[str, Any]]:
     ideal = cell.get("deviations_ideal", {}).get("wrench", {}).get("tool_trans_cm_mean")
     for name, dev in cell.get("deviations", {}).items():
         cm = dev["wrench"].get("tool_trans_cm_mean")
-        if dev["wrench"].get("built") is False:
-            out[f"deviation_{name}"] = {"figure": f"{name}: not built", "target": f"<= {DEVIATION_FACTOR:g}x ideal",
-                                        "met": False}  # fmt: skip
-            continue
         if cm is None or ideal is None:
             continue
         out[f"deviation_{name}"] = {
@@ -139,7 +135,7 @@ def run_cell_benchmark(args: argparse.Namespace, out_dir: Path) -> int:
         summarise, tools, sets, seeds, dev_sets, scheduler=args.scheduler, workers=args.workers,
         in_process=args.in_process,
     )  # fmt: skip
-    new["runs"] = [{**prov, "tools": list(tools), "action_sets": sets, "filter_seeds": seeds,
+    new["runs"] = [{**prov, "tools": list(tools), "action_sets": sets, "filter_seeds": seeds, "execution": "executor",
                     "wall_s": round(time.monotonic() - t0, 1)}]  # fmt: skip
     name = "accuracy_quick.json" if args.quick else "accuracy.json"
     path = out_dir / name
@@ -168,7 +164,9 @@ def cell_section(acc: dict[str, Any]) -> list[str]:
     if not cell:
         return []
     runs = "; ".join(
-        f"{', '.join(r['tools'])} at commit `{r['commit']}`, {r['machine']}, {r['date']} ({r['wall_s']:.0f} s wall)"
+        f"{', '.join(r['tools'])} at commit `{r['commit']}`, {r['machine']}, {r['date']} ({r['wall_s']:.0f} s wall; "
+        f"{r.get('action_sets', '?')} x {r.get('filter_seeds', '?')} trials, pokes by the "
+        f"{r.get('execution', 'oracle')})"
         for r in cell.get("runs", [])
     )
     lines = [
@@ -180,9 +178,12 @@ def cell_section(acc: dict[str, Any]) -> list[str]:
         "estimate (0.035 N noise, a 0.2-0.8 N configuration- and motion-dependent bias, 100 Hz low-pass), 1e-4 rad",
         "encoder noise, the probe arm's base 2 mm and 0.2 deg off what the estimator is told, objects offset by up",
         "to 0.3 mm. The pokes are the estimator's recommendations after each update (what a real cell runs); each",
-        "trial is its own in-loop run (sim seeds 0-9 x filter seeds 0-2). *Ideal*: the same trials on the",
-        "estimator's own model. Not yet: pokes executed without the truth (a recommended line is still ray-cast",
-        "against the true mesh, and the planner's poke is made when none hits: *fallbacks* per run).",
+        "trial is its own in-loop run (sim seeds x filter seeds: *trials*). Runs that name `executor` had the poke",
+        "executor's core plan each poke from the estimates (`multiscope_bringup/executor`; the simulator runs the",
+        "command against the truth, and a line that misses is spent); earlier runs, and *ideal* (the same trials on",
+        "the estimator's own model) and the deviations alone, ray-cast each recommended line on the true mesh and",
+        "made the planner's poke where none hit (*fallbacks* per run). The deviation *execution* is the executor on",
+        "the ideal simulator.",
         "",
         "| fidelity | " + RANDOM_HEAD.removeprefix("| "),
         "|---" * 19 + "|",
@@ -213,14 +214,11 @@ def cell_section(acc: dict[str, Any]) -> list[str]:
     ]
     for dev, entry in cell.get("deviations", {}).items():
         w = entry["wrench"]
-        if w.get("built") is False:
-            continue
         ratio = w["tool_trans_cm_mean"] / ideal["tool_trans_cm_mean"] if ideal.get("tool_trans_cm_mean") else None
         lines.append(f"| {dev} | {_num(w.get('tool_trans_cm_mean'))} | {_num(w.get('tool_trans_cm_median'))} | "
                      f"{_num(w.get('tool_abs_rot_deg_mean'))} | {_num(w.get('task_success_rate'))} | "
                      f"{_num(ratio, 1)} | {_num(w.get('probe_trans_cm_mean'))} |")  # fmt: skip
     lines += [
-        "| execution | not built | | | | | |",
         "",
         "#### How well a user must calibrate: the probe arm's base residual (wrench at cell, 0.1 deg per mm)",
         "",

@@ -32,6 +32,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_object_arguments(parser)
     parser.add_argument("--actions", type=int, default=5, help="number of pokes (default: 5)")
     add_policy_argument(parser)
+    parser.add_argument(
+        "--execution",
+        choices=("oracle", "executor"),
+        default="oracle",
+        help="in-process, active: who turns a recommended line into motion: the simulator's oracle (default; the true "
+        "mesh's ray-cast) or the poke executor's core (planned from the estimates, run against the truth)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent (paper Sec. V-C)")
     add_fidelity_argument(parser)
@@ -99,6 +106,7 @@ def run(args: argparse.Namespace) -> int:
                 probe_pose=probe_pose,
                 actions=args.actions,
                 policy=args.policy,
+                execution=args.execution,
                 noise_percent=args.noise,
                 seed=args.seed,
                 fidelity=fidelity_named(args.fidelity),
