@@ -14,6 +14,7 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>multiscope_estimator</exec_depend>
   <exec_depend>multiscope_msgs</exec_depend>
+  <exec_depend>control_msgs</exec_depend>
   <exec_depend>pinocchio</exec_depend>
   <exec_depend>python3-pybullet</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -18,6 +18,11 @@ names (``probe_lead``; the tip's end where it cannot); the next recommendation i
 unreachable, the planner's poke when none arrives within ``recommendation_timeout_s``. The first poke too: the
 estimator ranks its prior's particles on the first tool-arm joint state it receives.
 
+``controllers`` (default false): serve each arm's ``FollowJointTrajectory`` at
+``/<arm>/<controller_name>/follow_joint_trajectory`` (``controllers.py``; franka_ros2's ``fr3_arm_controller``)
+and make no poke of its own (``actions`` must be 0): the arms move only as their goals command, and the probe
+touches the tool where its commanded path meets it (``core/touch.py``).
+
 ``fidelity``: ``ideal`` (default: the estimator's own model), ``cell`` (friction, a compliant grasp, a Franka's
 wrench estimate at 1 kHz, encoder noise, a probe-arm base off what ``/tf_static`` and ``base_pose`` say, objects as
 made; ``core/fidelity.py``) or deviations joined by ``+``; ``publish_rate`` 0 (default) is the fidelity's rate.
@@ -35,6 +40,7 @@ from typing import Any
 import numpy as np
 import rclpy
 from geometry_msgs.msg import WrenchStamped
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import ok, try_shutdown
@@ -46,6 +52,7 @@ from multiscope_estimator.node.boundary import to_time
 from multiscope_estimator.node.tf import tf_message, transform_msg
 from multiscope_msgs.msg import NextPoke, PokeEvent
 from multiscope_msgs.srv import Poke
+from panda_sim_bridge.controllers import ArmControllers
 from panda_sim_bridge.core.actions import (
     LINE_SWEEP_AFTER,
     LINE_SWEEP_FIRST,
@@ -148,12 +155,23 @@ class SimNode(Node):
         # every poke made, with the tool presentation it was made in (novelty, observability, recommendations)
         self._done: list[PokeAction] = []
         self.create_service(Poke, "~/poke", self._on_poke)
+        self.controllers: ArmControllers | None = None
+        if bool(p("controllers", False).value):
+            if self.requests:
+                raise ValueError("controllers: true makes no poke of its own: set actions to 0")
+            self.controllers = ArmControllers(
+                self, self.sim, self.arms, self.names, str(p("controller_name", "fr3_arm_controller").value)
+            )
         self.done = threading.Event()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._thread.start()
 
     def _on_poke(self, request: Poke.Request, response: Poke.Response) -> Poke.Response:
+        if self.controllers is not None:
+            response.success = False
+            response.message = "controllers: true: the arms move only as their trajectory goals command"
+            return response
         if request.action_names:
             unknown = [n for n in request.action_names if n not in self.named]
             response.success = not unknown
@@ -204,6 +222,8 @@ class SimNode(Node):
             self.pub_tf.publish(tf_message(moving))
 
     def _step(self) -> None:
+        if self.controllers is not None:
+            self.controllers.step()
         self.sim.step_control()
         self._publish()
 
@@ -353,9 +373,11 @@ def main(args: list[str] | None = None) -> None:
         print(f"sim_node: error: {err}", file=sys.stderr)
         try_shutdown()
         raise SystemExit(2) from None
+    executor = MultiThreadedExecutor(num_threads=4)  # a running trajectory goal blocks one thread until it ends
+    executor.add_node(node)
     try:
         while ok(context=node.context):
-            rclpy.spin_once(node, timeout_sec=0.1)
+            executor.spin_once(timeout_sec=0.1)
             if node.shutdown_when_done and node.done.is_set():
                 break
     except KeyboardInterrupt:

@@ -62,8 +62,7 @@ class PandaSim(PlannerViews):
         self.arms = [self._load_arm(c, a) for a in config.arms]
         self._shadow_arm = self._load_arm(self._shadow, config.arms[1])
         self._shadow_tool = self._load_arm(self._shadow, config.arms[0])  # FK
-        # built-in names or mesh files in the object convention (core.shapes): same loader as the estimator; the
-        # objects as made where the fidelity says so (MeshTolerance)
+        # the estimator's loader (core.shapes); the objects as made where the fidelity says so (MeshTolerance)
         self.meshes = self.cell.meshes([load_mesh(config.tool), load_mesh(config.probe)])
         self.probe_tip_obj = tip_point(self.meshes[1])
         # probe surface samples for the planner's penetration check (``probe_penetration``), fixed per simulation
@@ -75,11 +74,9 @@ class PandaSim(PlannerViews):
         for arm, home in zip(self.arms, self._targets, strict=True):
             for j, q in zip(ARM_INDICES, home, strict=True):
                 c.resetJointState(arm, j, q)
-        # The arms are not collision-checked against each other (pokes are planned open loop, as in the paper's
-        # simulation); a collision would shove the tool arm and corrupt the contact geometry.
-        for la in range(-1, c.getNumJoints(self.arms[0])):
-            for lb in range(-1, c.getNumJoints(self.arms[1])):
-                c.setCollisionFilterPair(self.arms[0], self.arms[1], la, lb, 0)
+        # No collisions between the arms (a collision would shove the tool arm and corrupt the contact geometry)
+        for la, lb in np.ndindex(c.getNumJoints(self.arms[0]) + 1, c.getNumJoints(self.arms[1]) + 1):
+            c.setCollisionFilterPair(self.arms[0], self.arms[1], int(la) - 1, int(lb) - 1, 0)
         self.objects = [self._attach(i) for i in range(2)]
         c.setCollisionFilterPair(self.objects[0], self.objects[1], -1, -1, 0)  # the probe passes into the tool
         self._steps = 0
@@ -129,16 +126,10 @@ class PandaSim(PlannerViews):
         # the constraint's child frame is relative to the base's inertial (COM) frame, where the origin is at -com
         obj_T_ee = np.linalg.inv(ee_T_obj)
         cid = c.createConstraint(
-            arm,
-            EE_LINK_INDEX,
-            body,
-            -1,
-            pybullet.JOINT_FIXED,
-            [0, 0, 0],
-            parentFramePosition=[0, 0, 0],
+            arm, EE_LINK_INDEX, body, -1, pybullet.JOINT_FIXED, [0, 0, 0], parentFramePosition=[0, 0, 0],
             childFramePosition=(obj_T_ee[:3, 3] - com).tolist(),
             childFrameOrientation=quat_from_matrix(obj_T_ee[:3, :3]),
-        )
+        )  # fmt: skip
         c.changeConstraint(cid, maxForce=1000)
         for other in self.arms:
             for link in range(-1, c.getNumJoints(other)):
@@ -153,10 +144,7 @@ class PandaSim(PlannerViews):
             self.step_control()
 
     def world_T_base(self, i: int) -> Array:
-        """(4, 4) world pose of arm ``i``'s base (URDF root) as configured.
-
-        (Not ``getBasePositionAndOrientation``: that is the root link's centre of mass, 5 cm above the root frame.)
-        """
+        """(4, 4) world pose of arm ``i``'s base (URDF root) as configured (not pybullet's base: the root's COM)."""
         return base_matrix(self.config.arms[i])
 
     # ------------------------------------------------------------------------------------------- readouts
@@ -340,6 +328,14 @@ class PandaSim(PlannerViews):
                 if self.cell.springs is None:
                     self._set_grasp(i, se2_to_matrix(slipped[i]))
 
+    # ------------------------------------------------------------------------------------------- commanded
+    def command(self, targets: tuple[Array, Array], contact: tuple[Array, Array] | None) -> None:
+        """Outside a poke: both arms' joint targets (rad) and the contact (point, force on the tool; N, world)."""
+        if self.busy:
+            raise RuntimeError("a poke is running: its plan commands the arms")
+        self._targets = [np.asarray(q, dtype=np.float64).copy() for q in targets]
+        self._force = contact
+
     # ------------------------------------------------------------------------------------------- pokes
     @property
     def busy(self) -> bool:
@@ -359,13 +355,10 @@ class PandaSim(PlannerViews):
     ) -> None:
         """Begin a poke at tool point ``point_obj`` (outward normal) with the probe arm going to ``q_target``.
 
-        ``q_tool``: the tool arm's joint target for this poke (a ``tool_presentations`` entry); it moves there during
-        the approach, together with the probe arm, and stays. None: the tool arm holds where it is. The contact point
-        in the world is taken when contact starts, from the tool where it then is. ``approach_obj``: the commanded
-        direction of the push (unit, tool frame; a line's); None: along the inward normal (``contact.poke_contact``).
-        ``approach_path`` (k, 7): the probe arm's joint path there (a commanded guarded line), ending at ``q_target``,
-        followed from where the arm is over the approach; None: straight to ``q_target`` in joint space.
-        ``approach_s``: the approach's duration (s) where longer than the configured one (a commanded path's).
+        ``q_tool``: the tool arm's joint target (moved to over the approach, then kept; None: hold). The contact point
+        in the world is taken when contact starts. ``approach_obj``: the push's commanded direction (unit, tool frame;
+        None: the inward normal). ``approach_path`` (k, 7): the probe arm's joint path ending at ``q_target`` (None:
+        straight in joint space). ``approach_s``: the approach's duration (s) where longer than the configured one.
         """
         if self.busy:
             raise RuntimeError("a poke is already running")

@@ -34,6 +34,8 @@ class PlannerViews:
     in_hand: list[Array]
     probe_tip_obj: Array
     _shadow: Any
+    _client: Any
+    arms: list[int]
     _shadow_arm: int
     _shadow_tool: int
     _targets: list[Array]
@@ -47,6 +49,10 @@ class PlannerViews:
     def ee_pose(self, i: int) -> Array:
         """(4, 4) world pose of arm ``i``'s EE (the simulation's)."""
         raise NotImplementedError
+
+    def joint_positions(self, i: int) -> Array:
+        """Arm ``i``'s 7 joint positions as they are (rad; no encoder noise)."""
+        return np.array([s[0] for s in self._client.getJointStates(self.arms[i], ARM_INDICES)], dtype=np.float64)
 
     def tool_presentations(self) -> list[Array]:
         """Tool arm joint targets the planner may present the tool in (``wrist_presentations`` of its home)."""
