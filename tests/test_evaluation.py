@@ -229,7 +229,7 @@ def test_the_oracle_pick_executes_the_named_candidate_first(monkeypatch: pytest.
         return real(points, *rest)
 
     monkeypatch.setattr(chooser, "with_shifted_lines", spy)
-    base = sp.DemoSettings(policy="active", actions=2, seed=1000)
+    base = sp.DemoSettings(policy="active", actions=2, seed=1000, execution="executor")
     sp.run_sim_demo(base, None, lambda r: None)
     sp.run_sim_demo(dataclasses.replace(base, pick_poke=1, pick_rank=3), None, lambda r: None)
     first, second, first_picked, second_picked = handed

@@ -29,6 +29,7 @@ setup(
             "multiscope = multiscope_bringup.cli:main",
             "recorder_node = multiscope_bringup.ros.recorder_node:main",
             "replay_node = multiscope_bringup.ros.replay_node:main",
+            "poke_executor = multiscope_bringup.ros.poke_executor_node:main",
         ]
     },
 )

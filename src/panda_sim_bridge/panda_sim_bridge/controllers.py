@@ -38,6 +38,8 @@ class _Arm:
     hold: np.ndarray
     active: ActiveTrajectory | None = None
     goal_id: bytes = b""
+    pending: tuple[bytes, ActiveTrajectory] | None = None  # accepted, installed at the simulation's next step
+    actual: np.ndarray | None = None  # the joints as the last step left them (feedback reads these)
     outcome: dict[bytes, Outcome] = field(default_factory=dict)
 
 
@@ -48,8 +50,10 @@ def _duration_s(d: Any) -> float:
 class ArmControllers:
     """Both arms' trajectory controllers over one ``PandaSim``; ``step`` is called from the simulation thread."""
 
-    def __init__(self, node: Node, sim: PandaSim, arms: list[str], joint_names: list[list[str]], name: str) -> None:
-        self.sim = sim
+    def __init__(
+        self, node: Node, sim: PandaSim, arms: list[str], joint_names: list[list[str]], name: str, stiffness: float
+    ) -> None:
+        self.sim, self.stiffness = sim, stiffness
         self.lock = threading.Lock()
         self.arms = [_Arm(names[:ARM_JOINTS], np.asarray(sim.config.arms[i].home, dtype=np.float64).copy())
                      for i, names in enumerate(joint_names)]  # fmt: skip
@@ -105,18 +109,12 @@ class ArmControllers:
             result.error_code, result.error_string = err.code, str(err)
             gh.abort()
             return result
-        touch = touch_on_path(self.sim, traj.positions) if i == 1 else None
         arm = self.arms[i]
         gid = bytes(gh.goal_id.uuid)
-        with self.lock:
-            previous = arm.goal_id
-            if arm.active is not None and previous:
-                arm.outcome[previous] = Outcome(-1, "replaced by a newer goal")
-            arm.active, arm.goal_id = dataclasses.replace(traj, start_s=self.sim.time_ns * 1e-9), gid
-            if i == 1 and (self.touch is None or touch_force(self.touch, self.sim, self.sim.cell.mu) is None):
-                self.touch = touch  # a probe still in contact keeps its touch until the retract releases it
-            elif i == 0:
-                self.touch = None
+        with self.lock:  # the simulation thread installs it at its next step (all pybullet calls stay there)
+            if arm.pending is not None:
+                arm.outcome[arm.pending[0]] = Outcome(-1, "replaced by a newer goal")
+            arm.pending = (gid, traj)
             self.goals_accepted[i] += 1
         next_feedback = 0.0
         while True:
@@ -128,6 +126,8 @@ class ArmControllers:
                 with self.lock:
                     if arm.goal_id == gid:
                         arm.active, arm.goal_id = None, b""  # hold where it is commanded now
+                    if arm.pending is not None and arm.pending[0] == gid:
+                        arm.pending = None
                 result.error_string = "cancelled: holding"
                 gh.canceled()
                 return result
@@ -149,7 +149,7 @@ class ArmControllers:
         fb.joint_names = arm.joints
         with self.lock:
             desired = arm.hold.copy()
-        actual = self.sim.sample(i).position[:ARM_JOINTS]
+            actual = desired if arm.actual is None else arm.actual.copy()
         fb.desired.positions, fb.actual.positions = desired.tolist(), actual.tolist()
         fb.error.positions = (desired - actual).tolist()
         return fb
@@ -160,12 +160,33 @@ class ArmControllers:
         now_s = self.sim.time_ns * 1e-9
         with self.lock:
             for i, arm in enumerate(self.arms):
+                arm.actual = self.sim.joint_positions(i)
+                if arm.pending is not None:
+                    self._install(i, arm, now_s)
                 if arm.active is None:
                     continue
                 arm.hold = arm.active.desired(now_s)
-                outcome = check(arm.active, now_s, self.sim.joint_positions(i))
+                outcome = check(arm.active, now_s, arm.actual)
                 if outcome is not None:
                     arm.outcome[arm.goal_id] = outcome
                     arm.active, arm.goal_id = None, b""
-            contact = None if self.touch is None else touch_force(self.touch, self.sim, self.sim.cell.mu)
+            contact = (
+                None if self.touch is None else touch_force(self.touch, self.sim, self.sim.cell.mu, self.stiffness)
+            )
             self.sim.command((self.arms[0].hold, self.arms[1].hold), contact)
+
+    def _install(self, i: int, arm: _Arm, now_s: float) -> None:
+        """Start the pending goal now (the lock held); a probe goal's touch is where its path meets the tool."""
+        assert arm.pending is not None
+        gid, traj = arm.pending
+        arm.pending = None
+        if arm.active is not None and arm.goal_id:
+            arm.outcome[arm.goal_id] = Outcome(-1, "replaced by a newer goal")
+        positions = traj.positions.copy()
+        positions[0] = arm.hold  # from where the arm is commanded now, not when the goal was checked
+        traj = dataclasses.replace(traj, positions=positions, start_s=now_s)
+        arm.active, arm.goal_id = traj, gid
+        if i == 0:
+            self.touch = None  # the tool moves: no touch carries over
+        elif self.touch is None or touch_force(self.touch, self.sim, self.sim.cell.mu, self.stiffness) is None:
+            self.touch = touch_on_path(self.sim, traj.positions)  # a probe in contact keeps its touch until released

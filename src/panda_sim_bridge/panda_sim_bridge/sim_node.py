@@ -73,6 +73,7 @@ from panda_sim_bridge.core.coupled import base_matrix
 from panda_sim_bridge.core.fidelity import CELL_STREAM, control_rate_hz, fidelity_named
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.tf_tree import ArmTree
+from panda_sim_bridge.core.touch import DEFAULT_STIFFNESS_N_PER_M
 from panda_sim_bridge.core.urdf import WRENCH_TOPIC, ee_frame, joint_names, prefixed_urdf
 from panda_sim_bridge.sim_setup import LATCHED_QOS, arm_config, parse_named, publish_cell
 
@@ -159,9 +160,11 @@ class SimNode(Node):
         if bool(p("controllers", False).value):
             if self.requests:
                 raise ValueError("controllers: true makes no poke of its own: set actions to 0")
-            self.controllers = ArmControllers(
-                self, self.sim, self.arms, self.names, str(p("controller_name", "fr3_arm_controller").value)
-            )
+            stiffness = float(p("contact_stiffness", DEFAULT_STIFFNESS_N_PER_M).value)  # N/m, core/touch.py
+            if not stiffness > 0:
+                raise ValueError(f"contact_stiffness must be > 0 N/m, got {stiffness}")
+            name = str(p("controller_name", "fr3_arm_controller").value)
+            self.controllers = ArmControllers(self, self.sim, self.arms, self.names, name, stiffness)
         self.done = threading.Event()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, daemon=True)

@@ -74,7 +74,7 @@ def test_the_touch_pushes_in_proportion_to_how_far_the_probe_is_past_the_surface
     assert hit is not None
     np.testing.assert_allclose(hit[1], [0.0, 0.0, -2.0], atol=1e-12)  # 0.5 mm in at 4000 N/m, into the tool
     slanted = Touch(np.zeros(3), np.array([0.0, 0.0, 1.0]), np.zeros(3), np.array([0.6, 0.0, -0.8]))
-    slide = touch_force(slanted, _Fake(-0.0005), mu=0.3)
+    slide = touch_force(slanted, _Fake(-0.0005), mu=0.3, stiffness=4000.0)
     assert slide is not None
     f = slide[1]
     assert f[2] == pytest.approx(-2.0) and f[0] == pytest.approx(0.6)  # on the cone's edge: tangential mu x normal

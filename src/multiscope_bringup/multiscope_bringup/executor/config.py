@@ -11,9 +11,14 @@ class ExecutorConfig:
 
     Attributes:
         standoff_m: the guarded line starts this far before the estimated surface.
+        min_standoff_m: or, where the arm cannot reach that start, as little as this (``standoffs``).
         travel_m: and runs this far past it; no contact by then is a miss.
         waypoint_m: spacing of the guarded line's joint waypoints (the controller interpolates between them).
-        approach_speed_m_s: speed along the guarded line (slow: the force rises by about stiffness x speed x lag).
+        approach_speed_m_s: speed of the fast guarded move along the line (it finds where the contact is).
+        backoff_m: after the fast move's contact the probe backs off this far along the line, settles, and
+        slow_speed_m_s: comes back in this slowly (the estimator's detector needs the arm still before a contact:
+            its static window, 0.3 s, must move less than its 0.5 mm motion tolerance), at most
+        slow_travel_m: this far past where the fast move touched.
         joint_speed_rad_s: the fastest joint's speed in free moves (to the standoff, back home, the tool turn).
         force_threshold_n: a wrist force change past this (from the still window before the line) is the contact.
         force_limit_n: a wrist force change past this at any time aborts the poke (the arm stops and retracts).
@@ -29,9 +34,13 @@ class ExecutorConfig:
     """
 
     standoff_m: float = 0.03
+    min_standoff_m: float = 0.01
     travel_m: float = 0.05
     waypoint_m: float = 0.002
     approach_speed_m_s: float = 0.02
+    backoff_m: float = 0.003
+    slow_speed_m_s: float = 0.001
+    slow_travel_m: float = 0.005
     joint_speed_rad_s: float = 1.0
     force_threshold_n: float = 2.0
     force_limit_n: float = 15.0
@@ -41,7 +50,7 @@ class ExecutorConfig:
     max_ik_error_m: float = 1e-4
     workspace_min: tuple[float, float, float] = (-0.5, -0.8, 0.05)
     workspace_max: tuple[float, float, float] = (1.5, 0.8, 1.3)
-    candidates: int = 8
+    candidates: int = 32
     max_goal_s: float = 5.0
 
     def __post_init__(self) -> None:
@@ -50,6 +59,9 @@ class ExecutorConfig:
             "travel_m",
             "waypoint_m",
             "approach_speed_m_s",
+            "backoff_m",
+            "slow_speed_m_s",
+            "slow_travel_m",
             "joint_speed_rad_s",
             "force_threshold_n",
             "hold_s",
@@ -59,6 +71,8 @@ class ExecutorConfig:
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"executor {name} must be > 0, got {getattr(self, name)}")
+        if not 0 < self.min_standoff_m <= self.standoff_m:
+            raise ValueError(f"executor min_standoff_m must be in (0, standoff_m], got {self.min_standoff_m}")
         if self.settle_s < 0 or self.clearance_m < 0:
             raise ValueError("executor settle_s and clearance_m must be >= 0")
         if not self.force_limit_n > self.force_threshold_n:
@@ -68,3 +82,9 @@ class ExecutorConfig:
             raise ValueError(f"executor candidates must be >= 1, got {self.candidates}")
         if any(lo >= hi for lo, hi in zip(self.workspace_min, self.workspace_max, strict=True)):
             raise ValueError("executor workspace_min must be below workspace_max on every axis")
+
+    def standoffs(self) -> tuple[float, ...]:
+        """The standoffs tried, longest first: ``standoff_m`` down to ``min_standoff_m`` in 1 cm steps (m)."""
+        steps = int((self.standoff_m - self.min_standoff_m) / 0.01 + 1e-9) + 1
+        values = [round(self.standoff_m - 0.01 * k, 9) for k in range(steps)]
+        return tuple(dict.fromkeys([*values, self.min_standoff_m]))

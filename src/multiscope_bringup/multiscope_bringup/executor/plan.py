@@ -134,37 +134,36 @@ def _plan_line(
     approach = np.asarray(approach_ee, dtype=np.float64)
     direction = w_T_tee[:3, :3] @ (approach / np.linalg.norm(approach))
     surface_w = w_T_tee[:3, :3] @ np.asarray(point_ee, dtype=np.float64) + w_T_tee[:3, 3]
-    start_w = surface_w - config.standoff_m * direction
     ee_T_probe = se2_to_matrix(view.probe_pose)
     tip = tip_point(view.probe.mesh)
     contact: tuple[Array, Array] | None = None
     if lead_ee is not None:
         outward = ee_T_probe[:3, :3].T @ np.asarray(lead_ee, dtype=np.float64)
         contact = (support_point(view.probe.mesh, tip, outward), outward)
-    total = config.standoff_m + config.travel_m
-    n = max(2, int(np.ceil(total / config.waypoint_m)) + 1)
-    line_s = np.linspace(0.0, total, n)
     w_T_obj_tool = w_T_tee @ se2_to_matrix(view.tool_pose)
     best = "unreachable"
     rolls = (0.0, np.pi) if contact is not None else (0.0, np.pi / 2, -np.pi / 2, np.pi)
-    for roll in rolls:
-        poses = [probe_ee_along(start_w + s * direction, direction, roll, tip, ee_T_probe, contact) for s in line_s]
-        low, high = np.asarray(config.workspace_min), np.asarray(config.workspace_max)
-        if any(np.any(p[:3, 3] < low) or np.any(p[:3, 3] > high) for p in poses):
-            best = "outside the workspace box"
-            continue
-        why = _clearance(view, w_T_obj_tool, poses, line_s, ee_T_probe, surface_w, config)
-        if why:
-            best = why
-            continue
-        line_q, why = _line_joints(view, poses, config)
-        if line_q is None:
-            best = why
-            continue
-        return (
-            PokePlan(rank, q_tool, False, line_q, line_s, config.standoff_m, start_w, direction, contact is not None),
-            "",
-        )
+    low, high = np.asarray(config.workspace_min), np.asarray(config.workspace_max)
+    # the full standoff first; a line whose start the arm cannot reach (close to its own base) starts nearer
+    for standoff in config.standoffs():
+        start_w = surface_w - standoff * direction
+        total = standoff + config.travel_m
+        line_s = np.linspace(0.0, total, max(2, int(np.ceil(total / config.waypoint_m)) + 1))
+        for roll in rolls:
+            poses = [probe_ee_along(start_w + s * direction, direction, roll, tip, ee_T_probe, contact) for s in line_s]
+            if any(np.any(p[:3, 3] < low) or np.any(p[:3, 3] > high) for p in poses):
+                best = "outside the workspace box"
+                continue
+            why = _clearance(view, w_T_obj_tool, poses, line_s, ee_T_probe, surface_w, standoff, config.clearance_m)
+            if why:
+                best = why
+                continue
+            line_q, why = _line_joints(view, poses, config)
+            if line_q is None:
+                best = why
+                continue
+            plan = PokePlan(rank, q_tool, False, line_q, line_s, standoff, start_w, direction, contact is not None)
+            return plan, ""
     return None, best
 
 
@@ -175,22 +174,23 @@ def _clearance(
     line_s: Array,
     ee_T_probe: Array,
     surface_w: Array,
-    config: ExecutorConfig,
+    standoff_m: float,
+    clearance_m: float,
 ) -> str:
     """Why the estimated probe would pass through the estimated tool on the way in ('' if it does not)."""
     samples = view.probe.thinned_surface_points(PROBE_SAMPLE_CELL_M)
     tool_T_w = np.linalg.inv(w_T_tool)
     surface_obj = tool_T_w[:3, :3] @ surface_w + tool_T_w[:3, 3]
     for pose, s in zip(poses, line_s, strict=True):
-        if s > config.standoff_m:
+        if s > standoff_m:
             break
         tool_T_probe = tool_T_w @ pose @ ee_T_probe
         pts = samples @ tool_T_probe[:3, :3].T + tool_T_probe[:3, 3]
         depth = view.tool.sdf(pts)
-        if s == 0.0 and float(depth.min()) < config.clearance_m:
-            return f"the standoff is within {config.clearance_m * 1e3:.1f} mm of the estimated tool"
+        if s == 0.0 and float(depth.min()) < clearance_m:
+            return f"the standoff is within {clearance_m * 1e3:.1f} mm of the estimated tool"
         far = np.linalg.norm(pts - surface_obj, axis=1) > CONTACT_NEIGHBOURHOOD_M
-        if far.any() and float(depth[far].min()) < -config.clearance_m:
+        if far.any() and float(depth[far].min()) < -clearance_m:
             return "the approach passes through the estimated tool"
     return ""
 

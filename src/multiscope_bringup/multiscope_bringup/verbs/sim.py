@@ -39,6 +39,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulator and the estimator")
     parser.add_argument("--noise", type=float, default=0.0, help="per-poke wrench noise, percent")
     add_fidelity_argument(parser)
+    parser.add_argument(
+        "--execution",
+        choices=("oracle", "executor"),
+        default="oracle",
+        help="who moves the arms: sim_node's own poke planner (oracle, default) or the poke_executor node through "
+        "sim_node's FollowJointTrajectory controllers (executor: the active policy as a real cell runs it)",
+    )
     parser.add_argument("--rate", type=float, default=1.0, help="simulation speed, x real time (default 1)")
     parser.add_argument("--out", type=Path, default=None, help="run directory (default runs/sim-<time>)")
 
@@ -88,15 +95,24 @@ def run(args: argparse.Namespace) -> int:
         "start_delay_s": 0.5,
         "wait_for_subscribers": 2,  # the estimator and the recorder
     }
+    sim = ("panda_sim_bridge/lib/panda_sim_bridge/sim_node", sim_params)
+    extras: list[tuple[str, dict[str, Any], str]] = []
+    if getattr(args, "execution", "oracle") == "executor":
+        # sim_node only simulates (its controllers take the goals); the executor makes the pokes and ends the run
+        sim_params.update(controllers="true", actions=0, shutdown_when_done="false")
+        extras.append((*sim, "sim"))
+        executor = {"pokes": -1 if auto else args.actions, "use_sim_time": "true", "shutdown_when_done": "true"}
+        sim = ("multiscope_bringup/lib/multiscope_bringup/poke_executor", executor)
     return run_system(
         out,
         (args.tool, args.probe),
         args.seed,
-        ("panda_sim_bridge/lib/panda_sim_bridge/sim_node", sim_params),
+        sim,
         -1 if auto else args.actions,  # -1: as many estimates as pokes detected
         gt,
-        "sim",
-        {"recommend_every_side": True},  # sim_node turns the tool for a recommendation on its far side
+        "sim" if not extras else "executor",
+        {"recommend_every_side": True},  # the tool is turned for a recommendation on its far side
+        extras,
     )
 
 
@@ -136,8 +152,11 @@ def run_system(
     gt: tuple[Pose, Pose] | None,
     label: str,
     estimator_params: dict[str, Any] | None = None,
+    extras: list[tuple[str, dict[str, Any], str]] | None = None,
 ) -> int:
     """Run estimator_node and recorder_node, then the ``source`` node (sim_node or replay_node), over DDS.
+
+    ``extras``: more nodes (executable, parameters, log name) started before the source and stopped after it.
 
     Prints each poke's estimate (and its error when ``gt`` is known), stops everything with SIGINT once the source
     has exited and ``expected`` estimates arrived (or 30 s after it exited), estimates the recorded bag offline and
@@ -216,6 +235,8 @@ def run_system(
                 out / "estimator.log",
             ),
         }
+        for exe, params, name in extras or []:
+            procs[name] = start_node(exe, params, env, out / f"{name}.log")
         time.sleep(3.0)  # configure and discovery before the first sample
         t0 = time.monotonic()
         procs["source"] = start_node(source[0], source[1], env, out / f"{label}.log")
@@ -252,7 +273,8 @@ def run_system(
                         break
                 time.sleep(0.1)
         finally:
-            stop_all((procs[name] for name in ("estimator", "recorder", "source")), timeout_s=20)
+            others = [name for _, _, name in extras or []]
+            stop_all((procs[name] for name in ("estimator", "recorder", "source", *others)), timeout_s=20)
             executor.shutdown()
             spin.join(timeout=5)
             node.destroy_node()

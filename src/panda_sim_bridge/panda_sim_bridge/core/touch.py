@@ -27,7 +27,10 @@ from panda_sim_bridge.core.contact import force_direction
 from panda_sim_bridge.core.swept_contact import first_contact
 
 Array = NDArray[np.float64]
-DEFAULT_STIFFNESS_N_PER_M = 4000.0  # two 8000 N/m grasps in series (fidelity.Grasp) with a stiff contact
+# the chain's stiffness (N/m): a stiff metal contact between two position-controlled arms. It sets how fast the force
+# rises under a guarded move: at the executor's 1 mm/s, 20 N/s, so the force passes the estimator's 0.6 N onset within
+# a few samples of the touch and the still window before it stays still (a soft chain's slow rise disarms it)
+DEFAULT_STIFFNESS_N_PER_M = 20000.0
 MAX_JOINT_STEP_RAD = 0.01  # the joint path's segments for the sweep, at most this apart on any joint
 
 
