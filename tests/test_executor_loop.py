@@ -35,7 +35,7 @@ def test_the_executor_closes_the_loop_through_the_controllers(tmp_path: Path) ->
     from multiscope_evaluation.trials import _model  # noqa: PLC0415
 
     out = tmp_path / "loop"
-    argv = ["sim", "--execution", "executor", "--actions", str(POKES), "--fidelity", "ideal", "--rate", "2"]
+    argv = ["sim", "--execution", "executor", "--actions", str(POKES), "--fidelity", "ideal", "--rate", "1"]
     assert cli.main([*argv, "--out", str(out)]) == 0
     results = json.loads((out / "results.json").read_text())
     events = [json.loads(m.data) for m in _messages(out / "bag", "/poke_executor/events")]
@@ -57,3 +57,71 @@ def test_the_executor_closes_the_loop_through_the_controllers(tmp_path: Path) ->
     baseline_cm = 100.0 * float(np.linalg.norm(prior[0][:2]))  # the truth is the nominal grasp (0, 0, 0)
     error_cm = 100.0 * results["tool"]["error"]["trans_m"]
     assert error_cm <= min(0.3, 0.5 * baseline_cm), (error_cm, baseline_cm)
+
+
+@pytest.mark.ros
+def test_the_dry_run_publishes_the_plan_and_moves_nothing(tmp_path: Path) -> None:
+    """``dry_run``: the executor plans the estimator's first recommendation and publishes it (JointTrajectory of the
+    probe arm's guarded line, a Marker), sends no goal, and the arms' joint states stay where they were."""
+    import os  # noqa: PLC0415
+    import threading  # noqa: PLC0415
+    import time  # noqa: PLC0415
+
+    import rclpy  # noqa: PLC0415
+    from domain_coordinator import domain_id  # noqa: PLC0415
+    from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: PLC0415
+    from sensor_msgs.msg import JointState  # noqa: PLC0415
+    from trajectory_msgs.msg import JointTrajectory  # noqa: PLC0415
+    from visualization_msgs.msg import Marker  # noqa: PLC0415
+
+    from multiscope_bringup.processes import start_node, stop_all  # noqa: PLC0415
+    from panda_sim_bridge.core.urdf import urdf_parameters  # noqa: PLC0415
+
+    with domain_id() as did:
+        env = {**os.environ, "ROS_DOMAIN_ID": str(did), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+        ctx = rclpy.context.Context()
+        rclpy.init(context=ctx, domain_id=int(did))
+        node = rclpy.create_node("listener", context=ctx)
+        latched = QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+        )
+        planned: list[Any] = []
+        markers: list[Any] = []
+        joints: list[np.ndarray] = []
+        node.create_subscription(JointTrajectory, "/poke_executor/planned_trajectory", planned.append, latched)
+        node.create_subscription(Marker, "/poke_executor/planned_line", markers.append, latched)
+        sensor = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
+        node.create_subscription(
+            JointState, "/panda_2/joint_states", lambda m: joints.append(np.array(m.position)), sensor
+        )
+        executor = SingleThreadedExecutor(context=ctx)
+        executor.add_node(node)
+        spin = threading.Thread(target=executor.spin, daemon=True)
+        spin.start()
+        procs = [
+            start_node("panda_sim_bridge/lib/panda_sim_bridge/sim_node",
+                       {"controllers": "true", "actions": 0}, env, tmp_path / "sim.log"),
+            start_node("multiscope_estimator/lib/multiscope_estimator/estimator_node",
+                       urdf_parameters(tmp_path / "urdf"), env, tmp_path / "estimator.log"),
+            start_node("multiscope_bringup/lib/multiscope_bringup/poke_executor",
+                       {"dry_run": "true", "pokes": 1, "use_sim_time": "true"}, env, tmp_path / "executor.log"),
+        ]  # fmt: skip
+        try:
+            end = time.monotonic() + 90.0
+            while not (planned and markers) and time.monotonic() < end:
+                time.sleep(0.1)
+            time.sleep(2.0)  # and the arms stay put after it
+        finally:
+            stop_all(procs, timeout_s=20)
+            executor.shutdown()
+            spin.join(timeout=5)
+            node.destroy_node()
+            ctx.try_shutdown()
+    log = (tmp_path / "executor.log").read_text()
+    assert planned and markers, log[-2000:]
+    assert len(planned[0].points) > 10 and len(planned[0].joint_names) == 7 and len(markers[0].points) > 2
+    assert '"dry_run": true' in log and "follow_joint_trajectory" not in log
+    assert len(joints) > 100  # the simulator ran throughout
+    moved = np.max(np.abs(np.array(joints) - joints[0]))
+    assert moved < 1e-3, moved  # joint states unchanged (the arm holds its home under position control)

@@ -14,7 +14,8 @@ class ExecutorConfig:
         min_standoff_m: or, where the arm cannot reach that start, as little as this (``standoffs``).
         travel_m: and runs this far past it; no contact by then is a miss.
         waypoint_m: spacing of the guarded line's joint waypoints (the controller interpolates between them).
-        approach_speed_m_s: speed of the fast guarded move along the line (it finds where the contact is).
+        approach_speed_m_s: speed of the fast guarded move along the line (it finds where the contact is); the force
+            overshoots the threshold by about contact stiffness x speed x the reaction latency (DDS: tens of ms).
         backoff_m: after the fast move's contact the probe backs off this far along the line, settles, and
         slow_speed_m_s: comes back in this slowly (the estimator's detector needs the arm still before a contact:
             its static window, 0.3 s, must move less than its 0.5 mm motion tolerance), at most
@@ -37,7 +38,7 @@ class ExecutorConfig:
     min_standoff_m: float = 0.01
     travel_m: float = 0.05
     waypoint_m: float = 0.002
-    approach_speed_m_s: float = 0.02
+    approach_speed_m_s: float = 0.01
     backoff_m: float = 0.003
     slow_speed_m_s: float = 0.001
     slow_travel_m: float = 0.005

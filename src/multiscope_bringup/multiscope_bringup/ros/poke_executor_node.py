@@ -221,8 +221,8 @@ class PokeExecutorNode(Node):
                 if outcome != "contact" and not self.dry_run:
                     self.failure = f"poke not made: {outcome}"
                     self.budget = 0  # a poke that could not be made stops the run: the operator re-arms
-                if self.budget == 0:
-                    self.done.set()
+                if self.budget == 0 or (self.dry_run and outcome == "planned"):
+                    self.done.set()  # a dry run plans the recommendation it has, and nothing moves to change it
 
     def _fail(self, reason: str) -> None:
         """End the run with ``reason`` (logged, on ``~/events``; the process exits with 1)."""
