@@ -90,6 +90,12 @@ def test_refusals_say_why(view: CellView) -> None:
     # the estimated tool right where the probe would start: a standoff inside it
     inside = dataclasses.replace(view, tool_pose=np.array([0.0, 0.0, 0.0]))
     with pytest.raises(PlanError, match="standoff"):
-        plan_poke(np.array([[0.008 - 0.03, 0.0, 0.03]]), APPROACH[None], None, inside, ExecutorConfig(standoff_m=0.005, min_standoff_m=0.005))
+        plan_poke(
+            np.array([[0.008 - 0.03, 0.0, 0.03]]),
+            APPROACH[None],
+            None,
+            inside,
+            ExecutorConfig(standoff_m=0.005, min_standoff_m=0.005),
+        )
     with pytest.raises(ValueError, match="force_limit_n"):
         ExecutorConfig(force_threshold_n=5.0, force_limit_n=4.0)
