@@ -81,28 +81,17 @@ def test_the_touch_pushes_in_proportion_to_how_far_the_probe_is_past_the_surface
 
 
 @pytest.fixture
-def ros_context() -> Any:
-    from domain_coordinator import domain_id  # noqa: PLC0415
-
-    with domain_id() as did:
-        ctx = rclpy.context.Context()
-        rclpy.init(context=ctx, domain_id=int(did))
-        yield ctx
-        ctx.try_shutdown()
-
-
-@pytest.fixture
-def cell(ros_context: Any) -> Any:
+def cell(context: Any) -> Any:
     node = SimNode(
-        context=ros_context,
+        context=context,
         parameter_overrides=[
             Parameter("actions", value=0),
             Parameter("controllers", value=True),
             Parameter("real_time_factor", value=2.0),
         ],
     )
-    client_node = rclpy.create_node("client", context=ros_context)
-    executor = MultiThreadedExecutor(num_threads=4, context=ros_context)
+    client_node = rclpy.create_node("client", context=context)
+    executor = MultiThreadedExecutor(num_threads=4, context=context)
     executor.add_node(node)
     executor.add_node(client_node)
     spin = threading.Thread(target=executor.spin, daemon=True)

@@ -25,17 +25,6 @@ pytestmark = pytest.mark.ros
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 
 
-@pytest.fixture
-def context() -> Any:
-    from domain_coordinator import domain_id  # noqa: PLC0415
-
-    with domain_id() as did:
-        ctx = rclpy.context.Context()
-        rclpy.init(context=ctx, domain_id=int(did))
-        yield ctx
-        ctx.try_shutdown()
-
-
 def test_sim_node_publishes_like_the_drivers(context: Any) -> None:
     listener = rclpy.create_node("listener", context=context)
     got: dict[str, list[Any]] = {}
