@@ -125,3 +125,21 @@ def test_the_dry_run_publishes_the_plan_and_moves_nothing(tmp_path: Path) -> Non
     assert len(joints) > 100  # the simulator ran throughout
     moved = np.max(np.abs(np.array(joints) - joints[0]))
     assert moved < 1e-3, moved  # joint states unchanged (the arm holds its home under position control)
+
+
+@pytest.mark.ros
+def test_the_executor_refuses_settings_out_of_their_range(tmp_path: Path) -> None:
+    """A parameter outside its descriptor's range, or inconsistent with another, is a one-line error at start."""
+    import os  # noqa: PLC0415
+    import subprocess  # noqa: PLC0415
+
+    from multiscope_bringup.processes import ROOT  # noqa: PLC0415
+
+    exe = str(ROOT / "install/multiscope_bringup/lib/multiscope_bringup/poke_executor")
+    for setting, why in (("force_limit_n:=500.0", "force_limit_n"), ("force_limit_n:=1.0", "must exceed")):
+        env = {**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+        args = [exe, "--ros-args", "-p", setting]
+        done = subprocess.run(args, capture_output=True, text=True, timeout=60, env=env, check=False)
+        assert done.returncode == 2, done.stderr[-500:]
+        error = [ln for ln in done.stderr.splitlines() if ln.startswith("poke_executor: error:")]
+        assert len(error) == 1 and why in error[0], done.stderr[-500:]

@@ -7,12 +7,37 @@ from typing import Any
 
 import numpy as np
 from geometry_msgs.msg import Point, PoseWithCovarianceStamped
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from visualization_msgs.msg import Marker
 
+from multiscope_bringup.executor.config import ExecutorConfig
 from multiscope_bringup.executor.motions import Motion
 from multiscope_bringup.executor.plan import PokePlan
 from multiscope_estimator.core.sensing.kinematics import ArmKinematics
+
+# the executor's declared parameters (ExecutorConfig's fields): unit and the range a descriptor states, so a tool
+# (rqt, ros2 param) shows them and an out-of-range value is refused when it is set
+RANGES: dict[str, tuple[str, float, float]] = {
+    "standoff_m": ("m", 0.001, 0.2), "min_standoff_m": ("m", 0.001, 0.2), "travel_m": ("m", 0.001, 0.3),
+    "approach_speed_m_s": ("m/s", 1e-4, 0.1), "backoff_m": ("m", 1e-4, 0.05), "slow_speed_m_s": ("m/s", 1e-5, 0.01),
+    "slow_travel_m": ("m", 1e-4, 0.05), "joint_speed_rad_s": ("rad/s", 0.01, 2.0),
+    "force_threshold_n": ("N", 0.1, 50.0), "force_limit_n": ("N", 0.2, 100.0), "hold_s": ("s", 0.01, 30.0),
+    "settle_s": ("s", 0.0, 30.0), "clearance_m": ("m", 0.0, 0.05), "max_goal_s": ("s", 0.1, 60.0),
+}  # fmt: skip
+
+
+def declare_config(node: Any) -> ExecutorConfig:
+    """Declare the executor's settings on ``node`` with descriptors (unit, range) and return them."""
+    defaults = ExecutorConfig()
+    values: dict[str, Any] = {}
+    for name, (unit, low, high) in RANGES.items():
+        descriptor = ParameterDescriptor(
+            description=f"{name} ({unit}): multiscope_bringup/executor/config.py ExecutorConfig",
+            floating_point_range=[FloatingPointRange(from_value=low, to_value=high, step=0.0)],
+        )
+        values[name] = float(node.declare_parameter(name, float(getattr(defaults, name)), descriptor).value)
+    return ExecutorConfig(**values)  # and the relations between them (a one-line ValueError)
 
 
 class PokeError(RuntimeError):

@@ -9,14 +9,13 @@ executed as ``executor.motions`` describes, through each arm's ``FollowJointTraj
 (``action_template``; franka_ros2's ``/<arm>/fr3_arm_controller/follow_joint_trajectory``): a guarded move is
 cancelled when the wrist force changes by ``force_threshold_n`` from its still window; a line that ends without
 contact is a miss (reported on ``~/events``) and the next recommendation is taken; a force change past
-``force_limit_n`` aborts the poke and retracts. Every waiting step is in ROS time (``use_sim_time`` with a
-simulator), every goal bounded by its duration plus ``max_goal_s``: nothing hangs.
+``force_limit_n`` aborts the poke. Waits are in ROS time (``use_sim_time`` with a simulator) and bounded: nothing hangs.
 
 Operation: ``pokes`` (parameter) pokes at start, 0 (default) to wait for ``~/arm`` (multiscope_msgs/srv/Poke:
 ``count`` pokes, 0 until the estimator's ``stop``); ``~/abort`` (std_srvs/Trigger) cancels the running goal and
-retracts. ``dry_run``: plan each recommendation and publish it (``~/planned_trajectory``, trajectory_msgs/
-JointTrajectory of the probe arm's guarded line; ``~/planned_line``, visualization_msgs/Marker in ``world``)
-without sending any goal. ``~/events`` (std_msgs/String, one JSON object per poke): contact, miss, refused, aborted.
+retracts. ``dry_run``: plan and publish (``~/planned_trajectory`` JointTrajectory, ``~/planned_line`` Marker in
+``world``), send nothing. ``~/events`` (std_msgs/String, JSON per poke): contact, miss, refused, aborted, failed.
+Settings: ``executor_io.RANGES`` (units, ranges).
 """
 
 from __future__ import annotations
@@ -31,6 +30,7 @@ import numpy as np
 import rclpy
 from geometry_msgs.msg import PoseWithCovarianceStamped, WrenchStamped
 from rclpy.action.client import ActionClient
+from rclpy.exceptions import ParameterException
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -42,9 +42,9 @@ from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker
 
 from control_msgs.action import FollowJointTrajectory
-from multiscope_bringup.executor.config import ExecutorConfig
 from multiscope_bringup.executor.motions import Motion, along_line, force_change, free_move, line_position
 from multiscope_bringup.executor.plan import CellView, PlanError, PokePlan, plan_poke
+from multiscope_bringup.ros import executor_io
 from multiscope_bringup.ros.executor_io import PokeError, line_marker, se2_of, trajectory_msg, wait_future
 from multiscope_estimator.core.geometry.objects import load_object
 from multiscope_estimator.core.policy.ranked import with_shifted_lines
@@ -57,9 +57,6 @@ from panda_sim_bridge.core.actions import LINE_SWEEP_FIRST, LINE_SWEEP_M
 SENSOR_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 MAX_MISSES = 6  # lines tried per poke after a miss before the poke is given up
-FIELDS = ("standoff_m", "min_standoff_m", "travel_m", "approach_speed_m_s", "backoff_m", "slow_speed_m_s",
-          "slow_travel_m", "joint_speed_rad_s", "force_threshold_n", "force_limit_n", "hold_s", "settle_s",
-          "clearance_m", "max_goal_s")  # fmt: skip
 
 
 class PokeExecutorNode(Node):
@@ -68,9 +65,7 @@ class PokeExecutorNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("poke_executor", **kwargs)
         p = self.declare_parameter
-        defaults = ExecutorConfig()
-        values: dict[str, Any] = {f: float(p(f, getattr(defaults, f)).value) for f in FIELDS}
-        self.config = ExecutorConfig(**values)  # one-line ValueError on a bad value
+        self.config = executor_io.declare_config(self)  # a value out of its range or inconsistent: one-line error
         self.dry_run = bool(p("dry_run", False).value)
         self.template = str(p("action_template", "/{arm}/fr3_arm_controller/follow_joint_trajectory").value)
         self.lock = threading.Lock()
@@ -374,7 +369,7 @@ def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
     try:
         node = PokeExecutorNode()
-    except ValueError as err:  # bad parameters: one line
+    except (ValueError, ParameterException) as err:  # bad parameters (out of range, inconsistent): one line
         print(f"poke_executor: error: {err}", file=sys.stderr)
         try_shutdown()
         raise SystemExit(2) from None
