@@ -70,6 +70,7 @@ class _Fake:
 def test_the_touch_pushes_in_proportion_to_how_far_the_probe_is_past_the_surface() -> None:
     touch = Touch(np.zeros(3), np.array([0.0, 0.0, 1.0]), np.zeros(3), np.array([0.0, 0.0, -1.0]))
     assert touch_force(touch, _Fake(0.001), mu=0.0) is None  # 1 mm above: no contact
+    assert touch_force(touch, _Fake(-0.02), mu=0.0) is None  # 2 cm past the surface: not this touch
     hit = touch_force(touch, _Fake(-0.0005), mu=0.0, stiffness=4000.0)
     assert hit is not None
     np.testing.assert_allclose(hit[1], [0.0, 0.0, -2.0], atol=1e-12)  # 0.5 mm in at 4000 N/m, into the tool

@@ -32,6 +32,10 @@ Array = NDArray[np.float64]
 # a few samples of the touch and the still window before it stays still (a soft chain's slow rise disarms it)
 DEFAULT_STIFFNESS_N_PER_M = 20000.0
 MAX_JOINT_STEP_RAD = 0.01  # the joint path's segments for the sweep, at most this apart on any joint
+# a touch is local: past this depth (m), or this far (m) across the normal from its point, the probe is not in this
+# contact (its surface plane extends everywhere; a probe that passed it elsewhere must not be pushed back)
+MAX_DEPTH_M = 0.005
+MAX_ACROSS_M = 0.005
 
 
 class TouchSim(Protocol):
@@ -112,8 +116,9 @@ def touch_force(
     n = rot @ touch.normal_tool
     on_tool = rot @ touch.point_tool + w_T_tool[:3, 3]
     on_probe = w_T_probe[:3, :3] @ touch.point_probe + w_T_probe[:3, 3]
-    depth = float(n @ (on_tool - on_probe))  # how far the probe's point is past the tool's surface
-    if depth <= 0.0:
+    gap = on_tool - on_probe
+    depth = float(n @ gap)  # how far the probe's point is past the tool's surface
+    if depth <= 0.0 or depth > MAX_DEPTH_M or float(np.linalg.norm(gap - depth * n)) > MAX_ACROSS_M:
         return None
     direction, _ = force_direction(rot @ touch.approach_tool, n, mu)
     normal_part = max(float(-(direction @ n)), 1e-6)
