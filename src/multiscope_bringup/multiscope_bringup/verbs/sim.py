@@ -101,7 +101,10 @@ def run(args: argparse.Namespace) -> int:
         # sim_node only simulates (its controllers take the goals); the executor makes the pokes and ends the run
         sim_params.update(controllers="true", actions=0, shutdown_when_done="false")
         extras.append((*sim, "sim"))
-        executor = {"pokes": -1 if auto else args.actions, "use_sim_time": "true", "shutdown_when_done": "true"}
+        executor = {"pokes": -1 if auto else args.actions, "use_sim_time": "true", "shutdown_when_done": "true",
+                    # simulated arms: a looser limit than a real cell's 15 N, as the fast touch's overshoot grows with
+                    # the reaction latency over DDS (20 kN/m x 1 cm/s x 50 ms: 10 N) on a loaded machine
+                    "force_limit_n": 40.0}  # fmt: skip
         sim = ("multiscope_bringup/lib/multiscope_bringup/poke_executor", executor)
     return run_system(
         out,
