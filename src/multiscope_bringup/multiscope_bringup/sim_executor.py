@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from multiscope_bringup.executor.config import ExecutorConfig
+from multiscope_bringup.executor.motions import free_move_s
 from multiscope_bringup.executor.plan import CellView, PlanError, plan_poke
 from multiscope_estimator.core.geometry.objects import ObjectModel
 from multiscope_estimator.core.sensing.kinematics import ArmKinematics
@@ -81,7 +82,7 @@ class SimExecutor:
                 return None
             # the free move to the standoff at the executor's joint speed; the guarded line is folded into it (the
             # simulated contact is force-driven: where the probe stops matters, not how slowly it got there)
-            approach_s = plan.free_move_s(self.sim.probe_joint_target, plan.line_q[0], self.config)
+            approach_s = free_move_s(self.sim.probe_joint_target, plan.line_q[0], self.config)
             action = execute_line(self.sim, plan.q_tool, plan.line_q, approach_s)
             if action is not None:
                 self.log.pokes += 1

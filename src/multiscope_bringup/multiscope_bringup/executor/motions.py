@@ -35,10 +35,14 @@ class Motion:
         return float(self.times_s[-1])
 
 
-def free_move(q_from: Array, q_to: Array, plan: PokePlan, config: ExecutorConfig) -> Motion:
-    """Straight in joint space at the fastest joint's ``joint_speed_rad_s`` (at least 0.5 s)."""
-    duration = plan.free_move_s(q_from, q_to, config)
-    return Motion(np.array([duration]), np.asarray(q_to, dtype=np.float64)[None, :])
+def free_move_s(q_from: Array, q_to: Array, config: ExecutorConfig) -> float:
+    """Duration (s) of a free joint move at the fastest joint's ``joint_speed_rad_s``, at least 0.5 s."""
+    return max(0.5, float(np.max(np.abs(np.asarray(q_to) - np.asarray(q_from)))) / config.joint_speed_rad_s)
+
+
+def free_move(q_from: Array, q_to: Array, config: ExecutorConfig) -> Motion:
+    """Straight in joint space to ``q_to`` over ``free_move_s``."""
+    return Motion(np.array([free_move_s(q_from, q_to, config)]), np.asarray(q_to, dtype=np.float64)[None, :])
 
 
 def along_line(plan: PokePlan, s_from: float, s_to: float, speed_m_s: float) -> Motion:

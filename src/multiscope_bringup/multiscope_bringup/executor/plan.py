@@ -83,10 +83,6 @@ class PokePlan:
         s = float(np.clip(s, self.line_s[0], self.line_s[-1]))
         return np.array([np.interp(s, self.line_s, self.line_q[:, j]) for j in range(self.line_q.shape[1])])
 
-    def free_move_s(self, q_from: Array, q_to: Array, config: ExecutorConfig) -> float:
-        """Duration (s) of a free joint move at the fastest joint's speed, at least 0.5 s."""
-        return max(0.5, float(np.max(np.abs(np.asarray(q_to) - np.asarray(q_from)))) / config.joint_speed_rad_s)
-
 
 def plan_poke(
     points_ee: Array,

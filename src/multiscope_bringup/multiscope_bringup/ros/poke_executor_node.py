@@ -50,6 +50,7 @@ from multiscope_estimator.core.geometry.objects import load_object
 from multiscope_estimator.core.policy.ranked import with_shifted_lines
 from multiscope_estimator.core.sensing.kinematics import ArmKinematics
 from multiscope_estimator.core.spec import EstimatorSpec
+from multiscope_estimator.node.boundary import stamp_ns
 from multiscope_msgs.msg import NextPoke
 from multiscope_msgs.srv import Poke
 from panda_sim_bridge.core.actions import LINE_SWEEP_FIRST, LINE_SWEEP_M
@@ -138,9 +139,8 @@ class PokeExecutorNode(Node):
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         f = msg.wrench.force
-        stamp = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
         with self.lock:
-            self.forces.append((stamp, np.array([f.x, f.y, f.z])))
+            self.forces.append((stamp_ns(msg), np.array([f.x, f.y, f.z])))
 
     def _on_estimate(self, i: int, msg: PoseWithCovarianceStamped) -> None:
         with self.lock:
@@ -184,7 +184,7 @@ class PokeExecutorNode(Node):
             with self.lock:
                 rec, ready = self.recommendation, self.spec is not None and all(q is not None for q in self.joints)
                 due = rec is not None and ready and (self.budget != 0 or self.dry_run)
-                fresh = rec is not None and (rec.header.stamp.sec * 10**9 + rec.header.stamp.nanosec) != self.used_stamp
+                fresh = rec is not None and stamp_ns(rec) != self.used_stamp
             if not (due and fresh):
                 if self._awaiting is not None and time.monotonic() - self._awaiting > self.recommendation_timeout:
                     self._fail(
@@ -194,7 +194,7 @@ class PokeExecutorNode(Node):
                 time.sleep(0.01)
                 continue
             self._awaiting = None
-            self.used_stamp = rec.header.stamp.sec * 10**9 + rec.header.stamp.nanosec
+            self.used_stamp = stamp_ns(rec)
             if rec.stop and self.budget < 0:
                 self._event(result="stopped", reason=rec.stop_reason)
                 with self.lock:
@@ -264,8 +264,8 @@ class PokeExecutorNode(Node):
     def _execute(self, plan: PokePlan, view: CellView) -> str:
         cfg = self.config
         if float(np.max(np.abs(plan.q_tool - view.q_tool))) > 1e-3:
-            self._move(0, free_move(view.q_tool, plan.q_tool, plan, cfg))
-        self._move(1, free_move(view.q_probe, plan.line_q[0], plan, cfg))
+            self._move(0, free_move(view.q_tool, plan.q_tool, cfg))
+        self._move(1, free_move(view.q_probe, plan.line_q[0], cfg))
         start_ee = self.kin[1].fk(plan.line_q[0])[:3, 3]
         self._sleep(cfg.settle_s)
         end = float(plan.line_s[-1])
@@ -285,15 +285,13 @@ class PokeExecutorNode(Node):
     def _retract(self, plan: PokePlan, start_ee: np.ndarray) -> None:
         here = line_position(plan, self.kin[1].fk(self._joints(1)), start_ee)
         self._move(1, along_line(plan, here, 0.0, self.config.approach_speed_m_s))
-        self._retract_home(plan)
+        self._retract_home()
 
-    def _retract_home(self, plan: PokePlan | None = None) -> None:
+    def _retract_home(self) -> None:
         if self.home is None or not self.fjt_clients:
             return
-        q = self._joints(1)
-        duration = max(0.5, float(np.max(np.abs(self.home - q))) / self.config.joint_speed_rad_s)
         try:
-            self._move(1, Motion(np.array([duration]), self.home[None, :]))
+            self._move(1, free_move(self._joints(1), self.home, self.config))
         except PokeError as err:
             self.get_logger().error(f"retract failed: {err}")
 
@@ -323,24 +321,28 @@ class PokeExecutorNode(Node):
         if not handle.accepted:
             raise PokeError(f"arm {i}: the controller rejected the goal")
         result = handle.get_result_async()
+
+        def cancel() -> None:
+            wait_future(handle.cancel_goal_async(), 5.0, "the controller did not answer the cancel")
+
         deadline = self._now_ns() + int((motion.duration_s + cfg.max_goal_s) * 1e9)
         while not result.done():
             if self.abort.is_set() or self._stop.is_set():
-                wait_future(handle.cancel_goal_async(), 5.0, "the controller did not answer the cancel")
+                cancel()
                 raise PokeError("aborted by ~/abort")
             if bias is not None:
                 with self.lock:
                     forces = [f for t, f in self.forces if t >= since]
                 change = force_change(np.array(forces).reshape(-1, 3), bias)
                 if change > cfg.force_limit_n:
-                    wait_future(handle.cancel_goal_async(), 5.0, "the controller did not answer the cancel")
+                    cancel()
                     raise PokeError(f"force limit: {change:.1f} N > {cfg.force_limit_n} N")
                 if change > cfg.force_threshold_n:
-                    wait_future(handle.cancel_goal_async(), 5.0, "the controller did not answer the cancel")
+                    cancel()
                     wait_future(result, cfg.max_goal_s, "the cancelled goal did not end")
                     return True
             if self._now_ns() > deadline:
-                wait_future(handle.cancel_goal_async(), 5.0, "the controller did not answer the cancel")
+                cancel()
                 raise PokeError(f"arm {i}: the goal ran past its {motion.duration_s:.1f} s + {cfg.max_goal_s} s")
             time.sleep(0.002)
         code = result.result().result.error_code
