@@ -24,6 +24,7 @@ from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 
 from control_msgs.action import FollowJointTrajectory
+from multiscope_estimator.node.boundary import to_time
 from panda_sim_bridge.core.sim import PandaSim
 from panda_sim_bridge.core.touch import Touch, touch_force, touch_on_path
 from panda_sim_bridge.core.trajectory_follow import ActiveTrajectory, GoalRejectedError, Outcome, accept, check
@@ -39,7 +40,7 @@ class _Arm:
     active: ActiveTrajectory | None = None
     goal_id: bytes = b""
     pending: tuple[bytes, ActiveTrajectory] | None = None  # accepted, installed at the simulation's next step
-    actual: np.ndarray | None = None  # the joints as the last step left them (feedback reads these)
+    actual: np.ndarray | None = None  # the joints as the last step of a running goal left them (for feedback)
     outcome: dict[bytes, Outcome] = field(default_factory=dict)
 
 
@@ -58,7 +59,6 @@ class ArmControllers:
         self.arms = [_Arm(names[:ARM_JOINTS], np.asarray(sim.config.arms[i].home, dtype=np.float64).copy())
                      for i, names in enumerate(joint_names)]  # fmt: skip
         self.touch: Touch | None = None
-        self.goals_accepted = [0, 0]
         group = ReentrantCallbackGroup()
         self.servers = [
             ActionServer(
@@ -103,19 +103,13 @@ class ArmControllers:
 
     def _execute(self, i: int, gh: Any) -> Any:
         result = FollowJointTrajectory.Result()
-        try:
-            traj = self._trajectory(i, gh.request)
-        except GoalRejectedError as err:  # the arm moved on since the goal was checked
-            result.error_code, result.error_string = err.code, str(err)
-            gh.abort()
-            return result
+        traj = self._trajectory(i, gh.request)  # accepted by _on_goal: the same checks pass (start and hold: install)
         arm = self.arms[i]
         gid = bytes(gh.goal_id.uuid)
         with self.lock:  # the simulation thread installs it at its next step (all pybullet calls stay there)
             if arm.pending is not None:
                 arm.outcome[arm.pending[0]] = Outcome(-1, "replaced by a newer goal")
             arm.pending = (gid, traj)
-            self.goals_accepted[i] += 1
         next_feedback = 0.0
         while True:
             with self.lock:
@@ -145,7 +139,7 @@ class ArmControllers:
     def _feedback(self, i: int) -> Any:
         fb = FollowJointTrajectory.Feedback()
         arm = self.arms[i]
-        fb.header.stamp.sec, fb.header.stamp.nanosec = divmod(self.sim.time_ns, 10**9)
+        fb.header.stamp = to_time(self.sim.time_ns)
         fb.joint_names = arm.joints
         with self.lock:
             desired = arm.hold.copy()
@@ -160,11 +154,11 @@ class ArmControllers:
         now_s = self.sim.time_ns * 1e-9
         with self.lock:
             for i, arm in enumerate(self.arms):
-                arm.actual = self.sim.joint_positions(i)
                 if arm.pending is not None:
                     self._install(i, arm, now_s)
                 if arm.active is None:
-                    continue
+                    continue  # holding: nothing to check, no feedback to give
+                arm.actual = self.sim.joint_positions(i)
                 arm.hold = arm.active.desired(now_s)
                 outcome = check(arm.active, now_s, arm.actual)
                 if outcome is not None:
